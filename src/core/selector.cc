@@ -1,9 +1,13 @@
 #include "core/selector.h"
 
 #include <algorithm>
+#include <bit>
 #include <climits>
 #include <cmath>
-#include <limits>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include <nlohmann/json.hpp>
 
@@ -42,10 +46,12 @@ Selector::Selector(const RuleTable& table, const MonitorSchema& schema) {
       if (!id) throw MonitorGraphError("rule " + std::to_string(r) + " names unknown monitor " + rule.weight.scalar);
       points_.insert(points_.end(), rule.weight.points.begin(), rule.weight.points.end());
       weights_.push_back({schema.slot(*id), first, static_cast<uint32_t>(rule.weight.points.size())});
+      constant_.push_back(0);
+      is_function_.push_back(1);
     } else {
-      points_.push_back({rule.weight.constant, 0});
-      points_.push_back({rule.weight.constant, 1});
-      weights_.push_back({-1, first, 2});
+      weights_.push_back({-1, first, 0});
+      constant_.push_back(rule.weight.constant);
+      is_function_.push_back(0);
     }
   }
   std::sort(vetoes.begin(), vetoes.end());  // by (slot, value), rules in order within
@@ -56,11 +62,32 @@ Selector::Selector(const RuleTable& table, const MonitorSchema& schema) {
   for (const auto& [key, rule] : vetoes) veto_rules_.push_back(rule);
 }
 
+namespace {
+
+// Bit i set when status[i] is kApplicable, for `count` <= 64 statuses.
+uint64_t ApplicableMask(const uint8_t* status, int count) {
+  constexpr auto kApplicable = static_cast<uint8_t>(RuleStatus::kApplicable);
+  uint64_t mask = 0;
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i applicable = _mm_set1_epi8(static_cast<char>(kApplicable));
+  for (; i + 16 <= count; i += 16) {
+    const __m128i block = _mm_loadu_si128(reinterpret_cast<const __m128i*>(status + i));
+    const auto bits = static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(block, applicable)));
+    mask |= uint64_t{bits} << i;
+  }
+#endif
+  for (; i < count; ++i) mask |= uint64_t{status[i] == kApplicable} << i;
+  return mask;
+}
+
+}  // namespace
+
 void Selector::Evaluate(const MonitorValues& values, Decision& out) const {
   const int n = size();
   out.status.resize(n);
   out.weight_.resize(n);
-  if (out.scratch_.size() < static_cast<size_t>(n)) out.scratch_.resize(static_cast<size_t>(n));
+  if (out.scratch_.size() < 2 * static_cast<size_t>(n)) out.scratch_.resize(2 * static_cast<size_t>(n));
   out.draw = -1;
   out.chosen = -1;
   out.competing = 0;
@@ -75,34 +102,50 @@ void Selector::Evaluate(const MonitorValues& values, Decision& out) const {
       out.status[veto_rules_[k]] = RuleStatus::kNotApplicable;
     }
   }
-  // 2. The applicable rules in rule order (branch-free compaction).
+  // 2. The applicable rules in rule order, and those of them with a weight function. About a
+  //    quarter of the rules apply, so the loop visits set bits of an applicability mask made
+  //    16 statuses at a time, not every rule.
   int* list = out.scratch_.data();
+  int* functions = list + n;
   int applicable = 0;
-  for (int r = 0; r < n; ++r) {
-    list[applicable] = r;
-    applicable += out.status[r] == RuleStatus::kApplicable;
+  int with_function = 0;
+  const auto* status = reinterpret_cast<const uint8_t*>(out.status.data());
+  for (int base = 0; base < n; base += 64) {
+    uint64_t mask = ApplicableMask(status + base, std::min(64, n - base));
+    while (mask != 0) {
+      const int r = base + std::countr_zero(mask);
+      mask &= mask - 1;
+      list[applicable++] = r;
+      functions[with_function] = r;
+      with_function += is_function_[r];
+    }
   }
-  // 3. Weights; zero weights drop out; the highest remaining level. Branch-free, as which
-  //    rules apply changes unpredictably from tick to tick.
-  int best = INT_MIN;
+  // 3. Weights: constants, then the weight functions at their monitors' values.
+  for (int i = 0; i < applicable; ++i) out.weight_[list[i]] = constant_[list[i]];
   const float* scalars = values.scalars().data();
-  constexpr double kBeforeAll = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < with_function; ++i) {
+    const int r = functions[i];
+    const WeightFn& f = weights_[r];
+    out.weight_[r] = PiecewiseLinear({points_.data() + f.first_point, f.point_count}, double{scalars[f.scalar_slot]});
+  }
+  //    Zero weights drop out; the highest remaining level. Branch-free, as which rules apply
+  //    changes unpredictably from tick to tick.
+  int best = INT_MIN;
   for (int i = 0; i < applicable; ++i) {
     const int r = list[i];
-    const WeightFn& f = weights_[r];
-    const double x = f.scalar_slot >= 0 ? double{scalars[f.scalar_slot]} : kBeforeAll;
-    const double w = PiecewiseLinear({points_.data() + f.first_point, f.point_count}, x);
-    out.weight_[r] = w;
-    const bool positive = w > 0;
-    out.status[r] = positive ? RuleStatus::kApplicable : RuleStatus::kZeroWeight;
+    const bool positive = out.weight_[r] > 0;
+    static_assert(static_cast<int>(RuleStatus::kApplicable) == static_cast<int>(RuleStatus::kZeroWeight) + 1);
+    out.status[r] = static_cast<RuleStatus>(static_cast<int>(RuleStatus::kZeroWeight) + int{positive});
     best = std::max(best, positive ? levels_[r] : INT_MIN);
   }
   // 4. The competing rules: applicable, positive weight, on the best level.
   int competing = 0;
   for (int i = 0; i < applicable; ++i) {
     const int r = list[i];
-    const bool competes = out.status[r] == RuleStatus::kApplicable && levels_[r] == best;
-    out.status[r] = competes ? RuleStatus::kCompeting : out.status[r];
+    // & rather than &&, and kCompeting = kApplicable + 1: no branch to mispredict.
+    static_assert(static_cast<int>(RuleStatus::kCompeting) == static_cast<int>(RuleStatus::kApplicable) + 1);
+    const bool competes = (out.status[r] == RuleStatus::kApplicable) & (levels_[r] == best);
+    out.status[r] = static_cast<RuleStatus>(static_cast<int>(out.status[r]) + int{competes});
     list[competing] = r;
     competing += competes;
   }

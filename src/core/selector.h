@@ -53,8 +53,8 @@ class Decision {
   // Written only for applicable rules: clearing 10,000 doubles a tick would cost more than the
   // selection itself; status says which entries are valid.
   std::vector<double> weight_;
-  // Rule indices while selecting (applicable, then competing); sized once, never cleared, so a
-  // tick does not pay for zeroing 10,000 entries.
+  // Rule indices while selecting (applicable, then competing; then the applicable rules with a
+  // weight function); sized once, never cleared, so a tick does not pay for zeroing 10,000 entries.
   std::vector<int> scratch_;
 };
 
@@ -77,8 +77,8 @@ class Selector {
   const std::string& ChosenAction(const Decision& d) const;
 
  private:
-  // Every weight is a piecewise-linear function, so the tick's weight loop has no branches:
-  // a constant c is the function {c@0, c@1} read at -infinity (scalar_slot -1).
+  // A weight function: its scalar monitor's slot and its points in points_. Constant weights
+  // sit in constant_ and skip interpolation (two thirds of a typical table's rules).
   struct WeightFn {
     int scalar_slot;
     uint32_t first_point;
@@ -91,7 +91,9 @@ class Selector {
   std::vector<uint32_t> veto_begin_;
   std::vector<int> veto_rules_;
   std::vector<int> levels_;
-  std::vector<WeightFn> weights_;     // per rule
+  std::vector<WeightFn> weights_;     // per rule (point_count 0: constant weight)
+  std::vector<double> constant_;      // per rule: the constant weight (0 for a weight function)
+  std::vector<uint8_t> is_function_;  // per rule: 1 when the weight is a function
   std::vector<WeightPoint> points_;
   std::vector<std::string> actions_;
   std::string continue_ = "-";
