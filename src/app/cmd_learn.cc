@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "learn/demo.h"
 #include "learn/experiment.h"
+#include "learn/sim_training.h"
 #include "learn/learned_driver.h"
 #include "nav/driver.h"
 #include "sim/scene_loader.h"
@@ -90,6 +91,7 @@ struct LearnArgs {
   bool uniform = false;
   double max_speed = 0;
   int64_t progressive_steps = learn::LearnParams{}.progressive_steps;
+  bool sim = false;
 };
 
 void RunLearn(const LearnArgs& args) {
@@ -121,10 +123,33 @@ void RunLearn(const LearnArgs& args) {
   for (const std::string& file : args.demos) demo_transitions += learner.AddDemonstrations(learn::LoadDemos(file));
   Progress progress(!args.json);
   const auto train_start = std::chrono::steady_clock::now();
-  const std::vector<CurvePoint> curve = learn::TrainWithCurve(learner, ref, steps, every, [&](const learn::QLearner& l, const CurvePoint& p) {
-    const double f = args.sim_hours > 0 ? l.SimSeconds() / (args.sim_hours * 3600) : static_cast<double>(l.Steps()) / static_cast<double>(steps);
-    progress.Show(f, std::to_string(l.Steps()) + " steps, " + Fixed(p.sim_hours, 2) + " h, ratio " + Fixed(p.time_ratio, 3) + ", failures " + Fixed(100 * p.failure_rate, 1) + "%");
-  });
+  std::vector<CurvePoint> curve;
+  learn::SimTrainingResult sim_result;
+  if (args.sim) {
+    // The simulator: the goal-module with tables/learning.mbt in an empty world (3.2), scored
+    // every `every` steps like the kinematic mode.
+    const double seconds = (args.sim_hours > 0 ? args.sim_hours : 0.5) * 3600;
+    const auto point = [&](const learn::QLearner& l, double sim_time) {
+      const learn::Evaluation e = learn::EvaluateLearner(l, ref);
+      curve.push_back({l.Steps(), l.SimSeconds() / 3600, e.time_ratio, e.failure_rate});
+      progress.Show(sim_time / seconds, std::to_string(l.Steps()) + " steps, " + Fixed(sim_time / 3600, 2) + " h, ratio " +
+                                            Fixed(e.time_ratio, 3) + ", failures " + Fixed(100 * e.failure_rate, 1) + "%");
+    };
+    point(learner, 0);
+    int64_t next = every;
+    sim_result = learn::TrainInSimulator(learner, robot, seconds, args.seed, [&](const learn::QLearner& l, double t) {
+      if (l.Steps() >= next) {
+        point(l, t);
+        next += every;
+      }
+    });
+    if (curve.back().steps != learner.Steps()) point(learner, seconds);
+  } else {
+    curve = learn::TrainWithCurve(learner, ref, steps, every, [&](const learn::QLearner& l, const CurvePoint& p) {
+      const double f = args.sim_hours > 0 ? l.SimSeconds() / (args.sim_hours * 3600) : static_cast<double>(l.Steps()) / static_cast<double>(steps);
+      progress.Show(f, std::to_string(l.Steps()) + " steps, " + Fixed(p.sim_hours, 2) + " h, ratio " + Fixed(p.time_ratio, 3) + ", failures " + Fixed(100 * p.failure_rate, 1) + "%");
+    });
+  }
   const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - train_start).count();
   learn::SaveQTable(learner.Table(), args.qtable);
   if (!args.curve.empty()) WriteCurveCsv(args.curve, curve);
@@ -152,6 +177,9 @@ void RunLearn(const LearnArgs& args) {
                                 {"grid_policy_rotation_deg", RadToDeg(ref.grid_policy.mean_rotation)},
                                 {"grid_policy_time_ratio", ref.grid_policy.time_ratio},
                                 {"steps_to_1_1", to11 < 0 ? nlohmann::json(nullptr) : nlohmann::json(to11)},
+                                {"mode", args.sim ? "simulator" : "kinematic"},
+                                {"goals_cancelled", sim_result.goals_cancelled},
+                                {"collisions", sim_result.collisions},
                                 {"train_wall_s", train_wall},
                                 {"wall_s", wall}}
                      .dump(2)
@@ -414,6 +442,7 @@ void AddLearnCommand(CLI::App& app) {
   cmd->add_flag("--uniform-exploration", a->uniform, "Textbook epsilon-greedy (uniform random actions) instead of 3.2.1's three-way exploration");
   cmd->add_flag("--progressive", a->progressive, "LEARN goals from the inner rings first (dissertation 3.2.1)");
   cmd->add_option("--progressive-steps", a->progressive_steps, "With --progressive: steps until every ring is in use")->check(CLI::PositiveNumber);
+  cmd->add_flag("--sim", a->sim, "Learn in the simulator (tables/learning.mbt, LEARN goals, Box2D, empty world; --sim-hours, default 0.5) instead of the kinematic mode");
   cmd->add_flag("--json", a->json, "Print the result as JSON");
   cmd->require_subcommand(0, 1);
 

@@ -124,9 +124,7 @@ void QLearner::StartEpisode() {
   }
   const int s = Draw(rng_, rings * def_.states.sectors);
   goal_ = states_.PointIn(s, rng_.Uniform01(), rng_.Uniform01());
-  episode_steps_ = 0;
-  active_ = true;
-  ++episodes_;
+  BeginEpisode();
 }
 
 int QLearner::Select(int s) {
@@ -154,52 +152,66 @@ int QLearner::Select(int s) {
 }
 
 void QLearner::Train(int64_t steps, int64_t every, const std::function<void(const QLearner&)>& on_progress) {
-  const int na = actions_.Count();
   while (steps_ < steps && sim_seconds_ < sim_limit_) {
     if (!active_) StartEpisode();
     const int s = states_.StateOf(goal_);
     const int a = Select(s);
     const StepResult r = Step(states_, def_.actions, goal_, actions_.Get(a));
-    const Transition t = ToTransition(s, a, r);
-    Update(t);
-    ++steps_;
-    sim_seconds_ += r.time;
     goal_ = r.goal;
-    if (params_.replay > 0 && params_.replay_backwards) episode_.push_back(t);
-    if (t.done || ++episode_steps_ >= params_.max_episode_steps) {
-      active_ = false;
-      // Values flow from the arrival back along the whole path at once.
-      for (auto it = episode_.rbegin(); it != episode_.rend(); ++it) Update(*it);
-      episode_.clear();
-    }
-
-    if (params_.replay > 0 || !demos_.empty()) {
-      if (params_.replay > 0) {
-        if (replay_.size() < static_cast<size_t>(params_.replay_capacity)) {
-          replay_.push_back(t);
-        } else {
-          replay_[replay_head_] = t;
-          replay_head_ = (replay_head_ + 1) % replay_.size();
-        }
-      }
-      for (int i = 0; i < params_.replay; ++i) {
-        const bool demo = !demos_.empty() && rng_.Uniform01() < params_.demo_fraction;
-        const std::vector<Transition>& from = demo ? demos_ : replay_;
-        Update(from[static_cast<size_t>(Draw(rng_, static_cast<int>(from.size())))]);
-      }
-    }
-    if (params_.dyna > 0) {
-      const size_t key = static_cast<size_t>(s) * na + a;
-      if (model_[key].next == -2) observed_.push_back(static_cast<int32_t>(key));
-      model_[key] = t;
-      for (int i = 0; i < params_.dyna; ++i) {
-        Update(model_[static_cast<size_t>(observed_[static_cast<size_t>(Draw(rng_, static_cast<int>(observed_.size())))])]);
-      }
-    }
+    Experience(s, a, r);
     if (every > 0 && on_progress && steps_ % every == 0) on_progress(*this);
+  }
+}
+
+void QLearner::BeginEpisode() {
+  episode_steps_ = 0;
+  episode_.clear();
+  active_ = true;
+  ++episodes_;
+}
+
+bool QLearner::Experience(int s, int a, const StepResult& r) {
+  const int na = actions_.Count();
+  const Transition t = ToTransition(s, a, r);
+  Update(t);
+  ++steps_;
+  sim_seconds_ += r.time;
+  if (params_.replay > 0 && params_.replay_backwards) episode_.push_back(t);
+  bool ended = false;
+  if (t.done || ++episode_steps_ >= params_.max_episode_steps) {
+    active_ = false;
+    ended = true;
+    // Values flow from the arrival back along the whole path at once.
+    for (auto it = episode_.rbegin(); it != episode_.rend(); ++it) Update(*it);
+    episode_.clear();
+  }
+
+  if (params_.replay > 0 || !demos_.empty()) {
+    if (params_.replay > 0) {
+      if (replay_.size() < static_cast<size_t>(params_.replay_capacity)) {
+        replay_.push_back(t);
+      } else {
+        replay_[replay_head_] = t;
+        replay_head_ = (replay_head_ + 1) % replay_.size();
+      }
+    }
+    for (int i = 0; i < params_.replay; ++i) {
+      const bool demo = !demos_.empty() && rng_.Uniform01() < params_.demo_fraction;
+      const std::vector<Transition>& from = demo ? demos_ : replay_;
+      Update(from[static_cast<size_t>(Draw(rng_, static_cast<int>(from.size())))]);
+    }
+  }
+  if (params_.dyna > 0) {
+    const size_t key = static_cast<size_t>(s) * na + a;
+    if (model_[key].next == -2) observed_.push_back(static_cast<int32_t>(key));
+    model_[key] = t;
+    for (int i = 0; i < params_.dyna; ++i) {
+      Update(model_[static_cast<size_t>(observed_[static_cast<size_t>(Draw(rng_, static_cast<int>(observed_.size())))])]);
+    }
   }
   table_.trained_steps = steps_;
   table_.sim_hours = sim_seconds_ / 3600;
+  return ended;
 }
 
 }  // namespace mbl::learn

@@ -67,6 +67,17 @@ class QLearner {
   /// Runs environment steps until `steps` in total; `every` > 0 calls `on_progress` every that
   /// many steps.
   void Train(int64_t steps, int64_t every = 0, const std::function<void(const QLearner&)>& on_progress = {});
+  /// Learning from steps taken elsewhere (the simulator, dissertation 3.2): BeginEpisode when a
+  /// new goal is set, Explore for the action to take in state `s`, Experience once the action's
+  /// duration is over (or the goal was reached). Experience learns exactly as Train does and
+  /// returns true when the episode is over (reached, left, or max_episode_steps).
+  void BeginEpisode();
+  int Explore(int s) { return Select(s); }
+  bool Experience(int s, int a, const StepResult& r);
+  const StateGrid& States() const { return states_; }
+  const ActionGrid& Actions() const { return actions_; }
+  const ProblemDef& Def() const { return def_; }
+
   /// Also stop once this much simulated driving (s) is done.
   void LimitSimSeconds(double seconds) { sim_limit_ = seconds; }
   const QTable& Table() const { return table_; }

@@ -14,6 +14,9 @@ class Driver {
   virtual ~Driver() = default;
   /// The motion command for this tick (camera_pan is left unset; the goal-module sets it).
   virtual Command Drive(const NavState& state, const RobotSpec& robot) = 0;
+  /// True right after Drive when the driver gave up on the interim goal (the learning driver,
+  /// when its episode ended without arriving); the goal-module then drops the goal as cancelled.
+  virtual bool GaveUp() const { return false; }
 };
 
 class CautiousDriver final : public Driver {

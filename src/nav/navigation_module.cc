@@ -70,7 +70,9 @@ void NavigationModule::UpdateState(const SensorData& data) {
     const Vec2 local = s.odometry.ToLocal(s.goal.point);
     if (Norm(local) <= config_.point_tolerance) {
       EndMotionGoal(s);
-    } else if (!perception_.Map().IsAccessible(local)) {
+    } else if (s.goal.action != "LEARN" && !perception_.Map().IsAccessible(local)) {
+      // (A LEARN goal is the learner's to end: it lies on the learner's grid, which reaches
+      // beyond what the camera has seen; the learning driver gives it up when it leaves the grid.)
       EndMotionGoal(s);
       s.cancelled = true;
     }
@@ -99,6 +101,10 @@ Command NavigationModule::Tick(const SensorData& data) {
     return Command{0, 0, state_.camera_target};
   }
   Command command = driver_->Drive(state_, perception_.Spec());
+  if (driver_->GaveUp()) {
+    EndMotionGoal(state_);
+    state_.cancelled = true;
+  }
   command.camera_pan = state_.camera_target;
   reason_ = progress_.Check(state_.time, state_.odometry, command);
   if (reason_ != FailReason::kNone) status_ = ModuleStatus::kFailed;
