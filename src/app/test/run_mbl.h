@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace mbl::test {
 
@@ -34,9 +35,19 @@ inline MblResult RunMbl(const std::string& args, bool with_stderr = true) {
   return r;
 }
 
-/// A temporary file path unique to this test process.
+/// A temporary file path unique to this test process, removed when the process exits (a test
+/// that fails keeps nothing either: run it by hand to look at its files).
 inline std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/" + std::to_string(getpid()) + "-" + name;
+  struct Registry {
+    std::vector<std::string> paths;
+    ~Registry() {
+      for (const std::string& p : paths) std::remove(p.c_str());
+    }
+  };
+  static Registry registry;
+  std::string path = ::testing::TempDir() + "/" + std::to_string(getpid()) + "-" + name;
+  registry.paths.push_back(path);
+  return path;
 }
 
 }  // namespace mbl::test
