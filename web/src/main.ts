@@ -1,0 +1,329 @@
+// The console page: connects to the server's Foxglove WebSocket (same host and port), shows
+// the frames and the console state, and sends commands on /command (docs/console.md).
+import { byId } from "./dom";
+import { Graphs } from "./graphs";
+import { SpatialMap } from "./map";
+import { MonitorPanel } from "./monitors";
+import { Pad } from "./pad";
+import { FoxgloveConnection } from "./protocol";
+import { drawQ, parseQTable } from "./qwindow";
+import { RuleTable } from "./rules";
+import { LatencyStats } from "./stats";
+import type { Command, ConsoleState, Frame, MapMsg, RawImage, Timeline } from "./types";
+import { drawGoalView, drawRawImage } from "./views";
+
+const TOPICS = ["/frame", "/map", "/camera", "/edges", "/console", "/timeline"];
+
+let state: ConsoleState | null = null;
+let frame: Frame | null = null;
+let map: MapMsg | null = null;
+let pendingFrame: Frame | null = null;
+let pendingMap: MapMsg | null = null;
+let pendingCamera: RawImage | null = null;
+let pendingEdges: RawImage | null = null;
+let stateDirty = false;
+const stats = new LatencyStats();
+
+const spatial = new SpatialMap(byId<HTMLCanvasElement>("map"));
+const monitors = new MonitorPanel(byId("monitors"), byId("scalars"));
+const rules = new RuleTable(
+  byId("rules"),
+  (index, delta) => send({ cmd: "rule_move", index, delta }),
+  (name) => monitors.scalarValue(frame, name),
+);
+const graphs = new Graphs(
+  byId<HTMLCanvasElement>("graphs"),
+  (f) => send({ cmd: "seek", frame: f }),
+  () => state?.mode === "replay",
+);
+const pad = new Pad(byId<HTMLCanvasElement>("pad"), () => Boolean(state?.manual), (v, omega) => send({ cmd: "drive", v, omega }));
+
+const host = location.host || "127.0.0.1:8765";
+const conn = new FoxgloveConnection(`${location.protocol === "https:" ? "wss" : "ws"}://${host}/`, TOPICS, {
+  onOpen: () => setConn(true),
+  onClose: () => setConn(false),
+  onStatus: (level, message) => status(`server: ${message}`, level >= 2),
+  onMessage: (topic, payload) => {
+    switch (topic) {
+      case "/frame":
+        pendingFrame = payload as Frame;
+        break;
+      case "/map":
+        pendingMap = payload as MapMsg;
+        break;
+      case "/camera":
+        pendingCamera = payload as RawImage;
+        break;
+      case "/edges":
+        pendingEdges = payload as RawImage;
+        break;
+      case "/console":
+        state = payload as ConsoleState;
+        stateDirty = true;
+        break;
+      case "/timeline":
+        graphs.setTimeline(payload as Timeline);
+        break;
+      default:
+        break;
+    }
+  },
+});
+conn.connect();
+
+function send(cmd: Command): void {
+  if (!conn.publish(cmd)) status("not connected", true);
+}
+
+function setConn(on: boolean): void {
+  const c = byId("conn");
+  c.textContent = on ? "connected" : "disconnected";
+  c.classList.toggle("off", !on);
+}
+
+function status(text: string, error = false): void {
+  const s = byId("cmd-status");
+  s.textContent = text;
+  s.style.color = error ? "#a00" : "#264";
+}
+
+// ---- The console state -------------------------------------------------------------------------
+
+function applyState(s: ConsoleState): void {
+  byId("mode").textContent = s.mode === "replay" ? `replay (${s.frame_count} frames)` : "live";
+  const toggle = (id: string, on: boolean): void => {
+    byId(id).classList.toggle("active", on);
+  };
+  toggle("btn-manual", s.manual);
+  toggle("btn-pause", s.paused);
+  toggle("btn-freeze", s.frozen);
+  toggle("btn-record", s.recording);
+  byId("recorded").textContent = String(s.recorded_frames ?? 0);
+  byId("btn-step").toggleAttribute("disabled", !s.paused);
+  byId("rules-file").textContent = s.rules_file ? `— ${s.rules_file}` : "";
+  byId("unsaved").hidden = !s.unsaved;
+  monitors.setMonitors(s.monitors ?? []);
+  rules.setRules(s.rules ?? []);
+  graphs.setLabels((s.rules ?? []).map((r) => `${r.index} ${r.action} ${r.level}`));
+  const echo = byId("echo");
+  const text = (s.echo ?? []).join("\n");
+  if (echo.textContent !== text) {
+    echo.textContent = text;
+    echo.scrollTop = echo.scrollHeight;
+  }
+  pad.draw();
+  if (!byId("q-win").hidden) updateQ();
+}
+
+function updateQ(): void {
+  const q = state?.qtable ?? null;
+  byId("q-info").textContent = drawQ(byId<HTMLCanvasElement>("q-map"), byId<HTMLCanvasElement>("q-zoom"), q);
+  const parsed = parseQTable(q);
+  byId("btn-qsave").hidden = !(parsed && parsed.canSave);
+}
+
+window.addEventListener("beforeunload", (ev) => {
+  if (state?.unsaved) {
+    ev.preventDefault();
+    ev.returnValue = "The behaviour table has unsaved changes.";
+  }
+});
+
+// ---- Drawing -----------------------------------------------------------------------------------
+
+function render(): void {
+  if (stateDirty && state) {
+    stateDirty = false;
+    applyState(state);
+  }
+  let drewFrame: Frame | null = null;
+  if (pendingMap) {
+    map = pendingMap;
+    pendingMap = null;
+  }
+  if (pendingFrame) {
+    frame = pendingFrame;
+    pendingFrame = null;
+    spatial.track(frame);
+    monitors.update(frame);
+    rules.update(frame);
+    drawGoalView(byId<HTMLCanvasElement>("goal-view"), frame);
+    const [x, y, th] = frame.odometry;
+    byId("frame-info").textContent =
+      `frame ${frame.frame}  t ${frame.t.toFixed(2)} s  odometry ${x.toFixed(3)}, ${y.toFixed(3)}, ${((th * 180) / Math.PI).toFixed(1)}°  ` +
+      `action ${frame.decision.action}  ${frame.status}`;
+    if (state?.mode === "replay") graphs.setCurrent(frame.frame);
+    else graphs.addLiveFrame(frame);
+    drewFrame = frame;
+    spatial.draw(frame, map);
+  } else if (map && map !== lastDrawnMap) {
+    spatial.draw(frame, map);
+  }
+  lastDrawnMap = map;
+  if (pendingCamera) {
+    drawRawImage(byId<HTMLCanvasElement>("camera-view"), pendingCamera);
+    pendingCamera = null;
+  }
+  if (pendingEdges) {
+    drawRawImage(byId<HTMLCanvasElement>("edge-view"), pendingEdges);
+    pendingEdges = null;
+  }
+  if (!byId("graphs-win").hidden) graphs.draw();
+  if (drewFrame && typeof drewFrame.wall_time_ms === "number") {
+    const latency = Date.now() - drewFrame.wall_time_ms;
+    stats.add(latency);
+    byId("latency").textContent = `latency ${latency.toFixed(0)} ms (median ${stats.median().toFixed(0)})`;
+  }
+  if (drewFrame) stats.frames++;
+  requestAnimationFrame(render);
+}
+let lastDrawnMap: MapMsg | null = null;
+requestAnimationFrame(render);
+
+// ---- Buttons -----------------------------------------------------------------------------------
+
+function on(id: string, f: () => void): void {
+  byId(id).addEventListener("click", f);
+}
+on("btn-manual", () => send({ cmd: "manual", on: !state?.manual }));
+on("btn-pause", () => send({ cmd: "pause", on: !state?.paused }));
+on("btn-step", () => send({ cmd: "step" }));
+on("btn-freeze", () => send({ cmd: "freeze", on: !state?.frozen }));
+on("btn-reset", () => {
+  spatial.clearThread();
+  send({ cmd: "reset" });
+});
+on("btn-record", () => send({ cmd: "record", on: !state?.recording }));
+on("btn-path", () => {
+  const file = byId<HTMLInputElement>("cmd").value.trim();
+  if (!file) {
+    status("type the SVG file name on the command line first", true);
+    return;
+  }
+  send({ cmd: "write_path", file });
+});
+on("btn-save", () => send({ cmd: "save" }));
+on("btn-graphs", () => {
+  const w = byId("graphs-win");
+  w.hidden = !w.hidden;
+  if (!w.hidden && state?.mode === "replay") send({ cmd: "timeline" });
+});
+on("btn-q", () => {
+  const w = byId("q-win");
+  w.hidden = !w.hidden;
+  if (!w.hidden) updateQ();
+});
+on("btn-qsave", () => send({ cmd: "qtable_save" }));
+for (const b of document.querySelectorAll<HTMLButtonElement>("button.close")) {
+  b.addEventListener("click", () => {
+    const id = b.dataset.close;
+    if (id) byId(id).hidden = true;
+  });
+}
+for (const w of document.querySelectorAll<HTMLElement>(".window")) makeDraggable(w);
+
+function makeDraggable(w: HTMLElement): void {
+  const title = w.querySelector<HTMLElement>(".window-title");
+  if (!title) return;
+  title.addEventListener("pointerdown", (ev) => {
+    if ((ev.target as HTMLElement).tagName === "BUTTON") return;
+    const sx = ev.clientX - w.offsetLeft;
+    const sy = ev.clientY - w.offsetTop;
+    const move = (e: PointerEvent): void => {
+      w.style.left = `${e.clientX - sx}px`;
+      w.style.top = `${e.clientY - sy}px`;
+    };
+    const up = (): void => {
+      window.removeEventListener("pointermove", move);
+      window.removeEventListener("pointerup", up);
+    };
+    window.addEventListener("pointermove", move);
+    window.addEventListener("pointerup", up);
+  });
+}
+
+// ---- Command line ------------------------------------------------------------------------------
+
+byId<HTMLFormElement>("cmd-form").addEventListener("submit", (ev) => {
+  ev.preventDefault();
+  const input = byId<HTMLInputElement>("cmd");
+  const line = input.value.trim();
+  if (!line) return;
+  if (runCommandLine(line)) input.value = "";
+});
+
+/** Runs one command line; returns true when it was understood (and sent). */
+function runCommandLine(line: string): boolean {
+  if (line.startsWith("~")) {
+    const support = monitors.selectedSupport(frame);
+    if (support.length === 0) status("note: no monitors selected, the rule has an empty support");
+    if (!/^~\S+\s+-?\d+\s+\S+/.test(line)) {
+      status("rule format: ~ACTION LEVEL WEIGHT; comment  or  ~ACTION LEVEL =SCALAR:w@v,...; comment", true);
+      return false;
+    }
+    send({ cmd: "rule_add", text: line, support });
+    status(`rule sent: ${line} with ${support.map((s) => (s.value ? "" : "!") + s.name).join(" ")}`);
+    return true;
+  }
+  const two = /^(-?\d+)\s+(\S+)$/.exec(line);
+  if (two && (Number.isFinite(Number(two[2])) || two[2]!.startsWith("="))) {
+    if (rules.selected === null) {
+      status("select a rule panel first (click it), then type LEVEL WEIGHT", true);
+      return false;
+    }
+    send({ cmd: "rule_set", index: rules.selected, level: Number(two[1]), weight: two[2] });
+    return true;
+  }
+  const name = line;
+  const known = (state?.actions ?? []).some((a) => a.name === name);
+  if (known || /^[A-Za-z-][A-Za-z0-9_-]*$/.test(name)) {
+    if (!state?.manual) status("actions from the command line need manual mode", true);
+    if (!known) status(`${name}: not a known action (sent anyway)`, true);
+    send({ cmd: "action", name });
+    return true;
+  }
+  status(`not understood: ${line} (a file name here is used by Write Path)`, true);
+  return false;
+}
+
+// ---- Keyboard: arrow keys drive in manual mode ---------------------------------------------
+
+function typing(ev: KeyboardEvent): boolean {
+  const t = ev.target as HTMLElement | null;
+  return !!t && (t.tagName === "INPUT" || t.tagName === "TEXTAREA" || t.id === "rules");
+}
+window.addEventListener("keydown", (ev) => {
+  if (typing(ev)) return;
+  if (pad.key(ev, true)) ev.preventDefault();
+});
+window.addEventListener("keyup", (ev) => {
+  if (pad.key(ev, false)) ev.preventDefault();
+});
+window.addEventListener("blur", () => pad.releaseKeys());
+
+// ---- Test and debugging hooks ----------------------------------------------------------------
+
+declare global {
+  interface Window {
+    mblStats: { frames: number; latency_ms: number[] };
+    mbl: {
+      state: () => ConsoleState | null;
+      frame: () => Frame | null;
+      map: () => MapMsg | null;
+      send: (c: Command) => void;
+      graphs: Graphs;
+      selected: () => string[];
+      connected: () => boolean;
+    };
+  }
+}
+window.mblStats = stats.exposed;
+window.mbl = {
+  state: () => state,
+  frame: () => frame,
+  map: () => map,
+  send,
+  graphs,
+  selected: () => [...monitors.selected],
+  connected: () => conn.connected,
+};

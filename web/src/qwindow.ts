@@ -1,0 +1,121 @@
+// The Q window: each learnt state drawn where it lies (robot-centred polar position), coloured by
+// max_a Q, a line from each state to its next best state, and a zoomed view of the inner rings.
+// The /console "qtable" is drawn when the server supplies one; otherwise "no Q-table loaded".
+
+export interface QState {
+  x: number; // m, where the state lies (robot frame or map frame, as the server gives it)
+  y: number;
+  value: number; // max_a Q
+  next: number | null; // index of the next best state
+  label?: string;
+}
+
+/** Normalises the server's qtable (tolerant of a few shapes) into states; null when absent. */
+export function parseQTable(q: unknown): { states: QState[]; canSave: boolean; title: string } | null {
+  if (!q || typeof q !== "object") return null;
+  const o = q as Record<string, unknown>;
+  const raw = (o.states ?? o.cells ?? null) as unknown;
+  if (!Array.isArray(raw)) return null;
+  const states: QState[] = [];
+  for (const s of raw) {
+    if (Array.isArray(s)) {
+      states.push({ x: Number(s[0]), y: Number(s[1]), value: Number(s[2] ?? 0), next: s[3] === undefined || s[3] === null ? null : Number(s[3]) });
+    } else if (s && typeof s === "object") {
+      const r = s as Record<string, unknown>;
+      let x = Number(r.x ?? NaN);
+      let y = Number(r.y ?? NaN);
+      if (!Number.isFinite(x) && Array.isArray(r.position)) {
+        x = Number(r.position[0]);
+        y = Number(r.position[1]);
+      }
+      if (!Number.isFinite(x) && r.range !== undefined && r.bearing !== undefined) {
+        x = Number(r.range) * Math.cos(Number(r.bearing));
+        y = Number(r.range) * Math.sin(Number(r.bearing));
+      }
+      let value = Number(r.value ?? r.max_q ?? r.v ?? NaN);
+      if (!Number.isFinite(value) && Array.isArray(r.q)) value = Math.max(...(r.q as number[]).map(Number));
+      const next = r.next ?? r.next_best ?? null;
+      states.push({
+        x,
+        y,
+        value: Number.isFinite(value) ? value : 0,
+        next: next === null || next === undefined ? null : Number(next),
+        ...(r.label !== undefined ? { label: String(r.label) } : r.name !== undefined ? { label: String(r.name) } : {}),
+      });
+    }
+  }
+  return {
+    states: states.filter((s) => Number.isFinite(s.x) && Number.isFinite(s.y)),
+    canSave: Boolean(o.can_save ?? o.save ?? o.file ?? false),
+    title: String(o.file ?? o.name ?? "Q-table"),
+  };
+}
+
+function colour(t: number): string {
+  // blue (low) -> yellow -> red (high)
+  const c = Math.max(0, Math.min(1, t));
+  const r = Math.round(255 * Math.min(1, 2 * c));
+  const g = Math.round(255 * (c < 0.5 ? 2 * c : 2 - 2 * c) * 0.9 + 30);
+  const b = Math.round(255 * Math.max(0, 1 - 2 * c));
+  return `rgb(${r},${g},${b})`;
+}
+
+export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unknown): string {
+  const parsed = parseQTable(q);
+  for (const [cv, zoomed] of [
+    [canvas, false],
+    [zoom, true],
+  ] as const) {
+    const ctx = cv.getContext("2d");
+    if (!ctx) continue;
+    ctx.fillStyle = "#000";
+    ctx.fillRect(0, 0, cv.width, cv.height);
+    ctx.fillStyle = "#ccc";
+    ctx.font = "12px sans-serif";
+    if (!parsed || parsed.states.length === 0) {
+      if (!zoomed) ctx.fillText("no Q-table loaded", 10, 20);
+      continue;
+    }
+    const { states } = parsed;
+    let extent = 0;
+    for (const s of states) extent = Math.max(extent, Math.abs(s.x), Math.abs(s.y));
+    if (zoomed) extent = extent / 4;
+    extent = Math.max(extent, 1e-3) * 1.05;
+    const scale = Math.min(cv.width, cv.height) / 2 / extent;
+    const sx = (s: QState): number => cv.width / 2 - s.y * scale;
+    const sy = (s: QState): number => cv.height / 2 - s.x * scale;
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (const s of states) {
+      lo = Math.min(lo, s.value);
+      hi = Math.max(hi, s.value);
+    }
+    const span = hi > lo ? hi - lo : 1;
+    ctx.strokeStyle = "rgba(255,255,255,0.35)";
+    ctx.lineWidth = 1;
+    for (const s of states) {
+      if (s.next === null) continue;
+      const n = states[s.next];
+      if (!n) continue;
+      ctx.beginPath();
+      ctx.moveTo(sx(s), sy(s));
+      ctx.lineTo(sx(n), sy(n));
+      ctx.stroke();
+    }
+    for (const s of states) {
+      ctx.fillStyle = colour((s.value - lo) / span);
+      ctx.beginPath();
+      ctx.arc(sx(s), sy(s), zoomed ? 4 : 3, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    ctx.fillStyle = "#fff";
+    ctx.beginPath();
+    ctx.moveTo(cv.width / 2, cv.height / 2 - 7);
+    ctx.lineTo(cv.width / 2 - 4, cv.height / 2 + 4);
+    ctx.lineTo(cv.width / 2 + 4, cv.height / 2 + 4);
+    ctx.fill();
+    ctx.fillStyle = "#ccc";
+    ctx.fillText(zoomed ? "inner rings" : `${states.length} states, max Q ${lo.toFixed(2)}..${hi.toFixed(2)}`, 6, 14);
+  }
+  return parsed ? `${parsed.title}: ${parsed.states.length} states` : "no Q-table loaded";
+}

@@ -1,0 +1,152 @@
+// The behaviour rule table: one panel per rule with its support as monitor icons, the action,
+// the level and the weight ("=" and the computed value for a weight function; the tooltip has the
+// comment and the rule text). The status square is light blue when applicable, dark blue when
+// competing and orange when chosen; competing rules show their probability as a yellow bar over a
+// grey one. Click a panel to select it; the arrow keys move it (rule_move).
+import { el } from "./dom";
+import { formatScalar, monitorIcon } from "./monitors";
+import type { Frame, RuleInfo } from "./types";
+
+export const STATUS_CLASS: Record<string, string> = {
+  n: "st-n",
+  z: "st-z",
+  a: "st-a",
+  c: "st-c",
+  C: "st-C",
+};
+
+interface Panel {
+  root: HTMLDivElement;
+  label: HTMLSpanElement;
+  bar: HTMLDivElement;
+  fill: HTMLDivElement;
+  rule: RuleInfo;
+}
+
+/** Piecewise-linear weight function `=SCALAR:w@v,w@v,...` at a scalar value (constant beyond the ends). */
+export function evalWeightFunction(text: string, value: number | null): number | null {
+  const m = /^=([^:]+):(.+)$/.exec(text.trim());
+  if (!m || value === null) return null;
+  const pts = m[2]!
+    .split(",")
+    .map((p) => p.split("@").map(Number))
+    .filter((p) => p.length === 2 && p.every(Number.isFinite))
+    .map((p) => ({ w: p[0]!, v: p[1]! }))
+    .sort((a, b) => a.v - b.v);
+  if (pts.length === 0) return null;
+  if (value <= pts[0]!.v) return pts[0]!.w;
+  for (let i = 1; i < pts.length; ++i) {
+    const a = pts[i - 1]!;
+    const b = pts[i]!;
+    if (value <= b.v) return b.v === a.v ? b.w : a.w + ((b.w - a.w) * (value - a.v)) / (b.v - a.v);
+  }
+  return pts[pts.length - 1]!.w;
+}
+
+export function weightScalarName(text: string): string | null {
+  const m = /^=([^:]+):/.exec(text.trim());
+  return m ? m[1]!.trim() : null;
+}
+
+export class RuleTable {
+  private panels: Panel[] = [];
+  private key = "";
+  selected: number | null = null;
+
+  constructor(
+    private readonly box: HTMLElement,
+    private readonly onMove: (index: number, delta: number) => void,
+    private readonly scalarValue: (name: string) => number | null,
+  ) {
+    box.tabIndex = 0;
+    box.addEventListener("keydown", (ev) => {
+      if (this.selected === null) return;
+      if (ev.key === "ArrowUp" || ev.key === "ArrowDown") {
+        ev.preventDefault();
+        ev.stopPropagation();
+        const delta = ev.key === "ArrowUp" ? -1 : 1;
+        const target = this.selected + delta;
+        if (target < 0 || target >= this.panels.length) return;
+        this.onMove(this.selected, delta);
+        this.select(target);
+      } else if (ev.key === "Escape") {
+        this.select(null);
+      }
+    });
+  }
+
+  setRules(rules: RuleInfo[]): void {
+    const key = JSON.stringify(rules);
+    if (key === this.key) return;
+    this.key = key;
+    this.panels = [];
+    this.box.replaceChildren();
+    for (const rule of rules) {
+      const label = el("span", { class: "rule-label" });
+      const fill = el("div", { class: "prob-fill" });
+      const bar = el("div", { class: "prob-bar" }, [fill]);
+      const support = el("div", { class: "rule-support" });
+      for (const s of rule.support) {
+        const icon = monitorIcon((s.value ? "" : "!") + s.name, s.value, `${s.name} ${s.value ? "holds" : "does not hold"}`);
+        icon.classList.add("small");
+        support.append(icon);
+      }
+      const square = el("div", { class: "rule-square" });
+      const tip = [rule.comment, rule.text].filter((x) => x).join("\n");
+      const root = el("div", { class: "rule st-n", title: tip }, [
+        square,
+        el("div", { class: "rule-body" }, [el("div", { class: "rule-head" }, [label, bar]), support]),
+      ]);
+      root.dataset.index = String(rule.index);
+      root.addEventListener("mousedown", () => {
+        this.select(this.selected === rule.index ? null : rule.index);
+        this.box.focus();
+      });
+      this.box.append(root);
+      this.panels.push({ root, label, bar, fill, rule });
+      this.setLabel(this.panels[this.panels.length - 1]!, null);
+    }
+    if (this.selected !== null && this.selected >= rules.length) this.selected = null;
+    this.select(this.selected);
+  }
+
+  select(index: number | null): void {
+    this.selected = index;
+    for (const p of this.panels) p.root.classList.toggle("sel", p.rule.index === index);
+    if (index !== null) this.panels[index]?.root.scrollIntoView({ block: "nearest" });
+  }
+
+  private setLabel(p: Panel, weight: number | null): void {
+    const w = p.rule.weight.trim();
+    let text: string;
+    if (w.startsWith("=")) {
+      let value = weight;
+      if (value === null) {
+        const name = weightScalarName(w);
+        value = evalWeightFunction(w, name ? this.scalarValue(name) : null);
+      }
+      text = `${p.rule.action} ${p.rule.level} (=${value === null ? "?" : formatScalar(value)})`;
+    } else {
+      text = `${p.rule.action} ${p.rule.level} (${w})`;
+    }
+    if (p.label.textContent !== text) p.label.textContent = text;
+  }
+
+  update(frame: Frame): void {
+    const status = frame.decision.status;
+    const weights = new Map<number, [number, number]>();
+    for (const [r, w, prob] of frame.decision.weights) weights.set(r, [w, prob]);
+    for (let i = 0; i < this.panels.length; ++i) {
+      const p = this.panels[i]!;
+      const letter = status[i] ?? "n";
+      const cls = "rule " + (STATUS_CLASS[letter] ?? "st-n") + (this.selected === i ? " sel" : "");
+      if (p.root.className !== cls) p.root.className = cls;
+      const wp = weights.get(i);
+      this.setLabel(p, wp ? wp[0] : null);
+      const competing = letter === "c" || letter === "C";
+      const prob = competing && wp ? wp[1] : 0;
+      p.bar.style.visibility = competing ? "visible" : "hidden";
+      p.fill.style.width = `${Math.round(prob * 100)}%`;
+    }
+  }
+}

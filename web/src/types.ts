@@ -1,0 +1,127 @@
+// The messages the server sends (docs/console.md; src/record/frame.cc FrameToJson / MapToJson).
+
+export type Pose = [number, number, number];
+
+export interface FrameGoalObs {
+  visible: boolean;
+  side: string;
+  bearing: number; // rad, robot frame, anticlockwise from the heading
+  width: number;
+  pixels: number;
+  distance: number | null; // m
+  time: number;
+}
+
+export interface Decision {
+  draw: number;
+  chosen: number;
+  action: string;
+  level: number | null;
+  competing: number;
+  total_weight: number;
+  status: string; // one letter per rule: n z a c C
+  weights: [number, number, number][]; // [rule, weight, probability] per applicable rule
+}
+
+export interface Interim {
+  kind: "none" | "heading" | "point" | string;
+  heading: number; // rad, odometry frame
+  point: [number, number]; // m, odometry frame
+  action: string;
+  set_time: number;
+  speed: number;
+}
+
+export interface Frame {
+  frame: number;
+  t: number;
+  true_pose: Pose;
+  odometry: Pose;
+  psd: [number, number | null][];
+  camera_pan: number | null;
+  ticks: [number, number];
+  camera: { time: number; index: number; pan: number; tilt: number; width: number; height: number } | null;
+  interest: boolean;
+  goal: FrameGoalObs;
+  bools: string;
+  scalars: (number | null)[];
+  decision: Decision;
+  interim: Interim;
+  command: { v: number; omega: number; camera_pan: number | null };
+  status: string;
+  reason: string;
+  wall_time_ms?: number;
+}
+
+export interface MapMsg {
+  frame: number;
+  start_angle: number;
+  end_angle: number;
+  ranges: number[]; // m, 0 = nothing
+  intensities: number[]; // Source: 0 none, 1 camera, 2 psd, 3 camera free, 4 psd free
+  age_mm: number[];
+  accessible_mm: number[];
+  interest_mm: number[];
+  unknown: string; // '1' = unknown
+}
+
+export interface RawImage {
+  width: number;
+  height: number;
+  encoding: string; // rgb8 | mono8
+  step: number;
+  data: string; // base64
+}
+
+export interface MonitorInfo {
+  name: string;
+  kind: "bool" | "scalar";
+  slot: number;
+  unit?: string;
+  description?: string;
+}
+
+export interface SupportItem {
+  name: string;
+  value: boolean;
+}
+
+export interface RuleInfo {
+  index: number;
+  action: string;
+  level: number;
+  weight: string;
+  text: string;
+  comment: string;
+  support: SupportItem[];
+}
+
+export interface ConsoleState {
+  mode: "live" | "replay";
+  manual: boolean;
+  paused: boolean;
+  frozen: boolean;
+  recording: boolean;
+  recorded_frames: number;
+  unsaved: boolean;
+  rules_file: string;
+  monitors: MonitorInfo[];
+  rules: RuleInfo[];
+  actions: { name: string; description?: string }[];
+  echo: string[];
+  frame_count: number;
+  qtable: unknown;
+  wall_time_ms: number;
+  [extra: string]: unknown;
+}
+
+export interface Timeline {
+  frames: number;
+  offset?: number;
+  t: number[];
+  status: string[];
+  chosen: number[];
+  weights: [number, number, number][][];
+}
+
+export type Command = { cmd: string; [field: string]: unknown };
