@@ -6,6 +6,7 @@ import type { Frame, Timeline } from "./types";
 
 const ROW_H = 12;
 const LABEL_W = 110;
+const LIVE_MAX = 3000; // live mode: frames kept
 
 export class Graphs {
   private status: string[] = [];
@@ -19,6 +20,7 @@ export class Graphs {
   private pendingSeek: number | null = null;
   private readonly ctx: CanvasRenderingContext2D;
   private dirty = true;
+  private liveBase = -1;
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
@@ -74,13 +76,15 @@ export class Graphs {
 
   /** Live mode: the frames seen so far make the timeline. */
   addLiveFrame(f: Frame): void {
-    const i = f.frame;
-    if (i < this.frames - 1) {
-      // reset: start again
+    if (this.liveBase < 0 || f.frame < this.liveBase + this.frames - 1 || f.frame - this.liveBase >= LIVE_MAX) {
+      // first frame, reset, or too long: start again
+      this.liveBase = f.frame;
       this.status = [];
       this.chosen = [];
       this.probs = [];
+      this.frames = 0;
     }
+    const i = f.frame - this.liveBase;
     this.status[i] = f.decision.status;
     this.chosen[i] = f.decision.chosen;
     const m = new Map<number, number>();
@@ -137,7 +141,8 @@ export class Graphs {
   draw(): void {
     if (!this.dirty) return;
     this.dirty = false;
-    const rows = Math.max(this.labels.length, ...this.status.map((s) => (s ? s.length : 0)), 1);
+    let rows = Math.max(this.labels.length, 1);
+    for (let f = 0; f < this.frames; ++f) rows = Math.max(rows, this.status[f]?.length ?? 0);
     const height = rows * ROW_H + 16;
     if (this.canvas.height !== height) this.canvas.height = height;
     const { ctx, canvas } = this;
@@ -178,7 +183,7 @@ export class Graphs {
       const bx = this.barX(this.current);
       ctx.fillStyle = "#000";
       ctx.fillRect(bx - 1.5, 0, 3, canvas.height);
-      ctx.fillText(`frame ${this.current}`, Math.min(bx + 4, canvas.width - 60), canvas.height - 3);
+      ctx.fillText(`frame ${this.current + Math.max(0, this.liveBase)}`, Math.min(bx + 4, canvas.width - 60), canvas.height - 3);
     } else {
       ctx.fillText("no frames", LABEL_W + 4, 12);
     }
