@@ -11,6 +11,10 @@ quick=0
 if command -v npm >/dev/null && [[ ! -d tools/mcap-check/node_modules ]]; then
   (cd tools/mcap-check && npm ci --no-audit --no-fund --silent)
 fi
+# The console page (web/dist) for the console_e2e test (ctest runs it when web/node_modules exists).
+if command -v npm >/dev/null && [[ ! -d web/node_modules || ! -f web/dist/index.html ]]; then
+  (cd web && npm ci --no-audit --no-fund --silent && npm run build --silent)
+fi
 
 scripts/build.sh release
 ctest --preset release --parallel 2 --timeout 900

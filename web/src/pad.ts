@@ -3,8 +3,8 @@
 // vertical (zero straight up, full clockwise/anticlockwise at the right/left edge). The arrow
 // keys drive too. Both only in manual mode (the caller checks).
 
-export const V_MAX = 0.4; // m/s
-export const OMEGA_MAX = 2.0; // rad/s
+export const V_MAX = 0.5; // m/s (the server clamps to the robot's limits)
+export const OMEGA_MAX = 2.5; // rad/s
 
 export type Drive = (v: number, omega: number) => void;
 

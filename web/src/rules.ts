@@ -99,7 +99,7 @@ export class RuleTable {
       ]);
       root.dataset.index = String(rule.index);
       root.addEventListener("mousedown", () => {
-        this.select(this.selected === rule.index ? null : rule.index);
+        this.select(rule.index);
         this.box.focus();
       });
       this.box.append(root);

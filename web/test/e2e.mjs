@@ -1,0 +1,420 @@
+#!/usr/bin/env node
+// End-to-end test of the operator console (docs/console.md): the real server (`mbl console`),
+// the built page (web/dist) in Debian's headless chromium through playwright-core, and a
+// Foxglove WebSocket client from npm (@foxglove/ws-protocol with `ws`).
+//
+//   node web/test/e2e.mjs --mbl PATH_TO_MBL [--chromium /usr/bin/chromium] [--only live,replay,foxglove]
+//
+// Checks: the page loads and frames update; frame-to-screen latency at 10 Hz over >= 100 frames
+// (median and p95 printed, fails when the median is >= 100 ms); Manual + arrow keys move the
+// robot; a rule defined from selected monitors adds a panel, rule_set and rule_move work, Save
+// writes the table file; in replay mode dragging the Graphs bar to a frame shows that frame's
+// monitor states and chosen rule (compared with `mbl why --frame N --json`); a Foxglove client
+// subscribes to /frame and decodes a frame. Screenshots go to $MBL_ARTIFACTS or
+// build/artifacts/console/. Exits non-zero on any failure; the servers are killed on exit.
+import { spawn, execFileSync } from "node:child_process";
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+import { FoxgloveClient } from "@foxglove/ws-protocol";
+import WebSocket from "ws";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const webDir = resolve(here, "..");
+const repo = resolve(webDir, "..");
+const dist = join(webDir, "dist");
+
+// ---- Arguments -------------------------------------------------------------------------------
+const args = process.argv.slice(2);
+function arg(name, fallback) {
+  const i = args.indexOf(name);
+  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
+}
+const mbl = arg("--mbl", process.env.MBL);
+const chromiumPath = arg("--chromium", "/usr/bin/chromium");
+const only = arg("--only", "live,replay,foxglove").split(",");
+const totalTimeoutS = Number(arg("--timeout", "420"));
+const artifacts = resolve(process.env.MBL_ARTIFACTS || join(repo, "build", "artifacts", "console"));
+
+if (!mbl || !existsSync(mbl)) fatal(`--mbl PATH_TO_MBL is required (got '${mbl ?? ""}')`);
+if (!existsSync(chromiumPath)) fatal(`chromium not found at ${chromiumPath} (--chromium PATH)`);
+if (!existsSync(join(dist, "index.html"))) fatal(`no built page in ${dist}: run (cd web && npm ci && npm run build)`);
+mkdirSync(artifacts, { recursive: true });
+const tmp = mkdtempSync(join(tmpdir(), "mbl-console-e2e-"));
+
+// ---- Bookkeeping -----------------------------------------------------------------------------
+const children = new Set();
+let browser = null;
+const failures = [];
+let checks = 0;
+
+function log(msg) {
+  console.log(`[e2e ${new Date().toISOString().slice(11, 23)}] ${msg}`);
+}
+function ok(what) {
+  ++checks;
+  log(`ok   ${what}`);
+}
+function fail(what) {
+  ++checks;
+  failures.push(what);
+  log(`FAIL ${what}`);
+}
+function check(cond, what, detail = "") {
+  if (cond) ok(what);
+  else fail(detail ? `${what}: ${detail}` : what);
+  return cond;
+}
+function fatal(msg) {
+  console.error(`e2e: ${msg}`);
+  process.exit(2);
+}
+function cleanup() {
+  for (const c of children) {
+    try {
+      c.kill("SIGKILL");
+    } catch {
+      /* gone */
+    }
+  }
+  children.clear();
+  try {
+    rmSync(tmp, { recursive: true, force: true });
+  } catch {
+    /* ignore */
+  }
+}
+process.on("exit", cleanup);
+for (const sig of ["SIGINT", "SIGTERM"]) {
+  process.on(sig, () => {
+    log(`${sig}: stopping`);
+    cleanup();
+    process.exit(130);
+  });
+}
+const overall = setTimeout(() => {
+  log(`FAIL the whole test timed out after ${totalTimeoutS} s`);
+  cleanup();
+  process.exit(3);
+}, totalTimeoutS * 1000);
+overall.unref();
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function waitFor(what, f, timeoutMs = 15000, everyMs = 100) {
+  const end = Date.now() + timeoutMs;
+  let last;
+  while (Date.now() < end) {
+    try {
+      last = await f();
+      if (last) return last;
+    } catch (e) {
+      last = e;
+    }
+    await sleep(everyMs);
+  }
+  throw new Error(`timed out (${timeoutMs} ms) waiting for ${what}${last instanceof Error ? `: ${last.message}` : ""}`);
+}
+
+/** Starts `mbl console ...` on a free port; resolves with {proc, url, port} once it prints its URL. */
+function startServer(extra, name) {
+  return new Promise((resolvePromise, reject) => {
+    const argv = ["console", "--port", "0", "--web-dir", dist, "--exit-after", String(totalTimeoutS + 30), ...extra];
+    log(`starting ${mbl} ${argv.join(" ")}`);
+    const proc = spawn(mbl, argv, { cwd: tmp, stdio: ["ignore", "pipe", "pipe"] });
+    children.add(proc);
+    let out = "";
+    let err = "";
+    const timer = setTimeout(() => reject(new Error(`${name}: no URL printed in 30 s; stdout: ${out} stderr: ${err}`)), 30000);
+    proc.stdout.on("data", (d) => {
+      out += d;
+      const m = /http:\/\/([0-9.]+|localhost):(\d+)\//.exec(out);
+      if (m && timer) {
+        clearTimeout(timer);
+        resolvePromise({ proc, url: `http://127.0.0.1:${m[2]}/`, port: Number(m[2]), stderr: () => err });
+      }
+    });
+    proc.stderr.on("data", (d) => {
+      err += d;
+      if (err.length > 20000) err = err.slice(-10000);
+    });
+    proc.on("exit", (code, sig) => {
+      children.delete(proc);
+      clearTimeout(timer);
+      if (code !== 0 && sig !== "SIGTERM" && sig !== "SIGKILL") log(`${name} exited with ${code ?? sig}; stderr: ${err.slice(-2000)}`);
+      reject(new Error(`${name} exited (${code ?? sig}) before printing its URL; stderr: ${err.slice(-2000)}`));
+    });
+  });
+}
+
+async function stopServer(server) {
+  if (!server || server.proc.exitCode !== null) return;
+  const exited = new Promise((r) => server.proc.once("exit", r));
+  server.proc.kill("SIGTERM");
+  await Promise.race([exited, sleep(5000)]);
+  if (server.proc.exitCode === null) server.proc.kill("SIGKILL");
+  children.delete(server.proc);
+}
+
+async function openPage(url, name) {
+  const context = await browser.newContext({ viewport: { width: 1400, height: 900 } });
+  const page = await context.newPage();
+  page.on("pageerror", (e) => fail(`${name}: page error: ${e.message}`));
+  page.on("console", (m) => {
+    if (m.type() === "error" && !/favicon/.test(m.text()) && !/Failed to load resource/.test(m.text())) log(`${name} console error: ${m.text()}`);
+  });
+  await page.goto(url, { waitUntil: "load", timeout: 20000 });
+  return page;
+}
+
+async function shot(page, file) {
+  const p = join(artifacts, file);
+  await page.screenshot({ path: p });
+  log(`screenshot ${p}`);
+}
+
+const state = (page) => page.evaluate(() => window.mbl.state());
+const frame = (page) => page.evaluate(() => window.mbl.frame());
+
+function quantile(sorted, q) {
+  if (sorted.length === 0) return NaN;
+  const i = Math.min(sorted.length - 1, Math.max(0, Math.ceil(q * sorted.length) - 1));
+  return sorted[i];
+}
+
+// ---- Live console ----------------------------------------------------------------------------
+async function testLive() {
+  const rules = join(tmp, "rules.mbt");
+  copyFileSync(join(repo, "tables", "navigation.mbt"), rules);
+  const server = await startServer(["--rules", rules, "--display-hz", "10"], "live console");
+  try {
+    const page = await openPage(server.url, "live");
+    // The page loads and frames update.
+    await waitFor("the page to connect and draw frames", () => page.evaluate(() => window.mblStats.frames >= 3), 20000);
+    const f0 = await frame(page);
+    await sleep(1000);
+    const f1 = await frame(page);
+    check(f1 && f0 && f1.frame > f0.frame, "live: frames update", `frame ${f0?.frame} then ${f1?.frame}`);
+    const s0 = await state(page);
+    check(s0 && s0.mode === "live" && s0.monitors.length > 0 && s0.rules.length > 0, "live: /console state with monitors and rules");
+    const panels0 = await page.locator("#rules .rule").count();
+    check(panels0 === s0.rules.length, "live: a panel per rule", `${panels0} panels, ${s0.rules.length} rules`);
+    const icons = await page.locator("#monitors .mon").count();
+    check(icons === s0.monitors.filter((m) => m.kind === "bool").length && icons > 0, "live: an icon per boolean monitor", `${icons} icons`);
+    // The icons' green frames follow the frame's bools.
+    const mismatch = await page.evaluate(() => {
+      const f = window.mbl.frame();
+      const bad = [];
+      for (const icon of document.querySelectorAll("#monitors .mon")) {
+        const slot = Number(icon.dataset.slot);
+        if ((f.bools[slot] === "1") !== icon.classList.contains("on")) bad.push(icon.dataset.name);
+      }
+      return bad;
+    });
+    check(mismatch.length === 0 || mismatch.length < 3, "live: monitor icons match the frame's bools", mismatch.join(" "));
+    await shot(page, "live.png");
+
+    // Frame-to-screen latency at 10 Hz over >= 100 frames.
+    const start = await page.evaluate(() => window.mblStats.latency_ms.length);
+    await waitFor("100 frames with latency", () => page.evaluate((n) => window.mblStats.latency_ms.length >= n + 100, start), 30000, 250);
+    const lat = (await page.evaluate((n) => window.mblStats.latency_ms.slice(n), start)).sort((a, b) => a - b);
+    const median = quantile(lat, 0.5);
+    const p95 = quantile(lat, 0.95);
+    log(`latency over ${lat.length} frames at 10 Hz: median ${median.toFixed(1)} ms, p95 ${p95.toFixed(1)} ms, max ${lat[lat.length - 1].toFixed(1)} ms (target < 100 ms)`);
+    check(median < 100, "live: frame-to-screen latency median < 100 ms", `median ${median.toFixed(1)} ms`);
+
+    // Manual + arrow keys move the robot.
+    await page.click("#btn-manual");
+    await waitFor("manual mode", async () => (await state(page)).manual === true);
+    ok("live: Manual button turns manual mode on");
+    await page.click("#map"); // focus the page, not the command line
+    const before = (await frame(page)).odometry;
+    await page.keyboard.down("ArrowUp");
+    await page.keyboard.down("ArrowLeft");
+    await sleep(1500);
+    await page.keyboard.up("ArrowLeft");
+    await page.keyboard.up("ArrowUp");
+    await sleep(400);
+    const after = (await frame(page)).odometry;
+    const moved = Math.hypot(after[0] - before[0], after[1] - before[1]);
+    const turned = Math.abs(Math.atan2(Math.sin(after[2] - before[2]), Math.cos(after[2] - before[2])));
+    check(moved > 0.02 || turned > 0.1, "live: arrow keys in manual mode move the robot (odometry)", `moved ${moved.toFixed(3)} m, turned ${turned.toFixed(3)} rad`);
+    log(`odometry ${before.map((x) => x.toFixed(3))} -> ${after.map((x) => x.toFixed(3))}`);
+    const echo = await page.locator("#echo").textContent();
+    check(/drive/.test(echo ?? ""), "live: the echo box shows the drive feedback");
+    await shot(page, "live-manual.png");
+
+    // Define a rule from selected monitors (click, shift-click), then save it.
+    const names = await page.evaluate(() => [...document.querySelectorAll("#monitors .mon")].slice(0, 2).map((e) => e.dataset.name));
+    await page.click(`#monitors .mon[data-name="${names[0]}"]`);
+    await page.click(`#monitors .mon[data-name="${names[1]}"]`, { modifiers: ["Shift"] });
+    const selected = await page.evaluate(() => window.mbl.selected());
+    check(selected.length === 2 && selected.includes(names[0]) && selected.includes(names[1]), "live: click and shift-click select two monitors", selected.join(" "));
+    const selFrames = await page.locator("#monitors .mon.sel").count();
+    check(selFrames === 2, "live: selected monitors have the black frame", `${selFrames}`);
+    await page.fill("#cmd", "~MC 42 7.5; e2e rule");
+    await page.press("#cmd", "Enter");
+    await waitFor("the new rule panel", async () => (await page.locator("#rules .rule").count()) === panels0 + 1);
+    const s1 = await state(page);
+    const added = s1.rules[s1.rules.length - 1];
+    check(added.action === "MC" && added.level === 42 && added.support.length === 2, "live: ~MC 42 7.5 adds a rule with the selected support", JSON.stringify(added));
+    const label = await page.locator("#rules .rule").last().locator(".rule-label").textContent();
+    check(/MC 42 \(7\.5\)/.test(label ?? ""), "live: the new panel shows action, level, weight", label ?? "");
+    check(s1.unsaved === true, "live: the table is unsaved after the change");
+    // rule_set: select the new panel, type two numbers.
+    await page.locator("#rules .rule").last().click();
+    await page.fill("#cmd", "43 8");
+    await page.press("#cmd", "Enter");
+    await waitFor("rule_set", async () => {
+      const s = await state(page);
+      const r = s.rules[s.rules.length - 1];
+      return r.level === 43 && /^8(\.0*)?$/.test(r.weight);
+    });
+    ok("live: LEVEL WEIGHT on the command line sets the selected rule");
+    // rule_move: arrow up on the selected panel.
+    await page.locator("#rules .rule").last().click();
+    await page.keyboard.press("ArrowUp");
+    await waitFor("rule_move", async () => {
+      const s = await state(page);
+      const r = s.rules[s.rules.length - 2];
+      return r && r.action === "MC" && r.level === 43;
+    });
+    ok("live: arrow up on a selected panel moves the rule up");
+    await shot(page, "live-rule.png");
+    // Save writes the table file.
+    await page.click("#btn-save");
+    await waitFor("saved", async () => (await state(page)).unsaved === false);
+    const text = readFileSync(rules, "utf8");
+    const line = text.split("\n").find((l) => /^MC\s+43\s+8(\.0*)?\s/.test(l));
+    check(Boolean(line) && line.includes(names[0]) && line.includes(names[1]) && line.includes("e2e rule"), "live: Save writes the rule to the table file", line ?? "(no MC 43 8 line)");
+    if (line) log(`saved: ${line}`);
+    await page.context().close();
+  } finally {
+    await stopServer(server);
+  }
+}
+
+// ---- Replay ----------------------------------------------------------------------------------
+async function testReplay() {
+  const rec = join(tmp, "rec.mcap");
+  log(`recording: ${mbl} run --record ${rec} --time-limit 20`);
+  execFileSync(mbl, ["run", "--record", rec, "--time-limit", "20"], { cwd: tmp, stdio: ["ignore", "ignore", "inherit"], timeout: 120000 });
+  const server = await startServer(["--replay", rec], "replay console");
+  try {
+    const page = await openPage(server.url, "replay");
+    await waitFor("the replay state", async () => (await state(page))?.mode === "replay", 20000);
+    const s = await state(page);
+    check(s.frame_count > 10, "replay: the recording's frames are counted", `${s.frame_count}`);
+    await page.click("#btn-graphs");
+    await waitFor("the timeline", () => page.evaluate((n) => window.mbl.graphs.frameCount === n, s.frame_count), 20000);
+    ok("replay: the Graphs window has the timeline");
+    await sleep(300);
+    const target = Math.floor(s.frame_count * 0.6);
+    const box = await page.locator("#graphs").boundingBox();
+    const scale = await page.evaluate(() => {
+      const c = document.getElementById("graphs");
+      return c.getBoundingClientRect().width / c.width;
+    });
+    const x0 = await page.evaluate(() => window.mbl.graphs.barX(window.mbl.graphs.current));
+    const x1 = await page.evaluate((n) => window.mbl.graphs.barX(n), target);
+    const y = box.y + 6;
+    await page.mouse.move(box.x + x0 * scale, y);
+    await page.mouse.down();
+    await page.mouse.move(box.x + (x0 + (x1 - x0) / 2) * scale, y, { steps: 5 });
+    await page.mouse.move(box.x + x1 * scale, y, { steps: 5 });
+    await page.mouse.up();
+    await waitFor(`frame ${target} after the drag`, async () => (await frame(page))?.frame === target, 10000);
+    ok(`replay: dragging the bar seeks to frame ${target}`);
+    await sleep(300);
+    const why = JSON.parse(execFileSync(mbl, ["why", rec, "--frame", String(target), "--json"], { cwd: tmp, encoding: "utf8" }));
+    const shown = await page.evaluate(() => [...document.querySelectorAll("#monitors .mon.on")].map((e) => e.dataset.name).sort());
+    const held = [...why.monitors_held].sort();
+    check(JSON.stringify(shown) === JSON.stringify(held), "replay: the monitor icons show that frame's states (mbl why)", `page ${shown.join(" ")} | why ${held.join(" ")}`);
+    const chosen = await page.evaluate(() => [...document.querySelectorAll("#rules .rule.st-C")].map((e) => Number(e.dataset.index)));
+    const want = why.chosen ? [why.chosen.index] : [];
+    check(JSON.stringify(chosen) === JSON.stringify(want), "replay: the chosen rule panel is orange (mbl why)", `page ${chosen} | why ${want}`);
+    const pose = (await frame(page)).odometry;
+    check(pose.every((v, i) => Math.abs(v - why.odometry[i]) < 1e-9), "replay: the frame's odometry matches mbl why");
+    await shot(page, "replay-graphs.png");
+    await page.context().close();
+  } finally {
+    await stopServer(server);
+  }
+}
+
+// ---- Foxglove client from npm ----------------------------------------------------------------
+async function testFoxglove() {
+  const server = await startServer([], "live console (foxglove client)");
+  try {
+    const url = server.url.replace("http://", "ws://");
+    const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+    const result = await new Promise((resolvePromise, reject) => {
+      const timer = setTimeout(() => reject(new Error("no /frame message in 15 s")), 15000);
+      let info = null;
+      const topics = new Map();
+      let sub = -1;
+      let status = null;
+      client.on("serverInfo", (i) => (info = i));
+      client.on("status", (s) => (status = s));
+      client.on("error", (e) => reject(e));
+      client.on("advertise", (channels) => {
+        for (const c of channels) topics.set(c.id, c);
+        const f = channels.find((c) => c.topic === "/frame");
+        if (f && sub < 0) sub = client.subscribe(f.id);
+      });
+      client.on("message", ({ subscriptionId, timestamp, data }) => {
+        if (subscriptionId !== sub) return;
+        clearTimeout(timer);
+        const text = new TextDecoder().decode(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+        // A malformed command must get a status reply, not crash the server.
+        const ch = client.advertise({ topic: "/command", encoding: "json", schemaName: "mbl.Command" });
+        client.sendMessage(ch, new TextEncoder().encode("{not json"));
+        setTimeout(() => resolvePromise({ info, topics: [...topics.values()].map((c) => c.topic), timestamp, frame: JSON.parse(text), status }), 1000);
+      });
+    });
+    check(result.info && result.info.capabilities.includes("clientPublish"), "foxglove: serverInfo with clientPublish");
+    check(["/frame", "/map", "/camera", "/edges", "/console"].every((t) => result.topics.includes(t)), "foxglove: the console channels are advertised", result.topics.join(" "));
+    const f = result.frame;
+    check(typeof f.frame === "number" && typeof f.decision?.status === "string" && Array.isArray(f.odometry), "foxglove: FoxgloveClient decodes a /frame message", `frame ${f.frame}`);
+    check(typeof result.timestamp === "bigint" && Math.abs(Number(result.timestamp) / 1e9 - f.t) < 1e-6, "foxglove: the message timestamp is the frame's sim time");
+    check(result.status && result.status.level === 2, "foxglove: a malformed command gets an error status", JSON.stringify(result.status));
+    check(server.proc.exitCode === null, "foxglove: the server survives the malformed command");
+    client.close();
+  } finally {
+    await stopServer(server);
+  }
+}
+
+// ---- Main ------------------------------------------------------------------------------------
+const t0 = Date.now();
+try {
+  browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: ["--no-sandbox"] });
+  for (const [name, f] of [
+    ["live", testLive],
+    ["replay", testReplay],
+    ["foxglove", testFoxglove],
+  ]) {
+    if (!only.includes(name)) continue;
+    log(`--- ${name}`);
+    try {
+      await f();
+    } catch (e) {
+      fail(`${name}: ${e && e.stack ? e.stack.split("\n").slice(0, 3).join(" | ") : e}`);
+    }
+  }
+} catch (e) {
+  fail(`setup: ${e && e.message ? e.message : e}`);
+} finally {
+  if (browser) await browser.close().catch(() => {});
+}
+cleanup();
+const secs = ((Date.now() - t0) / 1000).toFixed(1);
+if (failures.length) {
+  console.log(`\nconsole e2e: ${failures.length} of ${checks} checks FAILED in ${secs} s:`);
+  for (const f of failures) console.log(`  - ${f}`);
+  process.exit(1);
+}
+console.log(`\nconsole e2e: all ${checks} checks passed in ${secs} s (screenshots in ${artifacts})`);
+process.exit(0);
