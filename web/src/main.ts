@@ -99,7 +99,11 @@ function applyState(s: ConsoleState): void {
   toggle("btn-freeze", s.frozen);
   toggle("btn-record", s.recording);
   byId("recorded").textContent = String(s.recorded_frames ?? 0);
-  byId("btn-step").toggleAttribute("disabled", !s.paused);
+  const replay = s.mode === "replay";
+  for (const id of ["btn-manual", "btn-pause", "btn-freeze", "btn-reset", "btn-record", "btn-path", "btn-save"]) {
+    byId(id).toggleAttribute("disabled", replay);
+  }
+  byId("btn-step").toggleAttribute("disabled", replay || !s.paused);
   byId("rules-file").textContent = s.rules_file ? `— ${s.rules_file}` : "";
   byId("unsaved").hidden = !s.unsaved;
   monitors.setMonitors(s.monitors ?? []);
@@ -193,16 +197,27 @@ on("btn-reset", () => {
   spatial.clearThread();
   send({ cmd: "reset" });
 });
-on("btn-record", () => send({ cmd: "record", on: !state?.recording }));
+/** The file named on the command line when it ends with `ext`. */
+function commandLineFile(ext: string): string | null {
+  const text = byId<HTMLInputElement>("cmd").value.trim();
+  return text && !/\s/.test(text) && text.toLowerCase().endsWith(ext) ? text : null;
+}
+on("btn-record", () => {
+  const file = commandLineFile(".mcap");
+  send(state?.recording || !file ? { cmd: "record", on: !state?.recording } : { cmd: "record", on: true, file });
+});
 on("btn-path", () => {
-  const file = byId<HTMLInputElement>("cmd").value.trim();
+  const file = commandLineFile(".svg") ?? (byId<HTMLInputElement>("cmd").value.trim() || null);
   if (!file) {
     status("type the SVG file name on the command line first", true);
     return;
   }
   send({ cmd: "write_path", file });
 });
-on("btn-save", () => send({ cmd: "save" }));
+on("btn-save", () => {
+  const file = commandLineFile(".mbt");
+  send(file ? { cmd: "save", file } : { cmd: "save" });
+});
 on("btn-graphs", () => {
   const w = byId("graphs-win");
   w.hidden = !w.hidden;
