@@ -101,6 +101,11 @@ export class Graphs {
     this.dirty = true;
   }
 
+  /** The chosen rule at a frame (-1: none or unknown). */
+  chosenAt(frame: number): number {
+    return this.chosen[frame] ?? -1;
+  }
+
   get frameCount(): number {
     return this.frames;
   }

@@ -12,14 +12,16 @@
 // monitor states and chosen rule (compared with `mbl why --frame N --json`); a Foxglove client
 // subscribes to /frame and decodes a frame. Screenshots go to $MBL_ARTIFACTS or
 // build/artifacts/console/. Exits non-zero on any failure; the servers are killed on exit.
-import { spawn, execFileSync } from "node:child_process";
+import { spawn, spawnSync, execFileSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
-import { FoxgloveClient } from "@foxglove/ws-protocol";
+import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
 
 const here = dirname(fileURLToPath(import.meta.url));
 const webDir = resolve(here, "..");
@@ -300,7 +302,10 @@ async function testLive() {
 async function testReplay() {
   const rec = join(tmp, "rec.mcap");
   log(`recording: ${mbl} run --record ${rec} --time-limit 20`);
-  execFileSync(mbl, ["run", "--record", rec, "--time-limit", "20"], { cwd: tmp, stdio: ["ignore", "ignore", "inherit"], timeout: 120000 });
+  // The run's exit status says whether the robot found the goal (it need not in 20 s).
+  const run = spawnSync(mbl, ["run", "--record", rec, "--time-limit", "20"], { cwd: tmp, encoding: "utf8", timeout: 120000 });
+  if (!existsSync(rec)) throw new Error(`mbl run --record wrote no recording (exit ${run.status}): ${run.stderr}`);
+  log(`mbl run: ${(run.stdout || "").trim().split("\n").pop()} (exit ${run.status})`);
   const server = await startServer(["--replay", rec], "replay console");
   try {
     const page = await openPage(server.url, "replay");
@@ -311,7 +316,16 @@ async function testReplay() {
     await waitFor("the timeline", () => page.evaluate((n) => window.mbl.graphs.frameCount === n, s.frame_count), 20000);
     ok("replay: the Graphs window has the timeline");
     await sleep(300);
-    const target = Math.floor(s.frame_count * 0.6);
+    // A frame at about 60% of the recording in which a rule was chosen (if any is).
+    const target = await page.evaluate((n) => {
+      const g = window.mbl.graphs;
+      const from = Math.floor(n * 0.6);
+      for (let k = 0; k < n; ++k) {
+        const i = (from + k) % n;
+        if (g.chosenAt(i) >= 0 && i > 0) return i;
+      }
+      return from;
+    }, s.frame_count);
     const box = await page.locator("#graphs").boundingBox();
     const scale = await page.evaluate(() => {
       const c = document.getElementById("graphs");
@@ -331,6 +345,7 @@ async function testReplay() {
     const why = JSON.parse(execFileSync(mbl, ["why", rec, "--frame", String(target), "--json"], { cwd: tmp, encoding: "utf8" }));
     const shown = await page.evaluate(() => [...document.querySelectorAll("#monitors .mon.on")].map((e) => e.dataset.name).sort());
     const held = [...why.monitors_held].sort();
+    log(`mbl why --frame ${target}: chosen ${why.chosen ? `#${why.chosen.index} ${why.action}` : "none"}, ${held.length} monitors held`);
     check(JSON.stringify(shown) === JSON.stringify(held), "replay: the monitor icons show that frame's states (mbl why)", `page ${shown.join(" ")} | why ${held.join(" ")}`);
     const chosen = await page.evaluate(() => [...document.querySelectorAll("#rules .rule.st-C")].map((e) => Number(e.dataset.index)));
     const want = why.chosen ? [why.chosen.index] : [];
