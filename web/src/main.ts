@@ -228,7 +228,11 @@ on("btn-q", () => {
   w.hidden = !w.hidden;
   if (!w.hidden) updateQ();
 });
-on("btn-qsave", () => send({ cmd: "qtable_save" }));
+on("btn-qsave", () => {
+  const parsed = parseQTable(state?.qtable ?? null);
+  const file = commandLineFile(".q");
+  send({ cmd: parsed?.saveCommand ?? "qtable_save", ...(file ? { file } : {}) });
+});
 for (const b of document.querySelectorAll<HTMLButtonElement>("button.close")) {
   b.addEventListener("click", () => {
     const id = b.dataset.close;

@@ -11,7 +11,15 @@ export interface QState {
 }
 
 /** Normalises the server's qtable (tolerant of a few shapes) into states; null when absent. */
-export function parseQTable(q: unknown): { states: QState[]; canSave: boolean; title: string } | null {
+export interface ParsedQ {
+  states: QState[];
+  canSave: boolean;
+  saveCommand: string;
+  title: string;
+  rings: number[]; // ring edge radii, m (when given)
+}
+
+export function parseQTable(q: unknown): ParsedQ | null {
   if (!q || typeof q !== "object") return null;
   const o = q as Record<string, unknown>;
   const raw = (o.states ?? o.cells ?? null) as unknown;
@@ -44,10 +52,13 @@ export function parseQTable(q: unknown): { states: QState[]; canSave: boolean; t
       });
     }
   }
+  const edges = (o.ring_edges ?? o.edges ?? o.rings) as unknown;
   return {
     states: states.filter((s) => Number.isFinite(s.x) && Number.isFinite(s.y)),
-    canSave: Boolean(o.can_save ?? o.save ?? o.file ?? false),
+    canSave: Boolean(o.can_save ?? o.save_command ?? false),
+    saveCommand: typeof o.save_command === "string" ? o.save_command : "qtable_save",
     title: String(o.file ?? o.name ?? "Q-table"),
+    rings: Array.isArray(edges) ? edges.map(Number).filter(Number.isFinite) : [],
   };
 }
 
@@ -79,7 +90,7 @@ export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unk
     const { states } = parsed;
     let extent = 0;
     for (const s of states) extent = Math.max(extent, Math.abs(s.x), Math.abs(s.y));
-    if (zoomed) extent = extent / 4;
+    if (zoomed) extent = parsed.rings.length > 4 ? parsed.rings[Math.min(4, parsed.rings.length - 1)]! : extent / 4;
     extent = Math.max(extent, 1e-3) * 1.05;
     const scale = Math.min(cv.width, cv.height) / 2 / extent;
     const sx = (s: QState): number => cv.width / 2 - s.y * scale;
@@ -91,6 +102,12 @@ export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unk
       hi = Math.max(hi, s.value);
     }
     const span = hi > lo ? hi - lo : 1;
+    ctx.strokeStyle = "#333";
+    for (const r of parsed.rings) {
+      ctx.beginPath();
+      ctx.arc(cv.width / 2, cv.height / 2, r * scale, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
     ctx.strokeStyle = "rgba(255,255,255,0.35)";
     ctx.lineWidth = 1;
     for (const s of states) {

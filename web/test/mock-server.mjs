@@ -29,6 +29,15 @@ const state = {
   ],
   actions: [{ name: "MC" }, { name: "RLL" }, { name: "CC" }], echo: ["mock server"], frame_count: 0, qtable: null, wall_time_ms: 0,
 };
+{ // a synthetic Q-table: 12 rings x 15 sectors over 240 degrees, value = -time to the centre
+  const edges = Array.from({ length: 13 }, (_, i) => 0.06 + 1.44 * ((i + 1.5 * i * i / 12) / (12 + 1.5 * 12)));
+  const states = [];
+  for (let r = 0; r < 12; r++) for (let k = 0; k < 15; k++) {
+    const rad = (edges[r] + edges[r + 1]) / 2, a = ((k + 0.5) / 15 - 0.5) * (240 * Math.PI / 180);
+    states.push({ x: rad * Math.cos(a), y: rad * Math.sin(a), value: -(rad / 0.6 + Math.abs(a) / 5), next: r > 0 ? (r - 1) * 15 + Math.round(k + (7 - k) * 0.3) : null });
+  }
+  state.qtable = { file: "mock.q", ring_edges: edges, states, can_save: true };
+}
 let t = 0, n = 0, x = 0, y = 0, th = 0, drive = { v: 0, omega: 0 };
 const clients = new Set();
 wss.on("connection", (ws) => {
