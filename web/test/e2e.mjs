@@ -248,6 +248,64 @@ async function testLive() {
     check(/drive/.test(echo ?? ""), "live: the echo box shows the drive feedback");
     await shot(page, "live-manual.png");
 
+    // Press and hold on the pad: up and to the right is forward and clockwise (omega < 0).
+    const pad = await page.locator("#pad").boundingBox();
+    await page.mouse.move(pad.x + pad.width * 0.75, pad.y + pad.height * 0.25);
+    await page.mouse.down();
+    const held = await waitFor("the pad's drive", async () => {
+      const d = (await state(page)).drive;
+      return d && d.v > 0.05 && d.omega < -0.05 ? d : null;
+    }, 5000).catch((e) => e);
+    await page.mouse.up();
+    check(!(held instanceof Error), "live: pressing the pad up-right drives forward and clockwise", held instanceof Error ? held.message : `v ${held.v}, omega ${held.omega}`);
+    await waitFor("the pad's release to stop", async () => {
+      const d = (await state(page)).drive;
+      return d && d.v === 0 && d.omega === 0;
+    }, 5000);
+    ok("live: releasing the pad stops");
+
+    // An action name on the command line performs it (manual mode).
+    await page.fill("#cmd", "CC");
+    await page.press("#cmd", "Enter");
+    await waitFor("the action's feedback", async () => /action CC/.test((await page.locator("#echo").textContent()) ?? ""));
+    ok("live: an action name on the command line performs it");
+    await page.click("#btn-manual");
+    await waitFor("manual mode off", async () => (await state(page)).manual === false);
+    // Pause, 1, Freeze, Record, Write Path, Reset.
+    await page.click("#btn-pause");
+    await waitFor("paused", async () => (await state(page)).paused === true);
+    check(await page.locator("#btn-step").isEnabled(), "live: Pause pauses and enables 1");
+    await page.click("#btn-step");
+    await waitFor("the step's feedback", async () => /step/.test((await page.locator("#echo").textContent()) ?? ""));
+    ok("live: 1 steps");
+    await page.click("#btn-pause");
+    await waitFor("resumed", async () => (await state(page)).paused === false);
+    await page.click("#btn-freeze");
+    await waitFor("frozen", async () => (await state(page)).frozen === true);
+    await sleep(300);
+    const fz0 = (await frame(page)).frame;
+    await sleep(700);
+    const fz1 = (await frame(page)).frame;
+    check(fz0 === fz1, "live: Freeze stops the simulation", `frame ${fz0} then ${fz1}`);
+    await page.click("#btn-freeze");
+    await waitFor("unfrozen", async () => (await state(page)).frozen === false);
+    await page.fill("#cmd", "e2e.mcap");
+    await page.click("#btn-record");
+    await waitFor("recording", async () => (await state(page)).recording === true);
+    await waitFor("recorded frames", async () => Number(await page.locator("#recorded").textContent()) > 0, 10000);
+    await page.click("#btn-record");
+    await waitFor("recording stopped", async () => (await state(page)).recording === false);
+    check(existsSync(join(tmp, "e2e.mcap")), "live: Record records to the file named on the command line, with the frame counter");
+    await page.fill("#cmd", "e2e-path.svg");
+    await page.click("#btn-path");
+    await waitFor("the SVG", () => existsSync(join(tmp, "e2e-path.svg")), 10000);
+    check(readFileSync(join(tmp, "e2e-path.svg"), "utf8").includes("<svg"), "live: Write Path writes the SVG named on the command line");
+    await page.fill("#cmd", "");
+    const fr0 = (await frame(page)).frame;
+    await page.click("#btn-reset");
+    await waitFor("the reset", async () => (await frame(page)).frame < fr0, 10000);
+    ok("live: Reset restarts the run");
+
     // Define a rule from selected monitors (click, shift-click), then save it.
     const names = await page.evaluate(() => [...document.querySelectorAll("#monitors .mon")].slice(0, 2).map((e) => e.dataset.name));
     await page.click(`#monitors .mon[data-name="${names[0]}"]`);
@@ -265,22 +323,38 @@ async function testLive() {
     const label = await page.locator("#rules .rule").last().locator(".rule-label").textContent();
     check(/MC 42 \(7\.5\)/.test(label ?? ""), "live: the new panel shows action, level, weight", label ?? "");
     check(s1.unsaved === true, "live: the table is unsaved after the change");
-    // rule_set: select the new panel, type two numbers.
-    await page.locator("#rules .rule").last().click();
+    const warns = await page.evaluate(() => {
+      const e = new Event("beforeunload", { cancelable: true });
+      window.dispatchEvent(e);
+      return e.defaultPrevented;
+    });
+    check(warns, "live: leaving the page warns while the table is unsaved (beforeunload)");
+    // A rule with a weight function shows "=" and the computed value.
+    const scalar = s1.monitors.find((m) => m.kind === "scalar");
+    await page.fill("#cmd", `~SC 7 =${scalar.name}:1@0,5@1000; e2e weight function`);
+    await page.press("#cmd", "Enter");
+    await waitFor("the weight-function rule", async () => (await page.locator("#rules .rule").count()) === panels0 + 2);
+    const wfLabel = await page.locator("#rules .rule").last().locator(".rule-label").textContent();
+    check(/^SC 7 \(=[-0-9.]+\)$/.test(wfLabel ?? ""), "live: a weight-function rule shows = and the computed weight", wfLabel ?? "");
+    const wfTip = await page.locator("#rules .rule").last().getAttribute("title");
+    check((wfTip ?? "").includes(`=${scalar.name}:`) && (wfTip ?? "").includes("e2e weight function"), "live: its tooltip has the comment and the function", wfTip ?? "");
+    // rule_set: select the MC panel, type two numbers.
+    const mcPanel = () => page.locator(`#rules .rule[data-index="${panels0}"]`);
+    await mcPanel().click();
     await page.fill("#cmd", "43 8");
     await page.press("#cmd", "Enter");
     await waitFor("rule_set", async () => {
       const s = await state(page);
-      const r = s.rules[s.rules.length - 1];
+      const r = s.rules[panels0];
       return r.level === 43 && /^8(\.0*)?$/.test(r.weight);
     });
     ok("live: LEVEL WEIGHT on the command line sets the selected rule");
     // rule_move: arrow up on the selected panel.
-    await page.locator("#rules .rule").last().click();
+    await mcPanel().click();
     await page.keyboard.press("ArrowUp");
     await waitFor("rule_move", async () => {
       const s = await state(page);
-      const r = s.rules[s.rules.length - 2];
+      const r = s.rules[panels0 - 1];
       return r && r.action === "MC" && r.level === 43;
     });
     ok("live: arrow up on a selected panel moves the rule up");
@@ -291,6 +365,7 @@ async function testLive() {
     const text = readFileSync(rules, "utf8");
     const line = text.split("\n").find((l) => /^MC\s+43\s+8(\.0*)?\s/.test(l));
     check(Boolean(line) && line.includes(names[0]) && line.includes(names[1]) && line.includes("e2e rule"), "live: Save writes the rule to the table file", line ?? "(no MC 43 8 line)");
+    check(text.includes(`=${scalar.name}:1@0,5@1000`), "live: Save writes the weight-function rule too");
     if (line) log(`saved: ${line}`);
     await page.context().close();
   } finally {
