@@ -11,17 +11,14 @@
 // writes the table file; in replay mode dragging the Graphs bar to a frame shows that frame's
 // monitor states and chosen rule (compared with `mbl why --frame N --json`); a Foxglove client
 // subscribes to /frame and decodes a frame. Screenshots go to $MBL_ARTIFACTS or
-// build/artifacts/console/. Exits non-zero on any failure; the servers are killed on exit.
+// build/artifacts/console/. Exits 1 on any failure, 2 on bad arguments, 3 on the overall timeout
+// (--timeout S, default 420), 77 (skipped) when chromium, web/node_modules or web/dist is missing;
+// the servers are killed on exit.
 import { spawn, spawnSync, execFileSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
-import wsProtocol from "@foxglove/ws-protocol";
-import WebSocket from "ws";
-
-const { FoxgloveClient } = wsProtocol;
 
 const here = dirname(fileURLToPath(import.meta.url));
 const webDir = resolve(here, "..");
@@ -41,8 +38,14 @@ const totalTimeoutS = Number(arg("--timeout", "420"));
 const artifacts = resolve(process.env.MBL_ARTIFACTS || join(repo, "build", "artifacts", "console"));
 
 if (!mbl || !existsSync(mbl)) fatal(`--mbl PATH_TO_MBL is required (got '${mbl ?? ""}')`);
-if (!existsSync(chromiumPath)) fatal(`chromium not found at ${chromiumPath} (--chromium PATH)`);
-if (!existsSync(join(dist, "index.html"))) fatal(`no built page in ${dist}: run (cd web && npm ci && npm run build)`);
+// Exit 77 (ctest SKIP_RETURN_CODE) when the page or its test tools are not installed.
+if (!existsSync(chromiumPath)) skip(`chromium not found at ${chromiumPath} (--chromium PATH)`);
+if (!existsSync(join(webDir, "node_modules"))) skip(`no ${join(webDir, "node_modules")}: run (cd web && npm ci && npm run build)`);
+if (!existsSync(join(dist, "index.html"))) skip(`no built page in ${dist}: run (cd web && npm ci && npm run build)`);
+const { chromium } = await import("playwright-core");
+const { default: wsProtocol } = await import("@foxglove/ws-protocol");
+const { default: WebSocket } = await import("ws");
+const { FoxgloveClient } = wsProtocol;
 mkdirSync(artifacts, { recursive: true });
 const tmp = mkdtempSync(join(tmpdir(), "mbl-console-e2e-"));
 
@@ -68,6 +71,10 @@ function check(cond, what, detail = "") {
   if (cond) ok(what);
   else fail(detail ? `${what}: ${detail}` : what);
   return cond;
+}
+function skip(msg) {
+  console.log(`e2e: SKIPPED: ${msg}`);
+  process.exit(77);
 }
 function fatal(msg) {
   console.error(`e2e: ${msg}`);
