@@ -30,6 +30,7 @@ const rules = new RuleTable(
   byId("rules"),
   (index, delta) => send({ cmd: "rule_move", index, delta }),
   (name) => monitors.scalarValue(frame, name),
+  (name) => monitors.state(frame, name),
 );
 const graphs = new Graphs(
   byId<HTMLCanvasElement>("graphs"),

@@ -12,6 +12,7 @@ export function monitorIcon(name: string, on: boolean, title?: string): HTMLDivE
 
 export class MonitorPanel {
   private monitors: MonitorInfo[] = [];
+  private boolSlots = new Map<string, number>();
   private icons = new Map<string, HTMLDivElement>();
   private scalarCells = new Map<string, HTMLElement>();
   private key = "";
@@ -29,6 +30,7 @@ export class MonitorPanel {
     if (key === this.key) return;
     this.key = key;
     this.monitors = monitors;
+    this.boolSlots = new Map(monitors.filter((m) => m.kind === "bool").map((m) => [m.name, m.slot]));
     this.icons.clear();
     this.scalarCells.clear();
     this.boolBox.replaceChildren();
@@ -83,9 +85,9 @@ export class MonitorPanel {
   /** The current state of a boolean monitor in the frame, or undefined when unknown. */
   state(frame: Frame | null, name: string): boolean | undefined {
     if (!frame) return undefined;
-    const m = this.monitors.find((x) => x.name === name && x.kind === "bool");
-    if (!m) return undefined;
-    const c = frame.bools[m.slot];
+    const slot = this.boolSlots.get(name);
+    if (slot === undefined) return undefined;
+    const c = frame.bools[slot];
     return c === undefined ? undefined : c === "1";
   }
 

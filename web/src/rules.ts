@@ -17,6 +17,7 @@ export const STATUS_CLASS: Record<string, string> = {
 
 interface Panel {
   root: HTMLDivElement;
+  terms: { icon: HTMLDivElement; name: string; value: boolean }[];
   label: HTMLSpanElement;
   bar: HTMLDivElement;
   fill: HTMLDivElement;
@@ -57,6 +58,7 @@ export class RuleTable {
     private readonly box: HTMLElement,
     private readonly onMove: (index: number, delta: number) => void,
     private readonly scalarValue: (name: string) => number | null,
+    private readonly monitorState: (name: string) => boolean | undefined = () => undefined,
   ) {
     box.tabIndex = 0;
     box.addEventListener("keydown", (ev) => {
@@ -86,10 +88,12 @@ export class RuleTable {
       const fill = el("div", { class: "prob-fill" });
       const bar = el("div", { class: "prob-bar" }, [fill]);
       const support = el("div", { class: "rule-support" });
+      const terms: Panel["terms"] = [];
       for (const s of rule.support) {
         const icon = monitorIcon((s.value ? "" : "!") + s.name, s.value, `${s.name} ${s.value ? "holds" : "does not hold"}`);
         icon.classList.add("small");
         support.append(icon);
+        terms.push({ icon, name: s.name, value: s.value });
       }
       const square = el("div", { class: "rule-square" });
       const tip = [rule.comment, rule.text].filter((x) => x).join("\n");
@@ -103,7 +107,7 @@ export class RuleTable {
         this.box.focus();
       });
       this.box.append(root);
-      this.panels.push({ root, label, bar, fill, rule });
+      this.panels.push({ root, terms, label, bar, fill, rule });
       this.setLabel(this.panels[this.panels.length - 1]!, null);
     }
     if (this.selected !== null && this.selected >= rules.length) this.selected = null;
@@ -147,6 +151,11 @@ export class RuleTable {
       const prob = competing && wp ? wp[1] : 0;
       p.bar.style.visibility = competing ? "visible" : "hidden";
       p.fill.style.width = `${Math.round(prob * 100)}%`;
+      // Support terms the current monitor states do not match are dimmed.
+      for (const t of p.terms) {
+        const now = this.monitorState(t.name);
+        t.icon.classList.toggle("unmet", now !== undefined && now !== t.value);
+      }
     }
   }
 }

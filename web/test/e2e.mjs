@@ -12,7 +12,7 @@
 // monitor states and chosen rule (compared with `mbl why --frame N --json`); a Foxglove client
 // subscribes to /frame and decodes a frame. Screenshots go to $MBL_ARTIFACTS or
 // build/artifacts/console/. Exits 1 on any failure, 2 on bad arguments, 3 on the overall timeout
-// (--timeout S, default 420), 77 (skipped) when chromium, web/node_modules or web/dist is missing;
+// (--timeout S, default 240), 77 (skipped) when chromium, web/node_modules or web/dist is missing;
 // the servers are killed on exit.
 import { spawn, spawnSync, execFileSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
@@ -34,7 +34,7 @@ function arg(name, fallback) {
 const mbl = arg("--mbl", process.env.MBL);
 const chromiumPath = arg("--chromium", "/usr/bin/chromium");
 const only = arg("--only", "live,replay,foxglove").split(",");
-const totalTimeoutS = Number(arg("--timeout", "420"));
+const totalTimeoutS = Number(arg("--timeout", "240")); // under ctest's 300 s, to clean up first
 const artifacts = resolve(process.env.MBL_ARTIFACTS || join(repo, "build", "artifacts", "console"));
 
 if (!mbl || !existsSync(mbl)) fatal(`--mbl PATH_TO_MBL is required (got '${mbl ?? ""}')`);
