@@ -314,6 +314,15 @@ function typing(ev: KeyboardEvent): boolean {
 }
 window.addEventListener("keydown", (ev) => {
   if (typing(ev)) return;
+  if (state?.mode === "replay") {
+    // Replay: left and right arrows step through the recording.
+    if ((ev.key === "ArrowLeft" || ev.key === "ArrowRight") && frame) {
+      ev.preventDefault();
+      const to = frame.frame + (ev.key === "ArrowLeft" ? -1 : 1) * (ev.shiftKey ? 10 : 1);
+      if (to >= 0 && to < (state.frame_count ?? 0)) send({ cmd: "seek", frame: to });
+    }
+    return;
+  }
   if (pad.key(ev, true)) ev.preventDefault();
 });
 window.addEventListener("keyup", (ev) => {

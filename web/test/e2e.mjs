@@ -435,6 +435,10 @@ async function testReplay() {
     const pose = (await frame(page)).odometry;
     check(pose.every((v, i) => Math.abs(v - why.odometry[i]) < 1e-9), "replay: the frame's odometry matches mbl why");
     await shot(page, "replay-graphs.png");
+    await page.evaluate(() => document.activeElement?.blur());
+    await page.keyboard.press("ArrowRight");
+    await waitFor(`frame ${target + 1} after the right arrow`, async () => (await frame(page))?.frame === target + 1, 10000);
+    ok("replay: the right arrow steps one frame");
     await page.context().close();
   } finally {
     await stopServer(server);
