@@ -7,6 +7,8 @@ export interface QState {
   y: number;
   value: number; // max_a Q
   next: number | null; // index of the next best state
+  ring?: number;
+  outcome?: string; // continue | reached | left
   label?: string;
 }
 
@@ -48,17 +50,27 @@ export function parseQTable(q: unknown): ParsedQ | null {
         y,
         value: Number.isFinite(value) ? value : 0,
         next: next === null || next === undefined ? null : Number(next),
+        ...(typeof r.ring === "number" ? { ring: r.ring } : {}),
+        ...(typeof r.outcome === "string" ? { outcome: r.outcome } : {}),
         ...(r.label !== undefined ? { label: String(r.label) } : r.name !== undefined ? { label: String(r.name) } : {}),
       });
     }
   }
-  const edges = (o.ring_edges ?? o.edges ?? o.rings) as unknown;
+  const edges = (o.ring_edges ?? o.edges ?? o.rings) as unknown; // radii (a ring count is ignored)
+  let rings = Array.isArray(edges) ? edges.map(Number).filter(Number.isFinite) : [];
+  if (rings.length === 0) {
+    // Guide circles through the rings' cell centres (and the horizon when given).
+    const byRing = new Map<number, number[]>();
+    for (const s of states) if (s.ring !== undefined) byRing.set(s.ring, [...(byRing.get(s.ring) ?? []), Math.hypot(s.x, s.y)]);
+    rings = [...byRing.values()].map((d) => d.reduce((a, b) => a + b, 0) / d.length);
+    if (typeof o.horizon === "number") rings.push(o.horizon);
+  }
   return {
     states: states.filter((s) => Number.isFinite(s.x) && Number.isFinite(s.y)),
     canSave: Boolean(o.can_save ?? o.save_command ?? false),
     saveCommand: typeof o.save_command === "string" ? o.save_command : "qtable_save",
     title: String(o.file ?? o.name ?? "Q-table"),
-    rings: Array.isArray(edges) ? edges.map(Number).filter(Number.isFinite) : [],
+    rings,
   };
 }
 
@@ -90,7 +102,12 @@ export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unk
     const { states } = parsed;
     let extent = 0;
     for (const s of states) extent = Math.max(extent, Math.abs(s.x), Math.abs(s.y));
-    if (zoomed) extent = parsed.rings.length > 4 ? parsed.rings[Math.min(4, parsed.rings.length - 1)]! : extent / 4;
+    if (zoomed) {
+      // The inner rings: the first four (by the states' ring numbers when given).
+      const inner = states.filter((s) => s.ring !== undefined && s.ring < 4);
+      if (inner.length) extent = Math.max(...inner.map((s) => Math.hypot(s.x, s.y))) * 1.15;
+      else extent = parsed.rings.length > 4 ? parsed.rings[Math.min(4, parsed.rings.length - 1)]! : extent / 4;
+    }
     extent = Math.max(extent, 1e-3) * 1.05;
     const scale = Math.min(cv.width, cv.height) / 2 / extent;
     const sx = (s: QState): number => cv.width / 2 - s.y * scale;
@@ -110,9 +127,10 @@ export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unk
     }
     ctx.strokeStyle = "rgba(255,255,255,0.35)";
     ctx.lineWidth = 1;
+    const origin: QState = { x: 0, y: 0, value: 0, next: null };
     for (const s of states) {
-      if (s.next === null) continue;
-      const n = states[s.next];
+      // A line to the state the best action leads to (to the robot when it reaches the goal).
+      const n = s.next !== null ? states[s.next] : s.outcome === "reached" ? origin : undefined;
       if (!n) continue;
       ctx.beginPath();
       ctx.moveTo(sx(s), sy(s));

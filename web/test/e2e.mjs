@@ -3,13 +3,14 @@
 // the built page (web/dist) in Debian's headless chromium through playwright-core, and a
 // Foxglove WebSocket client from npm (@foxglove/ws-protocol with `ws`).
 //
-//   node web/test/e2e.mjs --mbl PATH_TO_MBL [--chromium /usr/bin/chromium] [--only live,replay,foxglove]
+//   node web/test/e2e.mjs --mbl PATH_TO_MBL [--chromium /usr/bin/chromium] [--only live,replay,q,foxglove]
 //
 // Checks: the page loads and frames update; frame-to-screen latency at 10 Hz over >= 100 frames
 // (median and p95 printed, fails when the median is >= 100 ms); Manual + arrow keys move the
 // robot; a rule defined from selected monitors adds a panel, rule_set and rule_move work, Save
 // writes the table file; in replay mode dragging the Graphs bar to a frame shows that frame's
-// monitor states and chosen rule (compared with `mbl why --frame N --json`); a Foxglove client
+// monitor states and chosen rule (compared with `mbl why --frame N --json`); the Q window draws a
+// learned driver's Q-table (`mbl learn`, `--driver learned`); a Foxglove client
 // subscribes to /frame and decodes a frame. Screenshots go to $MBL_ARTIFACTS or
 // build/artifacts/console/. Exits 1 on any failure, 2 on bad arguments, 3 on the overall timeout
 // (--timeout S, default 240), 77 (skipped) when chromium, web/node_modules or web/dist is missing;
@@ -33,7 +34,7 @@ function arg(name, fallback) {
 }
 const mbl = arg("--mbl", process.env.MBL);
 const chromiumPath = arg("--chromium", "/usr/bin/chromium");
-const only = arg("--only", "live,replay,foxglove").split(",");
+const only = arg("--only", "live,replay,q,foxglove").split(",");
 const totalTimeoutS = Number(arg("--timeout", "240")); // under ctest's 300 s, to clean up first
 const artifacts = resolve(process.env.MBL_ARTIFACTS || join(repo, "build", "artifacts", "console"));
 
@@ -224,6 +225,10 @@ async function testLive() {
     });
     check(mismatch.length === 0 || mismatch.length < 3, "live: monitor icons match the frame's bools", mismatch.join(" "));
     await shot(page, "live.png");
+
+    await page.click("#btn-q");
+    check(((await page.locator("#q-info").textContent()) ?? "").includes("no Q-table loaded"), "live: without a learned driver the Q window says no Q-table loaded");
+    await page.click("#q-win .close");
 
     // Frame-to-screen latency at 10 Hz over >= 100 frames.
     const start = await page.evaluate(() => window.mblStats.latency_ms.length);
@@ -445,6 +450,38 @@ async function testReplay() {
   }
 }
 
+// ---- Q window --------------------------------------------------------------------------------
+async function testQ() {
+  const q = join(tmp, "e2e.q");
+  log(`learning a small Q-table: ${mbl} learn --steps 20000 --qtable ${q}`);
+  const learn = spawnSync(mbl, ["learn", "--steps", "20000", "--seed", "1", "--qtable", q], { cwd: tmp, encoding: "utf8", timeout: 120000 });
+  if (!existsSync(q)) throw new Error(`mbl learn wrote no Q-table (exit ${learn.status}): ${learn.stderr}`);
+  const server = await startServer(["--driver", "learned", "--qtable", q], "live console (learned driver)");
+  try {
+    const page = await openPage(server.url, "q");
+    await waitFor("the state", async () => (await state(page))?.mode === "live", 20000);
+    const s = await state(page);
+    const n = s.qtable?.states?.length ?? 0;
+    check(n > 0, "q: the state has the Q-table's states", `${n}`);
+    await page.click("#btn-q");
+    const info = await page.locator("#q-info").textContent();
+    check((info ?? "").includes(`${n} states`), "q: the Q window draws every state", info ?? "");
+    // The state cells are drawn: the canvas is not all black.
+    const lit = await page.evaluate(() => {
+      const c = document.getElementById("q-map");
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      let k = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] + d[i + 1] + d[i + 2] > 150) ++k;
+      return k;
+    });
+    check(lit > 200, "q: the states are drawn", `${lit} lit pixels`);
+    await shot(page, "q-window.png");
+    await page.context().close();
+  } finally {
+    await stopServer(server);
+  }
+}
+
 // ---- Foxglove client from npm ----------------------------------------------------------------
 async function testFoxglove() {
   const server = await startServer([], "live console (foxglove client)");
@@ -495,6 +532,7 @@ try {
   for (const [name, f] of [
     ["live", testLive],
     ["replay", testReplay],
+    ["q", testQ],
     ["foxglove", testFoxglove],
   ]) {
     if (!only.includes(name)) continue;
