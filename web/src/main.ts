@@ -91,7 +91,8 @@ function status(text: string, error = false): void {
 // ---- The console state -------------------------------------------------------------------------
 
 function applyState(s: ConsoleState): void {
-  byId("mode").textContent = s.mode === "replay" ? `replay (${s.frame_count} frames)` : "live";
+  byId("mode").textContent =
+    s.mode === "replay" ? `replay (${s.frame_count} frames)` : s.finished ? `live: ${String(s.status ?? "finished")} (Reset to run again)` : "live";
   const toggle = (id: string, on: boolean): void => {
     byId(id).classList.toggle("active", on);
   };
@@ -264,12 +265,23 @@ function makeDraggable(w: HTMLElement): void {
 
 // ---- Command line ------------------------------------------------------------------------------
 
+const history: string[] = [];
+let historyAt = 0;
 byId<HTMLFormElement>("cmd-form").addEventListener("submit", (ev) => {
   ev.preventDefault();
   const input = byId<HTMLInputElement>("cmd");
   const line = input.value.trim();
   if (!line) return;
+  if (history[history.length - 1] !== line) history.push(line);
+  historyAt = history.length;
   if (runCommandLine(line)) input.value = "";
+});
+// Up and down in the command line recall earlier lines.
+byId<HTMLInputElement>("cmd").addEventListener("keydown", (ev) => {
+  if (ev.key !== "ArrowUp" && ev.key !== "ArrowDown") return;
+  ev.preventDefault();
+  historyAt = Math.max(0, Math.min(history.length, historyAt + (ev.key === "ArrowUp" ? -1 : 1)));
+  (ev.target as HTMLInputElement).value = history[historyAt] ?? "";
 });
 
 /** Runs one command line; returns true when it was understood (and sent). */
