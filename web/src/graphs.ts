@@ -4,7 +4,7 @@
 // restore the spatial map, the views and the monitor states.
 import type { Frame, Timeline } from "./types";
 
-const ROW_H = 12;
+const ROW_H = 9;
 const LABEL_W = 110;
 const LIVE_MAX = 3000; // live mode: frames kept
 
@@ -153,9 +153,9 @@ export class Graphs {
     const { ctx, canvas } = this;
     ctx.fillStyle = "#fff";
     ctx.fillRect(0, 0, canvas.width, canvas.height);
-    ctx.font = "10px sans-serif";
+    ctx.font = "8px sans-serif";
     ctx.fillStyle = "#000";
-    for (let r = 0; r < rows; ++r) ctx.fillText((this.labels[r] ?? `rule ${r}`).slice(0, 18), 2, r * ROW_H + 10);
+    for (let r = 0; r < rows; ++r) ctx.fillText((this.labels[r] ?? `rule ${r}`).slice(0, 22), 2, r * ROW_H + ROW_H - 1);
     const cw = this.columnWidth();
     for (let f = 0; f < this.frames; ++f) {
       const s = this.status[f];
@@ -188,6 +188,7 @@ export class Graphs {
       const bx = this.barX(this.current);
       ctx.fillStyle = "#000";
       ctx.fillRect(bx - 1.5, 0, 3, canvas.height);
+      ctx.font = "10px sans-serif";
       ctx.fillText(`frame ${this.current + Math.max(0, this.liveBase)}`, Math.min(bx + 4, canvas.width - 60), canvas.height - 3);
     } else {
       ctx.fillText("no frames", LABEL_W + 4, 12);
