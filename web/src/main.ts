@@ -22,6 +22,7 @@ let pendingMap: MapMsg | null = null;
 let pendingCamera: RawImage | null = null;
 let pendingEdges: RawImage | null = null;
 let stateDirty = false;
+let lastDrawnMap: MapMsg | null = null;
 const stats = new LatencyStats();
 
 const spatial = new SpatialMap(byId<HTMLCanvasElement>("map"));
@@ -183,7 +184,6 @@ function render(): void {
   if (drewFrame) stats.frames++;
   requestAnimationFrame(render);
 }
-let lastDrawnMap: MapMsg | null = null;
 requestAnimationFrame(render);
 
 // ---- Buttons -----------------------------------------------------------------------------------
@@ -336,6 +336,7 @@ window.addEventListener("keydown", (ev) => {
     return;
   }
   if (pad.key(ev, true)) ev.preventDefault();
+  else if (ev.key.startsWith("Arrow") && state && !state.manual) status("the arrow keys drive in manual mode (press Manual)");
 });
 window.addEventListener("keyup", (ev) => {
   if (pad.key(ev, false)) ev.preventDefault();

@@ -96,7 +96,7 @@ export class RuleTable {
         terms.push({ icon, name: s.name, value: s.value });
       }
       const square = el("div", { class: "rule-square" });
-      const tip = [rule.comment, rule.text].filter((x) => x).join("\n");
+      const tip = [`#${rule.index}${rule.line ? ` (line ${rule.line})` : ""}: ${rule.text}`, rule.comment].filter((x) => x).join("\n");
       const root = el("div", { class: "rule st-n", title: tip }, [
         square,
         el("div", { class: "rule-body" }, [el("div", { class: "rule-head" }, [label, bar]), support]),

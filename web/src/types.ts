@@ -94,6 +94,7 @@ export interface RuleInfo {
   text: string;
   comment: string;
   support: SupportItem[];
+  line?: number; // the rule's line in the table file
 }
 
 export interface ConsoleState {
