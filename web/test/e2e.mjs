@@ -168,9 +168,17 @@ async function stopServer(server) {
   children.delete(server.proc);
 }
 
+let currentPage = null; // for a screenshot when a section fails
+
+async function failureShot() {
+  if (currentPage && !currentPage.isClosed()) await shot(currentPage, `FAILED-${section}.png`).catch(() => {});
+}
+let section = "";
+
 async function openPage(url, name) {
   const context = await browser.newContext({ viewport: { width: 1400, height: 900 } });
   const page = await context.newPage();
+  currentPage = page;
   page.on("pageerror", (e) => fail(`${name}: page error: ${e.message}`));
   page.on("console", (m) => {
     if (m.type() === "error" && !/favicon/.test(m.text()) && !/Failed to load resource/.test(m.text())) log(`${name} console error: ${m.text()}`);
@@ -380,6 +388,9 @@ async function testLive() {
     check(text.includes(`=${scalar.name}:1@0,5@1000`), "live: Save writes the weight-function rule too");
     if (line) log(`saved: ${line}`);
     await page.context().close();
+  } catch (e) {
+    await failureShot();
+    throw e;
   } finally {
     await stopServer(server);
   }
@@ -445,6 +456,9 @@ async function testReplay() {
     await waitFor(`frame ${target + 1} after the right arrow`, async () => (await frame(page))?.frame === target + 1, 10000);
     ok("replay: the right arrow steps one frame");
     await page.context().close();
+  } catch (e) {
+    await failureShot();
+    throw e;
   } finally {
     await stopServer(server);
   }
@@ -477,6 +491,9 @@ async function testQ() {
     check(lit > 200, "q: the states are drawn", `${lit} lit pixels`);
     await shot(page, "q-window.png");
     await page.context().close();
+  } catch (e) {
+    await failureShot();
+    throw e;
   } finally {
     await stopServer(server);
   }
@@ -520,6 +537,9 @@ async function testFoxglove() {
     check(result.status && result.status.level === 2, "foxglove: a malformed command gets an error status", JSON.stringify(result.status));
     check(server.proc.exitCode === null, "foxglove: the server survives the malformed command");
     client.close();
+  } catch (e) {
+    await failureShot();
+    throw e;
   } finally {
     await stopServer(server);
   }
@@ -537,6 +557,8 @@ try {
   ]) {
     if (!only.includes(name)) continue;
     log(`--- ${name}`);
+    section = name;
+    currentPage = null;
     try {
       await f();
     } catch (e) {
