@@ -139,6 +139,15 @@ window.addEventListener("beforeunload", (ev) => {
 // ---- Drawing -----------------------------------------------------------------------------------
 
 function render(): void {
+  try {
+    draw();
+  } catch (e) {
+    console.error("render:", e); // a malformed message must not stop the display
+  }
+  requestAnimationFrame(render);
+}
+
+function draw(): void {
   if (stateDirty && state) {
     stateDirty = false;
     applyState(state);
@@ -182,7 +191,6 @@ function render(): void {
     byId("latency").textContent = `latency ${latency.toFixed(0)} ms (median ${stats.median().toFixed(0)})`;
   }
   if (drewFrame) stats.frames++;
-  requestAnimationFrame(render);
 }
 requestAnimationFrame(render);
 

@@ -181,7 +181,9 @@ async function openPage(url, name) {
   currentPage = page;
   page.on("pageerror", (e) => fail(`${name}: page error: ${e.message}`));
   page.on("console", (m) => {
-    if (m.type() === "error" && !/favicon/.test(m.text()) && !/Failed to load resource/.test(m.text())) log(`${name} console error: ${m.text()}`);
+    if (m.type() !== "error" || /favicon|Failed to load resource/.test(m.text())) return;
+    if (m.text().startsWith("render:")) fail(`${name}: the page failed to draw: ${m.text()}`);
+    else log(`${name} console error: ${m.text()}`);
   });
   await page.goto(url, { waitUntil: "load", timeout: 20000 });
   return page;
