@@ -107,6 +107,8 @@ function applyState(s: ConsoleState): void {
     byId(id).toggleAttribute("disabled", replay);
   }
   byId("btn-step").toggleAttribute("disabled", replay || !s.paused);
+  byId("btn-play").hidden = !replay;
+  if (!replay) stopPlaying();
   byId("rules-file").textContent = s.rules_file ? `— ${s.rules_file}` : "";
   byId("unsaved").hidden = !s.unsaved;
   monitors.setMonitors(s.monitors ?? []);
@@ -227,6 +229,27 @@ on("btn-path", () => {
 on("btn-save", () => {
   const file = commandLineFile(".mbt");
   send(file ? { cmd: "save", file } : { cmd: "save" });
+});
+// Replay: play seeks frame after frame at 10 Hz.
+let playTimer: ReturnType<typeof setInterval> | null = null;
+function stopPlaying(): void {
+  if (playTimer !== null) clearInterval(playTimer);
+  playTimer = null;
+  byId("btn-play").classList.remove("active");
+  byId("btn-play").textContent = "Play";
+}
+on("btn-play", () => {
+  if (playTimer !== null) {
+    stopPlaying();
+    return;
+  }
+  byId("btn-play").classList.add("active");
+  byId("btn-play").textContent = "Stop";
+  playTimer = setInterval(() => {
+    const next = (frame?.frame ?? -1) + 1;
+    if (!state || next >= (state.frame_count ?? 0)) stopPlaying();
+    else send({ cmd: "seek", frame: next });
+  }, 100);
 });
 on("btn-graphs", () => {
   const w = byId("graphs-win");

@@ -457,6 +457,10 @@ async function testReplay() {
     await page.keyboard.press("ArrowRight");
     await waitFor(`frame ${target + 1} after the right arrow`, async () => (await frame(page))?.frame === target + 1, 10000);
     ok("replay: the right arrow steps one frame");
+    await page.click("#btn-play");
+    await waitFor("playing", async () => (await frame(page))?.frame >= target + 6, 10000);
+    await page.click("#btn-play");
+    ok("replay: Play plays the recording");
     await page.context().close();
   } catch (e) {
     await failureShot();
