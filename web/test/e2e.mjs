@@ -234,6 +234,18 @@ async function testLive() {
       return bad;
     });
     check(mismatch.length === 0 || mismatch.length < 3, "live: monitor icons match the frame's bools", mismatch.join(" "));
+    // The spatial map and the camera and edge views are drawn.
+    await waitFor("the camera and edge images", () => page.evaluate(() => {
+      const lit = (id) => {
+        const c = document.getElementById(id);
+        const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+        let k = 0;
+        for (let i = 0; i < d.length; i += 4) if (d[i] + d[i + 1] + d[i + 2] > 60) ++k;
+        return k;
+      };
+      return lit("camera-view") > 500 && lit("edge-view") > 20 && lit("map") > 500;
+    }), 15000);
+    ok("live: the spatial map, the camera view and the edge view are drawn");
     await shot(page, "live.png");
 
     await page.click("#btn-q");
