@@ -233,7 +233,7 @@ async function testLive() {
       }
       return bad;
     });
-    check(mismatch.length === 0 || mismatch.length < 3, "live: monitor icons match the frame's bools", mismatch.join(" "));
+    check(mismatch.length === 0, "live: monitor icons match the frame's bools", mismatch.join(" "));
     // The spatial map and the camera and edge views are drawn.
     await waitFor("the camera and edge images", () => page.evaluate(() => {
       const lit = (id) => {
@@ -278,8 +278,11 @@ async function testLive() {
     const turned = Math.abs(Math.atan2(Math.sin(after[2] - before[2]), Math.cos(after[2] - before[2])));
     check(moved > 0.02 || turned > 0.1, "live: arrow keys in manual mode move the robot (odometry)", `moved ${moved.toFixed(3)} m, turned ${turned.toFixed(3)} rad`);
     log(`odometry ${before.map((x) => x.toFixed(3))} -> ${after.map((x) => x.toFixed(3))}`);
-    const echo = await page.locator("#echo").textContent();
-    check(/drive/.test(echo ?? ""), "live: the echo box shows the drive feedback");
+    const echo = await waitFor("the drive feedback", async () => {
+      const t = (await page.locator("#echo").textContent()) ?? "";
+      return /drive v=/.test(t) ? t : null;
+    }, 5000).catch(() => "");
+    check(/drive v=/.test(echo), "live: the echo box shows the drive feedback");
     await shot(page, "live-manual.png");
 
     // Press and hold on the pad: up and to the right is forward and clockwise (omega < 0).
@@ -308,9 +311,10 @@ async function testLive() {
     // Pause, 1, Freeze, Record, Write Path, Reset.
     await page.click("#btn-pause");
     await waitFor("paused", async () => (await state(page)).paused === true);
-    check(await page.locator("#btn-step").isEnabled(), "live: Pause pauses and enables 1");
+    // (the state arrives before the next animation frame applies it to the buttons)
+    check(await waitFor("1 enabled", () => page.locator("#btn-step").isEnabled(), 5000).catch(() => false), "live: Pause pauses and enables 1");
     await page.click("#btn-step");
-    await waitFor("the step's feedback", async () => /step/.test((await page.locator("#echo").textContent()) ?? ""));
+    await waitFor("the step's feedback", async () => /step: /.test((await page.locator("#echo").textContent()) ?? ""));
     ok("live: 1 steps");
     await page.click("#btn-pause");
     await waitFor("resumed", async () => (await state(page)).paused === false);
