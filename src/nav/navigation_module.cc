@@ -88,10 +88,13 @@ Command NavigationModule::Tick(const SensorData& data) {
 
   monitors_.Evaluate(NavContext{perception_, data, state_, config_}, values_);
   selector_.Select(values_, rng_, decision_);
-  const std::string& action = selector_.ChosenAction(decision_);
-  action_effect_ = ExecuteAction(action, perception_, config_, state_, rng_);
-  state_.no_effect = !action_effect_;
-  if (decision_.chosen >= 0 && action != "-") ++decisions_;
+  if (execute_ || execute_once_) {
+    execute_once_ = false;
+    const std::string& action = selector_.ChosenAction(decision_);
+    action_effect_ = ExecuteAction(action, perception_, config_, state_, rng_);
+    state_.no_effect = !action_effect_;
+    if (decision_.chosen >= 0 && action != "-") ++decisions_;
+  }
 
   if (state_.end_goal_reached) {
     status_ = ModuleStatus::kSucceeded;
@@ -99,10 +102,27 @@ Command NavigationModule::Tick(const SensorData& data) {
     return Command{0, 0, state_.camera_target};
   }
   Command command = driver_->Drive(state_, perception_.Spec());
+  if (manual_) {
+    command.v = manual_->v;
+    command.omega = manual_->omega;
+    command.camera_pan = state_.camera_target;
+    return command;
+  }
   command.camera_pan = state_.camera_target;
   reason_ = progress_.Check(state_.time, state_.odometry, command);
   if (reason_ != FailReason::kNone) status_ = ModuleStatus::kFailed;
   return command;
+}
+
+void NavigationModule::SetTable(const RuleTable& table) {
+  selector_ = Selector(table, NavigationMonitors().schema());
+  decision_ = Decision{};
+}
+
+bool NavigationModule::PerformAction(std::string_view action) {
+  action_effect_ = ExecuteAction(action, perception_, config_, state_, rng_);
+  state_.no_effect = !action_effect_;
+  return action_effect_;
 }
 
 void TraceDecision(const NavigationModule& m, std::ostream& out) {

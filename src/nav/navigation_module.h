@@ -4,7 +4,9 @@
 // the robot's own perception (GOAL_REACHED), never from ground truth.
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/rng.h"
 #include "core/rule.h"
@@ -62,6 +64,23 @@ class NavigationModule final : public GoalModule {
   /// Ticks on which a rule other than "-" was chosen.
   int64_t Decisions() const { return decisions_; }
 
+  // Live control (the operator console). None of these is used by a plain run.
+  /// Replaces the rule table (validated against NavigationVocabulary()); the next tick selects
+  /// with it. The last decision is cleared (its rule indices belonged to the old table).
+  void SetTable(const RuleTable& table);
+  /// false: rules are evaluated and shown (LastDecision) but their actions are not executed
+  /// (pause, manual mode); the driver keeps pursuing the current interim goal. Default true.
+  void SetExecute(bool execute) { execute_ = execute; }
+  bool Executes() const { return execute_; }
+  /// While not executing: the next tick executes its decision once (the console's step).
+  void ExecuteNextDecision() { execute_once_ = true; }
+  /// Performs an action now, as a rule that fired would (interim goal / camera command).
+  /// Returns whether it took effect.
+  bool PerformAction(std::string_view action);
+  /// Manual driving: when set, Tick returns this (v, omega) instead of the driver's command and
+  /// the progress watch is off; the camera command stays the module's. nullopt: the driver.
+  void SetManualCommand(std::optional<Command> command) { manual_ = command; }
+
  private:
   void UpdateState(const SensorData& data);
 
@@ -82,6 +101,9 @@ class NavigationModule final : public GoalModule {
   bool started_ = false;
   bool action_effect_ = false;
   int64_t decisions_ = 0;
+  bool execute_ = true;
+  bool execute_once_ = false;
+  std::optional<Command> manual_;
 };
 
 /// Writes one line for the last tick's decision when a rule other than "-" was chosen: time,
