@@ -65,13 +65,7 @@ void AddRunCommand(CLI::App& app) {
     };
     const RunResult r = RunScene(world, *o, observe);
     if (recorder) recorder->Close();
-    if (!svg->empty()) {
-      SvgOptions options;
-      options.overlay = "<polyline fill='none' stroke='#1e90ff' stroke-width='0.02' points='" + path + "'/>";
-      std::ofstream out(*svg);
-      out << WorldToSvg(world, options);
-      if (!out) throw InputError({*svg, 0, 0}, "cannot write SVG");
-    }
+    if (!svg->empty()) WritePathSvg(world, path, *svg);
     if (*json) {
       std::cout << RunResultJson(r).dump(2) << "\n";
     } else {

@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include "learn/learned_driver.h"
 #include "nav/baselines.h"
 #include "sim/builtin_files.h"
 #include "sim/clock.h"
+#include "sim/world_svg.h"
 
 namespace mbl::app {
 
@@ -30,6 +32,14 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
   if (options.driver != "learned") throw InputError({"--driver", 0, 0}, "expected cautious or learned, got '" + options.driver + "'");
   if (options.qtable.empty()) throw InputError({"--qtable", 0, 0}, "--driver learned needs --qtable FILE (mbl learn writes one)");
   return std::make_unique<learn::LearnedDriver>(learn::LoadQTable(options.qtable));
+}
+
+void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file) {
+  SvgOptions options;
+  options.overlay = "<polyline fill='none' stroke='#1e90ff' stroke-width='0.02' points='" + points + "'/>";
+  std::ofstream out(file);
+  out << WorldToSvg(world, options);
+  if (!out) throw InputError({file, 0, 0}, "cannot write SVG");
 }
 
 RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer) {

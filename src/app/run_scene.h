@@ -49,6 +49,10 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options);
 /// Called after every control tick (recorders, displays, tests).
 using TickObserver = std::function<void(const SimRobot&, const NavigationModule&, const SensorData&, const Command&)>;
 
+/// Writes the world with a driven path (SVG polyline points "x,y x,y ...", metres) to an SVG
+/// file (`mbl run --svg`, the console's write_path). InputError when it cannot be written.
+void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file);
+
 /// Runs the goal-module (or a baseline controller) until it succeeds, fails or the time limit.
 RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer = {});
 
