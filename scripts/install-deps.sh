@@ -14,6 +14,8 @@ PACKAGES=(
   zlib1g-dev                          # MCAP CRCs (src/record)
   nodejs                              # @mcap/core conformance check (tools/mcap-check; npm ci in scripts/test.sh)
   gnuplot-nox                         # mbl learn experiment plots
+  libcivetweb-dev                     # mbl console: HTTP + WebSocket server (src/console)
+  chromium                            # the console page's end-to-end test (web/test/e2e.mjs)
 )
 
 # npm for the conformance check: Debian's package, unless an npm is already there (NodeSource's

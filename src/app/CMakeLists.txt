@@ -16,6 +16,9 @@ add_executable(mbl
   cmd_learn.cc
   record_run.cc
   cmd_record.cc
+  cmd_console.cc
+  console_live.cc
+  console_replay.cc
 )
 target_link_libraries(mbl PRIVATE mbl_core mbl_sim mbl_nav CLI11::CLI11)
 target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl render writes PNG
@@ -25,6 +28,8 @@ target_link_libraries(mbl PRIVATE mbl_record)  # --record, why, path, replay
 find_package(Threads REQUIRED)
 target_link_libraries(mbl PRIVATE Threads::Threads)  # mbl eval --jobs
 target_compile_definitions(mbl PRIVATE MBL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mbl PRIVATE mbl_console)  # mbl console
+target_compile_definitions(mbl PRIVATE MBL_WEB_DIST="${MBL_WEB_DIST}")
 
 # The command line end to end (runs the mbl binary).
 mbl_test(mbl_cli_test SOURCES test/cli_test.cc LIBS nlohmann_json::nlohmann_json)

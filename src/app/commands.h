@@ -26,5 +26,6 @@ void AddDriveCommand(CLI::App& app);
 void AddPerceiveCommand(CLI::App& app);
 void AddLearnCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddConsoleCommand(CLI::App& app);
 
 }  // namespace mbl::app

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   mbl::app::AddPerceiveCommand(app);
   mbl::app::AddLearnCommand(app);
   mbl::app::AddDemoCommand(app);
+  mbl::app::AddConsoleCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

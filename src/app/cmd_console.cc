@@ -1,0 +1,94 @@
+// `mbl console [SCENE]`: runs the navigation goal-module and serves the operator console (HTTP +
+// Foxglove WebSocket, docs/console.md); `mbl console --replay FILE.mcap` serves a recording.
+// Runs until SIGINT / SIGTERM or --exit-after seconds.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/console_session.h"
+#include "app/record_run.h"
+#include "sim/clock.h"
+
+namespace mbl::app {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void OnSignal(int signal) { g_signal = signal; }
+
+}  // namespace
+
+void AddConsoleCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("console", "Run the simulation and serve the operator console (web page + Foxglove WebSocket)");
+  auto scene = AddSceneArgs(*cmd);
+  auto o = std::make_shared<RunOptions>();
+  o->time_limit = 1e9;  // the operator decides when it ends
+  auto speed = std::make_shared<std::string>("1");
+  auto server = std::make_shared<console::ServerOptions>();
+  auto replay = std::make_shared<std::string>();
+  auto exit_after = std::make_shared<double>(0);
+  auto display_hz = std::make_shared<double>(10);
+  server->web_dir = MBL_WEB_DIST;
+  cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt (save needs a file then)");
+  cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
+  cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
+  cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
+  cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max' (default 1: real time)");
+  cmd->add_option("--driver", o->driver, "Trajectory driver: cautious | learned (needs --qtable)");
+  cmd->add_option("--qtable", o->qtable, "Q-table of the learned driver (mbl learn)");
+  cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--bind", server->bind, "Address to listen on (default loopback only)");
+  cmd->add_option("--web-dir", server->web_dir, "Directory of the built web page (default: the source tree's web/dist)");
+  cmd->add_option("--display-hz", *display_hz, "Most frames a second sent to the display")->check(CLI::PositiveNumber);
+  cmd->add_option("--replay", *replay, "Serve this recording (mbl run --record) instead of running");
+  cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")->check(CLI::NonNegativeNumber);
+  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz] {
+    o->speed = ParseSpeed(*speed);
+    ConsoleSettings settings;
+    settings.display_hz = *display_hz;
+    server->metadata_json = std::string("{\"mode\":\"") + (replay->empty() ? "live" : "replay") + "\"}";
+    console::FoxgloveServer web(*server);
+    settings.started = [&web] {
+      const std::string host = web.Options().bind == "0.0.0.0" ? "127.0.0.1" : web.Options().bind;
+      std::cout << "mbl console: http://" << host << ":" << web.Port() << "/" << std::endl;
+      if (!std::filesystem::is_regular_file(web.Options().web_dir + "/index.html")) {
+        std::cerr << "mbl console: no web page in '" << web.Options().web_dir
+                  << "' (build it: cd web && npm ci && npm run build); the WebSocket works\n";
+      }
+    };
+    const auto start = std::chrono::steady_clock::now();
+    const double limit = *exit_after;
+    const auto stop = [start, limit] {
+      if (g_signal) return true;
+      return limit > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= limit;
+    };
+    g_signal = 0;
+    auto old_int = std::signal(SIGINT, OnSignal);
+    auto old_term = std::signal(SIGTERM, OnSignal);
+    try {
+      if (!replay->empty()) {
+        RunReplayConsole(web, *replay, settings, stop);
+      } else {
+        if (o->driver != "cautious" && o->driver != "learned") {
+          throw InputError({"--driver", 0, 0}, "expected cautious or learned, got '" + o->driver + "'");
+        }
+        const WorldModel world = LoadScene(*scene);
+        MakeDriver(*o);  // validates --driver / --qtable before serving
+        RunLiveConsole(web, *scene, world, *o, settings, stop);
+      }
+    } catch (...) {
+      std::signal(SIGINT, old_int);
+      std::signal(SIGTERM, old_term);
+      throw;
+    }
+    web.Stop();
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+    std::cout << "mbl console: stopped" << (g_signal ? " (signal)" : "") << std::endl;
+  });
+}
+
+}  // namespace mbl::app

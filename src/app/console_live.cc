@@ -1,0 +1,455 @@
+// The live console session: the navigation run on the calling thread, operator commands applied
+// between ticks (docs/console.md).
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
+
+#include "app/console_session.h"
+#include "app/record_run.h"
+#include "core/example_vocabulary.h"
+#include "learn/qtable.h"
+#include "record/frame.h"
+#include "sim/builtin_files.h"
+
+namespace mbl::app {
+
+void SessionMailbox::Post(console::ClientMessage message) {
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(message));
+  }
+  cv_.notify_all();
+}
+
+void SessionMailbox::Wake() { cv_.notify_all(); }
+
+std::deque<console::ClientMessage> SessionMailbox::Take(std::chrono::steady_clock::time_point deadline,
+                                                        const std::function<bool()>& stop) {
+  std::unique_lock lock(mutex_);
+  // Wake at least every 50 ms to look at `stop` (a signal handler cannot notify).
+  const auto limit = std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
+  cv_.wait_until(lock, limit, [&] { return !queue_.empty() || stop(); });
+  std::deque<console::ClientMessage> out;
+  out.swap(queue_);
+  return out;
+}
+
+void SessionMailbox::Keep(uint32_t channel, uint64_t time_ns, std::string payload) {
+  std::lock_guard lock(mutex_);
+  latest_[channel] = {time_ns, std::move(payload)};
+}
+
+bool SessionMailbox::Latest(uint32_t channel, uint64_t& time_ns, std::string& payload) const {
+  std::lock_guard lock(mutex_);
+  const auto it = latest_.find(channel);
+  if (it == latest_.end()) return false;
+  time_ns = it->second.first;
+  payload = it->second.second;
+  return true;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string Fixed(double v, int digits = 2) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+class LiveSession {
+ public:
+  LiveSession(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world, const RunOptions& options,
+              const ConsoleSettings& settings)
+      : server_(server),
+        scene_(scene),
+        world_(world),
+        options_(options),
+        settings_(settings),
+        table_(LoadNavigationTable(options.rules)),
+        config_(LoadNavigationConfig(options.config)),
+        monitors_(console::MonitorsJson(NavigationMonitors().schema())),
+        actions_(console::ActionsJson(DissertationActions())) {
+    config_.time_limit = options.time_limit;
+    channels_ = console::AddConsoleChannels(server_, false);
+    server_.OnClientMessage([this](const console::ClientMessage& m) { mailbox_.Post(m); });
+    server_.OnSubscribe([this](uint64_t client, uint32_t channel) {
+      uint64_t t = 0;
+      std::string payload;
+      if (mailbox_.Latest(channel, t, payload)) server_.PublishTo(client, channel, t, payload);
+    });
+    if (options_.driver == "learned") qtable_ = learn::LoadQTable(options_.qtable);
+    Restart();
+  }
+
+  void Run(const std::function<bool()>& stop) {
+    server_.Start();
+    if (settings_.started) settings_.started();
+    echo_.Add("live run: " + (world_.files.empty() ? std::string("built-in scene") : world_.files.front()) + ", seed " +
+              std::to_string(options_.seed) + ", rules " + RulesName());
+    PublishState();
+    const auto display_period = std::chrono::duration<double>(settings_.display_hz > 0 ? 1.0 / settings_.display_hz : 0.1);
+    while (!stop()) {
+      // The next tick is due when the wall clock catches up with simulated time (--speed).
+      Clock::time_point due = Clock::now();
+      const bool idle = frozen_ || finished_;
+      if (!idle && std::isfinite(options_.speed)) {
+        due = wall_ref_ + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>((data_.time - sim_ref_) / options_.speed));
+      }
+      if (idle || Clock::now() < due) {
+        for (const console::ClientMessage& m : mailbox_.Take(idle ? Clock::now() + std::chrono::milliseconds(50) : due, stop)) {
+          Handle(m);
+        }
+        if (state_dirty_) PublishState();
+        if (idle || Clock::now() < due) continue;
+      } else {
+        // Running flat out: still take the commands without waiting.
+        for (const console::ClientMessage& m : mailbox_.Take(Clock::now(), [] { return true; })) Handle(m);
+      }
+      Tick();
+      if (Clock::now() - last_display_ >= display_period) Display();
+    }
+    if (recorder_) recorder_->Close();
+  }
+
+ private:
+  std::string RulesName() const { return options_.rules.empty() ? "built-in tables/navigation.mbt" : options_.rules; }
+
+  void Restart() {
+    rng_ = std::make_unique<Rng>(options_.seed);
+    SimRobotOptions sim_options;
+    sim_options.seed = options_.seed;
+    robot_ = std::make_unique<SimRobot>(world_, sim_options);
+    nav_ = std::make_unique<NavigationModule>("find_goal", world_.robot, table_, config_, NavGoal{}, *rng_,
+                                              MakeDriver(options_));
+    data_ = robot_->Sense();
+    index_ = 0;
+    path_.clear();
+    next_path_time_ = 0;
+    finished_ = false;
+    camera_pending_ = false;
+    ResetPacing();
+  }
+
+  void ResetPacing() {
+    wall_ref_ = Clock::now();
+    sim_ref_ = data_.time;
+  }
+
+  void Tick() {
+    const bool execute = !paused_ && !manual_;
+    nav_->SetExecute(execute);
+    nav_->SetManualCommand(manual_ && manual_drive_ ? std::optional<Command>(Command{manual_v_, manual_omega_, {}})
+                                                    : std::nullopt);
+    const bool stepped = step_;
+    if (step_) nav_->ExecuteNextDecision();
+    step_ = false;
+    const Command command = nav_->Tick(data_);
+    robot_->Act(command);
+    CaptureFrame(index_++, *robot_, *nav_, data_, command, frame_);
+    if (recorder_) {
+      recorder_->Observe(*robot_, *nav_, data_, command);
+      ++recorded_frames_;
+      state_dirty_ = state_dirty_ || recorded_frames_ % 20 == 0;
+    }
+    if (data_.camera) {
+      camera_ = data_.camera->image;
+      const auto& vision = nav_->GetPerception().Camera();
+      edges_ = vision ? vision->Edges().clone() : cv::Mat();
+      camera_time_ = data_.time;
+      camera_pending_ = true;
+    }
+    if (data_.time >= next_path_time_) {
+      next_path_time_ = data_.time + 0.1;
+      const Pose2 p = robot_->TruePose();
+      path_ += std::to_string(p.x) + "," + std::to_string(p.y) + " ";
+    }
+    const Decision& d = nav_->LastDecision();
+    if ((execute || stepped) && d.chosen >= 0 && nav_->GetSelector().action(d.chosen) != "-") {
+      std::ostringstream line;
+      TraceDecision(*nav_, line);
+      std::string text = line.str();
+      if (!text.empty() && text.back() == '\n') text.pop_back();
+      echo_.Add(text);
+      state_dirty_ = true;
+    } else if (stepped) {
+      echo_.Add("step: no rule chosen at t=" + Fixed(data_.time));
+      state_dirty_ = true;
+    }
+    if (nav_->Status() != ModuleStatus::kRunning) {
+      finished_ = true;
+      echo_.Add(std::string("run ") + StatusName(nav_->Status()) +
+                (nav_->Reason() == FailReason::kNone ? "" : std::string(" (") + ReasonName(nav_->Reason()) + ")") +
+                " at t=" + Fixed(data_.time) + " s (reset to run again)");
+      state_dirty_ = true;
+      Display();
+    }
+    data_ = robot_->Sense();
+  }
+
+  void Display() {
+    last_display_ = Clock::now();
+    const uint64_t t = record::LogTime(frame_.time);
+    record::FrameToJson(frame_, text_);
+    Send(channels_.frame, t, console::WithWallTime(text_, console::WallTimeMs()));
+    record::MapToJson(frame_, text_);
+    Send(channels_.map, t, text_);
+    if (camera_pending_) {
+      camera_pending_ = false;
+      const uint64_t ct = record::LogTime(camera_time_);
+      if (server_.HasSubscribers(channels_.camera) && camera_.width > 0) {
+        record::RawImageToJson(camera_time_, "camera", camera_.width, camera_.height, "rgb8",
+                               std::string_view(reinterpret_cast<const char*>(camera_.rgb.data()), camera_.rgb.size()), text_);
+        Send(channels_.camera, ct, text_);
+      }
+      if (server_.HasSubscribers(channels_.edges) && !edges_.empty() && edges_.isContinuous()) {
+        record::RawImageToJson(camera_time_, "camera", edges_.cols, edges_.rows, "mono8",
+                               std::string_view(reinterpret_cast<const char*>(edges_.data), edges_.total()), text_);
+        Send(channels_.edges, ct, text_);
+      }
+    }
+    server_.BroadcastTime(t);
+    if (state_dirty_) PublishState();
+  }
+
+  void Send(uint32_t channel, uint64_t t, const std::string& payload) {
+    server_.Publish(channel, t, payload);
+    mailbox_.Keep(channel, t, payload);
+  }
+
+  nlohmann::json QTableJson() const;
+
+  void PublishState() {
+    state_dirty_ = false;
+    nlohmann::json s = {{"mode", "live"},
+                        {"manual", manual_},
+                        {"paused", paused_},
+                        {"frozen", frozen_},
+                        {"finished", finished_},
+                        {"recording", recorder_ != nullptr},
+                        {"recorded_frames", recorded_frames_},
+                        {"record_file", record_file_},
+                        {"unsaved", unsaved_},
+                        {"rules_file", options_.rules.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.mbt" : options_.rules},
+                        {"monitors", monitors_},
+                        {"rules", console::RulesJson(table_)},
+                        {"actions", actions_},
+                        {"echo", echo_.Json()},
+                        {"frame_count", index_},
+                        {"time", data_.time},
+                        {"speed", std::isfinite(options_.speed) ? nlohmann::json(options_.speed) : nlohmann::json("max")},
+                        {"status", StatusName(nav_->Status())},
+                        {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
+                        {"qtable", QTableJson()},
+                        {"wall_time_ms", console::WallTimeMs()}};
+    Send(channels_.console, record::LogTime(data_.time), s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  }
+
+  void Handle(const console::ClientMessage& m) {
+    if (m.topic != "/command") {
+      server_.SendStatus(m.client, 2, "messages on '" + m.topic + "' are not understood (publish commands on /command)");
+      return;
+    }
+    state_dirty_ = true;
+    std::string what;
+    try {
+      const console::CommandArgs a = console::CommandArgs::Parse(m.payload);
+      what = a.Name();
+      echo_.Add("> " + m.payload.substr(0, 200));
+      echo_.Add(Execute(a));
+    } catch (const std::exception& e) {
+      const std::string text = "error: " + std::string(what.empty() ? "" : what + ": ") + e.what();
+      echo_.Add(text);
+      server_.SendStatus(m.client, 2, text);
+    }
+  }
+
+  int RuleIndex(const console::CommandArgs& a) const {
+    const int64_t i = a.Int("index");
+    if (i < 0 || i >= table_.size()) {
+      throw std::invalid_argument("no rule " + std::to_string(i) + " (the table has " + std::to_string(table_.size()) + ")");
+    }
+    return static_cast<int>(i);
+  }
+
+  void TableChanged() {
+    nav_->SetTable(table_);
+    unsaved_ = true;
+  }
+
+  std::string Execute(const console::CommandArgs& a) {
+    const std::string& cmd = a.Name();
+    if (cmd == "manual") {
+      manual_ = a.Bool("on");
+      manual_v_ = manual_omega_ = 0;
+      manual_drive_ = manual_;
+      return manual_ ? "manual mode: rules are shown, not executed; drive or perform actions" : "manual mode off: rules drive";
+    }
+    if (cmd == "drive") {
+      if (!manual_) throw std::invalid_argument("drive needs manual mode (manual on first)");
+      const double v = a.Number("v"), omega = a.Number("omega");
+      const RobotSpec& spec = robot_->Spec();
+      manual_v_ = std::clamp(v, -spec.max_speed, spec.max_speed);
+      manual_omega_ = std::clamp(omega, -spec.max_turn, spec.max_turn);
+      manual_drive_ = true;
+      std::string out = "drive v=" + Fixed(manual_v_) + " m/s omega=" + Fixed(manual_omega_) + " rad/s";
+      if (manual_v_ != v || manual_omega_ != omega) out += " (clamped to the robot's limits)";
+      return out;
+    }
+    if (cmd == "action") {
+      if (!manual_) throw std::invalid_argument("actions are performed in manual mode (manual on first)");
+      const std::string name = a.String("name");
+      if (!DissertationActions().Find(name)) throw std::invalid_argument("unknown action '" + name + "' (mbl actions lists them)");
+      const bool effect = nav_->PerformAction(name);
+      manual_drive_ = false;  // the driver pursues the interim goal the action set
+      manual_v_ = manual_omega_ = 0;
+      return "action " + name + (effect ? ": done" : ": no effect in this situation");
+    }
+    if (cmd == "pause") {
+      paused_ = a.Bool("on");
+      return paused_ ? "paused: rules are evaluated and shown, not executed (step sends one)" : "resumed";
+    }
+    if (cmd == "step") {
+      if (!paused_) throw std::invalid_argument("step works while paused (pause on first)");
+      step_ = true;
+      if (frozen_) throw std::invalid_argument("frozen: freeze off first");
+      return "step: the next decision is executed";
+    }
+    if (cmd == "freeze") {
+      frozen_ = a.Bool("on");
+      ResetPacing();
+      return frozen_ ? "frozen: the simulation is stopped" : "unfrozen";
+    }
+    if (cmd == "reset") {
+      std::string out = "reset: the run restarts from its first frame (seed " + std::to_string(options_.seed) + ")";
+      if (recorder_) out += "; " + StopRecording();
+      Restart();
+      Display();
+      return out;
+    }
+    if (cmd == "record") {
+      if (!a.Bool("on")) {
+        if (!recorder_) throw std::invalid_argument("not recording");
+        return StopRecording();
+      }
+      if (recorder_) throw std::invalid_argument("already recording to " + record_file_);
+      const std::string file = a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap");
+      RunOptions o = options_;
+      if (unsaved_) {  // the recording attaches the table as it is now
+        o.rules = (std::filesystem::temp_directory_path() / ("mbl-console-" + std::to_string(getpid()) + "-rules.mbt")).string();
+        table_.SaveTo(o.rules);
+      }
+      recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
+      record_file_ = file;
+      recorded_frames_ = 0;
+      return "recording every tick to " + file;
+    }
+    if (cmd == "write_path") {
+      const std::string file = a.String("file");
+      WritePathSvg(world_, path_, file);
+      return "wrote the path driven so far to " + file;
+    }
+    if (cmd == "rule_add") {
+      const Rule rule = RuleTable::ParseCommand(a.String("text"), a.Support(), table_.vocabulary());
+      const int index = table_.Add(rule);
+      TableChanged();
+      return "added rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
+    }
+    if (cmd == "rule_set") {
+      const int index = RuleIndex(a);
+      const int64_t level = a.Int("level");
+      const std::string weight = a.Has("weight") && a.String("weight").size() ? a.String("weight") : FormatWeight(table_.rule(index).weight);
+      const Rule parsed = RuleTable::ParseCommand(table_.rule(index).action + " " + std::to_string(level) + " " + weight, {},
+                                                  table_.vocabulary());
+      table_.SetLevelAndWeight(index, parsed.level, parsed.weight);
+      TableChanged();
+      return "rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
+    }
+    if (cmd == "rule_move") {
+      const int index = RuleIndex(a);
+      const int64_t delta = a.Int("delta");
+      if (delta != -1 && delta != 1) throw std::invalid_argument("delta must be -1 (up) or +1 (down)");
+      const int to = table_.Move(index, static_cast<int>(delta));
+      TableChanged();
+      return "rule #" + std::to_string(index) + " is now #" + std::to_string(to);
+    }
+    if (cmd == "save") {
+      std::string file = a.StringOr("file", options_.rules);
+      if (file.empty()) {
+        throw std::invalid_argument("the built-in table cannot be overwritten: give a file ({\"cmd\":\"save\",\"file\":\"my.mbt\"})");
+      }
+      table_.SaveTo(file);
+      options_.rules = file;
+      unsaved_ = false;
+      return "saved " + std::to_string(table_.size()) + " rules to " + file;
+    }
+    if (cmd == "seek" || cmd == "timeline") throw std::invalid_argument("only in replay mode (mbl console --replay FILE.mcap)");
+    throw std::invalid_argument("unknown command '" + cmd +
+                                "' (manual, drive, action, pause, step, freeze, reset, record, write_path, rule_add, "
+                                "rule_set, rule_move, save)");
+  }
+
+  std::string StopRecording() {
+    recorder_->Close();
+    recorder_.reset();
+    return "recorded " + std::to_string(recorded_frames_) + " frames to " + record_file_;
+  }
+
+  console::FoxgloveServer& server_;
+  SceneArgs scene_;
+  const WorldModel& world_;
+  RunOptions options_;
+  ConsoleSettings settings_;
+  RuleTable table_;
+  NavConfig config_;
+  nlohmann::json monitors_, actions_;
+  std::optional<learn::QTable> qtable_;
+  console::Channels channels_;
+  SessionMailbox mailbox_;
+  console::EchoBox echo_;
+
+  std::unique_ptr<Rng> rng_;
+  std::unique_ptr<SimRobot> robot_;
+  std::unique_ptr<NavigationModule> nav_;
+  SensorData data_;
+  record::Frame frame_;
+  uint64_t index_ = 0;
+  std::string text_;
+  Image camera_;
+  cv::Mat edges_;
+  double camera_time_ = 0;
+  bool camera_pending_ = false;
+  std::string path_;
+  double next_path_time_ = 0;
+
+  bool manual_ = false, manual_drive_ = false, paused_ = false, frozen_ = false, finished_ = false, step_ = false;
+  double manual_v_ = 0, manual_omega_ = 0;
+  bool unsaved_ = false, state_dirty_ = true;
+  std::unique_ptr<RunRecorder> recorder_;
+  std::string record_file_;
+  uint64_t recorded_frames_ = 0;
+  int recordings_ = 0;
+
+  Clock::time_point wall_ref_, last_display_;
+  double sim_ref_ = 0;
+};
+
+nlohmann::json LiveSession::QTableJson() const {
+  if (!qtable_) return nullptr;
+  return nullptr;  // filled in below (Q window)
+}
+
+}  // namespace
+
+void RunLiveConsole(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world,
+                    const RunOptions& options, const ConsoleSettings& settings, const std::function<bool()>& stop) {
+  LiveSession session(server, scene, world, options, settings);
+  session.Run(stop);
+}
+
+}  // namespace mbl::app

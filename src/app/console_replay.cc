@@ -1,0 +1,231 @@
+// The replay console session: a recording's frames served by seek, and its timeline
+// (docs/console.md).
+#include <cmath>
+#include <sstream>
+
+#include "app/console_session.h"
+#include "app/record_run.h"
+#include "core/example_vocabulary.h"
+#include "record/frame.h"
+#include "record/mcap.h"
+#include "record/recorder.h"
+
+namespace mbl::app {
+
+namespace {
+
+/// One channel's messages by position, through the chunk message indexes.
+struct MessageRefs {
+  struct Ref {
+    uint64_t log_time = 0;
+    size_t chunk = 0;
+    uint64_t offset = 0;
+  };
+  std::vector<Ref> refs;
+
+  void Load(const mcap::McapReader& r, std::string_view topic) {
+    const mcap::Channel* channel = r.FindChannel(topic);
+    if (!channel) return;
+    for (size_t c = 0; c < r.Chunks().size(); ++c) {
+      for (const mcap::IndexEntry& e : r.MessageIndex(c, channel->id)) refs.push_back({e.log_time, c, e.offset});
+    }
+  }
+  /// The last message at or before `log_time`, or nullptr.
+  const Ref* AtOrBefore(uint64_t log_time) const {
+    auto it = std::upper_bound(refs.begin(), refs.end(), log_time, [](uint64_t t, const Ref& ref) { return t < ref.log_time; });
+    if (it == refs.begin()) return nullptr;
+    return &*(it - 1);
+  }
+};
+
+class ReplaySession {
+ public:
+  ReplaySession(console::FoxgloveServer& server, const std::string& path, const ConsoleSettings& settings)
+      : server_(server), settings_(settings), path_(path), reader_(mcap::McapReader::Open(path)) {
+    frames_.Load(reader_, record::kFrameTopic);
+    maps_.Load(reader_, record::kMapTopic);
+    cameras_.Load(reader_, record::kCameraTopic);
+    edges_.Load(reader_, record::kEdgesTopic);
+    if (!reader_.FindChannel(record::kFrameTopic)) throw InputError({path, 0, 0}, "not an MBL recording (no /frame channel)");
+    if (frames_.refs.empty()) {
+      throw InputError({path, 0, 0}, "the recording has no indexed frames (a recording cut off before its first chunk?)");
+    }
+    const Vocabulary vocab = NavigationVocabulary();
+    if (const auto a = reader_.FindAttachment(kRulesJsonAttachment)) {
+      rules_ = console::RulesJsonFromRecording(nlohmann::json::parse(a->data, nullptr, false), vocab);
+    } else {
+      rules_ = nlohmann::json::array();
+    }
+    if (const auto a = reader_.FindAttachment(kMonitorsJsonAttachment)) {
+      monitors_ = nlohmann::json::parse(a->data, nullptr, false);
+      if (monitors_.is_discarded()) monitors_ = nlohmann::json::array();
+    } else {
+      monitors_ = console::MonitorsJson(NavigationMonitors().schema());
+    }
+    actions_ = console::ActionsJson(DissertationActions());
+    if (const auto m = reader_.FindMetadata(record::kRunMetadata)) {
+      for (const auto& [k, v] : m->metadata) metadata_[k] = v;
+    }
+    channels_ = console::AddConsoleChannels(server_, true);
+    server_.OnClientMessage([this](const console::ClientMessage& m) { mailbox_.Post(m); });
+    server_.OnSubscribe([this](uint64_t client, uint32_t channel) {
+      uint64_t t = 0;
+      std::string payload;
+      if (channel == channels_.timeline) {
+        std::lock_guard lock(timeline_mutex_);
+        for (const std::string& piece : timeline_) server_.PublishTo(client, channel, 0, piece);
+        return;
+      }
+      if (mailbox_.Latest(channel, t, payload)) server_.PublishTo(client, channel, t, payload);
+    });
+  }
+
+  void Run(const std::function<bool()>& stop) {
+    BuildTimeline();
+    server_.Start();
+    if (settings_.started) settings_.started();
+    echo_.Add("replay of " + path_ + ": " + std::to_string(frames_.refs.size()) + " frames");
+    Seek(0);
+    PublishState();
+    while (!stop()) {
+      for (const console::ClientMessage& m : mailbox_.Take(Clock::now() + std::chrono::milliseconds(50), stop)) Handle(m);
+      if (dirty_) PublishState();
+    }
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  std::string Read(const MessageRefs::Ref& ref) const {
+    return std::string(reader_.MessageAt(ref.chunk, ref.offset).data);
+  }
+
+  void Send(uint32_t channel, uint64_t t, std::string payload) {
+    server_.Publish(channel, t, payload);
+    mailbox_.Keep(channel, t, std::move(payload));
+  }
+
+  std::string Seek(int64_t frame) {
+    const int64_t n = static_cast<int64_t>(frames_.refs.size());
+    if (frame < 0 || frame >= n) {
+      throw std::invalid_argument("no frame " + std::to_string(frame) + " (the recording has " + std::to_string(n) + ")");
+    }
+    current_ = frame;
+    const MessageRefs::Ref& ref = frames_.refs[static_cast<size_t>(frame)];
+    const std::string text = Read(ref);
+    Send(channels_.frame, ref.log_time, console::WithWallTime(text, console::WallTimeMs()));
+    if (const auto* m = maps_.AtOrBefore(ref.log_time)) Send(channels_.map, m->log_time, Read(*m));
+    if (const auto* c = cameras_.AtOrBefore(ref.log_time)) Send(channels_.camera, c->log_time, Read(*c));
+    if (const auto* e = edges_.AtOrBefore(ref.log_time)) Send(channels_.edges, e->log_time, Read(*e));
+    server_.BroadcastTime(ref.log_time);
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    std::ostringstream line;
+    line << "frame " << frame << " at t=" << static_cast<double>(ref.log_time) / 1e9 << " s";
+    if (!j.is_discarded() && j.contains("decision")) {
+      const int chosen = j["decision"].value("chosen", -1);
+      line << ": " << (chosen >= 0 ? "rule #" + std::to_string(chosen) + " " + j["decision"].value("action", std::string("-"))
+                                   : std::string("no rule chosen"));
+    }
+    dirty_ = true;
+    return line.str();
+  }
+
+  void BuildTimeline() {
+    // Per frame: time, the status letters, the chosen rule and [rule, weight, probability].
+    constexpr size_t kPiece = 2000;
+    nlohmann::json piece;
+    std::vector<std::string> pieces;
+    const size_t n = frames_.refs.size();
+    for (size_t i = 0; i < n; ++i) {
+      if (i % kPiece == 0) {
+        if (i) pieces.push_back(piece.dump());
+        piece = {{"frames", n}, {"offset", i}, {"t", nlohmann::json::array()}, {"status", nlohmann::json::array()},
+                 {"chosen", nlohmann::json::array()}, {"weights", nlohmann::json::array()}};
+      }
+      const nlohmann::json f = nlohmann::json::parse(Read(frames_.refs[i]), nullptr, false);
+      const bool ok = !f.is_discarded() && f.contains("decision") && f["decision"].is_object();
+      piece["t"].push_back(ok ? f.value("t", 0.0) : static_cast<double>(frames_.refs[i].log_time) / 1e9);
+      piece["status"].push_back(ok ? f["decision"].value("status", std::string()) : std::string());
+      piece["chosen"].push_back(ok ? f["decision"].value("chosen", -1) : -1);
+      piece["weights"].push_back(ok && f["decision"].contains("weights") ? f["decision"]["weights"] : nlohmann::json::array());
+    }
+    if (n) pieces.push_back(piece.dump());
+    std::lock_guard lock(timeline_mutex_);
+    timeline_ = std::move(pieces);
+  }
+
+  void PublishState() {
+    dirty_ = false;
+    nlohmann::json s = {{"mode", "replay"},
+                        {"manual", false},
+                        {"paused", false},
+                        {"frozen", false},
+                        {"recording", false},
+                        {"recorded_frames", 0},
+                        {"unsaved", false},
+                        {"rules_file", metadata_.value("rules", std::string(kRulesAttachment))},
+                        {"recording_file", path_},
+                        {"run", metadata_},
+                        {"monitors", monitors_},
+                        {"rules", rules_},
+                        {"actions", actions_},
+                        {"echo", echo_.Json()},
+                        {"frame_count", frames_.refs.size()},
+                        {"frame", current_},
+                        {"qtable", nullptr},
+                        {"wall_time_ms", console::WallTimeMs()}};
+    Send(channels_.console, frames_.refs[static_cast<size_t>(current_)].log_time,
+         s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  }
+
+  void Handle(const console::ClientMessage& m) {
+    if (m.topic != "/command") {
+      server_.SendStatus(m.client, 2, "messages on '" + m.topic + "' are not understood (publish commands on /command)");
+      return;
+    }
+    dirty_ = true;
+    std::string what;
+    try {
+      const console::CommandArgs a = console::CommandArgs::Parse(m.payload);
+      what = a.Name();
+      if (a.Name() == "seek") {
+        echo_.Add(Seek(a.Int("frame")));
+      } else if (a.Name() == "timeline") {
+        std::lock_guard lock(timeline_mutex_);
+        for (const std::string& piece : timeline_) server_.PublishTo(m.client, channels_.timeline, 0, piece);
+        echo_.Add("timeline: " + std::to_string(frames_.refs.size()) + " frames");
+      } else {
+        throw std::invalid_argument("'" + a.Name() + "' is not available in replay mode (seek, timeline are)");
+      }
+    } catch (const std::exception& e) {
+      const std::string text = "error: " + std::string(what.empty() ? "" : what + ": ") + e.what();
+      echo_.Add(text);
+      server_.SendStatus(m.client, 2, text);
+    }
+  }
+
+  console::FoxgloveServer& server_;
+  ConsoleSettings settings_;
+  std::string path_;
+  mcap::McapReader reader_;
+  MessageRefs frames_, maps_, cameras_, edges_;
+  nlohmann::json rules_, monitors_, actions_;
+  nlohmann::json metadata_ = nlohmann::json::object();
+  console::Channels channels_;
+  SessionMailbox mailbox_;
+  console::EchoBox echo_;
+  std::mutex timeline_mutex_;
+  std::vector<std::string> timeline_;
+  int64_t current_ = 0;
+  bool dirty_ = true;
+};
+
+}  // namespace
+
+void RunReplayConsole(console::FoxgloveServer& server, const std::string& recording, const ConsoleSettings& settings,
+                      const std::function<bool()>& stop) {
+  ReplaySession session(server, recording, settings);
+  session.Run(stop);
+}
+
+}  // namespace mbl::app

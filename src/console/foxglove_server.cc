@@ -1,0 +1,367 @@
+#include "console/foxglove_server.h"
+
+#include <civetweb.h>
+
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "core/error.h"
+
+namespace mbl::console {
+
+namespace {
+
+constexpr int kText = MG_WEBSOCKET_OPCODE_TEXT;
+constexpr int kBinary = MG_WEBSOCKET_OPCODE_BINARY;
+
+const char* kSubprotocols[] = {"foxglove.websocket.v1", "foxglove.sdk.v1"};
+
+void PutU32(std::string& out, uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+void PutU64(std::string& out, uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+uint32_t GetU32(std::string_view b, size_t at) {
+  uint32_t v = 0;
+  for (size_t i = 0; i < 4; ++i) v |= static_cast<uint32_t>(static_cast<uint8_t>(b[at + i])) << (8 * i);
+  return v;
+}
+
+std::string MessageData(uint32_t subscription, uint64_t time_ns, std::string_view payload) {
+  std::string out;
+  out.reserve(13 + payload.size());
+  out.push_back(0x01);
+  PutU32(out, subscription);
+  PutU64(out, time_ns);
+  out.append(payload);
+  return out;
+}
+
+const char* kBuildPage =
+    "<!DOCTYPE html><html><head><meta charset='utf-8'><title>MBL console</title></head><body>"
+    "<h1>MBL console</h1><p>The console server is running, but the web page is not built.</p>"
+    "<p>Build it with <code>cd web &amp;&amp; npm ci &amp;&amp; npm run build</code> (or pass "
+    "<code>--web-dir DIR</code>), then reload. Foxglove or Lichtblick can connect to this port's "
+    "WebSocket now (Foxglove WebSocket protocol v1).</p></body></html>";
+
+}  // namespace
+
+struct FoxgloveServer::Client {
+  uint64_t id = 0;
+  mg_connection* conn = nullptr;
+  std::map<uint32_t, uint32_t> subscriptions;  // subscription id -> channel id
+  std::map<uint32_t, std::pair<std::string, std::string>> client_channels;  // id -> topic, encoding
+  std::deque<Outgoing> queue;
+  bool closed = false;
+  bool broken = false;  // a write failed: nothing more is written
+  uint64_t dropped = 0;
+};
+
+FoxgloveServer::FoxgloveServer(ServerOptions options) : options_(std::move(options)) {
+  std::random_device rd;
+  session_id_ = std::to_string(rd()) + std::to_string(rd());
+}
+
+FoxgloveServer::~FoxgloveServer() { Stop(); }
+
+uint32_t FoxgloveServer::AddChannel(ChannelInfo channel) {
+  channels_.push_back(std::move(channel));
+  return static_cast<uint32_t>(channels_.size());
+}
+
+void FoxgloveServer::Start() {
+  static const unsigned init = mg_init_library(0);
+  (void)init;
+  const std::string address = options_.bind.find(':') != std::string::npos
+                                  ? "[" + options_.bind + "]:" + std::to_string(options_.port)
+                                  : options_.bind + ":" + std::to_string(options_.port);
+  const bool have_web = !options_.web_dir.empty() && std::filesystem::is_regular_file(options_.web_dir + "/index.html");
+  const std::string threads = std::to_string(options_.threads);
+  std::vector<const char*> opts = {"listening_ports", address.c_str(), "num_threads", threads.c_str(),
+                                   "enable_websocket_ping_pong", "yes", "websocket_timeout_ms", "30000"};
+  if (have_web) {
+    opts.push_back("document_root");
+    opts.push_back(options_.web_dir.c_str());
+  }
+  opts.push_back(nullptr);
+  mg_callbacks callbacks{};
+  callbacks.log_message = [](const mg_connection*, const char*) { return 1; };  // quiet
+  context_ = mg_start(&callbacks, this, opts.data());
+  if (!context_) throw InputError({"--bind/--port", 0, 0}, "cannot listen on " + address + " (port in use?)");
+  mg_server_port ports[4]{};
+  const int n = mg_get_server_ports(context_, 4, ports);
+  port_ = n > 0 ? ports[0].port : options_.port;
+  if (!have_web) mg_set_request_handler(context_, "/", &FoxgloveServer::Page, this);
+  static mg_websocket_subprotocols subprotocols{2, kSubprotocols};
+  mg_set_websocket_handler_with_subprotocols(context_, "/", &subprotocols, &FoxgloveServer::Connect,
+                                             &FoxgloveServer::Ready, &FoxgloveServer::Data, &FoxgloveServer::Close, this);
+  writer_ = std::thread([this] { WriterLoop(); });
+}
+
+void FoxgloveServer::Stop() {
+  {
+    std::lock_guard lock(mutex_);
+    if (stop_) return;
+    stop_ = true;
+  }
+  wake_.notify_all();
+  written_.notify_all();
+  if (writer_.joinable()) writer_.join();
+  if (context_) mg_stop(context_);  // closes connections (their close handlers run)
+  context_ = nullptr;
+}
+
+int FoxgloveServer::Page(mg_connection* conn, void*) {
+  const mg_request_info* info = mg_get_request_info(conn);
+  const std::string uri = info && info->local_uri ? info->local_uri : "/";
+  if (uri != "/" && uri != "/index.html") {
+    mg_send_http_error(conn, 404, "%s", "Not found (the web page is not built: cd web && npm ci && npm run build)");
+    return 404;
+  }
+  const size_t length = std::strlen(kBuildPage);
+  mg_printf(conn,
+            "HTTP/1.1 200 OK\r\nContent-Type: text/html; charset=utf-8\r\nContent-Length: %zu\r\n"
+            "Cache-Control: no-store\r\nConnection: close\r\n\r\n",
+            length);
+  mg_write(conn, kBuildPage, length);
+  return 200;
+}
+
+int FoxgloveServer::Connect(const mg_connection*, void* self) {
+  auto* s = static_cast<FoxgloveServer*>(self);
+  std::lock_guard lock(s->mutex_);
+  return s->stop_ ? 1 : 0;  // 0 accepts
+}
+
+void FoxgloveServer::Ready(mg_connection* conn, void* self) {
+  auto* s = static_cast<FoxgloveServer*>(self);
+  auto client = std::make_shared<Client>();
+  client->conn = conn;
+  nlohmann::json info = {{"op", "serverInfo"},
+                         {"name", s->options_.name},
+                         {"capabilities", {"clientPublish", "time"}},
+                         {"supportedEncodings", {"json"}},
+                         {"metadata", nlohmann::json::parse(s->options_.metadata_json, nullptr, false)},
+                         {"sessionId", s->session_id_}};
+  if (info["metadata"].is_discarded() || !info["metadata"].is_object()) info["metadata"] = nlohmann::json::object();
+  nlohmann::json channels = nlohmann::json::array();
+  for (size_t i = 0; i < s->channels_.size(); ++i) {
+    const ChannelInfo& c = s->channels_[i];
+    channels.push_back({{"id", i + 1},
+                        {"topic", c.topic},
+                        {"encoding", c.encoding},
+                        {"schemaName", c.schema_name},
+                        {"schema", c.schema},
+                        {"schemaEncoding", "jsonschema"}});
+  }
+  const nlohmann::json advertise = {{"op", "advertise"}, {"channels", channels}};
+  std::lock_guard lock(s->mutex_);
+  client->id = s->next_client_++;
+  mg_set_user_connection_data(conn, client.get());
+  s->clients_[client->id] = client;
+  s->Enqueue(*client, {kText, info.dump()}, false);
+  s->Enqueue(*client, {kText, advertise.dump()}, false);
+}
+
+int FoxgloveServer::Data(mg_connection* conn, int bits, char* data, size_t size, void* self) {
+  auto* s = static_cast<FoxgloveServer*>(self);
+  auto* client = static_cast<Client*>(mg_get_user_connection_data(conn));
+  const int opcode = bits & 0x0f;
+  if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
+  if (!client || (opcode != kText && opcode != kBinary)) return 1;  // ping, pong, continuation
+  const std::string_view bytes(data, size);
+  if (opcode == kText) {
+    s->HandleText(*client, bytes);
+  } else {
+    s->HandleBinary(*client, bytes);
+  }
+  return 1;
+}
+
+void FoxgloveServer::Close(const mg_connection* conn, void* self) {
+  auto* s = static_cast<FoxgloveServer*>(self);
+  auto* client = static_cast<Client*>(mg_get_user_connection_data(conn));
+  if (!client) return;
+  std::unique_lock lock(s->mutex_);
+  client->closed = true;
+  const uint64_t id = client->id;
+  // The connection is freed after this returns: wait until the writer is not writing to it.
+  s->written_.wait(lock, [&] { return s->writing_ != id; });
+  s->clients_.erase(id);
+}
+
+void FoxgloveServer::HandleText(Client& client, std::string_view text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  std::unique_lock lock(mutex_);
+  if (j.is_discarded() || !j.is_object()) return Status(client, 2, "malformed message: not a JSON object");
+  if (!j.contains("op") || !j["op"].is_string()) return Status(client, 2, "malformed message: no \"op\"");
+  const std::string op = j["op"];
+  try {
+    if (op == "subscribe") {
+      std::vector<uint32_t> subscribed;
+      for (const auto& sub : j.at("subscriptions")) {
+        const uint32_t id = sub.at("id").get<uint32_t>();
+        const uint32_t channel = sub.at("channelId").get<uint32_t>();
+        if (channel < 1 || channel > channels_.size()) {
+          Status(client, 2, "subscribe: no channel " + std::to_string(channel));
+          continue;
+        }
+        if (client.subscriptions.count(id)) {
+          Status(client, 2, "subscribe: subscription id " + std::to_string(id) + " is in use");
+          continue;
+        }
+        client.subscriptions[id] = channel;
+        subscribed.push_back(channel);
+      }
+      const uint64_t id = client.id;
+      const auto handler = on_subscribe_;
+      lock.unlock();
+      if (handler) {
+        for (uint32_t channel : subscribed) handler(id, channel);
+      }
+    } else if (op == "unsubscribe") {
+      for (const auto& id : j.at("subscriptionIds")) client.subscriptions.erase(id.get<uint32_t>());
+    } else if (op == "advertise") {
+      for (const auto& c : j.at("channels")) {
+        client.client_channels[c.at("id").get<uint32_t>()] = {c.at("topic").get<std::string>(),
+                                                               c.value("encoding", std::string("json"))};
+      }
+    } else if (op == "unadvertise") {
+      for (const auto& id : j.at("channelIds")) client.client_channels.erase(id.get<uint32_t>());
+    } else {
+      Status(client, 2, "unsupported op '" + op + "'");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    if (!lock.owns_lock()) lock.lock();
+    Status(client, 2, "malformed " + op + " message: " + e.what());
+  }
+}
+
+void FoxgloveServer::HandleBinary(Client& client, std::string_view bytes) {
+  std::unique_lock lock(mutex_);
+  if (bytes.empty()) return Status(client, 2, "malformed binary message: empty");
+  if (static_cast<uint8_t>(bytes[0]) != 0x01) {
+    return Status(client, 2, "unsupported binary opcode " + std::to_string(static_cast<uint8_t>(bytes[0])));
+  }
+  if (bytes.size() < 5) return Status(client, 2, "malformed client message: shorter than its 5-byte header");
+  const uint32_t channel = GetU32(bytes, 1);
+  const auto it = client.client_channels.find(channel);
+  if (it == client.client_channels.end()) {
+    return Status(client, 2, "client message on channel " + std::to_string(channel) + ", which was not advertised");
+  }
+  ClientMessage message{client.id, it->second.first, it->second.second, std::string(bytes.substr(5))};
+  const auto handler = on_message_;
+  lock.unlock();
+  if (handler) handler(message);
+}
+
+void FoxgloveServer::Status(Client& client, int level, const std::string& message) {
+  const nlohmann::json j = {{"op", "status"}, {"level", level}, {"message", message}};
+  Enqueue(client, {kText, j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)}, false);
+}
+
+void FoxgloveServer::SendStatus(uint64_t client, int level, const std::string& message) {
+  std::lock_guard lock(mutex_);
+  const auto it = clients_.find(client);
+  if (it != clients_.end()) Status(*it->second, level, message);
+}
+
+void FoxgloveServer::Enqueue(Client& client, Outgoing message, bool droppable) {
+  if (client.closed || client.broken || stop_) return;
+  if (droppable && client.queue.size() >= options_.queue) {
+    ++client.dropped;
+    return;
+  }
+  if (client.queue.size() >= 16 * options_.queue) {  // a client that reads nothing at all
+    client.broken = true;
+    client.queue.clear();
+    return;
+  }
+  client.queue.push_back(std::move(message));
+  wake_.notify_one();
+}
+
+bool FoxgloveServer::HasSubscribers(uint32_t channel) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, client] : clients_) {
+    for (const auto& [sub, ch] : client->subscriptions) {
+      if (ch == channel) return true;
+    }
+  }
+  return false;
+}
+
+size_t FoxgloveServer::ClientCount() const {
+  std::lock_guard lock(mutex_);
+  return clients_.size();
+}
+
+void FoxgloveServer::Publish(uint32_t channel, uint64_t time_ns, std::string_view payload) {
+  if (channel < 1 || channel > channels_.size()) return;
+  const bool droppable = channels_[channel - 1].droppable;
+  std::lock_guard lock(mutex_);
+  for (auto& [id, client] : clients_) {
+    for (const auto& [sub, ch] : client->subscriptions) {
+      if (ch == channel) Enqueue(*client, {kBinary, MessageData(sub, time_ns, payload)}, droppable);
+    }
+  }
+}
+
+void FoxgloveServer::PublishTo(uint64_t client_id, uint32_t channel, uint64_t time_ns, std::string_view payload) {
+  if (channel < 1 || channel > channels_.size()) return;
+  std::lock_guard lock(mutex_);
+  const auto it = clients_.find(client_id);
+  if (it == clients_.end()) return;
+  for (const auto& [sub, ch] : it->second->subscriptions) {
+    if (ch == channel) Enqueue(*it->second, {kBinary, MessageData(sub, time_ns, payload)}, false);
+  }
+}
+
+void FoxgloveServer::BroadcastTime(uint64_t time_ns) {
+  std::string message;
+  message.push_back(0x02);
+  PutU64(message, time_ns);
+  std::lock_guard lock(mutex_);
+  for (auto& [id, client] : clients_) Enqueue(*client, {kBinary, message}, true);
+}
+
+void FoxgloveServer::WriterLoop() {
+  std::unique_lock lock(mutex_);
+  uint64_t last = 0;  // round robin over clients
+  while (true) {
+    std::shared_ptr<Client> next;
+    for (int pass = 0; pass < 2 && !next; ++pass) {
+      for (auto& [id, client] : clients_) {
+        if ((pass == 0 && id <= last) || client->queue.empty() || client->closed || client->broken) continue;
+        next = client;
+        break;
+      }
+      last = 0;
+    }
+    if (stop_) break;
+    if (!next) {
+      wake_.wait(lock);
+      continue;
+    }
+    last = next->id;
+    Outgoing message = std::move(next->queue.front());
+    next->queue.pop_front();
+    writing_ = next->id;
+    lock.unlock();
+    const int n = mg_websocket_write(next->conn, message.opcode, message.data.data(), message.data.size());
+    lock.lock();
+    writing_ = 0;
+    if (n <= 0) {
+      next->broken = true;
+      next->queue.clear();
+    }
+    written_.notify_all();
+  }
+}
+
+}  // namespace mbl::console

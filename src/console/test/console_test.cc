@@ -1,0 +1,418 @@
+// `mbl console` end to end: the binary runs (live or replay) on a free loopback port and a
+// civetweb WebSocket client speaks the Foxglove protocol v1 to it (docs/console.md).
+#include <civetweb.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "app/test/run_mbl.h"
+#include "record/mcap.h"
+#include "record/recorder.h"
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::string Temp(const std::string& name) { return mbl::test::TempPath(name); }
+const std::string kScene = std::string(MBL_SHARED_DIR) + "/worlds/eyesim/rect4.maz";
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// `mbl console ARGS --port 0` as a child process; the port is read from the URL it prints.
+class Console {
+ public:
+  explicit Console(const std::string& args) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(fds[1], STDOUT_FILENO);
+      close(fds[0]);
+      close(fds[1]);
+      const std::string command = "exec " + mbl::test::MblPath() + " console " + args + " --port 0 --exit-after 120";
+      execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[1]);
+    out_ = fdopen(fds[0], "r");
+    char line[512];
+    while (out_ && fgets(line, sizeof line, out_)) {
+      const std::string text = line;
+      const size_t at = text.find("http://127.0.0.1:");
+      if (at == std::string::npos) continue;
+      port_ = std::stoi(text.substr(at + 17));
+      break;
+    }
+  }
+  ~Console() { Stop(); }
+  int Port() const { return port_; }
+  /// SIGTERM; returns the exit code (-1 when it did not exit by itself).
+  int Stop() {
+    if (pid_ <= 0) return code_;
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = 0;
+    if (out_) fclose(out_);
+    out_ = nullptr;
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return code_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* out_ = nullptr;
+  int port_ = 0;
+  int code_ = -1;
+};
+
+struct Received {
+  int opcode = 0;
+  std::string data;
+};
+
+/// A Foxglove WebSocket client on civetweb's client API.
+class Client {
+ public:
+  explicit Client(int port) {
+    mg_init_library(0);
+    char error[256] = "";
+    // civetweb 1.15's client has no subprotocol argument; its extensions header line carries one.
+    conn_ = mg_connect_websocket_client_extensions("127.0.0.1", port, 0, error, sizeof error, "/", nullptr,
+                                                   "x-none\r\nSec-WebSocket-Protocol: foxglove.websocket.v1", &Client::OnData,
+                                                   &Client::OnClose, this);
+    error_ = error;
+  }
+  ~Client() {
+    if (conn_) mg_close_connection(conn_);
+  }
+  bool Connected() const { return conn_ != nullptr; }
+  const std::string& Error() const { return error_; }
+
+  void SendText(const std::string& text) { mg_websocket_client_write(conn_, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size()); }
+  void SendBinary(const std::string& bytes) {
+    mg_websocket_client_write(conn_, MG_WEBSOCKET_OPCODE_BINARY, bytes.data(), bytes.size());
+  }
+  /// A client message on client channel 1 (/command, advertised by Advertise()).
+  void Command(const json& command) {
+    std::string bytes(1, '\x01');
+    bytes += std::string("\x01\x00\x00\x00", 4);
+    bytes += command.dump();
+    SendBinary(bytes);
+  }
+  void Advertise() {
+    SendText(json{{"op", "advertise"},
+                  {"channels", {{{"id", 1}, {"topic", "/command"}, {"encoding", "json"}, {"schemaName", "mbl.Command"}}}}}
+                 .dump());
+  }
+  void Subscribe(uint32_t subscription, uint32_t channel) {
+    SendText(json{{"op", "subscribe"}, {"subscriptions", {{{"id", subscription}, {"channelId", channel}}}}}.dump());
+  }
+
+  /// Waits (up to `seconds`) for a message `accept` takes; it and the messages before it are consumed.
+  std::optional<Received> WaitFor(const std::function<bool(const Received&)>& accept, double seconds = 20) {
+    std::unique_lock lock(mutex_);
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    while (true) {
+      while (!queue_.empty()) {
+        Received r = std::move(queue_.front());
+        queue_.pop_front();
+        if (accept(r)) return r;
+      }
+      if (closed_ || cv_.wait_until(lock, deadline) == std::cv_status::timeout) {
+        if (queue_.empty()) return std::nullopt;
+      }
+    }
+  }
+  /// The next text message with this op.
+  std::optional<json> WaitForOp(const std::string& op, double seconds = 20) {
+    json out;
+    const auto r = WaitFor(
+        [&](const Received& m) {
+          if (m.opcode != MG_WEBSOCKET_OPCODE_TEXT) return false;
+          out = json::parse(m.data, nullptr, false);
+          return !out.is_discarded() && out.value("op", "") == op;
+        },
+        seconds);
+    if (!r) return std::nullopt;
+    return out;
+  }
+  /// The next message data of a subscription whose JSON payload `accept` takes.
+  std::optional<json> WaitForMessage(uint32_t subscription, const std::function<bool(const json&)>& accept = {},
+                                     double seconds = 20, uint64_t* time_ns = nullptr) {
+    json out;
+    const auto r = WaitFor(
+        [&](const Received& m) {
+          if (m.opcode != MG_WEBSOCKET_OPCODE_BINARY || m.data.size() < 13 || m.data[0] != 0x01) return false;
+          uint32_t sub = 0;
+          std::memcpy(&sub, m.data.data() + 1, 4);
+          if (sub != subscription) return false;
+          out = json::parse(m.data.substr(13), nullptr, false);
+          if (out.is_discarded() || (accept && !accept(out))) return false;
+          if (time_ns) std::memcpy(time_ns, m.data.data() + 5, 8);
+          return true;
+        },
+        seconds);
+    if (!r) return std::nullopt;
+    return out;
+  }
+
+ private:
+  static int OnData(mg_connection*, int bits, char* data, size_t size, void* self) {
+    auto* c = static_cast<Client*>(self);
+    std::lock_guard lock(c->mutex_);
+    c->queue_.push_back({bits & 0x0f, std::string(data, size)});
+    c->cv_.notify_all();
+    return 1;
+  }
+  static void OnClose(const mg_connection*, void* self) {
+    auto* c = static_cast<Client*>(self);
+    std::lock_guard lock(c->mutex_);
+    c->closed_ = true;
+    c->cv_.notify_all();
+  }
+
+  mg_connection* conn_ = nullptr;
+  std::string error_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Received> queue_;
+  bool closed_ = false;
+};
+
+/// serverInfo, then advertise: the channel id of each topic.
+std::map<std::string, uint32_t> Handshake(Client& c, const std::string& mode) {
+  std::map<std::string, uint32_t> ids;
+  const auto info = c.WaitForOp("serverInfo");
+  EXPECT_TRUE(info.has_value());
+  if (!info) return ids;
+  EXPECT_EQ((*info)["name"], "mbl");
+  EXPECT_EQ((*info)["metadata"]["mode"], mode);
+  const auto caps = (*info)["capabilities"];
+  EXPECT_NE(std::find(caps.begin(), caps.end(), "clientPublish"), caps.end());
+  const auto adv = c.WaitForOp("advertise");
+  EXPECT_TRUE(adv.has_value());
+  if (!adv) return ids;
+  for (const auto& ch : (*adv)["channels"]) {
+    ids[ch["topic"]] = ch["id"].get<uint32_t>();
+    EXPECT_EQ(ch["encoding"], "json");
+    EXPECT_EQ(ch["schemaEncoding"], "jsonschema");
+  }
+  for (const char* topic : {"/frame", "/map", "/camera", "/edges", "/console"}) EXPECT_TRUE(ids.count(topic)) << topic;
+  return ids;
+}
+
+bool EchoContains(const json& state, const std::string& text) {
+  for (const auto& line : state["echo"]) {
+    if (line.get<std::string>().find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(Console, ServesTheFoxgloveProtocolAndTakesCommands) {
+  Console server(kScene + " --speed 5 --seed 2");
+  ASSERT_GT(server.Port(), 0) << "mbl console printed no URL";
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected()) << c.Error();
+  auto ids = Handshake(c, "live");
+  ASSERT_TRUE(ids.count("/frame"));
+
+  c.Subscribe(1, ids["/frame"]);
+  uint64_t t0 = 0;
+  const auto frame = c.WaitForMessage(1, {}, 20, &t0);
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_TRUE(frame->contains("decision"));
+  EXPECT_TRUE(frame->contains("wall_time_ms"));
+  EXPECT_NEAR(static_cast<double>(t0) / 1e9, (*frame)["t"].get<double>(), 1e-6);
+
+  c.Subscribe(2, ids["/console"]);
+  const auto state = c.WaitForMessage(2);
+  ASSERT_TRUE(state.has_value());
+  EXPECT_EQ((*state)["mode"], "live");
+  EXPECT_FALSE((*state)["rules"].empty());
+  EXPECT_FALSE((*state)["monitors"].empty());
+
+  // Manual mode, then drive forward: the odometry moves and the state says manual.
+  c.Advertise();
+  c.Command({{"cmd", "manual"}, {"on", true}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& s) { return s["manual"] == true; }));
+  const auto before = c.WaitForMessage(1);
+  ASSERT_TRUE(before.has_value());
+  c.Command({{"cmd", "drive"}, {"v", 0.2}, {"omega", 0.0}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& s) { return EchoContains(s, "drive v=0.20"); }));
+  const double x0 = (*before)["odometry"][0].get<double>(), y0 = (*before)["odometry"][1].get<double>();
+  const auto moved = c.WaitForMessage(1, [&](const json& f) {
+    return std::hypot(f["odometry"][0].get<double>() - x0, f["odometry"][1].get<double>() - y0) > 0.05;
+  });
+  ASSERT_TRUE(moved.has_value()) << "the robot did not move under manual drive";
+  EXPECT_NEAR((*moved)["command"]["v"].get<double>(), 0.2, 1e-9);
+
+  // Malformed input gets a status error; the server keeps working.
+  c.SendText("{not json");
+  const auto s1 = c.WaitForOp("status");
+  ASSERT_TRUE(s1.has_value());
+  EXPECT_EQ((*s1)["level"], 2);
+  c.SendBinary(std::string("\x01\x01\x00", 3));  // shorter than its header
+  const auto s2 = c.WaitForOp("status");
+  ASSERT_TRUE(s2.has_value());
+  EXPECT_NE((*s2)["message"].get<std::string>().find("header"), std::string::npos);
+  c.Command({{"cmd", "drive"}, {"v", "fast"}});
+  const auto s3 = c.WaitForOp("status");
+  ASSERT_TRUE(s3.has_value());
+  EXPECT_NE((*s3)["message"].get<std::string>().find("number"), std::string::npos) << (*s3)["message"];
+  std::string junk = "\x01\x01\x00\x00\x00";
+  junk += "[1,2";
+  c.SendBinary(junk);
+  ASSERT_TRUE(c.WaitForOp("status").has_value());
+  c.Command({{"cmd", "manual"}, {"on", false}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& s) { return s["manual"] == false; }));
+  ASSERT_TRUE(c.WaitForMessage(1).has_value()) << "no frames after the malformed messages";
+  EXPECT_EQ(server.Stop(), 0);
+}
+
+TEST(Console, ServesTheBuildPageWithoutAWebDir) {
+  Console server(kScene + " --web-dir /nonexistent");
+  ASSERT_GT(server.Port(), 0);
+  char error[256] = "";
+  mg_init_library(0);
+  mg_connection* conn = mg_download("127.0.0.1", server.Port(), 0, error, sizeof error, "GET / HTTP/1.0\r\n\r\n");
+  ASSERT_NE(conn, nullptr) << error;
+  std::string body;
+  char buf[4096];
+  for (int n; (n = mg_read(conn, buf, sizeof buf)) > 0;) body.append(buf, static_cast<size_t>(n));
+  mg_close_connection(conn);
+  EXPECT_NE(body.find("npm run build"), std::string::npos) << body;
+}
+
+TEST(Console, RuleAddAndSaveWriteTheTable) {
+  const std::string rules = Temp("console-rules.mbt");
+  {
+    std::ofstream out(rules);
+    out << ReadAll(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt");
+  }
+  Console server(kScene + " --speed 5 --rules " + rules);
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected()) << c.Error();
+  auto ids = Handshake(c, "live");
+  c.Subscribe(7, ids["/console"]);
+  const auto state = c.WaitForMessage(7);
+  ASSERT_TRUE(state.has_value());
+  const size_t count = (*state)["rules"].size();
+  c.Advertise();
+
+  // A bad rule: the table's parse error, in words.
+  c.Command({{"cmd", "rule_add"}, {"text", "~NOSUCH 5 10; nope"}});
+  const auto bad = c.WaitForMessage(7, [](const json& s) { return EchoContains(s, "error: rule_add"); });
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_TRUE(EchoContains(*bad, "NOSUCH"));
+
+  c.Command({{"cmd", "rule_add"},
+             {"text", "~RL90 7 =PSD_FRONT:5@100,0@300; console test rule"},
+             {"support", {{{"name", "PURSUING"}, {"value", false}}}}});
+  const auto added = c.WaitForMessage(7, [&](const json& s) { return s["rules"].size() == count + 1; });
+  ASSERT_TRUE(added.has_value());
+  EXPECT_TRUE((*added)["unsaved"].get<bool>());
+  EXPECT_EQ((*added)["rules"].back()["action"], "RL90");
+  c.Command({{"cmd", "rule_set"}, {"index", count}, {"level", 8}, {"weight", "3"}});
+  ASSERT_TRUE(c.WaitForMessage(7, [&](const json& s) { return s["rules"].back()["level"] == 8; }));
+  c.Command({{"cmd", "save"}});
+  const auto saved = c.WaitForMessage(7, [](const json& s) { return s["unsaved"] == false; });
+  ASSERT_TRUE(saved.has_value());
+  const std::string text = ReadAll(rules);
+  EXPECT_NE(text.find("RL90 8 3 !PURSUING ; console test rule"), std::string::npos) << text.substr(text.size() - 300);
+  EXPECT_EQ(server.Stop(), 0);
+}
+
+TEST(Console, SaveRefusesToOverwriteTheBuiltInTable) {
+  Console server(kScene + " --speed 5");
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "live");
+  c.Subscribe(3, ids["/console"]);
+  ASSERT_TRUE(c.WaitForMessage(3));
+  c.Advertise();
+  c.Command({{"cmd", "save"}});
+  const auto s = c.WaitForOp("status");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NE((*s)["message"].get<std::string>().find("built-in"), std::string::npos);
+  const std::string file = Temp("console-saved.mbt");
+  c.Command({{"cmd", "save"}, {"file", file}});
+  ASSERT_TRUE(c.WaitForMessage(3, [&](const json& st) { return st["rules_file"] == file; }));
+  EXPECT_EQ(ReadAll(file), ReadAll(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt"));
+}
+
+TEST(Console, ReplaySeeksToARecordedFrame) {
+  const std::string recording = Temp("console-replay.mcap");
+  const auto run = mbl::test::RunMbl("run " + kScene + " --time-limit 15 --seed 4 --json --record " + recording, false);
+  ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
+  // The recording's frame 300, read directly.
+  auto reader = mbl::mcap::McapReader::Open(recording);
+  const auto* channel = reader.FindChannel(mbl::record::kFrameTopic);
+  ASSERT_NE(channel, nullptr);
+  std::vector<std::string> frames;
+  reader.AllMessages(
+      [&](const mbl::mcap::Message& m) {
+        frames.emplace_back(m.data);
+        return true;
+      },
+      channel->id);
+  ASSERT_GT(frames.size(), 400u);
+  const json expected = json::parse(frames[300]);
+
+  Console server("--replay " + recording);
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "replay");
+  ASSERT_TRUE(ids.count("/timeline"));
+  c.Subscribe(1, ids["/frame"]);
+  c.Subscribe(2, ids["/console"]);
+  c.Subscribe(3, ids["/map"]);
+  const auto state = c.WaitForMessage(2);
+  ASSERT_TRUE(state.has_value());
+  EXPECT_EQ((*state)["mode"], "replay");
+  EXPECT_EQ((*state)["frame_count"], frames.size());
+  EXPECT_FALSE((*state)["rules"].empty());
+  c.Advertise();
+  c.Command({{"cmd", "seek"}, {"frame", 300}});
+  const auto f = c.WaitForMessage(1, [](const json& j) { return j["frame"] == 300; });
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ((*f)["decision"]["chosen"], expected["decision"]["chosen"]);
+  EXPECT_EQ((*f)["decision"]["status"], expected["decision"]["status"]);
+  EXPECT_TRUE(f->contains("wall_time_ms"));
+  ASSERT_TRUE(c.WaitForMessage(3, [&](const json& m) { return m.contains("ranges"); }));
+
+  c.Subscribe(4, ids["/timeline"]);
+  const auto timeline = c.WaitForMessage(4);
+  ASSERT_TRUE(timeline.has_value());
+  EXPECT_EQ((*timeline)["frames"], frames.size());
+  EXPECT_EQ((*timeline)["offset"], 0);
+  EXPECT_EQ((*timeline)["status"][300], expected["decision"]["status"]);
+  EXPECT_EQ((*timeline)["chosen"][300], expected["decision"]["chosen"]);
+
+  c.Command({{"cmd", "seek"}, {"frame", 1000000}});
+  const auto s = c.WaitForOp("status");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NE((*s)["message"].get<std::string>().find("no frame"), std::string::npos);
+  EXPECT_EQ(server.Stop(), 0);
+}
+
+}  // namespace
