@@ -11,3 +11,6 @@ target_link_libraries(mbl_nav PUBLIC mbl_core mbl_robot mbl_perception mbl_plan 
 
 mbl_test(mbl_nav_test SOURCES test/navigation_test.cc LIBS mbl_nav nlohmann_json::nlohmann_json)
 add_dependencies(mbl_nav_test mbl)
+
+# The live-control hooks the operator console uses, on a simulated robot.
+mbl_test(mbl_nav_live_test SOURCES test/live_control_test.cc LIBS mbl_nav mbl_sim)
