@@ -8,6 +8,7 @@
 #include "app/console_session.h"
 #include "app/record_run.h"
 #include "core/example_vocabulary.h"
+#include "learn/kinematics.h"
 #include "learn/qtable.h"
 #include "record/frame.h"
 #include "sim/builtin_files.h"
@@ -409,6 +410,7 @@ class LiveSession {
   NavConfig config_;
   nlohmann::json monitors_, actions_;
   std::optional<learn::QTable> qtable_;
+  mutable nlohmann::json qtable_json_;  // built once
   console::Channels channels_;
   SessionMailbox mailbox_;
   console::EchoBox echo_;
@@ -441,7 +443,40 @@ class LiveSession {
 
 nlohmann::json LiveSession::QTableJson() const {
   if (!qtable_) return nullptr;
-  return nullptr;  // filled in below (Q window)
+  if (!qtable_json_.is_null()) return qtable_json_;
+  const learn::ProblemDef& def = qtable_->Def();
+  const learn::StateGrid grid(def.states);
+  const learn::ActionGrid actions(def.actions);
+  nlohmann::json states = nlohmann::json::array();
+  for (int s = 0; s < grid.Count(); ++s) {
+    const Vec2 c = grid.Centre(s);
+    const int best = qtable_->Best(s);
+    const learn::Action a = actions.Get(best);
+    const learn::StepResult step = learn::Step(grid, def.actions, c, a);
+    states.push_back({{"index", s},
+                      {"ring", grid.Ring(s)},
+                      {"sector", grid.Sector(s)},
+                      {"x", c.x},
+                      {"y", c.y},
+                      {"value", qtable_->Value(s)},
+                      {"best_action", best},
+                      {"v", a.v},
+                      {"omega", a.omega},
+                      {"next", step.next >= 0 && step.next < grid.Count() ? nlohmann::json(step.next) : nlohmann::json(nullptr)},
+                      {"outcome", step.outcome == learn::Outcome::kReached ? "reached"
+                                  : step.outcome == learn::Outcome::kLeft  ? "left"
+                                                                           : "continue"}});
+  }
+  qtable_json_ = {{"file", options_.qtable},
+                  {"rings", def.states.rings},
+                  {"sectors", def.states.sectors},
+                  {"reach", def.states.reach},
+                  {"horizon", def.states.horizon},
+                  {"span", def.states.span},
+                  {"terminal", grid.Terminal()},
+                  {"duration", def.actions.duration},
+                  {"states", states}};
+  return qtable_json_;
 }
 
 }  // namespace
