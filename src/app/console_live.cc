@@ -54,6 +54,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+}  // namespace
+
+StopServer::~StopServer() { server.Stop(); }
+
+namespace {
+
 std::string Fixed(double v, int digits = 2) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
@@ -115,6 +121,8 @@ class LiveSession {
       Tick();
       if (Clock::now() - last_display_ >= display_period) Display();
     }
+    // No more callbacks into this session once it returns.
+    server_.Stop();
     if (recorder_) recorder_->Close();
   }
 
@@ -134,6 +142,7 @@ class LiveSession {
     next_path_time_ = 0;
     finished_ = false;
     camera_pending_ = false;
+    last_display_ = Clock::time_point{};  // the first frame is displayed
     ResetPacing();
   }
 
@@ -154,9 +163,15 @@ class LiveSession {
     robot_->Act(command);
     CaptureFrame(index_++, *robot_, *nav_, data_, command, frame_);
     if (recorder_) {
-      recorder_->Observe(*robot_, *nav_, data_, command);
-      ++recorded_frames_;
-      state_dirty_ = state_dirty_ || recorded_frames_ % 20 == 0;
+      try {
+        recorder_->Observe(*robot_, *nav_, data_, command);
+        ++recorded_frames_;
+        state_dirty_ = state_dirty_ || recorded_frames_ % 20 == 0;
+      } catch (const std::exception& e) {
+        echo_.Add(std::string("error: recording to ") + record_file_ + " stopped: " + e.what());
+        recorder_.reset();
+        state_dirty_ = true;
+      }
     }
     if (data_.camera) {
       camera_ = data_.camera->image;
@@ -330,7 +345,6 @@ class LiveSession {
       std::string out = "reset: the run restarts from its first frame (seed " + std::to_string(options_.seed) + ")";
       if (recorder_) out += "; " + StopRecording();
       Restart();
-      Display();
       return out;
     }
     if (cmd == "record") {
@@ -484,6 +498,7 @@ nlohmann::json LiveSession::QTableJson() const {
 void RunLiveConsole(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world,
                     const RunOptions& options, const ConsoleSettings& settings, const std::function<bool()>& stop) {
   LiveSession session(server, scene, world, options, settings);
+  const StopServer guard{server};  // before the session goes, even on an exception
   session.Run(stop);
 }
 

@@ -91,6 +91,7 @@ class ReplaySession {
       for (const console::ClientMessage& m : mailbox_.Take(Clock::now() + std::chrono::milliseconds(50), stop)) Handle(m);
       if (dirty_) PublishState();
     }
+    server_.Stop();  // no more callbacks into this session once it returns
   }
 
  private:
@@ -225,6 +226,7 @@ class ReplaySession {
 void RunReplayConsole(console::FoxgloveServer& server, const std::string& recording, const ConsoleSettings& settings,
                       const std::function<bool()>& stop) {
   ReplaySession session(server, recording, settings);
+  const StopServer guard{server};  // before the session goes, even on an exception
   session.Run(stop);
 }
 

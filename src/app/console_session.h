@@ -47,6 +47,12 @@ class SessionMailbox {
   std::map<uint32_t, std::pair<uint64_t, std::string>> latest_;
 };
 
+/// Stops the server when it goes (declared after a session, so no callback outlives it).
+struct StopServer {
+  console::FoxgloveServer& server;
+  ~StopServer();
+};
+
 /// Runs a live console until `stop` returns true (checked at least every 50 ms).
 void RunLiveConsole(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world,
                     const RunOptions& options, const ConsoleSettings& settings, const std::function<bool()>& stop);

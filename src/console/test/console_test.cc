@@ -359,6 +359,123 @@ TEST(Console, SaveRefusesToOverwriteTheBuiltInTable) {
   EXPECT_EQ(ReadAll(file), ReadAll(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt"));
 }
 
+TEST(Console, PauseStepFreezeRecordPathAndReset) {
+  Console server(kScene + " --speed 5 --seed 3");
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "live");
+  c.Subscribe(1, ids["/frame"]);
+  c.Subscribe(2, ids["/console"]);
+  ASSERT_TRUE(c.WaitForMessage(2));
+  c.Advertise();
+
+  // Commands out of their mode are refused, in words.
+  c.Command({{"cmd", "step"}});
+  auto s = c.WaitForOp("status");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NE((*s)["message"].get<std::string>().find("paused"), std::string::npos);
+  c.Command({{"cmd", "drive"}, {"v", 0.1}, {"omega", 0}});
+  s = c.WaitForOp("status");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NE((*s)["message"].get<std::string>().find("manual"), std::string::npos);
+  c.Command({{"cmd", "seek"}, {"frame", 3}});
+  ASSERT_TRUE(c.WaitForOp("status").has_value());
+  c.Command({{"cmd", "nosuch"}});
+  s = c.WaitForOp("status");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NE((*s)["message"].get<std::string>().find("unknown command"), std::string::npos);
+
+  // Pause: decisions keep coming, the step answers.
+  c.Command({{"cmd", "pause"}, {"on", true}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return st["paused"] == true; }));
+  ASSERT_TRUE(c.WaitForMessage(1, [](const json& f) { return !f["decision"]["status"].get<std::string>().empty(); }));
+  c.Command({{"cmd", "step"}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "step: the next decision"); }));
+  c.Command({{"cmd", "pause"}, {"on", false}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return st["paused"] == false; }));
+
+  // Freeze: no frames while frozen; they resume after.
+  c.Command({{"cmd", "freeze"}, {"on", true}});
+  const auto frozen = c.WaitForMessage(2, [](const json& st) { return st["frozen"] == true; });
+  ASSERT_TRUE(frozen.has_value());
+  const int64_t at = (*frozen)["frame_count"].get<int64_t>();
+  EXPECT_FALSE(c.WaitForMessage(1, [&](const json& f) { return f["frame"].get<int64_t>() > at; }, 1.0).has_value());
+  c.Command({{"cmd", "freeze"}, {"on", false}});
+  ASSERT_TRUE(c.WaitForMessage(1, [&](const json& f) { return f["frame"].get<int64_t>() > at; }));
+
+  // Record every tick while the display drops frames; the file has every one.
+  const std::string recording = Temp("console-record.mcap");
+  c.Command({{"cmd", "record"}, {"on", true}, {"file", recording}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return st["recording"] == true; }));
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return st["recorded_frames"].get<int>() >= 60; }));
+  c.Command({{"cmd", "record"}, {"on", false}});
+  const auto stopped = c.WaitForMessage(2, [](const json& st) { return st["recording"] == false; });
+  ASSERT_TRUE(stopped.has_value());
+  const uint64_t recorded = (*stopped)["recorded_frames"].get<uint64_t>();
+  auto reader = mbl::mcap::McapReader::Open(recording);
+  const auto* channel = reader.FindChannel(mbl::record::kFrameTopic);
+  ASSERT_NE(channel, nullptr);
+  uint64_t count = 0;
+  int64_t previous = -1;
+  bool consecutive = true;
+  reader.AllMessages(
+      [&](const mbl::mcap::Message& m) {
+        const auto f = json::parse(m.data);
+        consecutive = consecutive && f["frame"].get<int64_t>() == previous + 1;
+        previous = f["frame"].get<int64_t>();
+        ++count;
+        return true;
+      },
+      channel->id);
+  EXPECT_EQ(count, recorded);
+  EXPECT_TRUE(consecutive) << "a recorded frame is missing";
+
+  // The path so far as SVG.
+  const std::string svg = Temp("console-path.svg");
+  c.Command({{"cmd", "write_path"}, {"file", svg}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "wrote the path"); }));
+  const std::string text = ReadAll(svg);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  EXPECT_NE(text.find("<polyline"), std::string::npos);
+
+  // Manual actions: a known one sets an interim goal, an unknown one is refused.
+  c.Command({{"cmd", "manual"}, {"on", true}});
+  c.Command({{"cmd", "action"}, {"name", "RL90"}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "action RL90"); }));
+  ASSERT_TRUE(c.WaitForMessage(1, [](const json& f) { return f["interim"]["action"] == "RL90"; }));
+  c.Command({{"cmd", "action"}, {"name", "XX"}});
+  s = c.WaitForOp("status");
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NE((*s)["message"].get<std::string>().find("unknown action"), std::string::npos);
+
+  // Reset: back to the first frame.
+  c.Command({{"cmd", "reset"}});
+  ASSERT_TRUE(c.WaitForMessage(1, [](const json& f) { return f["frame"].get<int64_t>() < 3; }));
+  EXPECT_EQ(server.Stop(), 0);
+}
+
+TEST(Console, TheLearnedDriversQTableIsInTheState) {
+  const std::string table = Temp("console-q.q");
+  ASSERT_EQ(mbl::test::RunMbl("learn --qtable " + table + " --steps 2000").code, 0);
+  Console server(kScene + " --speed 5 --driver learned --qtable " + table);
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "live");
+  c.Subscribe(1, ids["/console"]);
+  const auto state = c.WaitForMessage(1);
+  ASSERT_TRUE(state.has_value());
+  const json& q = (*state)["qtable"];
+  ASSERT_TRUE(q.is_object()) << q;
+  ASSERT_EQ(q["states"].size(), q["rings"].get<size_t>() * q["sectors"].get<size_t>());
+  for (const auto& st : q["states"]) {
+    ASSERT_TRUE(st["x"].is_number() && st["y"].is_number() && st["value"].is_number());
+    ASSERT_TRUE(st["next"].is_null() || st["next"].get<size_t>() < q["states"].size());
+  }
+  EXPECT_EQ(server.Stop(), 0);
+}
+
 TEST(Console, ReplaySeeksToARecordedFrame) {
   const std::string recording = Temp("console-replay.mcap");
   const auto run = mbl::test::RunMbl("run " + kScene + " --time-limit 15 --seed 4 --json --record " + recording, false);
