@@ -8,6 +8,7 @@
 #include "app/console_session.h"
 #include "app/record_run.h"
 #include "core/example_vocabulary.h"
+#include "learn/demo.h"
 #include "learn/kinematics.h"
 #include "learn/qtable.h"
 #include "record/frame.h"
@@ -173,6 +174,7 @@ class LiveSession {
         state_dirty_ = true;
       }
     }
+    if (recorder_) Demonstrate(command);
     if (data_.camera) {
       camera_ = data_.camera->image;
       const auto& vision = nav_->GetPerception().Camera();
@@ -206,6 +208,37 @@ class LiveSession {
       Display();
     }
     data_ = robot_->Sense();
+  }
+
+  /// While recording in manual mode with a point interim goal: one demonstration step per
+  /// held command (at most the learner's action duration), as learn::DemoStep.
+  void Demonstrate(const Command& command) {
+    const learn::ProblemDef def = qtable_ ? qtable_->Def() : learn::DefaultProblem(robot_->Spec());
+    const InterimGoal& g = nav_->State().goal;
+    const bool driving = manual_ && manual_drive_ && g.kind == GoalKind::kPoint;
+    const Vec2 goal = driving ? data_.odometry.ToLocal(g.point) : Vec2{};
+    const learn::Action action{command.v, command.omega};
+    if (demo_) {
+      const double held = data_.time - demo_->start;
+      const bool changed = !driving || action.v != demo_->action.v || action.omega != demo_->action.omega;
+      if (changed || held >= def.actions.duration - 1e-9) {
+        learn::DemoStep step;
+        step.goal = demo_->goal;
+        step.action = demo_->action;
+        step.time = held;
+        step.next = driving ? goal : demo_->goal;
+        const learn::StateGrid grid(def.states);
+        if (driving && Norm(goal) <= def.states.reach) {
+          step.outcome = learn::Outcome::kReached;
+        } else if (driving && grid.StateOf(goal) == learn::StateGrid::kOutside) {
+          step.outcome = learn::Outcome::kLeft;
+        }
+        step.end = !driving;
+        if (held > 0) demos_.push_back(step);
+        demo_.reset();
+      }
+    }
+    if (driving && !demo_) demo_ = OpenDemo{goal, action, data_.time};
   }
 
   void Display() {
@@ -362,6 +395,8 @@ class LiveSession {
       recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
       record_file_ = file;
       recorded_frames_ = 0;
+      demos_.clear();
+      demo_.reset();
       return "recording every tick to " + file;
     }
     if (cmd == "write_path") {
@@ -412,7 +447,15 @@ class LiveSession {
   std::string StopRecording() {
     recorder_->Close();
     recorder_.reset();
-    return "recorded " + std::to_string(recorded_frames_) + " frames to " + record_file_;
+    demo_.reset();
+    std::string out = "recorded " + std::to_string(recorded_frames_) + " frames to " + record_file_;
+    if (!demos_.empty()) {
+      const std::string file = std::filesystem::path(record_file_).replace_extension(".demos").string();
+      learn::SaveDemos(demos_, file);
+      out += " and " + std::to_string(demos_.size()) + " demonstration steps to " + file + " (mbl learn --demos)";
+      demos_.clear();
+    }
+    return out;
   }
 
   console::FoxgloveServer& server_;
@@ -448,6 +491,14 @@ class LiveSession {
   bool unsaved_ = false, state_dirty_ = true;
   std::unique_ptr<RunRecorder> recorder_;
   std::string record_file_;
+  // Demonstrations: manual driving towards a point interim goal while recording.
+  struct OpenDemo {
+    Vec2 goal;
+    learn::Action action;
+    double start = 0;
+  };
+  std::optional<OpenDemo> demo_;
+  std::vector<learn::DemoStep> demos_;
   uint64_t recorded_frames_ = 0;
   int recordings_ = 0;
 

@@ -455,6 +455,40 @@ TEST(Console, PauseStepFreezeRecordPathAndReset) {
   EXPECT_EQ(server.Stop(), 0);
 }
 
+TEST(Console, ManualDrivingWhileRecordingIsADemonstration) {
+  Console server(kScene + " --speed 2 --seed 3");
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "live");
+  c.Subscribe(1, ids["/frame"]);
+  c.Subscribe(2, ids["/console"]);
+  ASSERT_TRUE(c.WaitForMessage(2));
+  c.Advertise();
+  const std::string recording = Temp("console-demo.mcap");
+  const std::string demos = recording.substr(0, recording.size() - 5) + ".demos";
+  c.Command({{"cmd", "record"}, {"on", true}, {"file", recording}});
+  c.Command({{"cmd", "manual"}, {"on", true}});
+  c.Command({{"cmd", "action"}, {"name", "SC"}});  // a point goal a step ahead
+  const auto done = c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "action SC"); });
+  ASSERT_TRUE(done.has_value());
+  ASSERT_TRUE(EchoContains(*done, "action SC: done")) << done->dump();
+  c.Command({{"cmd", "drive"}, {"v", 0.2}, {"omega", 0.1}});
+  ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "drive v=0.20"); }));
+  const auto start = c.WaitForMessage(1);
+  ASSERT_TRUE(start.has_value());
+  const double t0 = (*start)["t"].get<double>();
+  ASSERT_TRUE(c.WaitForMessage(1, [&](const json& f) { return f["t"].get<double>() > t0 + 0.8; }));
+  c.Command({{"cmd", "record"}, {"on", false}});
+  const auto stopped = c.WaitForMessage(2, [](const json& st) { return st["recording"] == false; });
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_TRUE(EchoContains(*stopped, "demonstration steps")) << stopped->dump();
+  const std::string text = ReadAll(demos);
+  EXPECT_EQ(text.rfind("mbl-demos 1", 0), 0u) << text;
+  EXPECT_NE(text.find(" 0.200000 0.100000 "), std::string::npos) << text;
+  EXPECT_EQ(server.Stop(), 0);
+}
+
 TEST(Console, TheLearnedDriversQTableIsInTheState) {
   const std::string table = Temp("console-q.q");
   ASSERT_EQ(mbl::test::RunMbl("learn --qtable " + table + " --steps 2000").code, 0);
