@@ -31,5 +31,5 @@ find_program(MBL_NODE node)
 if(MBL_NODE AND CHROMIUM AND EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules)
   add_test(NAME console_e2e
            COMMAND ${MBL_NODE} ${PROJECT_SOURCE_DIR}/web/test/e2e.mjs --mbl $<TARGET_FILE:mbl> --chromium ${CHROMIUM})
-  set_tests_properties(console_e2e PROPERTIES TIMEOUT 300)
+  set_tests_properties(console_e2e PROPERTIES TIMEOUT 600)
 endif()

@@ -87,6 +87,8 @@ void FoxgloveServer::Start() {
   if (have_web) {
     opts.push_back("document_root");
     opts.push_back(options_.web_dir.c_str());
+    opts.push_back("enable_directory_listing");
+    opts.push_back("no");
   }
   opts.push_back(nullptr);
   mg_callbacks callbacks{};

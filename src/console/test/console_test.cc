@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -286,18 +287,43 @@ TEST(Console, ServesTheFoxgloveProtocolAndTakesCommands) {
   EXPECT_EQ(server.Stop(), 0);
 }
 
-TEST(Console, ServesTheBuildPageWithoutAWebDir) {
-  Console server(kScene + " --web-dir /nonexistent");
-  ASSERT_GT(server.Port(), 0);
+/// GET `path`: the body ("" when the request failed) and the status code.
+std::pair<int, std::string> HttpGet(int port, const std::string& path) {
   char error[256] = "";
   mg_init_library(0);
-  mg_connection* conn = mg_download("127.0.0.1", server.Port(), 0, error, sizeof error, "GET / HTTP/1.0\r\n\r\n");
-  ASSERT_NE(conn, nullptr) << error;
+  const std::string request = "GET " + path + " HTTP/1.0\r\n\r\n";
+  mg_connection* conn = mg_download("127.0.0.1", port, 0, error, sizeof error, "%s", request.c_str());
+  if (!conn) return {0, error};
+  const int status = mg_get_response_info(conn) ? mg_get_response_info(conn)->status_code : 0;
   std::string body;
   char buf[4096];
   for (int n; (n = mg_read(conn, buf, sizeof buf)) > 0;) body.append(buf, static_cast<size_t>(n));
   mg_close_connection(conn);
+  return {status, body};
+}
+
+TEST(Console, ServesTheBuildPageWithoutAWebDir) {
+  Console server(kScene + " --web-dir /nonexistent");
+  ASSERT_GT(server.Port(), 0);
+  const auto [status, body] = HttpGet(server.Port(), "/");
+  EXPECT_EQ(status, 200);
   EXPECT_NE(body.find("npm run build"), std::string::npos) << body;
+}
+
+TEST(Console, ServesTheWebDirectory) {
+  const std::string dir = Temp("console-web");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/index.html") << "<!doctype html><title>console page</title>";
+  std::ofstream(dir + "/app.js") << "console.log('mbl');";
+  Console server(kScene + " --web-dir " + dir);
+  ASSERT_GT(server.Port(), 0);
+  auto [status, body] = HttpGet(server.Port(), "/");
+  EXPECT_EQ(status, 200);
+  EXPECT_NE(body.find("console page"), std::string::npos) << body;
+  std::tie(status, body) = HttpGet(server.Port(), "/app.js");
+  EXPECT_EQ(status, 200);
+  EXPECT_EQ(body, "console.log('mbl');");
+  EXPECT_EQ(HttpGet(server.Port(), "/nosuch.js").first, 404);
 }
 
 TEST(Console, RuleAddAndSaveWriteTheTable) {
