@@ -57,6 +57,8 @@ struct FoxgloveServer::Client {
   std::map<uint32_t, uint32_t> subscriptions;  // subscription id -> channel id
   std::map<uint32_t, std::pair<std::string, std::string>> client_channels;  // id -> topic, encoding
   std::deque<Outgoing> queue;
+  std::condition_variable wake;  // its writer: work, close or stop
+  std::thread writer;
   bool closed = false;
   bool broken = false;  // a write failed: nothing more is written
   uint64_t dropped = 0;
@@ -102,7 +104,6 @@ void FoxgloveServer::Start() {
   static mg_websocket_subprotocols subprotocols{2, kSubprotocols};
   mg_set_websocket_handler_with_subprotocols(context_, "/", &subprotocols, &FoxgloveServer::Connect,
                                              &FoxgloveServer::Ready, &FoxgloveServer::Data, &FoxgloveServer::Close, this);
-  writer_ = std::thread([this] { WriterLoop(); });
 }
 
 void FoxgloveServer::Stop() {
@@ -110,12 +111,19 @@ void FoxgloveServer::Stop() {
     std::lock_guard lock(mutex_);
     if (stop_) return;
     stop_ = true;
+    for (auto& [id, client] : clients_) client->wake.notify_all();
   }
-  wake_.notify_all();
-  written_.notify_all();
-  if (writer_.joinable()) writer_.join();
-  if (context_) mg_stop(context_);  // closes connections (their close handlers run)
+  if (context_) mg_stop(context_);  // closes connections (their close handlers join the writers)
   context_ = nullptr;
+  std::vector<std::thread> left;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [id, client] : clients_) {
+      if (client->writer.joinable()) left.push_back(std::move(client->writer));
+    }
+    clients_.clear();
+  }
+  for (std::thread& t : left) t.join();
 }
 
 int FoxgloveServer::Page(mg_connection* conn, void*) {
@@ -168,6 +176,7 @@ void FoxgloveServer::Ready(mg_connection* conn, void* self) {
   s->clients_[client->id] = client;
   s->Enqueue(*client, {kText, info.dump()}, false);
   s->Enqueue(*client, {kText, advertise.dump()}, false);
+  client->writer = std::thread([s, client] { s->WriterLoop(*client); });
 }
 
 int FoxgloveServer::Data(mg_connection* conn, int bits, char* data, size_t size, void* self) {
@@ -189,12 +198,16 @@ void FoxgloveServer::Close(const mg_connection* conn, void* self) {
   auto* s = static_cast<FoxgloveServer*>(self);
   auto* client = static_cast<Client*>(mg_get_user_connection_data(conn));
   if (!client) return;
-  std::unique_lock lock(s->mutex_);
-  client->closed = true;
-  const uint64_t id = client->id;
-  // The connection is freed after this returns: wait until the writer is not writing to it.
-  s->written_.wait(lock, [&] { return s->writing_ != id; });
-  s->clients_.erase(id);
+  std::thread writer;
+  {
+    std::lock_guard lock(s->mutex_);
+    client->closed = true;
+    client->wake.notify_all();
+    writer = std::move(client->writer);
+    s->clients_.erase(client->id);  // the writer holds the client until it ends
+  }
+  // The connection is freed after this returns: the writer must be done with it.
+  if (writer.joinable()) writer.join();
 }
 
 void FoxgloveServer::HandleText(Client& client, std::string_view text) {
@@ -285,7 +298,7 @@ void FoxgloveServer::Enqueue(Client& client, Outgoing message, bool droppable) {
     return;
   }
   client.queue.push_back(std::move(message));
-  wake_.notify_one();
+  client.wake.notify_one();
 }
 
 bool FoxgloveServer::HasSubscribers(uint32_t channel) const {
@@ -332,37 +345,20 @@ void FoxgloveServer::BroadcastTime(uint64_t time_ns) {
   for (auto& [id, client] : clients_) Enqueue(*client, {kBinary, message}, true);
 }
 
-void FoxgloveServer::WriterLoop() {
+void FoxgloveServer::WriterLoop(Client& client) {
   std::unique_lock lock(mutex_);
-  uint64_t last = 0;  // round robin over clients
   while (true) {
-    std::shared_ptr<Client> next;
-    for (int pass = 0; pass < 2 && !next; ++pass) {
-      for (auto& [id, client] : clients_) {
-        if ((pass == 0 && id <= last) || client->queue.empty() || client->closed || client->broken) continue;
-        next = client;
-        break;
-      }
-      last = 0;
-    }
-    if (stop_) break;
-    if (!next) {
-      wake_.wait(lock);
-      continue;
-    }
-    last = next->id;
-    Outgoing message = std::move(next->queue.front());
-    next->queue.pop_front();
-    writing_ = next->id;
+    client.wake.wait(lock, [&] { return client.closed || stop_ || (!client.queue.empty() && !client.broken); });
+    if (client.closed || stop_) break;
+    Outgoing message = std::move(client.queue.front());
+    client.queue.pop_front();
     lock.unlock();
-    const int n = mg_websocket_write(next->conn, message.opcode, message.data.data(), message.data.size());
+    const int n = mg_websocket_write(client.conn, message.opcode, message.data.data(), message.data.size());
     lock.lock();
-    writing_ = 0;
     if (n <= 0) {
-      next->broken = true;
-      next->queue.clear();
+      client.broken = true;
+      client.queue.clear();
     }
-    written_.notify_all();
   }
 }
 

@@ -5,10 +5,11 @@
 // build one); the WebSocket at "/" advertises the server's channels, handles subscribe /
 // unsubscribe and client-advertised channels, and hands client messages to a callback.
 //
-// Threads: civetweb's worker threads run the callbacks; one writer thread of this server does
-// every WebSocket write. Publish() only copies the message into the subscribed clients' bounded
-// queues, so a producer (the simulation) never waits for the network. When a client's queue is
-// full, droppable messages (the display's frames) are dropped for that client.
+// Threads: civetweb's worker threads run the callbacks; each client has a writer thread of this
+// server that does every write to it, so a slow client delays only itself. Publish() only copies
+// the message into the subscribed clients' bounded queues, so a producer (the simulation) never
+// waits for the network. When a client's queue is full, droppable messages (the display's
+// frames) are dropped for that client.
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -101,7 +102,7 @@ class FoxgloveServer {
   void HandleBinary(Client& client, std::string_view bytes);
   void Enqueue(Client& client, Outgoing message, bool droppable);  // mutex_ held
   void Status(Client& client, int level, const std::string& message);  // mutex_ held
-  void WriterLoop();
+  void WriterLoop(Client& client);
 
   ServerOptions options_;
   std::vector<ChannelInfo> channels_;  // index = id - 1
@@ -112,13 +113,9 @@ class FoxgloveServer {
   std::string session_id_;
 
   mutable std::mutex mutex_;
-  std::condition_variable wake_;     // writer: work or stop
-  std::condition_variable written_;  // close handlers: the writer finished a write
   std::map<uint64_t, std::shared_ptr<Client>> clients_;
   uint64_t next_client_ = 1;
-  uint64_t writing_ = 0;             // the client the writer is writing to (0: none)
   bool stop_ = false;
-  std::thread writer_;
 };
 
 }  // namespace mbl::console

@@ -2,7 +2,10 @@
 // civetweb WebSocket client speaks the Foxglove protocol v1 to it (docs/console.md).
 #include <civetweb.h>
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -300,6 +303,84 @@ std::pair<int, std::string> HttpGet(int port, const std::string& path) {
   for (int n; (n = mg_read(conn, buf, sizeof buf)) > 0;) body.append(buf, static_cast<size_t>(n));
   mg_close_connection(conn);
   return {status, body};
+}
+
+/// A WebSocket client on a raw socket that subscribes and then never reads (a stuck page).
+class StuckClient {
+ public:
+  StuckClient(int port, const std::vector<uint32_t>& channels) {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    int small = 4096;
+    setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return;
+    const std::string request =
+        "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n"
+        "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n";
+    if (send(fd_, request.data(), request.size(), 0) != static_cast<ssize_t>(request.size())) return;
+    std::string response;
+    char c = 0;
+    while (response.find("\r\n\r\n") == std::string::npos && recv(fd_, &c, 1, 0) == 1) response += c;
+    upgraded_ = response.find(" 101 ") != std::string::npos;
+    json subs = json::array();
+    for (size_t i = 0; i < channels.size(); ++i) subs.push_back({{"id", i + 1}, {"channelId", channels[i]}});
+    SendText(json{{"op", "subscribe"}, {"subscriptions", subs}}.dump());
+  }
+  ~StuckClient() { Close(); }
+  bool Upgraded() const { return upgraded_; }
+  void Close() {
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  void SendText(const std::string& text) {
+    std::string frame;
+    frame += '\x81';  // FIN, text
+    if (text.size() < 126) {
+      frame += static_cast<char>(0x80 | text.size());
+    } else {
+      frame += static_cast<char>(0x80 | 126);
+      frame += static_cast<char>((text.size() >> 8) & 0xff);
+      frame += static_cast<char>(text.size() & 0xff);
+    }
+    frame += std::string(4, '\0');  // mask key 0: the payload as is
+    frame += text;
+    send(fd_, frame.data(), frame.size(), 0);
+  }
+  int fd_ = -1;
+  bool upgraded_ = false;
+};
+
+TEST(Console, AStuckClientDelaysNeitherTheSimulationNorOtherClients) {
+  Console server(kScene + " --speed 5 --seed 2");
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "live");
+  StuckClient stuck(server.Port(), {ids["/camera"], ids["/edges"], ids["/frame"], ids["/map"]});
+  ASSERT_TRUE(stuck.Upgraded());
+  c.Subscribe(1, ids["/frame"]);
+  const auto first = c.WaitForMessage(1);
+  ASSERT_TRUE(first.has_value());
+  // 3 s of wall time: about 30 displayed frames and 15 s simulated at --speed 5.
+  const auto end = Clock::now() + std::chrono::seconds(3);
+  int frames = 0;
+  json last = *first;
+  while (Clock::now() < end) {
+    if (auto f = c.WaitForMessage(1, {}, 0.5)) {
+      ++frames;
+      last = *f;
+    }
+  }
+  EXPECT_GE(frames, 15);
+  EXPECT_GE(last["t"].get<double>() - (*first)["t"].get<double>(), 9.0);
+  stuck.Close();
+  EXPECT_EQ(server.Stop(), 0);
 }
 
 TEST(Console, ServesTheBuildPageWithoutAWebDir) {
