@@ -70,6 +70,7 @@ void AddConsoleCommand(CLI::App& app) {
     auto old_term = std::signal(SIGTERM, OnSignal);
     try {
       if (!replay->empty()) {
+        if (!scene->scene.empty()) throw InputError({"<command line>", 0, 0}, "give a SCENE or --replay FILE, not both");
         RunReplayConsole(web, *replay, settings, stop);
       } else {
         if (o->driver != "cautious" && o->driver != "learned") {

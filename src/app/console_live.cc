@@ -51,15 +51,11 @@ bool SessionMailbox::Latest(uint32_t channel, uint64_t& time_ns, std::string& pa
   return true;
 }
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-}  // namespace
-
 StopServer::~StopServer() { server.Stop(); }
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 std::string Fixed(double v, int digits = 2) {
   std::ostringstream s;
