@@ -20,6 +20,9 @@ target_link_libraries(mbl_console PUBLIC mbl_core mbl_record nlohmann_json::nloh
 # The page served by default: the source tree's built web/ (npm run build).
 set(MBL_WEB_DIST ${PROJECT_SOURCE_DIR}/web/dist CACHE PATH "The console's built web page (web/dist)")
 
+# The server in process (civetweb's WebSocket client talks to it).
+mbl_test(mbl_foxglove_server_test SOURCES test/foxglove_server_test.cc LIBS mbl_console mbl::civetweb)
+
 # End to end: mbl console runs, a civetweb WebSocket client speaks the protocol to it.
 mbl_test(mbl_console_test SOURCES test/console_test.cc LIBS mbl_console mbl::civetweb nlohmann_json::nlohmann_json mbl_record)
 add_dependencies(mbl_console_test mbl)
