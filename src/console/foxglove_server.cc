@@ -1,6 +1,12 @@
 #include "console/foxglove_server.h"
 
+#include <arpa/inet.h>
 #include <civetweb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
 
 #include <chrono>
 #include <cstring>
@@ -113,7 +119,30 @@ void FoxgloveServer::Stop() {
     stop_ = true;
     for (auto& [id, client] : clients_) client->wake.notify_all();
   }
-  if (context_) mg_stop(context_);  // closes connections (their close handlers join the writers)
+  if (context_) {
+    // civetweb's listener polls with a 2 s timeout before it sees the stop flag; a connection
+    // to it wakes it at once (shutdown in milliseconds, not seconds).
+    std::atomic<bool> stopped{false};
+    std::thread waker([this, &stopped] {
+      in_addr address{};
+      const std::string host = options_.bind == "0.0.0.0" ? "127.0.0.1" : options_.bind;
+      if (inet_pton(AF_INET, host.c_str(), &address) != 1) return;
+      for (int i = 0; i < 100 && !stopped; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        const int fd = socket(AF_INET, SOCK_STREAM, 0);
+        if (fd < 0) return;
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        a.sin_port = htons(static_cast<uint16_t>(port_));
+        a.sin_addr = address;
+        connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+        close(fd);
+      }
+    });
+    mg_stop(context_);  // closes connections (their close handlers join the writers)
+    stopped = true;
+    waker.join();
+  }
   context_ = nullptr;
   std::vector<std::thread> left;
   {
