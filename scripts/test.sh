@@ -6,16 +6,7 @@ cd "$(dirname "$0")/.."
 quick=0
 [[ "${1:-}" == "--quick" ]] && quick=1
 
-# The MCAP conformance test (ctest mcap_conformance) reads and writes files with the reference
-# implementation, @mcap/core; CMake adds the test when tools/mcap-check/node_modules exists.
-if command -v npm >/dev/null && [[ ! -d tools/mcap-check/node_modules ]]; then
-  (cd tools/mcap-check && npm ci --no-audit --no-fund --silent)
-fi
-# The console page (web/dist) for the console_e2e test (ctest runs it when web/node_modules exists).
-if command -v npm >/dev/null && [[ ! -d web/node_modules || ! -f web/dist/index.html ]]; then
-  (cd web && npm ci --no-audit --no-fund --silent && npm run build --silent)
-fi
-
+# (scripts/build.sh installs the npm packages the conformance and console tests need.)
 scripts/build.sh release
 ctest --preset release --parallel 2 --timeout 900
 if ((quick)); then exit 0; fi

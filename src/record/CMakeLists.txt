@@ -15,7 +15,7 @@ target_link_libraries(mbl_record PUBLIC mbl_core mbl_robot mbl_perception nlohma
 mbl_test(record_test SOURCES test/mcap_test.cc test/frame_test.cc LIBS mbl_record)
 
 # Conformance with the reference TypeScript implementation (@mcap/core), when its packages are
-# installed (`npm ci` in tools/mcap-check; scripts/install-deps.sh does it).
+# installed (`npm ci` in tools/mcap-check; scripts/build.sh does it).
 find_program(MBL_NODE node)
 set(MBL_MCAP_CHECK ${PROJECT_SOURCE_DIR}/tools/mcap-check)
 if(MBL_NODE AND EXISTS ${MBL_MCAP_CHECK}/node_modules/@mcap/core)
