@@ -10,6 +10,8 @@
 #include "app/commands.h"
 #include "app/console_session.h"
 #include "app/record_run.h"
+#include "learn/sim_training.h"
+#include "sim/scene_loader.h"
 #include "sim/clock.h"
 
 namespace mbl::app {
@@ -44,11 +46,16 @@ void AddConsoleCommand(CLI::App& app) {
   cmd->add_option("--web-dir", server->web_dir, "Directory of the built web page (default: the source tree's web/dist)");
   cmd->add_option("--display-hz", *display_hz, "Most frames a second sent to the display")->check(CLI::PositiveNumber);
   cmd->add_option("--replay", *replay, "Serve this recording (mbl run --record) instead of running");
+  auto learn_mode = std::make_shared<bool>(false);
+  cmd->add_flag("--learn", *learn_mode,
+                "Watch the robot learn to drive (dissertation 3.2): tables/learning.mbt in an empty world, the Q window "
+                "shows the table as it learns, Save Q table writes it (--qtable, default learned.q)");
   cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")->check(CLI::NonNegativeNumber);
-  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz] {
+  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode] {
     o->speed = ParseSpeed(*speed);
     ConsoleSettings settings;
     settings.display_hz = *display_hz;
+    settings.learn = *learn_mode;
     server->metadata_json = std::string("{\"mode\":\"") + (replay->empty() ? "live" : "replay") + "\"}";
     console::FoxgloveServer web(*server);
     settings.started = [&web] {
@@ -76,8 +83,14 @@ void AddConsoleCommand(CLI::App& app) {
         if (o->driver != "cautious" && o->driver != "learned") {
           throw InputError({"--driver", 0, 0}, "expected cautious or learned, got '" + o->driver + "'");
         }
-        const WorldModel world = LoadScene(*scene);
-        MakeDriver(*o);  // validates --driver / --qtable before serving
+        if (settings.learn) {
+          if (!scene->scene.empty() || !o->rules.empty() || o->driver != "cautious") {
+            throw InputError({"--learn", 0, 0}, "learning runs tables/learning.mbt in an empty world: give no SCENE, --rules or --driver");
+          }
+          if (o->qtable.empty()) o->qtable = "learned.q";
+        }
+        const WorldModel world = settings.learn ? learn::LearningWorld(LoadRobot("S4Y")) : LoadScene(*scene);
+        if (!settings.learn) MakeDriver(*o);  // validates --driver / --qtable before serving
         RunLiveConsole(web, *scene, world, *o, settings, stop);
       }
     } catch (...) {

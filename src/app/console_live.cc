@@ -11,6 +11,7 @@
 #include "learn/demo.h"
 #include "learn/kinematics.h"
 #include "learn/qtable.h"
+#include "learn/sim_training.h"
 #include "record/frame.h"
 #include "sim/builtin_files.h"
 
@@ -74,8 +75,8 @@ class LiveSession {
         world_(world),
         options_(options),
         settings_(settings),
-        table_(LoadNavigationTable(options.rules)),
-        config_(LoadNavigationConfig(options.config)),
+        table_(settings.learn ? learn::LearningTable() : LoadNavigationTable(options.rules)),
+        config_(settings.learn ? learn::LearningConfig() : LoadNavigationConfig(options.config)),
         monitors_(console::MonitorsJson(NavigationMonitors().schema())),
         actions_(console::ActionsJson(DissertationActions())) {
     config_.time_limit = options.time_limit;
@@ -86,7 +87,13 @@ class LiveSession {
       std::string payload;
       if (mailbox_.Latest(channel, t, payload)) server_.PublishTo(client, channel, t, payload);
     });
-    if (options_.driver == "learned") qtable_ = learn::LoadQTable(options_.qtable);
+    if (settings_.learn) {
+      learn::LearnParams params;
+      params.replay = 8;
+      learner_ = std::make_unique<learn::QLearner>(learn::DefaultProblem(world_.robot), params, options_.seed);
+    } else if (options_.driver == "learned") {
+      qtable_ = learn::LoadQTable(options_.qtable);
+    }
     Restart();
   }
 
@@ -124,15 +131,27 @@ class LiveSession {
   }
 
  private:
-  std::string RulesName() const { return options_.rules.empty() ? "built-in tables/navigation.mbt" : options_.rules; }
+  std::string RulesName() const {
+    if (!options_.rules.empty()) return options_.rules;
+    return learner_ ? "built-in tables/learning.mbt" : "built-in tables/navigation.mbt";
+  }
 
   void Restart() {
     rng_ = std::make_unique<Rng>(options_.seed);
     SimRobotOptions sim_options;
     sim_options.seed = options_.seed;
     robot_ = std::make_unique<SimRobot>(world_, sim_options);
-    nav_ = std::make_unique<NavigationModule>("find_goal", world_.robot, table_, config_, NavGoal{}, *rng_,
-                                              MakeDriver(options_));
+    std::unique_ptr<Driver> driver;
+    learning_driver_ = nullptr;
+    if (learner_) {  // the learner (and what it learnt) outlives a reset
+      auto d = std::make_unique<learn::LearningDriver>(*learner_);
+      learning_driver_ = d.get();
+      driver = std::move(d);
+    } else {
+      driver = MakeDriver(options_);
+    }
+    nav_ = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_, NavGoal{},
+                                              *rng_, std::move(driver));
     data_ = robot_->Sense();
     index_ = 0;
     path_.clear();
@@ -177,6 +196,11 @@ class LiveSession {
       edges_ = vision ? vision->Edges().clone() : cv::Mat();
       camera_time_ = data_.time;
       camera_pending_ = true;
+    }
+    if (learner_ && Clock::now() - last_q_ >= std::chrono::seconds(1)) {
+      last_q_ = Clock::now();
+      qtable_json_ = nullptr;  // rebuilt from the learner on the next state
+      state_dirty_ = true;
     }
     if (data_.time >= next_path_time_) {
       next_path_time_ = data_.time + 0.1;
@@ -280,7 +304,7 @@ class LiveSession {
                         {"recorded_frames", recorded_frames_},
                         {"record_file", record_file_},
                         {"unsaved", unsaved_},
-                        {"rules_file", options_.rules.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.mbt" : options_.rules},
+                        {"rules_file", options_.rules.empty() ? std::string(kBuiltinPrefix) + (learner_ ? "tables/learning.mbt" : "tables/navigation.mbt") : options_.rules},
                         {"monitors", monitors_},
                         {"rules", console::RulesJson(table_)},
                         {"actions", actions_},
@@ -382,6 +406,7 @@ class LiveSession {
         return StopRecording();
       }
       if (recorder_) throw std::invalid_argument("already recording to " + record_file_);
+      if (learner_) throw std::invalid_argument("recordings are of navigation runs; learning mode saves the Q-table instead");
       const std::string file = a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap");
       RunOptions o = options_;
       if (unsaved_) {  // the recording attaches the table as it is now
@@ -434,10 +459,18 @@ class LiveSession {
       unsaved_ = false;
       return "saved " + std::to_string(table_.size()) + " rules to " + file;
     }
+    if (cmd == "qtable_save") {
+      if (!learner_ && !qtable_) throw std::invalid_argument("no Q-table: run with --learn, or --driver learned --qtable FILE");
+      const std::string file = a.StringOr("file", options_.qtable);
+      if (file.empty()) throw std::invalid_argument("give a file ({\"cmd\":\"qtable_save\",\"file\":\"q.q\"})");
+      const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
+      learn::SaveQTable(table, file);
+      return "saved the Q-table (" + std::to_string(table.trained_steps) + " steps learnt) to " + file;
+    }
     if (cmd == "seek" || cmd == "timeline") throw std::invalid_argument("only in replay mode (mbl console --replay FILE.mcap)");
     throw std::invalid_argument("unknown command '" + cmd +
                                 "' (manual, drive, action, pause, step, freeze, reset, record, write_path, rule_add, "
-                                "rule_set, rule_move, save)");
+                                "rule_set, rule_move, save, qtable_save)");
   }
 
   std::string StopRecording() {
@@ -463,7 +496,10 @@ class LiveSession {
   NavConfig config_;
   nlohmann::json monitors_, actions_;
   std::optional<learn::QTable> qtable_;
-  mutable nlohmann::json qtable_json_;  // built once
+  std::unique_ptr<learn::QLearner> learner_;           // learning mode
+  learn::LearningDriver* learning_driver_ = nullptr;  // owned by nav_
+  Clock::time_point last_q_;
+  mutable nlohmann::json qtable_json_;  // built once (while learning: about once a second)
   console::Channels channels_;
   SessionMailbox mailbox_;
   console::EchoBox echo_;
@@ -503,15 +539,16 @@ class LiveSession {
 };
 
 nlohmann::json LiveSession::QTableJson() const {
-  if (!qtable_) return nullptr;
+  if (!qtable_ && !learner_) return nullptr;
   if (!qtable_json_.is_null()) return qtable_json_;
-  const learn::ProblemDef& def = qtable_->Def();
+  const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
+  const learn::ProblemDef& def = table.Def();
   const learn::StateGrid grid(def.states);
   const learn::ActionGrid actions(def.actions);
   nlohmann::json states = nlohmann::json::array();
   for (int s = 0; s < grid.Count(); ++s) {
     const Vec2 c = grid.Centre(s);
-    const int best = qtable_->Best(s);
+    const int best = table.Best(s);
     const learn::Action a = actions.Get(best);
     const learn::StepResult step = learn::Step(grid, def.actions, c, a);
     states.push_back({{"index", s},
@@ -519,7 +556,7 @@ nlohmann::json LiveSession::QTableJson() const {
                       {"sector", grid.Sector(s)},
                       {"x", c.x},
                       {"y", c.y},
-                      {"value", qtable_->Value(s)},
+                      {"value", table.Value(s)},
                       {"best_action", best},
                       {"v", a.v},
                       {"omega", a.omega},
@@ -528,7 +565,35 @@ nlohmann::json LiveSession::QTableJson() const {
                                   : step.outcome == learn::Outcome::kLeft  ? "left"
                                                                            : "continue"}});
   }
+  // While learning: where the robot is in the table now, the state its action should lead to,
+  // and the trajectory the greedy policy expects from here (states, best action each).
+  nlohmann::json current = nullptr;
+  if (learning_driver_ && learning_driver_->Now().active) {
+    const learn::LearningDriver::Current now = learning_driver_->Now();
+    const learn::StepResult to = learn::Step(grid, def.actions, now.goal, actions.Get(now.action));
+    nlohmann::json path = nlohmann::json::array();
+    Vec2 goal = now.goal;
+    for (int k = 0; k < 40; ++k) {
+      const int s = grid.StateOf(goal);
+      if (s < 0 || s >= grid.Count()) break;
+      path.push_back(s);
+      const learn::StepResult r = learn::Step(grid, def.actions, goal, actions.Get(table.Best(s)));
+      if (r.outcome != learn::Outcome::kContinue) break;
+      goal = r.goal;
+    }
+    current = {{"from", now.state},
+               {"to", to.next >= 0 && to.next < grid.Count() ? nlohmann::json(to.next) : nlohmann::json(nullptr)},
+               {"action", now.action},
+               {"goal", {now.goal.x, now.goal.y}},
+               {"path", path}};
+  }
   qtable_json_ = {{"file", options_.qtable},
+                  {"learning", learner_ != nullptr},
+                  {"steps", table.trained_steps},
+                  {"episodes", learner_ ? learner_->Episodes() : 0},
+                  {"current", current},
+                  {"can_save", true},
+                  {"save_command", "qtable_save"},
                   {"rings", def.states.rings},
                   {"sectors", def.states.sectors},
                   {"reach", def.states.reach},

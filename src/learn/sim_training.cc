@@ -54,6 +54,7 @@ Command LearningDriver::Drive(const NavState& s, const RobotSpec& /*robot*/) {
   }
 
   const Vec2 local = s.odometry.ToLocal(goal_point_);
+  last_local_ = local;
   if (acting_) {
     const double held = s.time - action_start_;
     const bool arrived = Norm(local) <= reach;
@@ -88,18 +89,30 @@ Command LearningDriver::Drive(const NavState& s, const RobotSpec& /*robot*/) {
   return command;
 }
 
-SimTrainingResult TrainInSimulator(QLearner& learner, const RobotSpec& robot, double sim_seconds, uint64_t seed,
-                                   const std::function<void(const QLearner&, double)>& on_tick) {
-  const std::string table_path = "tables/learning.mbt", config_path = "tables/learning.yaml";
-  const RuleTable table =
-      RuleTable::Parse(*BuiltinFile(table_path), std::string(kBuiltinPrefix) + table_path, NavigationVocabulary());
-  NavConfig config = ParseNavConfig(std::string(*BuiltinFile(config_path)), std::string(kBuiltinPrefix) + config_path);
-  config.time_limit = sim_seconds;
-
+WorldModel LearningWorld(const RobotSpec& robot) {
   WorldModel world;  // empty: nothing to hit, free floor all round
   world.name = "empty";
   world.robot = robot;
   world.width = world.height = 10;
+  return world;
+}
+
+RuleTable LearningTable() {
+  const std::string path = "tables/learning.mbt";
+  return RuleTable::Parse(*BuiltinFile(path), std::string(kBuiltinPrefix) + path, NavigationVocabulary());
+}
+
+NavConfig LearningConfig() {
+  const std::string path = "tables/learning.yaml";
+  return ParseNavConfig(std::string(*BuiltinFile(path)), std::string(kBuiltinPrefix) + path);
+}
+
+SimTrainingResult TrainInSimulator(QLearner& learner, const RobotSpec& robot, double sim_seconds, uint64_t seed,
+                                   const std::function<void(const QLearner&, double)>& on_tick) {
+  const RuleTable table = LearningTable();
+  NavConfig config = LearningConfig();
+  config.time_limit = sim_seconds;
+  const WorldModel world = LearningWorld(robot);
   SimRobotOptions options;
   options.seed = seed;
   SimRobot sim(world, options);

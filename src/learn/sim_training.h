@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <functional>
 
+#include "core/rule.h"
 #include "learn/qlearner.h"
+#include "nav/nav_config.h"
 #include "nav/driver.h"
 #include "sim/world.h"
 
@@ -25,6 +27,16 @@ class LearningDriver final : public Driver {
   bool GaveUp() const override { return gave_up_; }
 
   int64_t GoalsCancelled() const { return cancelled_; }  ///< goals the goal-module dropped first
+
+  /// What it is doing now (the console's Q window): the state the held action was chosen in,
+  /// that action, and where the goal lies relative to the robot (m). active false: no goal.
+  struct Current {
+    bool active = false;
+    int state = 0;
+    int action = 0;
+    Vec2 goal;
+  };
+  Current Now() const { return {have_goal_ && acting_, s_, a_, last_local_}; }
 
  private:
   void Finish(const StepResult& r);
@@ -48,6 +60,12 @@ struct SimTrainingResult {
   int64_t goals_cancelled = 0;///< goals the goal-module dropped before the learner finished them
   int64_t collisions = 0;
 };
+
+/// The learning setup: an empty world for `robot`, tables/learning.mbt and tables/learning.yaml
+/// (built in).
+WorldModel LearningWorld(const RobotSpec& robot);
+RuleTable LearningTable();
+NavConfig LearningConfig();
 
 /// Trains `learner` for `sim_seconds` of simulated time with `robot` in an empty world.
 /// `on_tick` (optional) is called every control tick with the learner (progress, curves).

@@ -207,7 +207,7 @@ export class SpatialMap {
   }
 }
 
-function star(ctx: CanvasRenderingContext2D, x: number, y: number, r: number, colour: string): void {
+export function star(ctx: CanvasRenderingContext2D, x: number, y: number, r: number, colour: string): void {
   ctx.fillStyle = colour;
   ctx.beginPath();
   for (let i = 0; i < 10; ++i) {

@@ -1,3 +1,5 @@
+import { star } from "./map";
+
 // The Q window: each learnt state drawn where it lies (robot-centred polar position), coloured by
 // max_a Q, a line from each state to its next best state, and a zoomed view of the inner rings.
 // The /console "qtable" is drawn when the server supplies one; otherwise "no Q-table loaded".
@@ -13,8 +15,19 @@ export interface QState {
 }
 
 /** Normalises the server's qtable (tolerant of a few shapes) into states; null when absent. */
+/** While learning: the state the robot's action was chosen in, the state it should lead to, the
+ *  goal (robot frame, m) and the states the greedy policy expects to pass from here. */
+export interface QCurrent {
+  from: number;
+  to: number | null;
+  goal: [number, number];
+  path: number[];
+}
+
 export interface ParsedQ {
   states: QState[];
+  current: QCurrent | null;
+  learning: string; // "" or e.g. "learning: 1200 steps, 150 goals"
   canSave: boolean;
   saveCommand: string;
   title: string;
@@ -65,7 +78,20 @@ export function parseQTable(q: unknown): ParsedQ | null {
     rings = [...byRing.values()].map((d) => d.reduce((a, b) => a + b, 0) / d.length);
     if (typeof o.horizon === "number") rings.push(o.horizon);
   }
+  let current: QCurrent | null = null;
+  const c = o.current as Record<string, unknown> | null | undefined;
+  if (c && typeof c === "object" && typeof c.from === "number" && Array.isArray(c.goal)) {
+    current = {
+      from: c.from,
+      to: typeof c.to === "number" ? c.to : null,
+      goal: [Number(c.goal[0]), Number(c.goal[1])],
+      path: Array.isArray(c.path) ? c.path.map(Number).filter(Number.isInteger) : [],
+    };
+  }
+  const learning = o.learning ? `learning: ${Number(o.steps ?? 0)} steps, ${Number(o.episodes ?? 0)} goals` : "";
   return {
+    current,
+    learning,
     states: states.filter((s) => Number.isFinite(s.x) && Number.isFinite(s.y)),
     canSave: Boolean(o.can_save ?? o.save_command ?? false),
     saveCommand: typeof o.save_command === "string" ? o.save_command : "qtable_save",
@@ -143,6 +169,34 @@ export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unk
       ctx.arc(sx(s), sy(s), zoomed ? 4 : 3, 0, 2 * Math.PI);
       ctx.fill();
     }
+    const cur = parsed.current;
+    if (cur) {
+      // The expected trajectory from the goal's position through the greedy policy's states.
+      const goal: QState = { x: cur.goal[0], y: cur.goal[1], value: 0, next: null };
+      ctx.strokeStyle = "#ffd700";
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      ctx.moveTo(sx(goal), sy(goal));
+      for (const k of cur.path) {
+        const p = states[k];
+        if (p) ctx.lineTo(sx(p), sy(p));
+      }
+      ctx.stroke();
+      ctx.lineWidth = 1;
+      const ring = (k: number | null, style: string): void => {
+        const p = k === null ? undefined : states[k];
+        if (!p) return;
+        ctx.strokeStyle = style;
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.arc(sx(p), sy(p), zoomed ? 8 : 6, 0, 2 * Math.PI);
+        ctx.stroke();
+        ctx.lineWidth = 1;
+      };
+      ring(cur.from, "#fff"); // from: where the action was chosen
+      ring(cur.to, "#00e676"); // to: where it should lead
+      star(ctx, sx(goal), sy(goal), zoomed ? 7 : 5, "#ffd700");
+    }
     ctx.fillStyle = "#fff";
     ctx.beginPath();
     ctx.moveTo(cv.width / 2, cv.height / 2 - 7);
@@ -152,5 +206,6 @@ export function drawQ(canvas: HTMLCanvasElement, zoom: HTMLCanvasElement, q: unk
     ctx.fillStyle = "#ccc";
     ctx.fillText(zoomed ? "inner rings" : `${states.length} states, max Q ${lo.toFixed(2)}..${hi.toFixed(2)}`, 6, 14);
   }
-  return parsed ? `${parsed.title}: ${parsed.states.length} states` : "no Q-table loaded";
+  if (!parsed) return "no Q-table loaded";
+  return `${parsed.title}: ${parsed.states.length} states${parsed.learning ? ` (${parsed.learning})` : ""}`;
 }

@@ -3,7 +3,7 @@
 // the built page (web/dist) in Debian's headless chromium through playwright-core, and a
 // Foxglove WebSocket client from npm (@foxglove/ws-protocol with `ws`).
 //
-//   node web/test/e2e.mjs --mbl PATH_TO_MBL [--chromium /usr/bin/chromium] [--only live,replay,q,foxglove]
+//   node web/test/e2e.mjs --mbl PATH_TO_MBL [--chromium /usr/bin/chromium] [--only live,replay,q,learn,foxglove]
 //
 // Checks: the page loads and frames update; frame-to-screen latency at 10 Hz over >= 100 frames
 // (median and p95 printed, fails when the median is >= 100 ms); Manual + arrow keys move the
@@ -32,9 +32,10 @@ function arg(name, fallback) {
   const i = args.indexOf(name);
   return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
 }
-const mbl = arg("--mbl", process.env.MBL);
+const mblArg = arg("--mbl", process.env.MBL);
+const mbl = mblArg ? resolve(mblArg) : mblArg; // the servers run in a temporary directory
 const chromiumPath = arg("--chromium", "/usr/bin/chromium");
-const only = arg("--only", "live,replay,q,foxglove").split(",");
+const only = arg("--only", "live,replay,q,learn,foxglove").split(",");
 const totalTimeoutS = Number(arg("--timeout", "240")); // under ctest's 300 s, to clean up first
 const artifacts = resolve(process.env.MBL_ARTIFACTS || join(repo, "build", "artifacts", "console"));
 
@@ -521,6 +522,42 @@ async function testQ() {
   }
 }
 
+// ---- Learning mode: the Q window while the robot learns -----------------------------------
+async function testLearn() {
+  const q = join(tmp, "learned.q");
+  const server = await startServer(["--learn", "--speed", "4", "--qtable", q], "learning console");
+  try {
+    const page = await openPage(server.url, "learn");
+    await waitFor("learning steps", async () => ((await state(page))?.qtable?.steps ?? 0) > 0, 30000);
+    await waitFor("the robot's current state", async () => (await state(page))?.qtable?.current != null, 30000);
+    const s = await state(page);
+    check(s.qtable.learning === true && s.rules_file.endsWith("tables/learning.mbt"), "learn: the console runs tables/learning.mbt and learns", s.rules_file);
+    await page.click("#btn-q");
+    const info = await page.locator("#q-info").textContent();
+    check(/learning: \d+ steps/.test(info ?? ""), "learn: the Q window says it is learning", info ?? "");
+    // The expected trajectory and the goal are drawn in gold (#ffd700).
+    const gold = await page.evaluate(() => {
+      const c = document.getElementById("q-map");
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      let k = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] > 230 && d[i + 1] > 190 && d[i + 1] < 230 && d[i + 2] < 40) ++k;
+      return k;
+    });
+    check(gold > 10, "learn: the goal and the expected trajectory are drawn", `${gold} gold pixels`);
+    await page.waitForSelector("#btn-qsave:not([hidden])", { timeout: 10000 });
+    await page.click("#btn-qsave");
+    await waitFor("saved", async () => existsSync(q), 10000);
+    check(readFileSync(q, "utf8").startsWith("mbl-qtable"), "learn: Save Q table writes the learner's table", q);
+    await shot(page, "learn-q-window.png");
+    await page.context().close();
+  } catch (e) {
+    await failureShot();
+    throw e;
+  } finally {
+    await stopServer(server);
+  }
+}
+
 // ---- Foxglove client from npm ----------------------------------------------------------------
 async function testFoxglove() {
   const server = await startServer([], "live console (foxglove client)");
@@ -575,6 +612,7 @@ try {
     ["live", testLive],
     ["replay", testReplay],
     ["q", testQ],
+    ["learn", testLearn],
     ["foxglove", testFoxglove],
   ]) {
     if (!only.includes(name)) continue;
