@@ -66,6 +66,14 @@ std::string Fixed(double v, int digits = 2) {
   return s.str();
 }
 
+// The page's view wedge, goal view and pad limits.
+nlohmann::json RobotJson(const RobotSpec& r) {
+  return {{"name", r.name},
+          {"hfov", r.camera ? nlohmann::json(r.camera->hfov) : nlohmann::json(nullptr)},
+          {"max_speed", r.max_speed},
+          {"max_turn", r.max_turn}};
+}
+
 class LiveSession {
  public:
   LiveSession(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world, const RunOptions& options,
@@ -315,6 +323,7 @@ class LiveSession {
                         {"status", StatusName(nav_->Status())},
                         {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
                         {"qtable", QTableJson()},
+                        {"robot", RobotJson(world_.robot)},
                         {"wall_time_ms", console::WallTimeMs()}};
     Send(channels_.console, record::LogTime(data_.time), s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }

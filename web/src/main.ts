@@ -7,6 +7,7 @@ import { MonitorPanel } from "./monitors";
 import { Pad } from "./pad";
 import { FoxgloveConnection } from "./protocol";
 import { drawQ, parseQTable } from "./qwindow";
+import { setRobot } from "./robot";
 import { RuleTable } from "./rules";
 import { LatencyStats } from "./stats";
 import type { Command, ConsoleState, Frame, MapMsg, RawImage, Timeline } from "./types";
@@ -61,6 +62,7 @@ const conn = new FoxgloveConnection(`${location.protocol === "https:" ? "wss" : 
         break;
       case "/console":
         state = payload as ConsoleState;
+        setRobot((payload as { robot?: unknown }).robot);
         stateDirty = true;
         break;
       case "/timeline":

@@ -4,10 +4,10 @@
 // (light blue, tea where no area of interest was visible), the interim goal (yellow star for a
 // point, double green arrow for a heading) and the goal (red star when its distance is known,
 // double red arrow when only its bearing is).
+import { robot } from "./robot";
 import type { Frame, MapMsg } from "./types";
 
 const HORIZON_M = 2.0;
-const CAMERA_HFOV = (60 * Math.PI) / 180;
 const THREAD_MAX = 3000;
 
 const SOURCE_COLOURS: Record<number, string> = {
@@ -167,13 +167,13 @@ export class SpatialMap {
       ctx.beginPath();
       const near = 0.15;
       const far = HORIZON_M;
-      let [px, py] = polar(pan + CAMERA_HFOV / 2, near);
+      let [px, py] = polar(pan + robot.hfov / 2, near);
       ctx.moveTo(px, py);
-      [px, py] = polar(pan + CAMERA_HFOV / 2, far);
+      [px, py] = polar(pan + robot.hfov / 2, far);
       ctx.lineTo(px, py);
-      [px, py] = polar(pan - CAMERA_HFOV / 2, far);
+      [px, py] = polar(pan - robot.hfov / 2, far);
       ctx.lineTo(px, py);
-      [px, py] = polar(pan - CAMERA_HFOV / 2, near);
+      [px, py] = polar(pan - robot.hfov / 2, near);
       ctx.lineTo(px, py);
       ctx.closePath();
       ctx.stroke();

@@ -3,8 +3,11 @@
 // vertical (zero straight up, full clockwise/anticlockwise at the right/left edge). The arrow
 // keys drive too. Both only in manual mode (the caller checks).
 
-export const V_MAX = 0.5; // m/s (the server clamps to the robot's limits)
-export const OMEGA_MAX = 2.5; // rad/s
+import { robot } from "./robot";
+
+// The defaults of the robot's limits (the pad then follows the server's "robot").
+export const V_MAX = robot.maxSpeed; // m/s (the server clamps to the robot's limits too)
+export const OMEGA_MAX = robot.maxTurn; // rad/s
 
 export type Drive = (v: number, omega: number) => void;
 
@@ -12,8 +15,8 @@ export type Drive = (v: number, omega: number) => void;
 export function padCommand(x: number, up: number, radius: number): { v: number; omega: number } {
   const r = Math.min(1, Math.hypot(x, up) / radius);
   const angle = Math.atan2(x, Math.max(0, up)); // 0 straight up, +pi/2 right
-  const v = V_MAX * r;
-  const omega = -OMEGA_MAX * Math.max(-1, Math.min(1, angle / (Math.PI / 2)));
+  const v = robot.maxSpeed * r;
+  const omega = -robot.maxTurn * Math.max(-1, Math.min(1, angle / (Math.PI / 2)));
   return { v: round(v), omega: round(omega) };
 }
 
@@ -86,10 +89,10 @@ export class Pad {
     }
     let v = 0;
     let omega = 0;
-    if (this.keys.has("ArrowUp")) v += V_MAX * 0.6;
-    if (this.keys.has("ArrowDown")) v -= V_MAX * 0.4;
-    if (this.keys.has("ArrowLeft")) omega += OMEGA_MAX * 0.5;
-    if (this.keys.has("ArrowRight")) omega -= OMEGA_MAX * 0.5;
+    if (this.keys.has("ArrowUp")) v += robot.maxSpeed * 0.6;
+    if (this.keys.has("ArrowDown")) v -= robot.maxSpeed * 0.4;
+    if (this.keys.has("ArrowLeft")) omega += robot.maxTurn * 0.5;
+    if (this.keys.has("ArrowRight")) omega -= robot.maxTurn * 0.5;
     this.send(round(v), round(omega), true);
     return true;
   }

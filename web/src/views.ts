@@ -1,8 +1,8 @@
 // The camera views: the robot's raw view (/camera, rgb8), the edge view (/edges, mono8) and the
 // goal detection view (the red goal as segmented, drawn from the frame's goal observation).
+import { robot } from "./robot";
 import type { Frame, RawImage } from "./types";
 
-const CAMERA_HFOV = (60 * Math.PI) / 180;
 
 function base64Bytes(b64: string): Uint8Array {
   const bin = atob(b64);
@@ -61,7 +61,7 @@ export function drawGoalView(canvas: HTMLCanvasElement, frame: Frame): void {
   ctx.fillRect(0, 0, w, h);
   const g = frame.goal;
   if (!g.visible) return;
-  const f = w / 2 / Math.tan(CAMERA_HFOV / 2);
+  const f = w / 2 / Math.tan(robot.hfov / 2);
   const pan = frame.camera?.pan ?? frame.camera_pan ?? 0;
   const rel = g.bearing - pan;
   const x = w / 2 - f * Math.tan(rel);
