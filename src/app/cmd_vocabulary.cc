@@ -30,16 +30,7 @@ void AddMonitorsCommand(CLI::App& app) {
   cmd->callback([json, vocabulary] {
     const MonitorSchema& schema = *BuiltinVocabulary(*vocabulary).monitors;
     if (*json) {
-      nlohmann::json out = nlohmann::json::array();
-      for (int i = 0; i < schema.size(); ++i) {
-        const MonitorInfo& m = schema.info(i);
-        out.push_back({{"name", m.name},
-                       {"kind", m.kind == MonitorKind::kBool ? "bool" : "scalar"},
-                       {"unit", m.unit},
-                       {"description", m.description},
-                       {"reads", m.reads}});
-      }
-      std::cout << out.dump(2) << "\n";
+      std::cout << MonitorsToJson(schema).dump(2) << "\n";
       return;
     }
     for (int i = 0; i < schema.size(); ++i) {
@@ -65,11 +56,7 @@ void AddActionsCommand(CLI::App& app) {
   cmd->callback([json, vocabulary] {
     const ActionSet& actions = *BuiltinVocabulary(*vocabulary).actions;
     if (*json) {
-      nlohmann::json out = nlohmann::json::array();
-      for (const ActionInfo& a : actions.all()) {
-        out.push_back({{"name", a.name}, {"description", a.description}, {"motion", a.motion}});
-      }
-      std::cout << out.dump(2) << "\n";
+      std::cout << ActionsToJson(actions).dump(2) << "\n";
       return;
     }
     for (const ActionInfo& a : actions.all()) {

@@ -85,8 +85,8 @@ class LiveSession {
         settings_(settings),
         table_(settings.learn ? learn::LearningTable() : LoadNavigationTable(options.rules)),
         config_(settings.learn ? learn::LearningConfig() : LoadNavigationConfig(options.config)),
-        monitors_(console::MonitorsJson(NavigationMonitors().schema())),
-        actions_(console::ActionsJson(DissertationActions())) {
+        monitors_(MonitorsToJson(NavigationMonitors().schema())),
+        actions_(ActionsToJson(DissertationActions())) {
     config_.time_limit = options.time_limit;
     channels_ = console::AddConsoleChannels(server_, false);
     server_.OnClientMessage([this](const console::ClientMessage& m) { mailbox_.Post(m); });

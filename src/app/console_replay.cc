@@ -60,9 +60,9 @@ class ReplaySession {
       monitors_ = nlohmann::json::parse(a->data, nullptr, false);
       if (monitors_.is_discarded()) monitors_ = nlohmann::json::array();
     } else {
-      monitors_ = console::MonitorsJson(NavigationMonitors().schema());
+      monitors_ = MonitorsToJson(NavigationMonitors().schema());
     }
-    actions_ = console::ActionsJson(DissertationActions());
+    actions_ = ActionsToJson(DissertationActions());
     if (const auto m = reader_.FindMetadata(record::kRunMetadata)) {
       for (const auto& [k, v] : m->metadata) metadata_[k] = v;
     }

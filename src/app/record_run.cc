@@ -146,17 +146,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                      {"text", FormatRule(table.rule(r))}});
   }
   recorder_.Attach(kRulesJsonAttachment, "application/json", rules.dump());
-  const MonitorSchema& schema = NavigationMonitors().schema();
-  nlohmann::json monitors = nlohmann::json::array();
-  for (int id = 0; id < schema.size(); ++id) {
-    const MonitorInfo& info = schema.info(id);
-    monitors.push_back({{"name", info.name},
-                        {"kind", info.kind == MonitorKind::kBool ? "bool" : "scalar"},
-                        {"slot", schema.slot(id)},
-                        {"unit", info.unit},
-                        {"description", info.description}});
-  }
-  recorder_.Attach(kMonitorsJsonAttachment, "application/json", monitors.dump());
+  recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(NavigationMonitors().schema()).dump());
 
   recorder_.Meta(std::string(record::kRunMetadata),
                  {{"mbl_version", MBL_VERSION},

@@ -98,25 +98,6 @@ nlohmann::json RulesJsonFromRecording(const nlohmann::json& recorded, const Voca
   return out;
 }
 
-nlohmann::json MonitorsJson(const MonitorSchema& schema) {
-  nlohmann::json out = nlohmann::json::array();
-  for (int id = 0; id < schema.size(); ++id) {
-    const MonitorInfo& info = schema.info(id);
-    out.push_back({{"name", info.name},
-                   {"kind", info.kind == MonitorKind::kBool ? "bool" : "scalar"},
-                   {"slot", schema.slot(id)},
-                   {"unit", info.unit},
-                   {"description", info.description}});
-  }
-  return out;
-}
-
-nlohmann::json ActionsJson(const ActionSet& actions) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const ActionInfo& a : actions.all()) out.push_back({{"name", a.name}, {"description", a.description}});
-  return out;
-}
-
 void EchoBox::Add(std::string line) {
   lines_.push_back(std::move(line));
   while (lines_.size() > max_) lines_.pop_front();

@@ -35,10 +35,7 @@ nlohmann::json RulesJson(const RuleTable& table);
 /// The same from a recording's rules.json attachment (index, action, level, text): the weight,
 /// comment and support are parsed from each rule's text when `vocab` accepts it.
 nlohmann::json RulesJsonFromRecording(const nlohmann::json& recorded, const Vocabulary& vocab);
-/// "monitors": name, kind (bool | scalar), slot, unit, description.
-nlohmann::json MonitorsJson(const MonitorSchema& schema);
-/// "actions": name, description.
-nlohmann::json ActionsJson(const ActionSet& actions);
+/// (The state's "monitors" and "actions" are core's MonitorsToJson and ActionsToJson.)
 
 /// The echo box: the latest lines of feedback.
 class EchoBox {

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 namespace mbl {
 
 int ActionSet::Add(ActionInfo info) {
@@ -16,6 +18,12 @@ std::optional<int> ActionSet::Find(std::string_view name) const {
     if (actions_[i].name == name) return i;
   }
   return std::nullopt;
+}
+
+nlohmann::json ActionsToJson(const ActionSet& actions) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ActionInfo& a : actions.all()) out.push_back({{"name", a.name}, {"description", a.description}, {"motion", a.motion}});
+  return out;
 }
 
 }  // namespace mbl

@@ -1,6 +1,7 @@
 #pragma once
 // ActionSet: the registry of action names a rule may name. What an action does belongs to the
 // goal-module that executes it; the core only knows names and descriptions.
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,5 +27,8 @@ class ActionSet {
  private:
   std::vector<ActionInfo> actions_;
 };
+
+/// Every action as JSON: name, description, motion (`mbl actions --json`, the console's state).
+nlohmann::json ActionsToJson(const ActionSet& actions);
 
 }  // namespace mbl

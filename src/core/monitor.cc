@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <nlohmann/json.hpp>
+
 namespace mbl {
 
 int MonitorSchema::Add(MonitorInfo info) {
@@ -56,6 +58,20 @@ MonitorRef::MonitorRef(const MonitorSchema& schema, std::string_view name) {
   const auto id = schema.Find(name);
   if (!id) throw MonitorGraphError("reference to unknown monitor '" + std::string(name) + "'");
   slot_ = schema.slot(*id);
+}
+
+nlohmann::json MonitorsToJson(const MonitorSchema& schema) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int id = 0; id < schema.size(); ++id) {
+    const MonitorInfo& m = schema.info(id);
+    out.push_back({{"name", m.name},
+                   {"kind", m.kind == MonitorKind::kBool ? "bool" : "scalar"},
+                   {"slot", schema.slot(id)},
+                   {"unit", m.unit},
+                   {"description", m.description},
+                   {"reads", m.reads}});
+  }
+  return out;
 }
 
 }  // namespace mbl

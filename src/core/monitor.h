@@ -18,6 +18,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace mbl {
 
 enum class MonitorKind : uint8_t { kBool, kScalar };
@@ -181,5 +183,9 @@ class MonitorBank {
   const MonitorSchema* schema_;
   std::vector<Entry> entries_;
 };
+
+/// Every monitor as JSON, in id order: name, kind ("bool" | "scalar"), slot, unit, description,
+/// reads (`mbl monitors --json`, recordings' monitors.json, the console's state).
+nlohmann::json MonitorsToJson(const MonitorSchema& schema);
 
 }  // namespace mbl
