@@ -105,7 +105,7 @@ function applyState(s: ConsoleState): void {
   toggle("btn-record", s.recording);
   byId("recorded").textContent = String(s.recorded_frames ?? 0);
   const replay = s.mode === "replay";
-  for (const id of ["btn-manual", "btn-pause", "btn-freeze", "btn-reset", "btn-record", "btn-path", "btn-save"]) {
+  for (const id of ["btn-manual", "btn-pause", "btn-freeze", "btn-record", "btn-path", "btn-save"]) {
     byId(id).toggleAttribute("disabled", replay);
   }
   byId("btn-step").toggleAttribute("disabled", replay || !s.paused);
@@ -209,7 +209,12 @@ on("btn-step", () => send({ cmd: "step" }));
 on("btn-freeze", () => send({ cmd: "freeze", on: !state?.frozen }));
 on("btn-reset", () => {
   spatial.clearThread();
-  send({ cmd: "reset" });
+  if (state?.mode === "replay") {
+    stopPlaying();
+    send({ cmd: "seek", frame: 0 }); // replay: back to the first recorded frame
+  } else {
+    send({ cmd: "reset" });
+  }
 });
 /** The file named on the command line when it ends with `ext`. */
 function commandLineFile(ext: string): string | null {

@@ -478,6 +478,9 @@ async function testReplay() {
     await waitFor("playing", async () => (await frame(page))?.frame >= target + 6, 10000);
     await page.click("#btn-play");
     ok("replay: Play plays the recording");
+    await page.click("#btn-reset");
+    await waitFor("reset to frame 0", async () => (await frame(page))?.frame === 0, 10000);
+    ok("replay: Reset goes back to the first recorded frame");
     await page.context().close();
   } catch (e) {
     await failureShot();
