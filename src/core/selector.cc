@@ -144,8 +144,8 @@ void Selector::Evaluate(const MonitorValues& values, Decision& out) const {
     const int r = list[i];
     // & rather than &&, and kCompeting = kApplicable + 1: no branch to mispredict.
     static_assert(static_cast<int>(RuleStatus::kCompeting) == static_cast<int>(RuleStatus::kApplicable) + 1);
-    const bool competes = (out.status[r] == RuleStatus::kApplicable) & (levels_[r] == best);
-    out.status[r] = static_cast<RuleStatus>(static_cast<int>(out.status[r]) + int{competes});
+    const int competes = int{out.status[r] == RuleStatus::kApplicable} & int{levels_[r] == best};
+    out.status[r] = static_cast<RuleStatus>(static_cast<int>(out.status[r]) + competes);
     list[competing] = r;
     competing += competes;
   }
