@@ -28,6 +28,10 @@ target_link_libraries(mbl PRIVATE mbl_record)  # --record, why, path, replay
 find_package(Threads REQUIRED)
 target_link_libraries(mbl PRIVATE Threads::Threads)  # mbl eval --jobs
 target_compile_definitions(mbl PRIVATE MBL_VERSION="${PROJECT_VERSION}")
+# mbl console serves the built page: building mbl builds it too (when its npm packages are there).
+if(TARGET mbl_web)
+  add_dependencies(mbl mbl_web)
+endif()
 target_link_libraries(mbl PRIVATE mbl_console)  # mbl console
 target_compile_definitions(mbl PRIVATE MBL_WEB_DIST="${MBL_WEB_DIST}")
 
