@@ -1,6 +1,7 @@
 add_library(mbl_core
   action.cc
   error.cc
+  file.cc
   example_vocabulary.cc
   monitor.cc
   rule_table.cc

@@ -1,11 +1,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/rule.h"
+#include "core/file.h"
 
 namespace mbl {
 namespace {
@@ -295,19 +295,7 @@ std::string RuleTable::Save() const {
   return out;
 }
 
-void RuleTable::SaveTo(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError({path, 0, 0}, "cannot write rule table");
-    out << Save();
-    out.flush();
-    if (!out) throw InputError({path, 0, 0}, "cannot write rule table");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError({path, 0, 0}, "cannot replace rule table: " + ec.message());
-}
+void RuleTable::SaveTo(const std::string& path) const { WriteFileAtomically(path, Save(), "rule table"); }
 
 void RuleTable::Reindex() {
   rule_lines_.clear();

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "robot/text_scan.h"
 
 namespace mbl::learn {
@@ -202,10 +203,6 @@ QTable ParseQTable(std::string_view text, const std::string& file) {
 
 QTable LoadQTable(const std::string& path) { return ParseQTable(ReadTextFile(path, {path, 0, 0}), path); }
 
-void SaveQTable(const QTable& table, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  out << FormatQTable(table);
-  if (!out) throw InputError({path, 0, 0}, "cannot write the Q-table");
-}
+void SaveQTable(const QTable& table, const std::string& path) { WriteFileAtomically(path, FormatQTable(table), "the Q-table"); }
 
 }  // namespace mbl::learn

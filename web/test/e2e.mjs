@@ -549,7 +549,7 @@ async function testLearn() {
     check(gold > 10, "learn: the goal and the expected trajectory are drawn", `${gold} gold pixels`);
     await page.waitForSelector("#btn-qsave:not([hidden])", { timeout: 10000 });
     await page.click("#btn-qsave");
-    await waitFor("saved", async () => existsSync(q), 10000);
+    await waitFor("saved", async () => ((await state(page))?.echo ?? []).some((l) => l.startsWith("saved the Q-table")), 10000);
     check(readFileSync(q, "utf8").startsWith("mbl-qtable"), "learn: Save Q table writes the learner's table", q);
     await shot(page, "learn-q-window.png");
     await page.context().close();
