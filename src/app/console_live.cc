@@ -54,6 +54,25 @@ bool SessionMailbox::Latest(uint32_t channel, uint64_t& time_ns, std::string& pa
 
 StopServer::~StopServer() { server.Stop(); }
 
+bool HandleCommand(console::FoxgloveServer& server, console::EchoBox& echo, const console::ClientMessage& m,
+                   const std::function<void(const console::CommandArgs&)>& execute) {
+  if (m.topic != "/command") {
+    server.SendStatus(m.client, 2, "messages on '" + m.topic + "' are not understood (publish commands on /command)");
+    return false;
+  }
+  std::string what;
+  try {
+    const console::CommandArgs a = console::CommandArgs::Parse(m.payload);
+    what = a.Name();
+    execute(a);
+  } catch (const std::exception& e) {
+    const std::string text = "error: " + std::string(what.empty() ? "" : what + ": ") + e.what();
+    echo.Add(text);
+    server.SendStatus(m.client, 2, text);
+  }
+  return true;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -329,22 +348,11 @@ class LiveSession {
   }
 
   void Handle(const console::ClientMessage& m) {
-    if (m.topic != "/command") {
-      server_.SendStatus(m.client, 2, "messages on '" + m.topic + "' are not understood (publish commands on /command)");
-      return;
-    }
-    state_dirty_ = true;
-    std::string what;
-    try {
-      const console::CommandArgs a = console::CommandArgs::Parse(m.payload);
-      what = a.Name();
+    const bool command = HandleCommand(server_, echo_, m, [&](const console::CommandArgs& a) {
       echo_.Add("> " + m.payload.substr(0, 200));
       echo_.Add(Execute(a));
-    } catch (const std::exception& e) {
-      const std::string text = "error: " + std::string(what.empty() ? "" : what + ": ") + e.what();
-      echo_.Add(text);
-      server_.SendStatus(m.client, 2, text);
-    }
+    });
+    state_dirty_ = state_dirty_ || command;
   }
 
   int RuleIndex(const console::CommandArgs& a) const {

@@ -180,15 +180,7 @@ class ReplaySession {
   }
 
   void Handle(const console::ClientMessage& m) {
-    if (m.topic != "/command") {
-      server_.SendStatus(m.client, 2, "messages on '" + m.topic + "' are not understood (publish commands on /command)");
-      return;
-    }
-    dirty_ = true;
-    std::string what;
-    try {
-      const console::CommandArgs a = console::CommandArgs::Parse(m.payload);
-      what = a.Name();
+    const bool command = HandleCommand(server_, echo_, m, [&](const console::CommandArgs& a) {
       if (a.Name() == "seek") {
         echo_.Add(Seek(a.Int("frame")));
       } else if (a.Name() == "timeline") {
@@ -198,11 +190,8 @@ class ReplaySession {
       } else {
         throw std::invalid_argument("'" + a.Name() + "' is not available in replay mode (seek, timeline are)");
       }
-    } catch (const std::exception& e) {
-      const std::string text = "error: " + std::string(what.empty() ? "" : what + ": ") + e.what();
-      echo_.Add(text);
-      server_.SendStatus(m.client, 2, text);
-    }
+    });
+    dirty_ = dirty_ || command;
   }
 
   console::FoxgloveServer& server_;

@@ -51,6 +51,12 @@ class SessionMailbox {
   std::map<uint32_t, std::pair<uint64_t, std::string>> latest_;
 };
 
+/// The envelope of an operator command, the same in both sessions: refuses messages on other
+/// topics, parses the payload and runs `execute`; an exception from either becomes an echo line
+/// "error: CMD: ..." and a status to the sender. Returns false for a message on another topic.
+bool HandleCommand(console::FoxgloveServer& server, console::EchoBox& echo, const console::ClientMessage& m,
+                   const std::function<void(const console::CommandArgs&)>& execute);
+
 /// Stops the server when it goes (declared after a session, so no callback outlives it).
 struct StopServer {
   console::FoxgloveServer& server;
