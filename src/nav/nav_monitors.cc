@@ -60,10 +60,16 @@ bool DeadEnd(const C& c) {
   const Pose2& pose = c.state.odometry;
   int ahead = 0, tea = 0;
   double tea_length = 0;
+  // Runs every tick over up to 512 points: the frame's cos and sin once, and squared distances and
+  // a cosine instead of hypot and atan2 (|bearing| <= 30 deg is x >= cos(30 deg) |p|).
+  const double cs = std::cos(pose.theta), sn = std::sin(pose.theta);
+  const double cos30 = std::cos(DegToRad(30));
   for (size_t age = 0; age < trail.Size(); ++age) {
-    const Vec2 p = pose.ToLocal(trail.Recent(age).Position());
-    const double d = Norm(p);
-    if (d < 0.25 || d > 1.5 || std::abs(std::atan2(p.y, p.x)) > DegToRad(30)) continue;
+    const Vec2 q = trail.Recent(age).Position();
+    const double dx = q.x - pose.x, dy = q.y - pose.y;
+    const double x = cs * dx + sn * dy, y = -sn * dx + cs * dy;
+    const double d2 = x * x + y * y;
+    if (d2 < 0.25 * 0.25 || d2 > 1.5 * 1.5 || x < cos30 * std::sqrt(d2)) continue;
     ++ahead;
     if (!trail.Recent(age).interest) {
       ++tea;

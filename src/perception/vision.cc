@@ -37,7 +37,9 @@ void Vision::Allocate(int width, int height) {
   raw_.create(height, width, CV_8UC3);
   edges_ = cv::Mat::zeros(height, width, CV_8UC1);
   hsv_.create(height, width, CV_8UC3);
+  for (cv::Mat& plane : planes_) plane.create(height, width, CV_8UC1);
   value_.create(height, width, CV_8UC1);
+  low_.create(height, width, CV_8UC1);
   goal_mask_ = cv::Mat::zeros(height, width, CV_8UC1);
   rays_.assign(static_cast<size_t>(width), FloorRay{});
 }
@@ -53,12 +55,12 @@ void Vision::Process(const CameraFrame& frame) {
   }
   std::memcpy(raw_.data, image.rgb.data(), image.rgb.size());
   camera_ = CameraModel(spec_, frame.pan, frame.tilt);
-  // One HSV conversion serves both: its value channel (the brightest of R, G, B) carries the edges
-  // of red and grey alike, its hue the goal. The RGB data is read as BGR on purpose: that mirrors
-  // the hue to h' = 120 - h (OpenCV's 0..180 units), so red, which wraps around h = 0, becomes
-  // one band around 120 and needs a single inRange.
-  cv::cvtColor(raw_, hsv_, cv::COLOR_BGR2HSV);
-  cv::extractChannel(hsv_, value_, 2);
+  // The edges run on HSV's value channel, max(R, G, B), which carries the edges of red and grey
+  // alike. Converting the whole frame to HSV for the goal cost more than the rest of vision, so
+  // one pass computes the value and marks the rows holding a pixel that could pass the goal's
+  // saturation and value thresholds (a necessary condition, see FindGoal); only those rows are
+  // converted.
+  FindValueAndGoalRows();
   FindBoundary();
   FindGoal(frame.time);
 }
@@ -120,10 +122,48 @@ void Vision::FindBoundary() {
   }
 }
 
+// A pixel is a candidate when v >= value_min and (v - min) * 255 >= (saturation_min - 1) * v.
+// OpenCV's 8-bit saturation is (diff * round(255 * 4096 / v) + 2048) >> 12 <= diff * 255 / v +
+// diff / 8192 + 0.5, so every pixel with s >= saturation_min is a candidate: a row without one
+// has no goal pixel.
+void Vision::FindValueAndGoalRows() {
+  const GoalThresholds& t = config_.goal;
+  // Planes, then max and min of them: OpenCV vectorises these, a loop over interleaved RGB does
+  // not vectorise.
+  cv::split(raw_, planes_.data());
+  cv::max(planes_[0], planes_[1], value_);
+  cv::max(value_, planes_[2], value_);
+  cv::min(planes_[0], planes_[1], low_);
+  cv::min(low_, planes_[2], low_);
+  goal_rows_.assign(static_cast<size_t>(raw_.rows), 0);
+  for (int row = 0; row < raw_.rows; ++row) {
+    const uint8_t* high = value_.ptr<uint8_t>(row);
+    const uint8_t* low = low_.ptr<uint8_t>(row);
+    int candidates = 0;
+    for (int col = 0; col < raw_.cols; ++col) {
+      const int hi = high[col], lo = low[col];
+      candidates |= (hi >= t.value_min) & ((hi - lo) * 255 >= (t.saturation_min - 1) * hi);
+    }
+    goal_rows_[static_cast<size_t>(row)] = static_cast<uint8_t>(candidates);
+  }
+}
+
 void Vision::FindGoal(double time) {
   const GoalThresholds& t = config_.goal;
-  cv::inRange(hsv_, cv::Scalar(120 - t.hue_low_max, t.saturation_min, t.value_min),
-              cv::Scalar(120 + (180 - t.hue_high_min), 255, 255), goal_mask_);
+  // The RGB data is read as BGR on purpose: that mirrors the hue to h' = 120 - h (OpenCV's 0..180
+  // units), so red, which wraps around h = 0, becomes one band around 120 and needs one inRange.
+  const cv::Scalar low(120 - t.hue_low_max, t.saturation_min, t.value_min);
+  const cv::Scalar high(120 + (180 - t.hue_high_min), 255, 255);
+  for (int row = 0; row < raw_.rows; ++row) {
+    cv::Mat mask = goal_mask_.row(row);
+    if (!goal_rows_[static_cast<size_t>(row)]) {
+      std::memset(mask.data, 0, static_cast<size_t>(raw_.cols));
+      continue;
+    }
+    cv::Mat hsv = hsv_.row(row);
+    cv::cvtColor(raw_.row(row), hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, low, high, mask);
+  }
   goal_.time = time;
   const cv::Rect box = cv::boundingRect(goal_mask_);
   if (box.empty()) return;

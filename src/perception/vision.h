@@ -3,6 +3,7 @@
 // (dissertation 2.4.1/2.4.3: "the distance to an obstacle is a function of the height of its base
 // in the image"). The images of each step (raw, edges, goal mask) stay available for display.
 // All buffers are allocated for the first frame and reused afterwards.
+#include <array>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <span>
@@ -79,6 +80,7 @@ class Vision {
  private:
   void Allocate(int width, int height);
   void FindBoundary();
+  void FindValueAndGoalRows();
   void FindGoal(double time);
   double RefineRow(int col, int row) const;
 
@@ -86,6 +88,9 @@ class Vision {
   VisionConfig config_;
   CameraModel camera_;
   cv::Mat raw_, hsv_, value_, edges_, goal_mask_;
+  std::array<cv::Mat, 3> planes_;  // R, G, B (scratch)
+  cv::Mat low_;                    // min(R, G, B) (scratch)
+  std::vector<uint8_t> goal_rows_;  // per row: 1 = holds a goal candidate pixel
   std::vector<FloorRay> rays_;
   size_t ray_count_ = 0;
   int search_top_ = 0;
