@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace mbl {
 namespace {
 
 constexpr int32_t kFar = std::numeric_limits<int32_t>::max();
+constexpr int16_t kFar16 = std::numeric_limits<int16_t>::max();  // (accessibility is <= 30 m)
 
 int Wrap(int bin) { return ((bin % kBins) + kBins) % kBins; }
 // Inlined rounding and length (std::lround and std::hypot are library calls, and this runs for
@@ -50,7 +52,12 @@ double BearingOf(int bin) { return WrapAngle(DegToRad(bin)); }
 SpatialMap::SpatialMap(MapConfig config) : config_(config) {
   const double reach = config_.robot_radius_mm + config_.clearance_mm;
   const int steps = config_.awareness_mm / kLimitStepMm + 2;
-  limit_.assign(static_cast<size_t>(steps) * 181, kFar);
+  if (config_.awareness_mm < 1 || config_.awareness_mm > 30000 || config_.known_half_width_deg < 0 ||
+      config_.known_half_width_deg > 90) {
+    throw std::invalid_argument("map: awareness_mm must be 1..30000 and known_half_width_deg 0..90");
+  }
+  known_.assign(kBins + 2 * static_cast<size_t>(config_.known_half_width_deg), 0);
+  limit_.assign(static_cast<size_t>(steps) * 181, kFar16);
   limit_width_.assign(static_cast<size_t>(steps), 90);
   const Trig& deg = Deg();
   for (int s = 0; s < steps; ++s) {
@@ -60,7 +67,7 @@ SpatialMap::SpatialMap(MapConfig config) : config_(config) {
       const double lateral = d * deg.sin[a];
       const double inside = reach * reach - lateral * lateral;
       if (inside > 0) {
-        const int32_t limit = std::max(0, static_cast<int32_t>(d * deg.cos[a] - std::sqrt(inside)));
+        const auto limit = static_cast<int16_t>(std::max(0, static_cast<int32_t>(d * deg.cos[a] - std::sqrt(inside))));
         limit_[static_cast<size_t>(s) * 181 + 90 + a] = limit;
         limit_[static_cast<size_t>(s) * 181 + 90 - a] = limit;
       }
@@ -133,7 +140,7 @@ void SpatialMap::Move(const Pose2& odometry) {
     if (source_[i] == Source::kNone) continue;
     const double px = x_mm_[i] - tx, py = y_mm_[i] - ty;
     p[i] = {c * px + s * py, -s * px + c * py};
-    bearing[i] = RadToDeg(std::atan2(p[i].y, p[i].x));
+    bearing[i] = RadToDeg(FastAtan2(p[i].y, p[i].x));
   }
   scratch_source_.fill(Source::kNone);
   scratch_range_.fill(kFar);
@@ -159,7 +166,7 @@ void SpatialMap::Move(const Pose2& odometry) {
     scratch_source_[b] = source;
   };
   for (size_t i = 0; i < kBins; ++i) {
-    const size_t next = (i + 1) % kBins;
+    const size_t next = i + 1 == kBins ? 0 : i + 1;
     if (!Connected(i, next)) continue;
     const double span = RadToDeg(WrapAngle(DegToRad(bearing[next] - bearing[i])));
     if (std::abs(span) > 90) continue;  // the robot is (nearly) on the segment
@@ -179,7 +186,7 @@ void SpatialMap::Move(const Pose2& odometry) {
   }
   for (size_t i = 0; i < kBins; ++i) {
     if (source_[i] == Source::kNone) continue;
-    if (Connected(i, (i + 1) % kBins) && Connected((i + kBins - 1) % kBins, i)) continue;
+    if (Connected(i, i + 1 == kBins ? 0 : i + 1) && Connected(i == 0 ? kBins - 1 : i - 1, i)) continue;
     put(Round(bearing[i]), p[i], age_mm_[i] + add, source_[i], true);
   }
   for (size_t b = 0; b < kBins; ++b) {
@@ -208,7 +215,7 @@ void SpatialMap::AddCamera(std::span<const FloorRay> rays) {
     const bool obstacle = ray.obstacle && r < config_.awareness_mm + 0.5;
     if (r >= config_.awareness_mm + 0.5) q = (config_.awareness_mm / r) * q;
     const auto range = Round(Len(q));
-    const auto b = static_cast<size_t>(BinOf(std::atan2(q.y, q.x)));
+    const auto b = static_cast<size_t>(BinOf(FastAtan2(q.y, q.x)));
     near[b] = std::min(near[b], Mm(ray.near));
     if (range >= scratch_range_[b]) continue;
     scratch_range_[b] = range;
@@ -238,7 +245,7 @@ void SpatialMap::AddPsd(std::span<const PsdRay> rays) {
       hit = false;
       end = (config_.awareness_mm / range) * end;
     }
-    const int bin = BinOf(std::atan2(end.y, end.x));
+    const int bin = BinOf(FastAtan2(end.y, end.x));
     const auto ub = static_cast<size_t>(bin);
     if (fresh_[ub]) {
       if (!hit) continue;
@@ -256,31 +263,34 @@ void SpatialMap::Derive() {
     unknown_[b] = source_[b] == Source::kNone || age_mm_[b] > config_.stale_age_mm;
   }
   // Known-free limit: the bin and its neighbours must be known that far, less the robot's reach.
-  for (int b = 0; b < kBins; ++b) {
+  // (known_ holds k bins of padding either side, so the window needs no wrapping.)
+  const auto uk = static_cast<size_t>(k);
+  for (size_t n = 0; n < kBins + 2 * uk; ++n) {
+    const size_t b = (n + kBins - uk) % kBins;
+    known_[n] = unknown_[b] ? 0 : range_mm_[b];
+  }
+  for (size_t b = 0; b < kBins; ++b) {
     int32_t known = kFar;
-    for (int d = -k; d <= k; ++d) {
-      const auto n = static_cast<size_t>(Wrap(b + d));
-      known = std::min(known, unknown_[n] ? 0 : range_mm_[n]);
-    }
-    accessible_mm_[static_cast<size_t>(b)] = std::max(0, known - static_cast<int32_t>(reach));
+    for (size_t n = b; n <= b + 2 * uk; ++n) known = std::min(known, known_[n]);
+    accessible_mm_[b] = std::max(0, known - static_cast<int32_t>(reach));
   }
   // Obstacles: the robot's disc (radius + clearance) moving along bin b stops where it would
   // touch the obstacle point, i.e. at d cos(delta) - sqrt(reach^2 - (d sin(delta))^2), read from
   // the table built in the constructor.
   const int max_step = static_cast<int>(limit_width_.size()) - 1;
-  reach_.fill(kFar);
-  std::copy(accessible_mm_.begin(), accessible_mm_.end(), reach_.begin() + 90);
+  reach_.fill(kFar16);
+  for (size_t b = 0; b < kBins; ++b) reach_[b + 90] = static_cast<int16_t>(accessible_mm_[b]);
   for (int j = 0; j < kBins; ++j) {
     const auto uj = static_cast<size_t>(j);
     if (!IsObstacle(source_[uj])) continue;
     const int s = std::min(range_mm_[uj] / kLimitStepMm, max_step);
     const int w = limit_width_[static_cast<size_t>(s)];
-    const int32_t* row = &limit_[static_cast<size_t>(s) * 181 + 90 - static_cast<size_t>(w)];
-    int32_t* out = &reach_[uj + 90 - static_cast<size_t>(w)];
+    const int16_t* row = &limit_[static_cast<size_t>(s) * 181 + 90 - static_cast<size_t>(w)];
+    int16_t* out = &reach_[uj + 90 - static_cast<size_t>(w)];
     for (int n = 0; n <= 2 * w; ++n) out[n] = std::min(out[n], row[n]);
   }
   for (size_t b = 0; b < kBins; ++b) {
-    int32_t acc = reach_[b + 90];
+    int16_t acc = reach_[b + 90];
     if (b < 90) acc = std::min(acc, reach_[b + 90 + kBins]);   // from bins past 359
     if (b >= kBins - 90) acc = std::min(acc, reach_[b + 90 - kBins]);  // from bins before 0
     accessible_mm_[b] = acc;
@@ -404,7 +414,7 @@ size_t SpatialMap::UnknownSectors(std::span<Sector> out) const {
 bool SpatialMap::IsAccessible(Vec2 point) const {
   const double r = 1000.0 * Norm(point);
   if (r < 1.0) return true;
-  return r <= accessible_mm_[static_cast<size_t>(BinOf(std::atan2(point.y, point.x)))];
+  return r <= accessible_mm_[static_cast<size_t>(BinOf(FastAtan2(point.y, point.x)))];
 }
 
 std::optional<Vec2> SpatialMap::NearestAccessiblePoint(double bearing, double min_distance) const {

@@ -93,6 +93,7 @@ double BearingOf(int bin);
 
 class SpatialMap {
  public:
+  /// Throws std::invalid_argument unless awareness_mm is 1..30000 and known_half_width_deg 0..90.
   explicit SpatialMap(MapConfig config = {});
 
   /// One perception step: moves the memory to the new odometry pose (the first call only sets
@@ -157,10 +158,12 @@ class SpatialMap {
   // down: conservative), and how many degrees either side an obstacle at that distance reaches.
   // Built once. reach_ is the accessibility with 90 bins of padding either side, so the loop over
   // offsets is contiguous (it vectorises); the padding folds back onto the bins afterwards.
+  // Both are int16 (mm, awareness is at most 30 m) so SSE2's 8-lane pminsw does the loop.
   static constexpr int kLimitStepMm = 4;
-  std::vector<int32_t> limit_;
+  std::vector<int16_t> limit_;
   std::vector<int16_t> limit_width_;
-  std::array<int32_t, kBins + 180> reach_{};
+  std::array<int16_t, kBins + 180> reach_{};
+  std::vector<int32_t> known_;  // per bin with known_half_width_deg padding: range, 0 if unknown
   // The largest area of interest per Side, found once per Derive (monitors ask many times a tick).
   std::array<std::optional<AreaOfInterest>, 3> interest_by_side_{};
   void FindInterestAreas();

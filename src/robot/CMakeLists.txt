@@ -8,4 +8,4 @@ target_include_directories(mbl_robot PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mbl_robot PUBLIC mbl_core)
 
 mbl_test(robot_file_test SOURCES test/robot_file_test.cc test/text_scan_test.cc LIBS mbl_robot)
-mbl_test(camera_model_test SOURCES test/camera_model_test.cc LIBS mbl_robot)
+mbl_test(camera_model_test SOURCES test/camera_model_test.cc test/geometry_test.cc LIBS mbl_robot)

@@ -1,5 +1,6 @@
 #pragma once
 // Plane geometry shared by every module: SI units (metres, radians), angles anticlockwise from +x.
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -14,6 +15,36 @@ inline double WrapAngle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0) a += 2.0 * kPi;
   return a - kPi;
+}
+
+namespace detail {
+// atan(k / 64), k = 0..64.
+inline const std::array<double, 65>& AtanTable() {
+  static const std::array<double, 65> table = [] {
+    std::array<double, 65> t{};
+    for (size_t k = 0; k < t.size(); ++k) t[k] = std::atan(static_cast<double>(k) / 64.0);
+    return t;
+  }();
+  return table;
+}
+}  // namespace detail
+
+/// atan2(y, x) to within 1e-15 rad (a few ulp), inlined: the map calls it for every bin of every update and
+/// libm's is a slow library call. |y| / |x| or its inverse is z in [0, 1]; atan(z) = atan(c) +
+/// atan(u) with c = k / 64 the nearest table point and u = (z - c) / (1 + z c), |u| <= 1/128,
+/// whose odd series to u^9 is exact in double precision. Non-finite input goes to std::atan2.
+inline double FastAtan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (!(ax < INFINITY && ay < INFINITY) || (ax == 0 && ay == 0)) return std::atan2(y, x);
+  const bool steep = ay > ax;
+  const double z = steep ? ax / ay : ay / ax;
+  const auto k = static_cast<size_t>(z * 64.0 + 0.5);
+  const double c = static_cast<double>(k) / 64.0;
+  const double u = (z - c) / (1.0 + z * c), u2 = u * u;
+  double a = detail::AtanTable()[k] + u * (1.0 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 / 9))));
+  if (steep) a = std::numbers::pi / 2 - a;
+  if (std::signbit(x)) a = std::numbers::pi - a;
+  return std::signbit(y) ? -a : a;
 }
 
 struct Vec2 {
