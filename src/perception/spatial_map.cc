@@ -9,6 +9,7 @@ namespace mbl {
 namespace {
 
 constexpr int32_t kFar = std::numeric_limits<int32_t>::max();
+constexpr double kDegPerRad = 180.0 / kPi;
 constexpr int16_t kFar16 = std::numeric_limits<int16_t>::max();  // (accessibility is <= 30 m)
 
 int Wrap(int bin) { return ((bin % kBins) + kBins) % kBins; }
@@ -140,7 +141,7 @@ void SpatialMap::Move(const Pose2& odometry) {
     if (source_[i] == Source::kNone) continue;
     const double px = x_mm_[i] - tx, py = y_mm_[i] - ty;
     p[i] = {c * px + s * py, -s * px + c * py};
-    bearing[i] = RadToDeg(FastAtan2(p[i].y, p[i].x));
+    bearing[i] = kDegPerRad * FastAtan2(p[i].y, p[i].x);  // (RadToDeg divides)
   }
   scratch_source_.fill(Source::kNone);
   scratch_range_.fill(kFar);
@@ -168,7 +169,9 @@ void SpatialMap::Move(const Pose2& odometry) {
   for (size_t i = 0; i < kBins; ++i) {
     const size_t next = i + 1 == kBins ? 0 : i + 1;
     if (!Connected(i, next)) continue;
-    const double span = RadToDeg(WrapAngle(DegToRad(bearing[next] - bearing[i])));
+    double span = bearing[next] - bearing[i];  // wrapped into [-180, 180] (bearings are in it)
+    if (span > 180) span -= 360;
+    if (span < -180) span += 360;
     if (std::abs(span) > 90) continue;  // the robot is (nearly) on the segment
     const double lo = std::min(bearing[i], bearing[i] + span), hi = std::max(bearing[i], bearing[i] + span);
     const Vec2 a = p[i], e = p[next] - p[i];
