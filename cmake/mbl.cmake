@@ -10,14 +10,14 @@ function(mbl_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# OpenCV from Debian's per-module -dev packages (libopencv-{core,imgproc,imgcodecs}-dev), which
+# OpenCV from Debian's per-module -dev packages (libopencv-{core,imgproc}-dev), which
 # ship no OpenCVConfig.cmake (only the libopencv-dev meta package does, with ~190 packages).
 # Defines the imported target mbl::opencv and sets OpenCV_LIBS / OpenCV_INCLUDE_DIRS to it.
 function(mbl_find_opencv)
   find_path(MBL_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
   add_library(mbl::opencv INTERFACE IMPORTED GLOBAL)
   target_include_directories(mbl::opencv INTERFACE ${MBL_OPENCV_INCLUDE})
-  foreach(module core imgproc imgcodecs)
+  foreach(module core imgproc)
     find_library(MBL_OPENCV_${module} opencv_${module} REQUIRED)
     target_link_libraries(mbl::opencv INTERFACE ${MBL_OPENCV_${module}})
   endforeach()

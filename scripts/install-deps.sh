@@ -9,7 +9,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libbox2d-dev                        # physics (2.4.1)
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libopencv-core-dev libopencv-imgproc-dev
   libpng-dev libzstd-dev
   zlib1g-dev                          # MCAP CRCs (src/record)
   nodejs                              # @mcap/core conformance check (tools/mcap-check; npm ci in scripts/test.sh)

@@ -3,7 +3,6 @@
 // dissertation's colours), DIR/camera.png, DIR/edges.png, DIR/goal.png and, with --json,
 // DIR/map.json (the per-bin arrays and the goal observation).
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include "app/commands.h"
 #include "app/scene_args.h"
 #include "core/error.h"
+#include "core/png.h"
 #include "perception/map_image.h"
 #include "perception/perception.h"
 #include "sim/sim_robot.h"
@@ -22,14 +22,9 @@
 namespace mbl::app {
 namespace {
 
+// `image` is grey or RGB.
 void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw InputError({path.string(), 0, 0}, "cannot write PNG file");
+  WritePngFile(path.string(), {image.data, image.cols, image.rows, image.channels(), image.step});
 }
 
 void Tick(SimRobot& robot, Perception& perception, const Command& command) {
@@ -148,11 +143,11 @@ void AddPerceiveCommand(CLI::App& app) {
     MapImageOptions draw;
     draw.robot_radius = world.robot.diameter / 2;
     const double awareness = perception.Map().Config().awareness_mm / 1000.0;
-    WritePng(dir / "map.png", DrawMap(perception.Map(), perception.Trail(), perception.Odometry(),
-                                      FloorFootprint(vision.Camera(), awareness), draw));
-    cv::Mat bgr;
-    cv::cvtColor(vision.Raw(), bgr, cv::COLOR_RGB2BGR);
-    WritePng(dir / "camera.png", bgr);
+    cv::Mat map = DrawMap(perception.Map(), perception.Trail(), perception.Odometry(),
+                          FloorFootprint(vision.Camera(), awareness), draw);
+    cv::cvtColor(map, map, cv::COLOR_BGR2RGB);
+    WritePng(dir / "map.png", map);
+    WritePng(dir / "camera.png", vision.Raw());
     WritePng(dir / "edges.png", vision.Edges());
     WritePng(dir / "goal.png", vision.GoalMask());
     if (o->json) {

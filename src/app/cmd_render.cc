@@ -1,8 +1,5 @@
 // `mbl render [SCENE] --pose X,Y,DEG [--pan DEG] [--tilt DEG] [--width W --height H --hfov DEG]
 // -o FILE.png`: the robot camera's image at a pose (the simulator's renderer, sim/camera.h).
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <iostream>
 #include <optional>
@@ -10,6 +7,7 @@
 #include "app/commands.h"
 #include "app/scene_args.h"
 #include "core/error.h"
+#include "core/png.h"
 #include "sim/camera.h"
 
 namespace mbl::app {
@@ -49,15 +47,7 @@ void AddRenderCommand(CLI::App& app) {
     CameraRenderer renderer(cam);
     Image image;
     renderer.Render(caster, world.objects, ViewFromRobot(cam, pose, pan, tilt), world.floor_colour, image);
-    cv::Mat rgb(image.height, image.width, CV_8UC3, image.rgb.data()), bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    bool ok = false;
-    try {
-      ok = cv::imwrite(o->out, bgr);
-    } catch (const cv::Exception&) {
-      ok = false;
-    }
-    if (!ok) throw InputError({o->out, 0, 0}, "cannot write PNG file");
+    WritePngFile(o->out, {image.rgb.data(), image.width, image.height, 3, 0});
     std::cout << "wrote " << o->out << " (" << image.width << "x" << image.height << ")\n";
   });
 }

@@ -2,14 +2,15 @@ add_library(mbl_core
   action.cc
   error.cc
   file.cc
+  png.cc
   example_vocabulary.cc
   monitor.cc
   rule_table.cc
   selector.cc
 )
 target_include_directories(mbl_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
 
 mbl_test(mbl_core_test
-  SOURCES test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc
-  LIBS mbl_core)
+  SOURCES test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc
+  LIBS mbl_core PNG::PNG)

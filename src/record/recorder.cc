@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+
+#include "core/png.h"
 
 namespace mbl::record {
 
@@ -56,13 +56,8 @@ void Recorder::Meta(const std::string& name, const mcap::KeyValues& values) { wr
 
 void Recorder::WriteImage(uint16_t channel, double time, const char* frame_id, const cv::Mat& image) {
   if (options_.png) {
-    const cv::Mat* source = &image;
-    if (image.channels() == 3) {  // imencode wants BGR
-      cv::cvtColor(image, bgr_, cv::COLOR_RGB2BGR);
-      source = &bgr_;
-    }
-    cv::imencode(".png", *source, png_, {cv::IMWRITE_PNG_COMPRESSION, options_.png_compression});
-    CompressedImageToJson(time, frame_id, "png", std::string_view(reinterpret_cast<const char*>(png_.data()), png_.size()),
+    png_ = EncodePng({image.data, image.cols, image.rows, image.channels(), image.step}, options_.png_compression);
+    CompressedImageToJson(time, frame_id, "png", png_,
                           text_);
   } else {
     // Raw pixels, base64 as Foxglove's JSON encoding wants; zstd squeezes the flat regions.

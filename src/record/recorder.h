@@ -76,8 +76,7 @@ class Recorder {
   uint16_t frame_channel_ = 0, map_channel_ = 0, camera_channel_ = 0, edges_channel_ = 0;
   double last_flush_time_ = 0;
   std::string text_;
-  std::vector<uint8_t> png_;
-  cv::Mat bgr_;
+  std::string png_;
 
   // A ring of jobs: [tail_, head_) are queued; slots are reused so steady state allocates nothing.
   std::vector<Job> ring_;
