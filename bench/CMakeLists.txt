@@ -14,3 +14,9 @@ target_link_libraries(mbl_bench_perception PRIVATE mbl_perception benchmark::ben
 # Q-learning in the kinematic mode: 8 simulated hours (issue target: <= 2 s wall).
 add_executable(mbl_bench_learn bench_learn.cc)
 target_link_libraries(mbl_bench_learn PRIVATE mbl_learn benchmark::benchmark benchmark::benchmark_main)
+
+# A 15-minute navigation run at --speed max in a micromouse maze the robot does not solve, so it
+# runs the full 900 s (issue target: well under 2 s of wall time).
+add_executable(mbl_bench_nav bench_nav.cc)
+target_link_libraries(mbl_bench_nav PRIVATE mbl_run benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(mbl_bench_nav PRIVATE MBL_SHARED_DIR="${MBL_SHARED_DIR}")

@@ -12,7 +12,6 @@ add_executable(mbl
   cmd_run.cc
   cmd_eval.cc
   cmd_plan.cc
-  run_scene.cc
   cmd_learn.cc
   record_run.cc
   cmd_record.cc
@@ -20,7 +19,11 @@ add_executable(mbl
   console_live.cc
   console_replay.cc
 )
-target_link_libraries(mbl PRIVATE mbl_core mbl_sim mbl_nav CLI11::CLI11)
+# Running a scene (mbl run, eval, plan; the navigation benchmark links it too).
+add_library(mbl_run STATIC run_scene.cc)
+target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav)
+
+target_link_libraries(mbl PRIVATE mbl_run mbl_core mbl_sim mbl_nav CLI11::CLI11)
 target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl render writes PNG
 target_link_libraries(mbl PRIVATE mbl_perception)
 target_link_libraries(mbl PRIVATE mbl_learn mbl_learn_nav)  # mbl learn, mbl demo, --driver learned

@@ -1,0 +1,32 @@
+// The navigation goal-module's wall time for 15 simulated minutes at --speed max: the whole
+// control loop (physics, PSDs, camera rendering at 10 Hz, vision, the map, monitors, rule
+// selection, driver) at 50 Hz, in the 16 x 16 micromouse maze 50.txt, which the robot does not
+// solve in 900 s, so every iteration runs the full time. Counter "rtf": simulated seconds per
+// wall second. (Process start-up, about 0.02 s, comes on top for `mbl run`.)
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "app/run_scene.h"
+#include "sim/scene_loader.h"
+
+namespace mbl {
+namespace {
+
+void BM_NavigationRun15Min(benchmark::State& state) {
+  const WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  app::RunOptions options;
+  options.seed = 1;
+  options.time_limit = 900;
+  double sim_time = 0;
+  for (auto _ : state) {
+    const app::RunResult result = app::RunScene(world, options);
+    sim_time += result.sim_time;
+    benchmark::DoNotOptimize(result.path_length);
+  }
+  state.counters["rtf"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_NavigationRun15Min)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+}  // namespace mbl
