@@ -64,14 +64,16 @@ bool DeadEnd(const C& c) {
   // a cosine instead of hypot and atan2 (|bearing| <= 30 deg is x >= cos(30 deg) |p|).
   const double cs = std::cos(pose.theta), sn = std::sin(pose.theta);
   const double cos30 = std::cos(DegToRad(30));
-  for (size_t age = 0; age < trail.Size(); ++age) {
-    const Vec2 q = trail.Recent(age).Position();
+  // (Counting needs no order, so the ring is read as stored.)
+  for (const ThreadPoint& point : trail.Stored()) {
+    const Vec2 q = point.Position();
     const double dx = q.x - pose.x, dy = q.y - pose.y;
+    if (std::abs(dx) > 1.5 || std::abs(dy) > 1.5) continue;
     const double x = cs * dx + sn * dy, y = -sn * dx + cs * dy;
     const double d2 = x * x + y * y;
     if (d2 < 0.25 * 0.25 || d2 > 1.5 * 1.5 || x < cos30 * std::sqrt(d2)) continue;
     ++ahead;
-    if (!trail.Recent(age).interest) {
+    if (!point.interest) {
       ++tea;
       tea_length += 0.05;
     }

@@ -13,6 +13,8 @@ constexpr double kDegPerRad = 180.0 / kPi;
 constexpr int16_t kFar16 = std::numeric_limits<int16_t>::max();  // (accessibility is <= 30 m)
 
 int Wrap(int bin) { return ((bin % kBins) + kBins) % kBins; }
+// Wrap for bins within one turn of 0..359 (no division).
+int WrapNear(int bin) { return bin < 0 ? bin + kBins : bin >= kBins ? bin - kBins : bin; }
 // Inlined rounding and length (std::lround and std::hypot are library calls, and this runs for
 // every column and bin of every update).
 int32_t Round(double v) { return static_cast<int32_t>(std::floor(v + 0.5)); }
@@ -148,7 +150,7 @@ void SpatialMap::Move(const Pose2& odometry) {
   // An end may replace a sample of its kind in the same bin (slack: it is the more exact point of
   // the same surface), else nearest wins.
   const auto put = [&](int bin, Vec2 q, int32_t age, Source source, bool end) {
-    const auto b = static_cast<size_t>(Wrap(bin));
+    const auto b = static_cast<size_t>(WrapNear(bin));  // (bins within -270..270)
     double range = Len(q);
     if (age > config_.expiry_age_mm || range < 1.0) return;
     if (range >= config_.awareness_mm + 0.5) {  // (in whole mm)
@@ -180,7 +182,7 @@ void SpatialMap::Move(const Pose2& odometry) {
     // (The epsilon keeps a bin whose centre is exactly on an endpoint in one of the two segments.)
     const auto k0 = static_cast<int>(std::ceil(lo - 1e-6)), k1 = static_cast<int>(std::floor(hi + 1e-6));
     for (int k = k0; k <= k1; ++k) {
-      const auto kb = static_cast<size_t>(Wrap(k));
+      const auto kb = static_cast<size_t>(WrapNear(k));
       const Vec2 d{deg.cos[kb], deg.sin[kb]};
       const double den = Cross(d, e);
       const double along = std::abs(den) < 1e-9 ? 0.0 : std::clamp(Cross(a, d) / den, 0.0, 1.0);

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "robot/geometry.h"
 
@@ -32,6 +33,8 @@ class Thread {
   size_t Size() const { return size_; }
   /// The age-th newest point (0 = newest), age < Size().
   const ThreadPoint& Recent(size_t age) const { return points_[(head_ + kCapacity - age) % kCapacity]; }
+  /// Every point, in storage order (not by age): for order-free scans.
+  std::span<const ThreadPoint> Stored() const { return {points_.data(), size_}; }
   /// m of path, counted back from the newest point, since an area of interest was last visible
   /// (the whole thread's length when none was).
   double LengthWithoutInterest() const;
