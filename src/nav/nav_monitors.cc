@@ -58,26 +58,21 @@ bool StepPossible(const C& c, double bearing) {
 bool DeadEnd(const C& c) {
   const Thread& trail = c.perception.Trail();
   const Pose2& pose = c.state.odometry;
-  int ahead = 0, tea = 0;
-  double tea_length = 0;
-  // Runs every tick over up to 512 points: the frame's cos and sin once, and squared distances and
-  // a cosine instead of hypot and atan2 (|bearing| <= 30 deg is x >= cos(30 deg) |p|).
+  // Runs every tick over up to 512 points, so branch-free: the frame's cos and sin once, squared
+  // distances, and |bearing| <= 30 deg as x >= 0 and x^2 >= cos^2(30 deg) |p|^2.
   const double cs = std::cos(pose.theta), sn = std::sin(pose.theta);
-  const double cos30 = std::cos(DegToRad(30));
-  // (Counting needs no order, so the ring is read as stored.)
-  for (const ThreadPoint& point : trail.Stored()) {
+  const double cos30_sq = 0.75;
+  int ahead = 0, tea = 0;
+  for (const ThreadPoint& point : trail.Stored()) {  // (counting needs no order)
     const Vec2 q = point.Position();
     const double dx = q.x - pose.x, dy = q.y - pose.y;
-    if (std::abs(dx) > 1.5 || std::abs(dy) > 1.5) continue;
     const double x = cs * dx + sn * dy, y = -sn * dx + cs * dy;
     const double d2 = x * x + y * y;
-    if (d2 < 0.25 * 0.25 || d2 > 1.5 * 1.5 || x < cos30 * std::sqrt(d2)) continue;
-    ++ahead;
-    if (!point.interest) {
-      ++tea;
-      tea_length += 0.05;
-    }
+    const int in = (d2 >= 0.25 * 0.25) & (d2 <= 1.5 * 1.5) & (x >= 0) & (x * x >= cos30_sq * d2);
+    ahead += in;
+    tea += in & !point.interest;
   }
+  const double tea_length = 0.05 * tea;  // m, the thread's point spacing
   return ahead >= 4 && tea * 10 >= ahead * 7 && tea_length + 0.2 >= c.config.dead_end_length * 0.5;
 }
 
