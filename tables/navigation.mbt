@@ -63,6 +63,7 @@ SL 0 3 STEP_LEFT !PURSUING ; nothing of interest: a step forward and left
 SR 0 3 STEP_RIGHT !PURSUING ; nothing of interest: a step forward and right
 RL90 0 3 !STEP_AHEAD ACCESS_LEFT !PURSUING ; blocked ahead, room on the left: turn left
 RR90 0 3 !STEP_AHEAD ACCESS_RIGHT !PURSUING ; blocked ahead, room on the right: turn right
+SC 0 =ACCESS_AHEAD:0@199,4@200 !STEP_AHEAD !ACCESS_LEFT !ACCESS_RIGHT !PURSUING !DEAD_END ; the end of a corridor: creep up to it first, an opening beside may show
 RL180 0 2 !STEP_AHEAD !ACCESS_LEFT !ACCESS_RIGHT !PURSUING ; a dead end: turn around
 RR180 0 2 !STEP_AHEAD !ACCESS_LEFT !ACCESS_RIGHT !PURSUING ; a dead end: turn around the other way
 RL180 0 3 DEAD_END !PURSUING ; facing our own trail without interest: turn around
