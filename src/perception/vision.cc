@@ -136,13 +136,16 @@ void Vision::FindValueAndGoalRows() {
   cv::min(planes_[0], planes_[1], low_);
   cv::min(low_, planes_[2], low_);
   goal_rows_.assign(static_cast<size_t>(raw_.rows), 0);
+  // (Locals: through uint8_t pointers the compiler must assume the members change, and would
+  // not vectorise.)
+  const int width = raw_.cols, value_min = t.value_min, saturation = t.saturation_min - 1;
   for (int row = 0; row < raw_.rows; ++row) {
     const uint8_t* high = value_.ptr<uint8_t>(row);
     const uint8_t* low = low_.ptr<uint8_t>(row);
     int candidates = 0;
-    for (int col = 0; col < raw_.cols; ++col) {
+    for (int col = 0; col < width; ++col) {
       const int hi = high[col], lo = low[col];
-      candidates |= (hi >= t.value_min) & ((hi - lo) * 255 >= (t.saturation_min - 1) * hi);
+      candidates |= (hi >= value_min) & ((hi - lo) * 255 >= saturation * hi);
     }
     goal_rows_[static_cast<size_t>(row)] = static_cast<uint8_t>(candidates);
   }
