@@ -168,9 +168,11 @@ void SpatialMap::Move(const Pose2& odometry) {
     scratch_age_[b] = age;
     scratch_source_[b] = source;
   };
+  std::array<bool, kBins> connected{};  // bin i to bin i + 1
+  for (size_t i = 0; i < kBins; ++i) connected[i] = Connected(i, i + 1 == kBins ? 0 : i + 1);
   for (size_t i = 0; i < kBins; ++i) {
     const size_t next = i + 1 == kBins ? 0 : i + 1;
-    if (!Connected(i, next)) continue;
+    if (!connected[i]) continue;
     double span = bearing[next] - bearing[i];  // wrapped into [-180, 180] (bearings are in it)
     if (span > 180) span -= 360;
     if (span < -180) span += 360;
@@ -191,7 +193,7 @@ void SpatialMap::Move(const Pose2& odometry) {
   }
   for (size_t i = 0; i < kBins; ++i) {
     if (source_[i] == Source::kNone) continue;
-    if (Connected(i, i + 1 == kBins ? 0 : i + 1) && Connected(i == 0 ? kBins - 1 : i - 1, i)) continue;
+    if (connected[i] && connected[i == 0 ? kBins - 1 : i - 1]) continue;
     put(Round(bearing[i]), p[i], age_mm_[i] + add, source_[i], true);
   }
   for (size_t b = 0; b < kBins; ++b) {

@@ -9,8 +9,8 @@ void Thread::Update(const Pose2& odometry, bool interest_visible) {
                          static_cast<int32_t>(std::lround(odometry.y * 1000.0)), interest_visible};
   if (size_ > 0) {
     ThreadPoint& newest = points_[head_];
-    const double moved = std::hypot(here.x_mm - newest.x_mm, here.y_mm - newest.y_mm);
-    if (moved < spacing_mm_) {
+    const int64_t dx = here.x_mm - newest.x_mm, dy = here.y_mm - newest.y_mm;
+    if (dx * dx + dy * dy < static_cast<int64_t>(spacing_mm_) * spacing_mm_) {  // (exact, no hypot)
       newest.interest = newest.interest || interest_visible;
       return;
     }
