@@ -1,6 +1,7 @@
 // `mbl render [SCENE] --pose X,Y,DEG [--pan DEG] [--tilt DEG] [--width W --height H --hfov DEG]
 // -o FILE.png`: the robot camera's image at a pose (the simulator's renderer, sim/camera.h).
 
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -42,6 +43,8 @@ void AddRenderCommand(CLI::App& app) {
     const double pan = o->pan ? DegToRad(*o->pan) : cam.pan;
     const double tilt = o->tilt ? DegToRad(*o->tilt) : cam.tilt;
     if (!(std::abs(tilt) < DegToRad(89))) throw InputError(cli, "--tilt must be within -89..89 degrees");
+    const std::string ext = std::filesystem::path(o->out).extension().string();
+    if (ext != ".png" && ext != ".PNG") throw InputError(cli, "-o must name a .png file (PNG is the only format written)");
     const Pose2 pose{p[0], p[1], DegToRad(p[2])};
     const RayCaster caster(world.walls);
     CameraRenderer renderer(cam);

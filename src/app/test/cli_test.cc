@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -100,6 +101,27 @@ TEST(Cli, RunReportsTheResultAsJson) {
   EXPECT_EQ(j["seed"], 4);
   EXPECT_NEAR(j["sim_time_s"].get<double>(), 5.0, 0.05);
   EXPECT_EQ(Mbl("run --time-limit 5 --seed 4 --json").out.substr(0, 40), r.out.substr(0, 40));
+}
+
+TEST(Cli, RenderAndPerceiveWritePngs) {
+  const auto png_header = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(8, '\0');
+    in.read(head.data(), 8);
+    return head;
+  };
+  const std::string file = mbl::test::TempPath("camera.png");
+  ASSERT_EQ(Mbl("render --pose 1,1,0 -o " + file).code, 0);
+  EXPECT_EQ(png_header(file), "\x89PNG\r\n\x1a\n");
+  const std::string dir = mbl::test::TempPath("perceive");
+  ASSERT_EQ(Mbl("perceive --pose 1,1,0 -o " + dir).code, 0);
+  for (const char* name : {"map", "camera", "edges", "goal"}) {
+    EXPECT_EQ(png_header(dir + "/" + name + ".png"), "\x89PNG\r\n\x1a\n") << name;
+  }
+  std::filesystem::remove_all(dir);
+  const Result jpg = Mbl("render --pose 1,1,0 -o " + mbl::test::TempPath("camera.jpg"));
+  EXPECT_EQ(jpg.code, 2);
+  EXPECT_NE(jpg.out.find("-o must name a .png file"), std::string::npos) << jpg.out;
 }
 
 TEST(Cli, BadInputExitsTwoWithTheFileAndLine) {
