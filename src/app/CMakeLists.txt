@@ -24,7 +24,7 @@ add_library(mbl_run STATIC run_scene.cc)
 target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav)
 
 target_link_libraries(mbl PRIVATE mbl_run mbl_core mbl_sim mbl_nav CLI11::CLI11)
-target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl render writes PNG
+target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl perceive draws the map
 target_link_libraries(mbl PRIVATE mbl_perception)
 target_link_libraries(mbl PRIVATE mbl_learn mbl_learn_nav)  # mbl learn, mbl demo, --driver learned
 target_link_libraries(mbl PRIVATE mbl_record)  # --record, why, path, replay

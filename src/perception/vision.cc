@@ -57,9 +57,9 @@ void Vision::Process(const CameraFrame& frame) {
   camera_ = CameraModel(spec_, frame.pan, frame.tilt);
   // The edges run on HSV's value channel, max(R, G, B), which carries the edges of red and grey
   // alike. Converting the whole frame to HSV for the goal cost more than the rest of vision, so
-  // one pass computes the value and marks the rows holding a pixel that could pass the goal's
-  // saturation and value thresholds (a necessary condition, see FindGoal); only those rows are
-  // converted.
+  // the value is computed directly, with the rows holding a pixel that could pass the goal's
+  // saturation and value thresholds (a necessary condition, see FindValueAndGoalRows); FindGoal
+  // converts only those rows.
   FindValueAndGoalRows();
   FindBoundary();
   FindGoal(frame.time);

@@ -29,10 +29,11 @@ inline const std::array<double, 65>& AtanTable() {
 }
 }  // namespace detail
 
-/// atan2(y, x) to within 1e-15 rad (a few ulp), inlined: the map calls it for every bin of every update and
-/// libm's is a slow library call. |y| / |x| or its inverse is z in [0, 1]; atan(z) = atan(c) +
-/// atan(u) with c = k / 64 the nearest table point and u = (z - c) / (1 + z c), |u| <= 1/128,
-/// whose odd series to u^9 is exact in double precision. Non-finite input goes to std::atan2.
+/// atan2(y, x) to within 1e-15 rad (a few ulp), inlined: the map calls it for every bin of every
+/// update and libm's is a slow library call. |y| / |x| or its inverse is z in [0, 1]; atan(z) =
+/// atan(c) + atan(u) with c = k / 64 the nearest table point and u = (z - c) / (1 + z c),
+/// |u| <= 1/128, whose odd series to u^9 is exact in double precision. Non-finite input goes to
+/// std::atan2.
 inline double FastAtan2(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
   if (!(ax < INFINITY && ay < INFINITY) || (ax == 0 && ay == 0)) return std::atan2(y, x);

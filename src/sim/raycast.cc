@@ -247,12 +247,12 @@ int RayCaster::Cast(Vec2 o, Vec2 d, const CastLimits& lim, std::span<const World
   double tmx = dtx < kInf ? (min_.x + (ix + (sx > 0)) * cell_ - o.x) / d.x : kInf;
   double tmy = dty < kInf ? (min_.y + (iy + (sy > 0)) * cell_ - o.y) / d.y : kInf;
   // A wall in the previous cell too was tested there (or before): same answer, skip it.
-  int prev_begin = 0, prev_end = 0;
+  const int* prev_begin = cell_walls_.data();
+  const int* prev_end = prev_begin;
   while (true) {
     const size_t c = static_cast<size_t>(iy) * nx_ + ix;
     for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      const int* prev = cell_walls_.data();
-      if (std::find(prev + prev_begin, prev + prev_end, cell_walls_[k]) != prev + prev_end) continue;
+      if (std::find(prev_begin, prev_end, cell_walls_[k]) != prev_end) continue;
       const WallPrism& w = walls_[cell_walls_[k]];
       if (!HitRect(w.rect, o, d, hit) || hit.t_in > lim.max_distance) continue;
       hit.height = w.height;
@@ -261,8 +261,8 @@ int RayCaster::Cast(Vec2 o, Vec2 d, const CastLimits& lim, std::span<const World
       hit.object = false;
       list.Insert(hit);
     }
-    prev_begin = cell_start_[c];
-    prev_end = cell_start_[c + 1];
+    prev_begin = cell_walls_.data() + cell_start_[c];
+    prev_end = cell_walls_.data() + cell_start_[c + 1];
     const double t_exit = std::min({tmx, tmy, t1});
     if (const int n = list.Complete(t_exit, lim, top); n >= 0) return list.Emit(n, out);
     if (t_exit >= t1) break;
