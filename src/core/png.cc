@@ -44,15 +44,20 @@ bool Encode(const PngPixels& p, int compression, std::string* out) {
 }  // namespace
 
 std::string EncodePng(const PngPixels& pixels, int compression) {
+  std::string out;
+  EncodePng(pixels, compression, out);
+  return out;
+}
+
+void EncodePng(const PngPixels& pixels, int compression, std::string& out) {
   if (!pixels.data || pixels.width < 1 || pixels.height < 1 || pixels.width > 65535 || pixels.height > 65535 ||
       (pixels.channels != 1 && pixels.channels != 3) ||
       (pixels.stride != 0 && pixels.stride < static_cast<size_t>(pixels.width) * static_cast<size_t>(pixels.channels))) {
     throw std::invalid_argument("PNG: need 1..65535 x 1..65535 pixels of 1 or 3 channels");
   }
   if (compression < 0 || compression > 9) throw std::invalid_argument("PNG: compression must be 0..9");
-  std::string out;
+  out.clear();
   if (!Encode(pixels, compression, &out)) throw std::runtime_error("PNG: libpng failed to encode the image");
-  return out;
 }
 
 void WritePngFile(const std::string& path, const PngPixels& pixels) {

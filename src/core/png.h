@@ -19,6 +19,8 @@ struct PngPixels {
 /// The PNG file's bytes; `compression` is zlib's level 0..9. Throws std::invalid_argument for
 /// bad dimensions or channels and std::runtime_error when libpng fails.
 std::string EncodePng(const PngPixels& pixels, int compression = 6);
+/// The same into `out` (replaced), whose capacity is reused: for encoders in a loop.
+void EncodePng(const PngPixels& pixels, int compression, std::string& out);
 
 /// Encodes and writes `path` atomically; throws InputError naming the path when it cannot.
 void WritePngFile(const std::string& path, const PngPixels& pixels);

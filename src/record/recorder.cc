@@ -56,9 +56,8 @@ void Recorder::Meta(const std::string& name, const mcap::KeyValues& values) { wr
 
 void Recorder::WriteImage(uint16_t channel, double time, const char* frame_id, const cv::Mat& image) {
   if (options_.png) {
-    png_ = EncodePng({image.data, image.cols, image.rows, image.channels(), image.step}, options_.png_compression);
-    CompressedImageToJson(time, frame_id, "png", png_,
-                          text_);
+    EncodePng({image.data, image.cols, image.rows, image.channels(), image.step}, options_.png_compression, png_);
+    CompressedImageToJson(time, frame_id, "png", png_, text_);
   } else {
     // Raw pixels, base64 as Foxglove's JSON encoding wants; zstd squeezes the flat regions.
     const cv::Mat m = image.isContinuous() ? image : image.clone();

@@ -46,6 +46,13 @@ TEST(Png, GreyRoundTripsAtEveryCompressionLevel) {
   }
 }
 
+TEST(Png, EncodingIntoABufferReplacesItsContents) {
+  const uint8_t rgb[3] = {1, 2, 3};
+  std::string out = "old bytes";
+  EncodePng({rgb, 1, 1, 3, 0}, 6, out);
+  EXPECT_EQ(out, EncodePng({rgb, 1, 1, 3, 0}));
+}
+
 TEST(Png, BadImagesAreRefused) {
   const uint8_t pixel[3] = {};
   EXPECT_THROW(EncodePng({pixel, 0, 1, 3, 0}), std::invalid_argument);
