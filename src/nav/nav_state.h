@@ -141,6 +141,7 @@ struct NavState {
   double goal_seen_bearing = 0;       ///< rad, odometry frame, where the goal was last seen
   double goal_seen_distance = 0;      ///< m, 0 when its base was not in view
   bool no_effect = false;             ///< the previous tick's chosen action could do nothing
+  int goal_close_frames = 0;          ///< camera frames in a row that saw the goal within reach
   bool end_goal_reached = false;      ///< the goal-module's goal is reached (from perception / odometry)
   HeadingHistory headings;
   PositionHistory positions;

@@ -47,8 +47,14 @@ void UpdateEndGoal(NavState& s, const Perception& perception, const NavGoal& goa
     s.goal_seen_bearing = WrapAngle(s.odometry.theta + seen.bearing);
     s.goal_seen_distance = seen.distance.value_or(0.0);
   }
-  s.end_goal_reached =
-      fresh && ((seen.distance && *seen.distance <= config.goal_reached_distance) || seen.width >= config.goal_reached_width);
+  if (new_frame) {
+    const bool close =
+        fresh && ((seen.distance && *seen.distance <= config.goal_reached_distance) || seen.width >= config.goal_reached_width);
+    s.goal_close_frames = close ? s.goal_close_frames + 1 : 0;
+  }
+  // Two frames in a row: a single frame once put the base of a can 0.61 m away at 0.36 m
+  // (maze1, seed 4, learned driver), a false success.
+  s.end_goal_reached = s.goal_close_frames >= 2;
 }
 
 void NavigationModule::UpdateState(const SensorData& data) {
@@ -103,7 +109,7 @@ Command NavigationModule::Tick(const SensorData& data) {
     EndMotionGoal(state_);
     return Command{0, 0, state_.camera_target};
   }
-  Command command = driver_->Drive(state_, perception_.Spec());
+  Command command = driver_->Drive(state_, perception_.Spec(), &perception_.Map());
   if (driver_->GaveUp()) {
     EndMotionGoal(state_);
     state_.cancelled = true;
