@@ -371,7 +371,7 @@ learn::Evaluation PhysicsEvaluation(const learn::ProblemDef& def, const RobotSpe
       last_heading = data.odometry.theta;
       nav.time = data.time;
       nav.odometry = data.odometry;
-      sim.Act(driver.Drive(nav, robot));
+      sim.Act(driver.Drive(nav, robot, nullptr));
     }
     if (!ok) {
       ++failures;

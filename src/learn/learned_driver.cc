@@ -3,12 +3,49 @@
 #include <algorithm>
 #include <cmath>
 
+#include "learn/kinematics.h"
+
 namespace mbl::learn {
 
 LearnedDriver::LearnedDriver(QTable table)
     : table_(std::move(table)), states_(table_.Def().states), actions_(table_.Def().actions) {}
 
-Command LearnedDriver::ForGoal(Vec2 goal) const {
+bool LearnedDriver::ArcClear(const SpatialMap& map, Action a, double goal_distance, double decel) const {
+  const double speed = std::abs(a.v);
+  if (speed <= 0) return true;
+  const double length =
+      std::min(speed * actions_.Def().duration + speed * speed / (2 * decel), goal_distance);
+  constexpr double kSpacing = 0.02;  // m between checked points
+  const double footprint = map.Config().robot_radius_mm / 1000.0;
+  const int n = std::max(1, static_cast<int>(std::ceil(length / kSpacing)));
+  for (int k = 1; k <= n; ++k) {
+    // The point on the arc and two beside it: a margin for walls seen only at the view's edge.
+    const Pose2 p = IntegrateArc(a, length * k / (n * speed));
+    const Vec2 side{-kSideMargin * std::sin(p.theta), kSideMargin * std::cos(p.theta)};
+    const Vec2 at = p.Position();
+    if (!map.IsAccessible(at)) return false;
+    for (const Vec2 beside : {at + side, at - side}) {
+      // (Points inside the robot's present footprint are free by definition.)
+      if (Norm(beside) > footprint && !map.IsAccessible(beside)) return false;
+    }
+  }
+  return true;
+}
+
+Command LearnedDriver::Cautious(Vec2 goal) const {
+  // As the cautious driver: turn on the spot to face the goal, then drive straight at it (the
+  // goal-module keeps only accessible point goals), at half speed.
+  Command cmd;
+  const double error = std::atan2(goal.y, goal.x);
+  const double max_turn = actions_.Def().max_turn;
+  cmd.omega = std::clamp(4.0 * error, -max_turn, max_turn);
+  if (std::abs(error) <= kFaceTolerance) {
+    cmd.v = std::min(0.5 * actions_.Def().max_speed, 2.0 * Norm(goal)) * std::cos(error);
+  }
+  return cmd;
+}
+
+Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) const {
   Command cmd;
   const StateGridDef& d = states_.Def();
   const double distance = Norm(goal);
@@ -20,13 +57,28 @@ Command LearnedDriver::ForGoal(Vec2 goal) const {
     cmd.omega = std::atan2(goal.y, goal.x) >= 0 ? actions_.Def().max_turn : -actions_.Def().max_turn;
     return cmd;
   }
-  const Action a = actions_.Get(table_.Best(s));
+  int best = table_.Best(s);
+  const auto learnt = [&](int a) { return table_.Q(s, a) > table_.Def().q_init; };
+  if (map != nullptr && !(learnt(best) && ArcClear(*map, actions_.Get(best), distance, decel))) {
+    // The best clear action that drives and was ever learnt from (above the initial value;
+    // lowest index among ties, as Best). Turning on the spot is left to the cautious fallback,
+    // which cannot oscillate.
+    best = -1;
+    for (int a = 0; a < actions_.Count(); ++a) {
+      const Action candidate = actions_.Get(a);
+      if (candidate.v == 0 || !learnt(a)) continue;
+      if (best >= 0 && table_.Q(s, a) <= table_.Q(s, best)) continue;
+      if (ArcClear(*map, candidate, distance, decel)) best = a;
+    }
+    if (best < 0) return Cautious(goal);
+  }
+  const Action a = actions_.Get(best);
   cmd.v = a.v;
   cmd.omega = a.omega;
   return cmd;
 }
 
-Command LearnedDriver::Drive(const NavState& s, const RobotSpec& robot) {
+Command LearnedDriver::Drive(const NavState& s, const RobotSpec& robot, const SpatialMap* map) {
   Command cmd;
   if (!s.Pursuing() || s.Suspended()) return cmd;
   if (s.goal.kind == GoalKind::kHeading) {
@@ -34,8 +86,16 @@ Command LearnedDriver::Drive(const NavState& s, const RobotSpec& robot) {
     cmd.omega = std::clamp(4.0 * error, -robot.max_turn, robot.max_turn);
     return cmd;
   }
-  cmd = ForGoal(s.odometry.ToLocal(s.goal.point));
-  const double scale = std::clamp(s.goal.speed, 0.0, 1.0);
+  const Vec2 goal = s.odometry.ToLocal(s.goal.point);
+  const double decel = kBraking * robot.max_accel;
+  cmd = ForGoal(goal, map, decel);
+  // Slow down (same curve) so the robot arrives slowly at the goal's reach and can stop at
+  // once: the goal-module drops a reached goal, the next may lie elsewhere, and the table's
+  // actions were learnt without inertia.
+  double scale = std::clamp(s.goal.speed, 0.0, 1.0);
+  const double to_reach = std::max(0.0, Norm(goal) - states_.Def().reach);
+  const double stoppable = std::max(kArrivalSpeed, std::sqrt(2 * decel * to_reach));
+  if (std::abs(cmd.v) * scale > stoppable) scale = stoppable / std::abs(cmd.v);
   cmd.v = std::clamp(cmd.v * scale, -robot.max_speed, robot.max_speed);
   cmd.omega = std::clamp(cmd.omega * scale, -robot.max_turn, robot.max_turn);
   return cmd;

@@ -4,6 +4,12 @@
 // cell; goals beyond the horizon are treated as lying on it (same bearing); goals outside the
 // field of regard, and heading goals, are turned to on the spot. InterimGoal::speed scales v and
 // omega together, so a slowed robot drives the same curve.
+//
+// The table knows nothing of obstacles: it learnt in an empty world, and its arcs cut corners.
+// So, given the spatial map, the driver takes the best action whose arc (over the action's
+// duration plus the braking distance, up to the goal) stays in accessible space, and it slows
+// down so that it can stop at the goal. When no moving
+// action is clear it drives like the cautious driver: turn to face the goal, then go straight.
 #include "learn/grid.h"
 #include "learn/qtable.h"
 #include "nav/driver.h"
@@ -13,11 +19,22 @@ namespace mbl::learn {
 class LearnedDriver final : public Driver {
  public:
   explicit LearnedDriver(QTable table);
-  Command Drive(const NavState& state, const RobotSpec& robot) override;
-  /// The command for a point goal at `goal` (robot frame), before speed scaling.
-  Command ForGoal(Vec2 goal) const;
+  Command Drive(const NavState& state, const RobotSpec& robot, const SpatialMap* map) override;
+  /// The command for a point goal at `goal` (robot frame), before speed scaling; with a map,
+  /// the best action whose arc is clear on it, braking at `decel` (m/s^2).
+  Command ForGoal(Vec2 goal, const SpatialMap* map = nullptr, double decel = 1.2) const;
+  /// Whether holding `a` keeps the robot's centre (and points kSideMargin beside it) in the
+  /// map's accessible space over the action's duration plus the distance to brake at `decel`
+  /// (m/s^2), or up to `goal_distance` if that is shorter.
+  bool ArcClear(const SpatialMap& map, Action a, double goal_distance, double decel) const;
 
  private:
+  static constexpr double kFaceTolerance = 0.1;  // rad
+  static constexpr double kBraking = 0.8;        // of the robot's acceleration limit, to plan stops with
+  static constexpr double kArrivalSpeed = 0.1;   // m/s at the goal's reach (stops in 3 mm)
+  static constexpr double kSideMargin = 0.03;    // m, an arc must also be clear this far beside it
+  Command Cautious(Vec2 goal) const;
+
   QTable table_;
   StateGrid states_;
   ActionGrid actions_;

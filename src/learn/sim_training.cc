@@ -21,7 +21,7 @@ void LearningDriver::Finish(const StepResult& r) {
   }
 }
 
-Command LearningDriver::Drive(const NavState& s, const RobotSpec& /*robot*/) {
+Command LearningDriver::Drive(const NavState& s, const RobotSpec& /*robot*/, const SpatialMap* /*map*/) {
   gave_up_ = false;
   const StateGrid& states = learner_.States();
   const double reach = states.Def().reach;

@@ -23,7 +23,7 @@ namespace mbl::learn {
 class LearningDriver final : public Driver {
  public:
   explicit LearningDriver(QLearner& learner) : learner_(learner) {}
-  Command Drive(const NavState& state, const RobotSpec& robot) override;
+  Command Drive(const NavState& state, const RobotSpec& robot, const SpatialMap* map) override;
   bool GaveUp() const override { return gave_up_; }
 
   int64_t GoalsCancelled() const { return cancelled_; }  ///< goals the goal-module dropped first

@@ -5,7 +5,7 @@
 
 namespace mbl {
 
-Command CautiousDriver::Drive(const NavState& s, const RobotSpec& robot) {
+Command CautiousDriver::Drive(const NavState& s, const RobotSpec& robot, const SpatialMap* /*map*/) {
   Command cmd;
   if (!s.Pursuing() || s.Suspended()) return cmd;
   const double max_turn = std::min(config_.cautious_turn, robot.max_turn);

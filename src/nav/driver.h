@@ -4,6 +4,7 @@
 // (src/learn) plugs into the same interface.
 #include "nav/nav_config.h"
 #include "nav/nav_state.h"
+#include "perception/spatial_map.h"
 #include "robot/robot_spec.h"
 #include "robot/sensor_data.h"
 
@@ -13,7 +14,9 @@ class Driver {
  public:
   virtual ~Driver() = default;
   /// The motion command for this tick (camera_pan is left unset; the goal-module sets it).
-  virtual Command Drive(const NavState& state, const RobotSpec& robot) = 0;
+  /// `map` is the robot's spatial map, for drivers that check their path against it; nullptr
+  /// when there is none (point-to-point driving in an empty world).
+  virtual Command Drive(const NavState& state, const RobotSpec& robot, const SpatialMap* map) = 0;
   /// True right after Drive when the driver gave up on the interim goal (the learning driver,
   /// when its episode ended without arriving); the goal-module then drops the goal as cancelled.
   virtual bool GaveUp() const { return false; }
@@ -22,7 +25,7 @@ class Driver {
 class CautiousDriver final : public Driver {
  public:
   explicit CautiousDriver(const NavConfig& config) : config_(config) {}
-  Command Drive(const NavState& state, const RobotSpec& robot) override;
+  Command Drive(const NavState& state, const RobotSpec& robot, const SpatialMap* map) override;
 
  private:
   NavConfig config_;

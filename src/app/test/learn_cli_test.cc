@@ -51,6 +51,19 @@ TEST(LearnCli, DemoLearnAndDriveWithTheTable) {
   });
 }
 
+TEST(LearnCli, LearnedDriverFindsTheCanFasterWithoutCollisions) {
+  const std::string table = Temp("nav.q");
+  ASSERT_EQ(Mbl("learn --qtable " + table + " --steps 100000 --seed 1").code, 0);
+  const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square1.sim --seed 1 --json";
+  const Result cautious = Mbl("run " + scene), learned = Mbl("run " + scene + " --driver learned --qtable " + table);
+  ASSERT_EQ(cautious.code, 0) << cautious.out;
+  ASSERT_EQ(learned.code, 0) << learned.out;
+  const auto c = nlohmann::json::parse(cautious.out), l = nlohmann::json::parse(learned.out);
+  EXPECT_LE(l["ground_truth_goal_distance_m"].get<double>(), 0.5);
+  EXPECT_EQ(l["collisions"], 0);
+  EXPECT_LT(l["sim_time_s"].get<double>(), c["sim_time_s"].get<double>());
+}
+
 TEST(LearnCli, BadFilesExit2WithTheirPlace) {
   const std::string bad = Temp("bad.q");
   std::ofstream(bad) << "mbl-qtable 1\nstates rings 2 sectors x\n";
