@@ -488,10 +488,15 @@ void AddDemoCommand(CLI::App& app) {
   rec->add_option("--seed", *seed, "Seed for the random goals");
   rec->add_option("--robot", *robot, "Robot: a .robi file or a built-in name");
   rec->add_option("-o,--output", *out, "Demonstration file to write")->required();
+  auto demonstrator = std::make_shared<learn::Demonstrator>();
+  rec->add_option("--gain", demonstrator->gain, "Turn rate per radian of goal bearing (1/s)")->check(CLI::Range(0.0, 100.0));
+  rec->add_option("--facing-power", demonstrator->facing_power, "Speed = max speed * cos(bearing)^this")->check(CLI::Range(0.0, 20.0));
+  rec->add_option("--slow-distance", demonstrator->slow_distance, "Slow down in proportion within this distance of the goal (m)")
+      ->check(CLI::Range(0.001, 10.0));
   rec->callback([=] {
     const learn::ProblemDef def = learn::DefaultProblem(LoadRobot(*robot));
     Rng rng(*seed);
-    const auto steps = learn::RecordDemonstrations(def, *seconds, rng);
+    const auto steps = learn::RecordDemonstrations(def, *seconds, rng, *demonstrator);
     learn::SaveDemos(steps, *out);
     int reached = 0;
     double time = 0;

@@ -10,16 +10,18 @@
 
 namespace mbl::learn {
 
-int DemonstratorAction(const ActionGrid& actions, Vec2 goal) {
+int DemonstratorAction(const ActionGrid& actions, Vec2 goal, const Demonstrator& demonstrator) {
   const ActionGridDef& d = actions.Def();
   const double bearing = std::atan2(goal.y, goal.x), distance = Norm(goal);
-  const double omega = std::clamp(3.0 * bearing, -d.max_turn, d.max_turn);
+  const double omega = std::clamp(demonstrator.gain * bearing, -d.max_turn, d.max_turn);
   const double facing = std::max(0.0, std::cos(bearing));
-  const double v = d.max_speed * facing * facing * std::min(1.0, distance / 0.4);
+  const double v = d.max_speed * std::pow(facing, demonstrator.facing_power) *
+                   std::min(1.0, distance / demonstrator.slow_distance);
   return actions.Nearest(v, omega);
 }
 
-std::vector<DemoStep> RecordDemonstrations(const ProblemDef& def, double seconds, Rng& rng) {
+std::vector<DemoStep> RecordDemonstrations(const ProblemDef& def, double seconds, Rng& rng,
+                                           const Demonstrator& demonstrator) {
   const StateGrid states(def.states);
   const ActionGrid actions(def.actions);
   constexpr int kMaxSteps = 60;  // per goal
@@ -29,7 +31,7 @@ std::vector<DemoStep> RecordDemonstrations(const ProblemDef& def, double seconds
     const int s = std::min(states.Count() - 1, static_cast<int>(rng.Uniform01() * states.Count()));
     Vec2 goal = states.PointIn(s, rng.Uniform01(), rng.Uniform01());
     for (int i = 0; i < kMaxSteps && time < seconds; ++i) {
-      const Action a = actions.Get(DemonstratorAction(actions, goal));
+      const Action a = actions.Get(DemonstratorAction(actions, goal, demonstrator));
       const StepResult r = Step(states, def.actions, goal, a);
       DemoStep step{goal, a, r.time, r.goal, r.outcome, false};
       time += r.time;

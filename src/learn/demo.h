@@ -29,13 +29,22 @@ struct DemoStep {
   bool end = false;                    ///< the demonstration stopped after this step (not terminal)
 };
 
-/// The scripted demonstrator: a proportional controller (turn towards the goal, slow down when
-/// it is off to the side or close) snapped to the action grid. Decent, not optimal.
-int DemonstratorAction(const ActionGrid& actions, Vec2 goal);
+/// The scripted demonstrator: a proportional controller snapped to the action grid. It turns at
+/// omega = gain * bearing and drives at v = max_speed * cos(bearing)^facing_power (0 when the
+/// goal is behind), slowing in proportion within slow_distance of the goal. Decent, not optimal:
+/// the defaults drive the test goals at 1.55 x T*_grid; tuned (gain 5, facing power 0.5, slow
+/// distance 0.05 m) it reaches 1.02 x, as good as the value-iteration policy.
+struct Demonstrator {
+  double gain = 3;             ///< 1/s
+  double facing_power = 2;
+  double slow_distance = 0.4;  ///< m
+};
+int DemonstratorAction(const ActionGrid& actions, Vec2 goal, const Demonstrator& demonstrator = {});
 
 /// Drives the demonstrator to random goals (uniform over the cells, then uniform in the cell)
 /// for at least `seconds` of simulated time.
-std::vector<DemoStep> RecordDemonstrations(const ProblemDef& def, double seconds, Rng& rng);
+std::vector<DemoStep> RecordDemonstrations(const ProblemDef& def, double seconds, Rng& rng,
+                                           const Demonstrator& demonstrator = {});
 
 std::string FormatDemos(const std::vector<DemoStep>& steps);
 /// InputError with file:line:column and what was expected.

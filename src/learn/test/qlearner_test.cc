@@ -68,6 +68,23 @@ TEST(Demonstrator, ReachesEveryTestGoal) {
   EXPECT_EQ(left, 0);
 }
 
+TEST(Demonstrator, TunedGainsDriveNearTheGridOptimum) {
+  // The default demonstrator is decent; with the gains the README quotes it is as good as the
+  // value-iteration policy, which is what the experiment with a near-optimal teacher relies on.
+  const ProblemDef def = DefaultProblem(RobotSpec{});
+  const GridValues vi = ValueIteration(def);
+  const StateGrid states(def.states);
+  const ActionGrid actions(def.actions);
+  const auto ratio = [&](const Demonstrator& d) {
+    const Evaluation e = EvaluatePolicy(def, [&](int s) { return DemonstratorAction(actions, states.Centre(s), d); }, vi.value, {});
+    EXPECT_EQ(e.failure_rate, 0.0);
+    return e.time_ratio;
+  };
+  const double plain = ratio({}), tuned = ratio({5, 0.5, 0.05});
+  EXPECT_GT(plain, 1.4);
+  EXPECT_LT(tuned, 1.05);
+}
+
 TEST(QLearner, DemonstratedActionsBeatUntriedOnes) {
   // The pitfall of a zero-initialised table with a per-step cost: a demonstrated action gets a
   // negative value and untried actions (0) look better. The pessimistic initial value fixes it.
