@@ -6,10 +6,10 @@
 // omega together, so a slowed robot drives the same curve.
 //
 // The table knows nothing of obstacles: it learnt in an empty world, and its arcs cut corners.
-// So, given the spatial map, the driver takes the best action whose arc (over the action's
-// duration plus the braking distance, up to the goal) stays in accessible space, and it slows
-// down so that it can stop at the goal. When no moving
-// action is clear it drives like the cautious driver: turn to face the goal, then go straight.
+// So, given the spatial map, the driver takes the best learnt action whose arc (over the
+// action's duration plus the braking distance, up to the goal) stays in accessible space; when
+// no driving action is clear it does as the cautious driver: turn to face the goal, then go
+// straight. It also slows down so that it can stop at the goal.
 #include "learn/grid.h"
 #include "learn/qtable.h"
 #include "nav/driver.h"
@@ -22,7 +22,7 @@ class LearnedDriver final : public Driver {
   Command Drive(const NavState& state, const RobotSpec& robot, const SpatialMap* map) override;
   /// The command for a point goal at `goal` (robot frame), before speed scaling; with a map,
   /// the best action whose arc is clear on it, braking at `decel` (m/s^2).
-  Command ForGoal(Vec2 goal, const SpatialMap* map = nullptr, double decel = 1.2) const;
+  Command ForGoal(Vec2 goal, const SpatialMap* map, double decel) const;
   /// Whether holding `a` keeps the robot's centre (and points kSideMargin beside it) in the
   /// map's accessible space over the action's duration plus the distance to brake at `decel`
   /// (m/s^2), or up to `goal_distance` if that is shorter.

@@ -34,7 +34,6 @@ TEST(LearnedDriver, FollowsTheTableAndTurnsToGoalsBehind) {
   EXPECT_EQ(driver.Drive(nav, RobotSpec{}, nullptr), Command{});
 }
 
-
 // A map from a full circle of camera rays: free floor to 1.5 m, except obstacles where
 // `obstacle(deg)` gives a range (m) instead of 0.
 template <typename F>
