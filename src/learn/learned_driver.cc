@@ -33,16 +33,9 @@ bool LearnedDriver::ArcClear(const SpatialMap& map, Action a, double goal_distan
 }
 
 Command LearnedDriver::Cautious(Vec2 goal) const {
-  // As the cautious driver: turn on the spot to face the goal, then drive straight at it (the
-  // goal-module keeps only accessible point goals), at half speed.
-  Command cmd;
-  const double error = std::atan2(goal.y, goal.x);
-  const double max_turn = actions_.Def().max_turn;
-  cmd.omega = std::clamp(4.0 * error, -max_turn, max_turn);
-  if (std::abs(error) <= kFaceTolerance) {
-    cmd.v = std::min(0.5 * actions_.Def().max_speed, 2.0 * Norm(goal)) * std::cos(error);
-  }
-  return cmd;
+  // As the cautious driver, at half speed (the goal-module keeps only accessible point goals).
+  const ActionGridDef& d = actions_.Def();
+  return FaceThenGo(std::atan2(goal.y, goal.x), Norm(goal), 0.5 * d.max_speed, d.max_turn, kFaceTolerance);
 }
 
 Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) const {
@@ -57,16 +50,17 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
     cmd.omega = std::atan2(goal.y, goal.x) >= 0 ? actions_.Def().max_turn : -actions_.Def().max_turn;
     return cmd;
   }
-  int best = table_.Best(s);
+  const int greedy = table_.Best(s);
+  int best = greedy;
   const auto learnt = [&](int a) { return table_.Q(s, a) > table_.Def().q_init; };
-  if (map != nullptr && !(learnt(best) && ArcClear(*map, actions_.Get(best), distance, decel))) {
+  if (map != nullptr && !(learnt(greedy) && ArcClear(*map, actions_.Get(greedy), distance, decel))) {
     // The best clear action that drives and was ever learnt from (above the initial value;
     // lowest index among ties, as Best). Turning on the spot is left to the cautious fallback,
     // which cannot oscillate.
     best = -1;
     for (int a = 0; a < actions_.Count(); ++a) {
       const Action candidate = actions_.Get(a);
-      if (candidate.v == 0 || !learnt(a)) continue;
+      if (a == greedy || candidate.v == 0 || !learnt(a)) continue;
       if (best >= 0 && table_.Q(s, a) <= table_.Q(s, best)) continue;
       if (ArcClear(*map, candidate, distance, decel)) best = a;
     }

@@ -5,25 +5,26 @@
 
 namespace mbl {
 
-Command CautiousDriver::Drive(const NavState& s, const RobotSpec& robot, const SpatialMap* /*map*/) {
+Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance) {
   Command cmd;
-  if (!s.Pursuing() || s.Suspended()) return cmd;
-  const double max_turn = std::min(config_.cautious_turn, robot.max_turn);
   // Proportional turning, slowed near the target heading so it does not overshoot.
-  const auto turn = [&](double error) { return std::clamp(4.0 * error, -max_turn, max_turn); };
+  cmd.omega = std::clamp(4.0 * error, -max_turn, max_turn);
+  if (std::abs(error) <= face_tolerance) cmd.v = std::min(speed, 2.0 * distance) * std::cos(error);
+  return cmd;
+}
+
+Command CautiousDriver::Drive(const NavState& s, const RobotSpec& robot, const SpatialMap* /*map*/) {
+  if (!s.Pursuing() || s.Suspended()) return Command{};
+  const double max_turn = std::min(config_.cautious_turn, robot.max_turn);
   if (s.goal.kind == GoalKind::kHeading) {
-    cmd.omega = turn(WrapAngle(s.goal.heading - s.odometry.theta));
+    Command cmd;
+    cmd.omega = std::clamp(4.0 * WrapAngle(s.goal.heading - s.odometry.theta), -max_turn, max_turn);
     return cmd;
   }
   const Vec2 to = s.goal.point - s.odometry.Position();
-  const double distance = Norm(to);
   const double error = WrapAngle(std::atan2(to.y, to.x) - s.odometry.theta);
-  cmd.omega = turn(error);
-  if (std::abs(error) <= config_.face_tolerance) {
-    const double speed = std::min(config_.cautious_speed * s.goal.speed, robot.max_speed);
-    cmd.v = std::min(speed, 2.0 * distance) * std::cos(error);
-  }
-  return cmd;
+  const double speed = std::min(config_.cautious_speed * s.goal.speed, robot.max_speed);
+  return FaceThenGo(error, Norm(to), speed, max_turn, config_.face_tolerance);
 }
 
 }  // namespace mbl

@@ -22,6 +22,11 @@ class Driver {
   virtual bool GaveUp() const { return false; }
 };
 
+/// Rotate-then-go towards a point `error` rad off the heading and `distance` m away: turn at
+/// 4 * error (at most `max_turn`); within `face_tolerance`, also drive at up to `speed`, slower
+/// than 2 * distance and scaled by cos(error).
+Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance);
+
 class CautiousDriver final : public Driver {
  public:
   explicit CautiousDriver(const NavConfig& config) : config_(config) {}
