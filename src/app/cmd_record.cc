@@ -12,13 +12,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/commands.h"
 #include "app/record_run.h"
+#include "core/file.h"
 #include "sim/world_svg.h"
 
 namespace mbl::app {
@@ -457,9 +457,7 @@ void Path(const std::string& file, const std::string& svg_path) {
   flush_turn();
   SvgOptions options;
   options.overlay = overlay + circles;
-  std::ofstream out(svg_path);
-  out << WorldToSvg(world, options);
-  if (!out) throw InputError({svg_path, 0, 0}, "cannot write SVG");
+  WriteFileAtomically(svg_path, WorldToSvg(world, options), "SVG");
 }
 
 // --- mbl replay ----------------------------------------------------------------------------------

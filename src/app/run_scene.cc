@@ -5,8 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
+#include "core/file.h"
 #include "learn/learned_driver.h"
 #include "nav/baselines.h"
 #include "sim/builtin_files.h"
@@ -37,9 +37,7 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file) {
   SvgOptions options;
   options.overlay = "<polyline fill='none' stroke='#1e90ff' stroke-width='0.02' points='" + points + "'/>";
-  std::ofstream out(file);
-  out << WorldToSvg(world, options);
-  if (!out) throw InputError({file, 0, 0}, "cannot write SVG");
+  WriteFileAtomically(file, WorldToSvg(world, options), "SVG");  // the console's reader never sees half
 }
 
 RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer) {
