@@ -48,7 +48,7 @@ StateGrid::StateGrid(const StateGridDef& def) : def_(def) {
 }
 
 int StateGrid::StateOf(Vec2 goal) const {
-  const double d = Norm(goal);
+  const double d = std::sqrt(goal.x * goal.x + goal.y * goal.y);  // not hypot: the learner's hot path
   if (d <= def_.reach) return Terminal();
   if (d >= def_.horizon) return kOutside;
   const double bearing = std::atan2(goal.y, goal.x);

@@ -50,6 +50,18 @@ Pose2 IntegrateArc(Action a, double t) {
 
 double ReachTime(Vec2 goal, Action a, double t_end, double reach) {
   const auto dist = [&](double t) { return Norm(goal - PositionAt(a, t)); };
+  // The robot moves at most |v| t_end: farther goals cannot be reached (most of them; no hypot).
+  const double bound = std::abs(a.v) * t_end + reach + 1e-9;
+  if (goal.x * goal.x + goal.y * goal.y > bound * bound) return -1;
+  // Nor can goals farther than reach from the whole line or circle the path lies on.
+  if (a.v != 0) {
+    if (std::abs(a.omega) < kStraight) {
+      if (std::abs(goal.y) > reach + 1e-9) return -1;
+    } else {
+      const double r = a.v / a.omega, dy = goal.y - r;
+      if (std::abs(std::sqrt(goal.x * goal.x + dy * dy) - std::abs(r)) > reach + 1e-9) return -1;
+    }
+  }
   if (dist(0) <= reach) return 0;
   const double tc = ClosestTime(goal, a, t_end);
   if (dist(tc) > reach) return -1;
@@ -72,6 +84,10 @@ double ReachTime(Vec2 goal, Action a, double t_end, double reach) {
 }
 
 StepResult Step(const StateGrid& states, const ActionGridDef& actions, Vec2 goal, Action a) {
+  return SameMotion(states, actions, goal, a, IntegrateArc(a, actions.duration));
+}
+
+StepResult SameMotion(const StateGrid& states, const ActionGridDef& actions, Vec2 goal, Action a, const Pose2& motion) {
   StepResult r;
   const double t_hit = ReachTime(goal, a, actions.duration, states.Def().reach);
   if (t_hit >= 0) {
@@ -80,8 +96,8 @@ StepResult Step(const StateGrid& states, const ActionGridDef& actions, Vec2 goal
     r.next = states.Terminal();
     return r;
   }
-  const Pose2 after = IntegrateArc(a, actions.duration);
-  r.goal = after.ToLocal(goal);
+  r.motion = motion;
+  r.goal = motion.ToLocal(goal);
   r.time = actions.duration;
   r.next = states.StateOf(r.goal);
   // Reached was excluded above, so Terminal() here can only be rounding at the reach circle.

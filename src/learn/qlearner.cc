@@ -108,12 +108,45 @@ int QLearner::AddDemonstrations(const std::vector<DemoStep>& demos) {
     if (r.next == states_.Terminal()) r.outcome = Outcome::kReached;
     added.push_back(ToTransition(s, actions_.Nearest(d.action.v, d.action.omega), r));
   }
+  // Hindsight: a demonstrated step that held its command for the whole duration is relabelled
+  // as the grid action's arc (exact for the scripted demonstrator; for the console's, which
+  // drove with acceleration limits, as close as the nearest grid action already is).
+  if (params_.relabel > 0) {
+    std::vector<Transition> hindsight;
+    for (const DemoStep& d : demos) {
+      const int s = states_.StateOf(d.goal);
+      if (s < 0 || s >= states_.Count() || d.outcome == Outcome::kReached || std::abs(d.time - def_.actions.duration) > 1e-6) continue;
+      const int a = actions_.Nearest(d.action.v, d.action.omega);
+      Relabel(a, IntegrateArc(actions_.Get(a), def_.actions.duration), hindsight);
+    }
+    added.insert(added.end(), hindsight.begin(), hindsight.end());
+  }
   // Backward sweeps: values flow from the arrivals back along each demonstrated path at once.
   for (int pass = 0; pass < params_.demo_passes; ++pass) {
     for (auto it = added.rbegin(); it != added.rend(); ++it) Update(*it);
   }
   demos_.insert(demos_.end(), added.begin(), added.end());
   return static_cast<int>(added.size());
+}
+
+void QLearner::Relabel(int a, const Pose2& motion, std::vector<Transition>& into) {
+  const Action action = actions_.Get(a);
+  for (int k = 0; k < params_.relabel; ++k) {
+    const int c = Draw(rng_, states_.Count());
+    const Vec2 goal = states_.PointIn(c, rng_.Uniform01(), rng_.Uniform01());
+    const Transition t = ToTransition(c, a, SameMotion(states_, def_.actions, goal, action, motion));
+    Update(t);
+    into.push_back(t);
+  }
+}
+
+void QLearner::Remember(const Transition& t) {
+  if (replay_.size() < static_cast<size_t>(params_.replay_capacity)) {
+    replay_.push_back(t);
+  } else {
+    replay_[replay_head_] = t;
+    replay_head_ = (replay_head_ + 1) % replay_.size();
+  }
 }
 
 void QLearner::StartEpisode() {
@@ -186,15 +219,15 @@ bool QLearner::Experience(int s, int a, const StepResult& r) {
     episode_.clear();
   }
 
-  if (params_.replay > 0 || !demos_.empty()) {
+  if (params_.relabel > 0 && r.motion) {
+    hindsight_.clear();
+    Relabel(a, *r.motion, hindsight_);
     if (params_.replay > 0) {
-      if (replay_.size() < static_cast<size_t>(params_.replay_capacity)) {
-        replay_.push_back(t);
-      } else {
-        replay_[replay_head_] = t;
-        replay_head_ = (replay_head_ + 1) % replay_.size();
-      }
+      for (const Transition& h : hindsight_) Remember(h);
     }
+  }
+  if (params_.replay > 0 || !demos_.empty()) {
+    if (params_.replay > 0) Remember(t);
     for (int i = 0; i < params_.replay; ++i) {
       const bool demo = !demos_.empty() && rng_.Uniform01() < params_.demo_fraction;
       const std::vector<Transition>& from = demo ? demos_ : replay_;

@@ -6,7 +6,10 @@
 // Exploration (3.2.1): with probability epsilon (decaying) one of, each with probability 1/3:
 // an action next to the current best; the best action of the best neighbouring state; a
 // uniformly random action. Experience replay, Dyna-style planning and demonstrations (kept in
-// their own replay buffer, never evicted) speed it up. Deterministic: one seeded Rng, no clock.
+// their own replay buffer, never evicted) speed it up, and so does hindsight relabelling: the
+// robot's motion does not depend on where the goal is, so each step it drives (or is shown) is
+// also learnt as the step it would have been for `relabel` other goals, one per random cell
+// (hindsight experience replay, Andrychowicz et al. 2017). Deterministic: one seeded Rng, no clock.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -33,6 +36,7 @@ struct LearnParams {
   int demo_passes = 20;             ///< backward sweeps over the demonstrations before learning
   int dyna = 0;                     ///< Dyna planning updates per step (last observed outcome)
   bool replay_backwards = true;     ///< with replay: also sweep each finished episode once, last step first
+  int relabel = 0;                  ///< hindsight goals per full-length step, own and demonstrated (0: none)
 };
 
 /// One transition in grid terms.
@@ -92,6 +96,10 @@ class QLearner {
   int Select(int s);
   void Update(const Transition& t);
   Transition ToTransition(int s, int a, const StepResult& r) const;
+  /// Learns params.relabel hindsight copies of a step of action `a` that moved the robot to
+  /// `motion`, and appends them to `into`.
+  void Relabel(int a, const Pose2& motion, std::vector<Transition>& into);
+  void Remember(const Transition& t);  // into the own-experience ring
 
   ProblemDef def_;
   LearnParams params_;
@@ -105,6 +113,7 @@ class QLearner {
   size_t replay_head_ = 0;
   std::vector<Transition> demos_;
   std::vector<Transition> episode_;  // the episode in progress (backward sweep at its end)
+  std::vector<Transition> hindsight_;  // scratch: the latest step's relabelled copies
   // Dyna model: the last observed outcome per (s, a), and which pairs were observed.
   std::vector<Transition> model_;
   std::vector<int32_t> observed_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mbl::learn {
@@ -24,6 +25,62 @@ TEST(Kinematics, ReachTimeOnStraightAndArc) {
   // The arc of radius 0.5 passes through (0.5, 0.5) at t = pi/2.
   const double t = ReachTime({0.5, 0.5}, {0.5, 1.0}, 3.0, 1e-6);
   EXPECT_NEAR(t, kPi / 2, 1e-4);
+}
+
+TEST(Kinematics, ReachTimeAgreesWithTheSampledPath) {
+  // Goals near and far, on and off the path, for turns on the spot, straight lines and arcs:
+  // reached exactly when some point of the densely sampled path is within reach.
+  const double reach = 0.06, t_end = 0.25;
+  int reached = 0, missed = 0;
+  for (const Action a : {Action{0, 3}, Action{0.6, 0}, Action{0.3, 2.6}, Action{0.5, -5}, Action{0.1, 5.2}}) {
+    for (double x = -0.3; x <= 0.3; x += 0.02) {
+      for (double y = -0.3; y <= 0.3; y += 0.02) {
+        double closest = 1e9, first = -1;
+        for (int i = 0; i <= 2000; ++i) {
+          const double t = t_end * i / 2000;
+          const double d = Norm(Vec2{x, y} - IntegrateArc(a, t).Position());
+          closest = std::min(closest, d);
+          if (first < 0 && d <= reach) first = t;
+        }
+        if (std::abs(closest - reach) < 1e-3) continue;  // grazing: the sampling cannot tell
+        const double t = ReachTime({x, y}, a, t_end, reach);
+        if (closest < reach) {
+          ++reached;
+          EXPECT_NEAR(t, first, 2e-3) << x << " " << y << " v " << a.v << " w " << a.omega;
+        } else {
+          ++missed;
+          EXPECT_LT(t, 0) << x << " " << y << " v " << a.v << " w " << a.omega;
+        }
+      }
+    }
+  }
+  EXPECT_GT(reached, 100);
+  EXPECT_GT(missed, 1000);
+}
+
+TEST(Kinematics, HindsightIsTheStepThatGoalWouldHaveHad) {
+  // The robot's path does not depend on the goal: the motion of one step, seen from any other
+  // goal (reached on the way, still ahead, or lost), is exactly the step from that goal.
+  const StateGrid states(StateGridDef{});
+  const ActionGridDef actions;
+  const Action a{0.4, 1.5};
+  const StepResult driven = Step(states, actions, {1.0, 0.4}, a);
+  ASSERT_EQ(driven.outcome, Outcome::kContinue);
+  ASSERT_TRUE(driven.motion.has_value());
+  int outcomes[3] = {0, 0, 0};
+  for (double x = -0.2; x <= 1.6; x += 0.05) {
+    for (double y = -1.2; y <= 1.2; y += 0.05) {
+      const StepResult direct = Step(states, actions, {x, y}, a);
+      const StepResult hindsight = SameMotion(states, actions, {x, y}, a, *driven.motion);
+      ++outcomes[static_cast<int>(direct.outcome)];
+      EXPECT_EQ(hindsight.outcome, direct.outcome);
+      EXPECT_EQ(hindsight.next, direct.next);
+      EXPECT_EQ(hindsight.time, direct.time);
+      EXPECT_EQ(hindsight.goal.x, direct.goal.x);
+      EXPECT_EQ(hindsight.goal.y, direct.goal.y);
+    }
+  }
+  for (int n : outcomes) EXPECT_GT(n, 0);
 }
 
 TEST(Grid, StatesCoverTheFieldAndRingsGrow) {

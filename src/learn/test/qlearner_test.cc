@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "learn/experiment.h"
 #include "learn/optimal.h"
 
 namespace mbl::learn {
@@ -101,6 +102,48 @@ TEST(QLearner, DemonstratedActionsBeatUntriedOnes) {
     EXPECT_GT(learner.Table().Q(s, a), def.q_init);
     EXPECT_GT(learner.Table().Value(s), def.q_init);
   }
+}
+
+TEST(QLearner, HindsightLearnsInAFractionOfTheSteps) {
+  // Each step also learnt for 128 other goals: 2,500 steps drive every test goal within 1.1 x
+  // T*_grid, while plain Q-learning still fails most of them (it needs about 11,500 steps).
+  const ProblemDef def = DefaultProblem(RobotSpec{});
+  const Reference ref = ComputeReference(def);
+  LearnParams plain;
+  plain.replay = 0;
+  LearnParams hindsight;
+  hindsight.replay = 8;
+  hindsight.relabel = 128;
+  QLearner p(def, plain, 1), h(def, hindsight, 1);
+  p.Train(2500);
+  h.Train(2500);
+  const Evaluation ep = EvaluateLearner(p, ref), eh = EvaluateLearner(h, ref);
+  EXPECT_EQ(eh.failure_rate, 0);
+  EXPECT_LT(eh.time_ratio, 1.1);
+  EXPECT_GT(ep.failure_rate, 0.3);
+}
+
+TEST(QLearner, HindsightDemonstrationsDriveBeforeAnyStep) {
+  // 60 s of the default demonstrator (1.55 x T*_grid itself), relabelled: before a single
+  // environment step the greedy policy reaches about 90 % of the test goals, faster than its
+  // teacher (seed 1: 1.24 x, 11 % failures; without hindsight 1.60 x, 43 % failures).
+  const ProblemDef def = DefaultProblem(RobotSpec{});
+  const Reference ref = ComputeReference(def);
+  Rng rng(1001);
+  const std::vector<DemoStep> demos = RecordDemonstrations(def, 60, rng);
+  LearnParams params;
+  params.relabel = 128;
+  QLearner learner(def, params, 1);
+  learner.AddDemonstrations(demos);
+  const Evaluation e = EvaluateLearner(learner, ref);
+  EXPECT_LE(e.failure_rate, 0.15);
+  EXPECT_LT(e.time_ratio, 1.3);
+  // Without hindsight the same demonstrations cover only the states they passed through.
+  QLearner bare(def, {}, 1);
+  bare.AddDemonstrations(demos);
+  const Evaluation eb = EvaluateLearner(bare, ref);
+  EXPECT_GT(eb.failure_rate, 0.3);
+  EXPECT_GT(eb.time_ratio, 1.5);
 }
 
 }  // namespace
