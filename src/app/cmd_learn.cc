@@ -1,5 +1,5 @@
 // `mbl learn`: Q-learning of point-to-point driving in the kinematic mode, scored against the
-// time-optimal limits; `mbl learn experiment`: plain vs replay vs replay + demonstrations over
+// time-optimal limits; `mbl learn experiment`: plain vs replay vs hindsight replay, with and without demonstrations, over
 // seeds, with a table and a gnuplot plot; `mbl demo record`: the scripted demonstrator's file.
 // Exit 0 on success, 2 on bad input.
 #include <unistd.h>
@@ -79,6 +79,7 @@ struct LearnArgs {
   std::vector<std::string> demos;
   int replay = 8;
   int dyna = 0;
+  int relabel = 0;
   uint64_t seed = 1;
   std::string curve;
   bool json = false;
@@ -96,12 +97,17 @@ struct LearnArgs {
 
 void RunLearn(const LearnArgs& args) {
   if (args.qtable.empty()) throw InputError({"--qtable", 0, 0}, "expected --qtable FILE (where to save the table)");
+  if (args.sim && args.relabel > 0) {
+    // The simulator's robot accelerates, so its path is not the action's arc that SameMotion assumes.
+    throw InputError({"--relabel", 0, 0}, "hindsight relabelling needs the kinematic mode's exact arcs; drop --sim or --relabel");
+  }
   const RobotSpec robot = LoadRobot(args.robot);
   learn::ProblemDef def = learn::DefaultProblem(robot);
   if (args.max_speed > 0) def.actions.max_speed = std::min(def.actions.max_speed, args.max_speed);
   learn::LearnParams params;
   params.replay = args.replay;
   params.dyna = args.dyna;
+  params.relabel = args.relabel;
   params.progressive = args.progressive;
   params.progressive_steps = args.progressive_steps;
   params.epsilon_start = args.epsilon;
@@ -167,6 +173,7 @@ void RunLearn(const LearnArgs& args) {
                                 {"demo_transitions", demo_transitions},
                                 {"replay", args.replay},
                                 {"dyna", args.dyna},
+                                {"relabel", args.relabel},
                                 {"seed", args.seed},
                                 {"time_ratio", e.time_ratio},
                                 {"failure_rate", e.failure_rate},
@@ -200,15 +207,38 @@ struct Arm {
   std::string name;
   int replay = 0;
   bool demos = false;
-  int dyna = 0;
+  int relabel = 0;
 };
 
-void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds, const std::string& dir, bool json) {
+// How many times fewer median steps to 1.1 x T*_grid arm `a` needed than arm `b`, as text.
+std::string SpeedUp(const nlohmann::json& summary, const std::string& a, const std::string& b) {
+  const auto steps = [&](const std::string& arm) {
+    const nlohmann::json& m = summary[arm]["median_steps_to_1_1"];
+    return m.is_null() ? std::numeric_limits<double>::infinity() : m.get<double>();
+  };
+  const double sa = steps(a), sb = steps(b);
+  if (!std::isfinite(sa)) return a + " did not reach it";
+  if (!std::isfinite(sb)) return "more than " + Fixed(static_cast<double>(summary["steps"].get<int64_t>()) / sa, 1) + "x (" + b + " did not reach it)";
+  return Fixed(sb / sa, 1) + "x";
+}
+
+// gnuplot's plot command, one line per arm (median.csv: ratio and failure per arm from column 2).
+std::string Plot(const std::vector<Arm>& arms, int first_column) {
+  std::string out = "plot ";
+  for (size_t i = 0; i < arms.size(); ++i) {
+    out += (i ? ", '' using 1:" : "'median.csv' using 1:") + std::to_string(first_column + 2 * static_cast<int>(i)) +
+           " with lines lw 2 title '" + arms[i].name + "'";
+  }
+  return out;
+}
+
+void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds, int relabel, const std::string& dir, bool json) {
   if (dir.empty()) throw InputError({"-o", 0, 0}, "expected -o DIR");
   std::filesystem::create_directories(dir);
   const learn::ProblemDef def = learn::DefaultProblem(*BuiltinRobot("S4Y"));
   const learn::Reference ref = learn::ComputeReference(def);
-  const std::vector<Arm> arms = {{"plain", 0, false}, {"replay", 8, false}, {"replay+demos", 8, true}, {"replay+demos+dyna", 8, true, 8}};
+  const std::vector<Arm> arms = {{"plain", 0, false},      {"replay", 8, false}, {"replay+demos", 8, true},
+                                 {"hindsight", 8, false, relabel}, {"hindsight+demos", 8, true, relabel}};
   std::ofstream curves(dir + "/curves.csv");
   curves << "arm,seed,steps,sim_hours,time_ratio,failure_rate\n";
   std::map<std::string, std::vector<double>> reach;         // steps to 1.1 per seed (NaN: never)
@@ -222,7 +252,7 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
     for (int seed = 1; seed <= seeds; ++seed) {
       learn::LearnParams params;
       params.replay = arm.replay;
-      params.dyna = arm.dyna;
+      params.relabel = arm.relabel;
       learn::QLearner learner(def, params, static_cast<uint64_t>(seed));
       if (arm.demos) {
         Rng demo_rng(1000 + static_cast<uint64_t>(seed));
@@ -294,25 +324,26 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
                          {"final_time_ratio", final_ratio[arm.name]},
                          {"final_failure_rate", final_fail[arm.name]}};
   }
-  const double plain = summary["plain"]["median_steps_to_1_1"].is_null() ? std::numeric_limits<double>::infinity()
-                                                                         : summary["plain"]["median_steps_to_1_1"].get<double>();
-  const double demo = summary["replay+demos"]["median_steps_to_1_1"].is_null() ? std::nan("")
-                                                                               : summary["replay+demos"]["median_steps_to_1_1"].get<double>();
+  summary["seeds"] = seeds;
+  summary["steps"] = steps;
+  summary["relabel"] = relabel;
   std::ostringstream md;
   md << "# Trajectory learning experiment\n\n"
      << seeds << " seeds x " << steps << " environment steps (" << Fixed(static_cast<double>(steps) * def.actions.duration / 3600, 1)
      << " h simulated at most), greedy policy evaluated every " << every << " steps on " << ref.optimal.size()
      << " test goals (cell centres). Demonstrations: " << demo_seconds << " s of the scripted demonstrator per seed.\n"
      << "A run reaches 1.1 x T*_grid at the first evaluation with time ratio <= 1.1 and no failures; "
-     << "the 1.25 column allows up to 5 % of the test goals to fail (a usable, not yet fine-tuned policy).\n\n"
+     << "the 1.25 column allows up to 5 % of the test goals to fail (a usable, not yet fine-tuned policy). "
+     << "Replay: 8 replayed transitions per step; hindsight: each step is also learnt for " << relabel << " other goals.\n\n"
      << table.str() << "\n"
-     << "Speed-up of replay+demos over plain (median steps): "
-     << (std::isfinite(plain) && std::isfinite(demo) ? Fixed(plain / demo, 1) + "x" : std::string(std::isfinite(demo) ? "plain never reached it" : "n/a")) << "\n"
+     << "Fewer median steps to 1.1 x T*_grid:\n"
+     << "- hindsight+demos than plain: " << SpeedUp(summary, "hindsight+demos", "plain") << "\n"
+     << "- replay+demos than plain: " << SpeedUp(summary, "replay+demos", "plain") << "\n"
+     << "- what the demonstrations add: replay+demos than replay " << SpeedUp(summary, "replay+demos", "replay")
+     << ", hindsight+demos than hindsight " << SpeedUp(summary, "hindsight+demos", "hindsight") << "\n"
      << "Value-iteration policy on the same test: " << Fixed(ref.grid_policy.time_ratio, 3) << " x T*_grid, failures "
      << Fixed(100 * ref.grid_policy.failure_rate, 1) << "%. Wall time " << Fixed(wall, 1) << " s.\n";
   std::ofstream(dir + "/summary.md") << md.str();
-  summary["seeds"] = seeds;
-  summary["steps"] = steps;
   summary["wall_s"] = wall;
   std::ofstream(dir + "/summary.json") << summary.dump(2) << "\n";
 
@@ -322,12 +353,9 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
      << "set multiplot layout 2,1 title 'Q-learning of point-to-point driving (median of " << seeds << " seeds)'\n"
      << "set logscale x\nset xlabel 'environment steps'\nset ylabel 'greedy time / T*_grid'\nset yrange [0.9:3]\nset grid\n"
      << "set key top right\n"
-     << "plot 'median.csv' using 1:2 with lines lw 2 title 'plain', '' using 1:4 with lines lw 2 title 'replay', "
-        "'' using 1:6 with lines lw 2 title 'replay + demos', '' using 1:8 with lines lw 2 title 'replay + demos + Dyna', "
-        "1.1 with lines dt 2 lc 'black' title '1.1'\n"
+     << Plot(arms, 2) << ", 1.1 with lines dt 2 lc 'black' title '1.1'\n"
      << "set ylabel 'failure rate'\nset yrange [0:1]\n"
-     << "plot 'median.csv' using 1:3 with lines lw 2 title 'plain', '' using 1:5 with lines lw 2 title 'replay', "
-        "'' using 1:7 with lines lw 2 title 'replay + demos', '' using 1:9 with lines lw 2 title 'replay + demos + Dyna'\n"
+     << Plot(arms, 3) << "\n"
      << "unset multiplot\n";
   gp.close();
   const std::string cmd = "cd '" + dir + "' && gnuplot learning.gp 2>gnuplot.log";
@@ -431,6 +459,8 @@ void AddLearnCommand(CLI::App& app) {
   cmd->add_option("--demos", a->demos, "Demonstration files (mbl demo record)")->check(CLI::ExistingFile);
   cmd->add_option("--replay", a->replay, "Replayed transitions per environment step (0: plain Q-learning)")->check(CLI::Range(0, 1000));
   cmd->add_option("--dyna", a->dyna, "Dyna planning updates per step")->check(CLI::Range(0, 1000));
+  cmd->add_option("--relabel", a->relabel, "Hindsight: also learn each step as the step it would have been for this many other goals")
+      ->check(CLI::Range(0, 10000));
   cmd->add_option("--seed", a->seed, "Seed of the learner's random generator");
   cmd->add_option("--curve", a->curve, "Write the learning curve (steps,sim_hours,time_ratio,failure_rate) to this CSV");
   cmd->add_option("--eval-every", a->eval_every, "Evaluate the greedy policy every N steps (default steps/100)")->check(CLI::PositiveNumber);
@@ -446,20 +476,22 @@ void AddLearnCommand(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print the result as JSON");
   cmd->require_subcommand(0, 1);
 
-  auto* exp = cmd->add_subcommand("experiment", "Plain Q-learning vs replay vs replay + demonstrations over seeds: table and plot");
+  auto* exp = cmd->add_subcommand("experiment", "Plain Q-learning vs replay vs hindsight replay, each with and without demonstrations, over seeds: table and plot");
   auto seeds = std::make_shared<int>(8);
   auto exp_steps = std::make_shared<int64_t>(300000);
-  auto every = std::make_shared<int64_t>(1000);
+  auto every = std::make_shared<int64_t>(250);
   auto demo_seconds = std::make_shared<double>(60);
+  auto relabel = std::make_shared<int>(128);
   auto dir = std::make_shared<std::string>();
   auto exp_json = std::make_shared<bool>(false);
   exp->add_option("--seeds", *seeds, "Seeds per arm (1..N)")->check(CLI::Range(1, 1000));
   exp->add_option("--steps", *exp_steps, "Environment steps per run")->check(CLI::PositiveNumber);
   exp->add_option("--eval-every", *every, "Evaluate every N steps")->check(CLI::PositiveNumber);
   exp->add_option("--demo-seconds", *demo_seconds, "Seconds of demonstrated driving per seed")->check(CLI::Range(0.0, 3600.0));
+  exp->add_option("--relabel", *relabel, "Hindsight goals per step in the hindsight arms")->check(CLI::Range(1, 10000));
   exp->add_option("-o,--output", *dir, "Output directory")->required();
   exp->add_flag("--json", *exp_json, "Print the summary as JSON");
-  exp->callback([=] { RunExperiment(*seeds, *exp_steps, *every, *demo_seconds, *dir, *exp_json); });
+  exp->callback([=] { RunExperiment(*seeds, *exp_steps, *every, *demo_seconds, *relabel, *dir, *exp_json); });
 
   auto* eval = cmd->add_subcommand("eval", "Score a Q-table in the kinematic mode and, driving it in an empty Box2D world, against the cautious driver");
   auto eval_table = std::make_shared<std::string>();

@@ -78,6 +78,28 @@ TEST(LearnCli, BadFilesExit2WithTheirPlace) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("bad.demo:2:"), std::string::npos) << r.out;
   EXPECT_EQ(Mbl("learn --steps 10").code, 2);  // no --qtable
+  r = Mbl("learn --sim --relabel 8 --qtable " + Temp("x.q"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--relabel"), std::string::npos) << r.out;
+}
+
+TEST(LearnCli, ExperimentComparesTheArms) {
+  // Two seeds, 3,000 steps: hindsight + demonstrations reach 1.1 x T*_grid with every test goal
+  // (about 1,100 steps), plain Q-learning does not (about 11,500).
+  const std::string dir = Temp("experiment");
+  const Result r = Mbl("learn experiment --seeds 2 --steps 3000 --eval-every 250 -o " + dir + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* arm : {"plain", "replay", "replay+demos", "hindsight", "hindsight+demos"}) {
+    ASSERT_TRUE(j.contains(arm)) << arm;
+    EXPECT_EQ(j[arm]["steps_to_1_1"].size(), 2u) << arm;
+  }
+  EXPECT_TRUE(j["plain"]["median_steps_to_1_1"].is_null());
+  ASSERT_FALSE(j["hindsight+demos"]["median_steps_to_1_1"].is_null());
+  EXPECT_LE(j["hindsight+demos"]["median_steps_to_1_1"].get<double>(), 2500);
+  const std::string summary = Read(dir + "/summary.md");
+  EXPECT_NE(summary.find("| hindsight+demos | 2/2 |"), std::string::npos) << summary;
+  EXPECT_EQ(Read(dir + "/median.csv").rfind("steps,plain_ratio,plain_failure,replay_ratio", 0), 0u);
 }
 
 }  // namespace
