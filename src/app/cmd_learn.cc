@@ -1,6 +1,7 @@
 // `mbl learn`: Q-learning of point-to-point driving in the kinematic mode, scored against the
-// time-optimal limits; `mbl learn experiment`: plain vs replay vs hindsight replay, with and without demonstrations, over
-// seeds, with a table and a gnuplot plot; `mbl demo record`: the scripted demonstrator's file.
+// time-optimal limits; `mbl learn experiment`: plain vs replay vs hindsight replay, the last two
+// with and without demonstrations, over seeds, with a table and a gnuplot plot; `mbl demo
+// record`: the scripted demonstrator's file.
 // Exit 0 on success, 2 on bad input.
 #include <unistd.h>
 

@@ -111,6 +111,7 @@ int QLearner::AddDemonstrations(const std::vector<DemoStep>& demos) {
   // Hindsight: a demonstrated step that held its command for the whole duration is relabelled
   // as the grid action's arc (exact for the scripted demonstrator; for the console's, which
   // drove with acceleration limits, as close as the nearest grid action already is).
+  const int demonstrated = static_cast<int>(added.size());
   if (params_.relabel > 0) {
     std::vector<Transition> hindsight;
     for (const DemoStep& d : demos) {
@@ -126,7 +127,7 @@ int QLearner::AddDemonstrations(const std::vector<DemoStep>& demos) {
     for (auto it = added.rbegin(); it != added.rend(); ++it) Update(*it);
   }
   demos_.insert(demos_.end(), added.begin(), added.end());
-  return static_cast<int>(added.size());
+  return demonstrated;
 }
 
 void QLearner::Relabel(int a, const Pose2& motion, std::vector<Transition>& into) {

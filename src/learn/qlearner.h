@@ -65,8 +65,9 @@ Evaluation EvaluatePolicy(const ProblemDef& def, const std::function<int(int)>& 
 class QLearner {
  public:
   QLearner(const ProblemDef& def, const LearnParams& params, uint64_t seed);
-  /// Adds demonstrations (to the demo buffer) and runs params.demo_passes sweeps over them.
-  /// Returns the number of transitions used (steps outside the grid are dropped).
+  /// Adds demonstrations (to the demo buffer, with their hindsight copies when params.relabel > 0)
+  /// and runs params.demo_passes sweeps over them. Returns the number of demonstrated transitions
+  /// used (steps outside the grid are dropped; hindsight copies are not counted).
   int AddDemonstrations(const std::vector<DemoStep>& demos);
   /// Runs environment steps until `steps` in total; `every` > 0 calls `on_progress` every that
   /// many steps.

@@ -134,13 +134,12 @@ TEST(QLearner, HindsightDemonstrationsDriveBeforeAnyStep) {
   LearnParams params;
   params.relabel = 128;
   QLearner learner(def, params, 1);
-  learner.AddDemonstrations(demos);
+  QLearner bare(def, {}, 1);
+  EXPECT_EQ(learner.AddDemonstrations(demos), bare.AddDemonstrations(demos));  // copies not counted
   const Evaluation e = EvaluateLearner(learner, ref);
   EXPECT_LE(e.failure_rate, 0.15);
   EXPECT_LT(e.time_ratio, 1.3);
   // Without hindsight the same demonstrations cover only the states they passed through.
-  QLearner bare(def, {}, 1);
-  bare.AddDemonstrations(demos);
   const Evaluation eb = EvaluateLearner(bare, ref);
   EXPECT_GT(eb.failure_rate, 0.3);
   EXPECT_GT(eb.time_ratio, 1.5);
