@@ -77,7 +77,7 @@ Command LearnedDriver::Drive(const NavState& s, const RobotSpec& robot, const Sp
   if (!s.Pursuing() || s.Suspended()) return cmd;
   if (s.goal.kind == GoalKind::kHeading) {
     const double error = WrapAngle(s.goal.heading - s.odometry.theta);
-    cmd.omega = std::clamp(4.0 * error, -robot.max_turn, robot.max_turn);
+    cmd.omega = TurnToward(error, robot.max_turn);
     return cmd;
   }
   const Vec2 goal = s.odometry.ToLocal(s.goal.point);

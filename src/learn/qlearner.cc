@@ -96,7 +96,7 @@ void QLearner::Update(const Transition& t) {
 }
 
 int QLearner::AddDemonstrations(const std::vector<DemoStep>& demos) {
-  std::vector<Transition> added;
+  std::vector<Transition> added, hindsight;
   for (const DemoStep& d : demos) {
     const int s = states_.StateOf(d.goal);
     if (s < 0 || s >= states_.Count()) continue;
@@ -106,22 +106,17 @@ int QLearner::AddDemonstrations(const std::vector<DemoStep>& demos) {
     r.next = d.outcome == Outcome::kReached ? states_.Terminal() : states_.StateOf(d.next);
     if (r.next == StateGrid::kOutside) r.outcome = Outcome::kLeft;
     if (r.next == states_.Terminal()) r.outcome = Outcome::kReached;
-    added.push_back(ToTransition(s, actions_.Nearest(d.action.v, d.action.omega), r));
-  }
-  // Hindsight: a demonstrated step that held its command for the whole duration is relabelled
-  // as the grid action's arc (exact for the scripted demonstrator; for the console's, which
-  // drove with acceleration limits, as close as the nearest grid action already is).
-  const int demonstrated = static_cast<int>(added.size());
-  if (params_.relabel > 0) {
-    std::vector<Transition> hindsight;
-    for (const DemoStep& d : demos) {
-      const int s = states_.StateOf(d.goal);
-      if (s < 0 || s >= states_.Count() || d.outcome == Outcome::kReached || std::abs(d.time - def_.actions.duration) > 1e-6) continue;
-      const int a = actions_.Nearest(d.action.v, d.action.omega);
+    const int a = actions_.Nearest(d.action.v, d.action.omega);
+    added.push_back(ToTransition(s, a, r));
+    // Hindsight: a demonstrated step that held its command for the whole duration is relabelled
+    // as the grid action's arc (exact for the scripted demonstrator; for the console's, which
+    // drove with acceleration limits, as close as the nearest grid action already is).
+    if (params_.relabel > 0 && d.outcome != Outcome::kReached && std::abs(d.time - def_.actions.duration) <= 1e-6) {
       Relabel(a, IntegrateArc(actions_.Get(a), def_.actions.duration), hindsight);
     }
-    added.insert(added.end(), hindsight.begin(), hindsight.end());
   }
+  const int demonstrated = static_cast<int>(added.size());
+  added.insert(added.end(), hindsight.begin(), hindsight.end());
   // Backward sweeps: values flow from the arrivals back along each demonstrated path at once.
   for (int pass = 0; pass < params_.demo_passes; ++pass) {
     for (auto it = added.rbegin(); it != added.rend(); ++it) Update(*it);

@@ -5,10 +5,11 @@
 
 namespace mbl {
 
+double TurnToward(double error, double max_turn) { return std::clamp(4.0 * error, -max_turn, max_turn); }
+
 Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance) {
   Command cmd;
-  // Proportional turning, slowed near the target heading so it does not overshoot.
-  cmd.omega = std::clamp(4.0 * error, -max_turn, max_turn);
+  cmd.omega = TurnToward(error, max_turn);
   if (std::abs(error) <= face_tolerance) cmd.v = std::min(speed, 2.0 * distance) * std::cos(error);
   return cmd;
 }
@@ -18,7 +19,7 @@ Command CautiousDriver::Drive(const NavState& s, const RobotSpec& robot, const S
   const double max_turn = std::min(config_.cautious_turn, robot.max_turn);
   if (s.goal.kind == GoalKind::kHeading) {
     Command cmd;
-    cmd.omega = std::clamp(4.0 * WrapAngle(s.goal.heading - s.odometry.theta), -max_turn, max_turn);
+    cmd.omega = TurnToward(WrapAngle(s.goal.heading - s.odometry.theta), max_turn);
     return cmd;
   }
   const Vec2 to = s.goal.point - s.odometry.Position();

@@ -22,8 +22,12 @@ class Driver {
   virtual bool GaveUp() const { return false; }
 };
 
+/// The turn rate towards a heading `error` rad away: proportional, 4 * error, so it slows near
+/// the target and does not overshoot; at most `max_turn` either way.
+double TurnToward(double error, double max_turn);
+
 /// Rotate-then-go towards a point `error` rad off the heading and `distance` m away: turn at
-/// 4 * error (at most `max_turn`); within `face_tolerance`, also drive at up to `speed`, slower
+/// TurnToward(error, max_turn); within `face_tolerance`, also drive at up to `speed`, slower
 /// than 2 * distance and scaled by cos(error).
 Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance);
 
