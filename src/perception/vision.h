@@ -32,7 +32,7 @@ struct GoalThresholds {
 
 struct VisionConfig {
   double canny_low = 30;                    ///< Canny hysteresis thresholds (gradient units)
-  double canny_high = 90;
+  double canny_high = 60;                   ///< (a wall facing the camera can be only 18 grey levels off the floor: a Sobel step of 72)
   double awareness = 2.0;                   ///< m, the floor beyond this is not searched
   double ahead_half_width = DegToRad(10);   ///< rad, "ahead" is within this of the heading
   GoalThresholds goal;

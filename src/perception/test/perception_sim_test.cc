@@ -228,5 +228,27 @@ TEST(PerceptionSim, GoalDetectedAtTheRightBearingAndSide) {
   }
 }
 
+// A real maze's wall facing the camera head-on renders only 18 grey levels above the floor. With
+// Canny's high threshold at 90 such a wall had no edge, and its columns said "free floor up to
+// the horizon" straight through it. In the shared 50.txt maze, from (1.59, 5.24) facing north,
+// the outer wall is 0.52-0.6 m away across the whole view.
+TEST(PerceptionSim, ALowContrastWallFacingTheCameraIsSeen) {
+  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  world.start = {1.59, 5.24, DegToRad(90)};
+  SimRun run(world);
+  for (int i = 0; i < 10; ++i) run.Tick();  // a camera frame
+  const SpatialMap& map = run.perception.Map();
+  int seen = 0;
+  for (int deg = -25; deg <= 25; ++deg) {
+    const auto b = static_cast<size_t>(BinOf(DegToRad(deg)));
+    EXPECT_TRUE(IsObstacle(map.Sources()[b])) << deg << " deg: " << SourceName(map.Sources()[b]);
+    if (!IsObstacle(map.Sources()[b])) continue;
+    ++seen;
+    const double expected = (5.76 - 0.005 - 5.24) / std::cos(DegToRad(deg));
+    EXPECT_NEAR(map.RangeMm()[b] / 1000.0, expected, 0.06) << deg << " deg";
+  }
+  EXPECT_EQ(seen, 51);
+}
+
 }  // namespace
 }  // namespace mbl
