@@ -2,7 +2,7 @@
 # 2.4 and 3.1): find the red goal in a maze never seen before.
 #   ACTION LEVEL WEIGHT SUPPORT... ; comment
 # Levels: 150 hold for fresh data, 120 no dithering, 100 camera control, 80 the way to the goal,
-# 50 areas of interest, 0 back-up rules. `mbl monitors` / `mbl actions` list the vocabulary; the settings behind the
+# 50 areas of interest and the remembered map, 0 back-up rules. `mbl monitors` / `mbl actions` list the vocabulary; the settings behind the
 # actions (angles, steps, speeds) are in navigation.yaml.
 
 # --- Level 150: never decide on a stale view -------------------------------------------------
@@ -56,6 +56,11 @@ FL 50 3 AOI_LEFT !PURSUING CANCELLED ; the last goal was cancelled: face the lef
 FR 50 3 AOI_RIGHT !PURSUING CANCELLED ; the last goal was cancelled: face the right opening
 RL 50 2 GOAL_LEFT !GOAL_PATH !PURSUING !PREV_ROT_RIGHT ; the goal shows on the left over a wall: turn a little towards it
 RR 50 2 GOAL_RIGHT !GOAL_PATH !PURSUING !PREV_ROT_LEFT ; the goal shows on the right over a wall: turn a little towards it
+
+# The radial map forgets what is behind the robot; the explorer's grid (MX, FRONTIER_*) keeps the
+# whole maze seen so far. Where it shows a way to an unexplored place, that usually wins over the
+# openings in view (which may lead back where the robot has been); the openings still get a turn.
+MX 50 200 FRONTIER_KNOWN !PURSUING ; the map shows unexplored floor: go along the way to the nearest
 
 # --- Level 0: back-up rules, no area of interest in view --------------------------------------
 SC 0 =ACCESS_AHEAD:0@300,10@1000 STEP_AHEAD !PURSUING !DEAD_END ; nothing of interest: follow the free way ahead

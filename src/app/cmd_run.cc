@@ -8,6 +8,7 @@
 #include "app/record_run.h"
 #include "app/run_scene.h"
 #include "app/scene_args.h"
+#include "core/png.h"
 #include "sim/clock.h"
 #include "sim/world_svg.h"
 
@@ -36,6 +37,8 @@ void AddRunCommand(CLI::App& app) {
   auto record = std::make_shared<std::string>();
   cmd->add_option("--record", *record, "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
   auto trace = std::make_shared<bool>(false);
+  auto explore_png = std::make_shared<std::string>();
+  cmd->add_option("--explore-map", *explore_png, "Write the explorer's remembered map (MX) at the end of the run to this PNG file");
   cmd->add_option("--svg", *svg, "Write the world with the true path driven to this SVG file");
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
@@ -47,7 +50,10 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--qtable", o->qtable, "Q-table of the learned driver (mbl learn)");
   cmd->add_flag("--json", *json, "Print the result as JSON");
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
-  cmd->callback([scene, o, speed, json, svg, record, trace] {
+  cmd->callback([scene, o, speed, json, svg, record, trace, explore_png] {
+    if (!explore_png->empty() && o->controller != "rules") {
+      throw InputError({"--explore-map", 0, 0}, "the baselines keep no explorer's map: use it with --controller rules");
+    }
     const WorldModel world = LoadScene(*scene);
     o->speed = ParseSpeed(*speed);
     o->progress = !*json;
@@ -58,6 +64,10 @@ void AddRunCommand(CLI::App& app) {
     const auto observe = [&](const SimRobot& robot, const NavigationModule& nav, const SensorData& data, const Command& command) {
       if (recorder) recorder->Observe(robot, nav, data, command);
       if (*trace) TraceDecision(nav, std::cerr);
+      if (!explore_png->empty() && nav.Status() != ModuleStatus::kRunning) {
+        const ExploreMap::Image image = nav.State().explore.Picture();
+        if (image.width > 0) WritePngFile(*explore_png, {image.rgb.data(), image.width, image.height, 3, 0});
+      }
       if (svg->empty() || data.time < next) return;
       next = data.time + 0.1;
       const Pose2 p = robot.TruePose();

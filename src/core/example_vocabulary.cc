@@ -84,6 +84,7 @@ ActionSet MakeDissertationActions() {
   add("SC", "A small step directly forward");
   add("SR", "A small step forward and to the right");
   add("MM", "Pick a random accessible location");
+  add("MX", "Move along the remembered map towards the nearest unexplored place");
   add("STOP", "Stop motion and other actions");
   add("SUSPEND", "Suspend motion", false);
   add("LEARN", "Select a random learning goal; set the highest learning rate");

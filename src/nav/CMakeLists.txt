@@ -1,6 +1,7 @@
 add_library(mbl_nav
   baselines.cc
   driver.cc
+  explore_map.cc
   nav_actions.cc
   nav_config.cc
   nav_monitors.cc
@@ -14,3 +15,6 @@ add_dependencies(mbl_nav_test mbl)
 
 # The live-control hooks the operator console uses, on a simulated robot.
 mbl_test(mbl_nav_live_test SOURCES test/live_control_test.cc LIBS mbl_nav mbl_sim)
+
+# The explorer's grid against the ground truth of a shared micromouse maze.
+mbl_test(mbl_nav_explore_test SOURCES test/explore_map_test.cc LIBS mbl_nav mbl_sim)

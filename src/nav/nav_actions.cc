@@ -64,6 +64,35 @@ bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bear
   return MoveTo(s, bearing, distance, action, speed);
 }
 
+// MX: along the remembered map's way to the nearest frontier: to the farthest point of the way
+// within max_move that the map shows straight in reach, as far as the radial map allows now.
+// When the radial map does not allow min_move that way, face it first (the camera will look);
+// when already facing it, or when the way's end is reached and the frontier is still there (the
+// sensors cannot see it from here), the frontier is given up, so the next plan picks another.
+bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
+  const std::vector<Vec2>& path = s.explore.Path();
+  if (path.empty()) return false;
+  const Vec2 here = s.odometry.Position();
+  if (Norm(path.back() - here) < c.min_move) {  // there, and the frontier did not go away
+    s.explore.GiveUp(s.explore.PathFrontier());
+    return false;
+  }
+  size_t pick = 1;
+  for (size_t k = path.size() - 1; k >= 1; --k) {
+    if (Norm(path[k] - here) <= c.max_move && s.explore.StraightTraversable(here, path[k])) {
+      pick = k;
+      break;
+    }
+  }
+  const Vec2 local = s.odometry.ToLocal(path[pick]);
+  const double bearing = std::atan2(local.y, local.x);
+  const double go = std::min(Norm(local), AccessibleAlong(p.Map(), bearing));
+  if (go >= c.min_move) return MoveTo(s, bearing, go, "MX");
+  if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
+  s.explore.GiveUp(s.explore.PathFrontier());
+  return false;
+}
+
 }  // namespace
 
 void EndMotionGoal(NavState& state) {
@@ -109,6 +138,7 @@ bool ExecuteAction(std::string_view action, const Perception& p, const NavConfig
                               : c.max_move;
     return MoveAlong(s, p, c, bearing, std::min(wanted, c.max_move), action, 0.8);
   }
+  if (action == "MX") return Explore(s, p, c);
   if (action == "MM" || action == "LEARN") {
     // A random accessible place among the bins that allow at least min_move (LEARN keeps to the
     // camera's field of view, where the learner's states are). MM draws a bin with probability

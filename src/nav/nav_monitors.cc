@@ -179,6 +179,11 @@ MonitorRegistry<C> MakeNavigationMonitors() {
                                           c.config.linger_radius);
   });
 
+  add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place (planned while not pursuing)",
+      [](const C& c) { return !c.state.explore.Path().empty(); });
+
+  scalar("FRONTIER_DISTANCE", "mm", "Length of the way to the nearest unexplored place on the remembered map (0: none)",
+         [](const C& c) { return c.state.explore.PathLength() * 1000.0; });
   scalar("GOAL_BEARING", "deg", "Bearing of the goal, anticlockwise from ahead (0 when unknown)",
          [](const C& c) { return GoalKnown(c) ? RadToDeg(GoalBearing(c)) : 0.0; });
   scalar("GOAL_DISTANCE", "mm", "Distance to the goal's base (0 when unknown)",

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "nav/explore_map.h"
 #include "robot/geometry.h"
 
 namespace mbl {
@@ -146,6 +147,7 @@ struct NavState {
   HeadingHistory headings;
   PositionHistory positions;
   VisitMap visits;
+  ExploreMap explore;                 ///< the long memory of the maze (MX, FRONTIER_*)
 
   bool Pursuing() const { return goal.kind != GoalKind::kNone; }
   bool Suspended() const { return time < suspend_until; }

@@ -66,6 +66,8 @@ void NavigationModule::UpdateState(const SensorData& data) {
   s.positions.Add(data.time, data.odometry.Position());
   s.visits.Add(data.odometry.Position(), dt);
   if (data.camera) s.last_frame_time = data.camera->time;
+  s.explore.Visit(data.odometry.Position());
+  if (data.camera) s.explore.Update(s.odometry, data.camera_pan, perception_.Map());
 
   UpdateEndGoal(s, perception_, goal_, config_, data.camera.has_value());
 
@@ -83,6 +85,8 @@ void NavigationModule::UpdateState(const SensorData& data) {
       s.cancelled = true;
     }
   }
+  // Decisions are taken while not pursuing; only then is the way to a frontier needed.
+  if (!s.Pursuing()) s.explore.Plan(s.odometry.Position());
 }
 
 Command NavigationModule::Tick(const SensorData& data) {

@@ -85,7 +85,7 @@ TEST(Cli, MonitorsAndActionsAreListed) {
   for (const auto& m : monitors) pursuing |= m["name"] == "PURSUING" && m["kind"] == "bool";
   EXPECT_TRUE(pursuing);
   const auto actions = nlohmann::json::parse(Mbl("actions --json").out);
-  EXPECT_EQ(actions.size(), 23u);  // the dissertation's 22 actions and "-"
+  EXPECT_EQ(actions.size(), 24u);  // the dissertation's 22 actions, MX and "-"
 }
 
 TEST(Cli, RunReportsTheResultAsJson) {

@@ -48,6 +48,18 @@ TEST(Navigation, SameSeedSameRun) {
   }
 }
 
+TEST(Navigation, WritesTheExplorersMapAtTheEnd) {
+  const std::string png = ::testing::TempDir() + "/explore.png";
+  std::remove(png.c_str());
+  const Result r = Mbl("run " + kSource + "/worlds/eval/maze1.sim --seed 2 --time-limit 30 --json --explore-map " + png);
+  EXPECT_EQ(r.code, 1) << r.out;  // 30 s is too short for maze1: timed out, and the map written
+  std::ifstream in(png, std::ios::binary);
+  std::string head(8, '\0');
+  ASSERT_TRUE(in.read(head.data(), 8)) << png << " was not written";
+  EXPECT_EQ(head, std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(Mbl("run --controller wall-follower --time-limit 5 --explore-map " + png).code, 2);  // no grid there
+}
+
 TEST(Navigation, TimesOut) {
   const Result r = Mbl("run --time-limit 5 --json");
   EXPECT_EQ(r.code, 1);

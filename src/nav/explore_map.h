@@ -1,0 +1,103 @@
+#pragma once
+// ExploreMap: the explorer's long memory of the maze, for the MX action ("go to the nearest
+// unexplored place"). The radial spatial map forgets what is behind the robot after a metre or
+// two; in a 16 x 16 maze the reactive rules then re-drive corridors they have already seen. This
+// grid over the odometry frame keeps, for the whole run:
+//   seen      floor a sensor saw: along each bin up to its obstacle's base, or, for a bin without
+//             one (no edge, no echo), as far as it is accessible,
+//   wall      the obstacle bases seen in the cell outweigh the floor seen through it,
+//   visited   the robot's centre passed within 0.12 m.
+// A cell is traversable when it is seen floor with no wall within the robot's radius and half a
+// cell. A frontier is a seen, unvisited cell beside a cell that is neither seen nor a wall: the
+// edge of the known floor. Plan finds the shortest way through traversable cells to where a
+// frontier is within the sensors' reach. `mbl run --explore-map FILE.png` draws the map.
+// Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
+// wheels slip, e.g. against a wall).
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "perception/spatial_map.h"
+#include "robot/geometry.h"
+
+namespace mbl {
+
+class ExploreMap {
+ public:
+  static constexpr int kSize = 512;      ///< cells per side (25.6 m, centred on the start)
+  static constexpr double kCell = 0.05;  ///< m
+  static constexpr int kFrontierReach = 6;  ///< cells: a frontier this near a cell is "there"
+
+  ExploreMap();
+
+  /// Adds what the spatial map holds fresh (bins sensed within the last few centimetres of
+  /// motion): seen floor along each bin, wall evidence at obstacle bases. Skipped when neither
+  /// the pose nor the camera's pan changed since the last update.
+  void Update(const Pose2& odometry, double camera_pan, const SpatialMap& map);
+  /// The robot is at `p`: cells within 0.12 m are visited floor, and no wall is within its body.
+  void Visit(Vec2 p);
+  /// Shortest way (4-connected, through traversable cells) from `from` to the nearest cell with
+  /// a frontier within kFrontierReach cells, as cell centres from the robot's cell to that cell;
+  /// empty when none is reachable. Replans only
+  /// when the map changed or the robot entered another cell since the last call.
+  const std::vector<Vec2>& Plan(Vec2 from);
+  /// The frontier the way leads to (meaningful when Path is not empty).
+  Vec2 PathFrontier() const { return frontier_; }
+  /// The way Plan found last (empty when none).
+  const std::vector<Vec2>& Path() const { return path_; }
+  /// m along Path (cells x kCell), 0 when there is none.
+  double PathLength() const { return path_.empty() ? 0.0 : static_cast<double>(path_.size() - 1) * kCell; }
+
+  /// Whether every cell on the segment from `a` to `b` is traversable.
+  bool StraightTraversable(Vec2 a, Vec2 b) const;
+  /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers.
+  void GiveUp(Vec2 p);
+
+  bool Traversable(Vec2 p) const { return Index(p) && Traversable(*Index(p)); }
+  bool Wall(Vec2 p) const { return Has(p, kWall); }
+  bool Visited(Vec2 p) const { return Has(p, kVisited); }
+  bool Frontier(Vec2 p) const;
+
+  /// A picture of the map for people (`scale` pixels per cell, +y up, cropped to what is known):
+  /// unknown dark, seen floor grey, traversable lighter, visited pale blue, walls black,
+  /// frontiers green, Path red.
+  struct Image {
+    std::vector<uint8_t> rgb;
+    int width = 0;
+    int height = 0;
+  };
+  Image Picture(int scale = 4) const;
+
+ private:
+  enum : uint8_t { kWall = 2, kVisited = 4, kSeen = 8, kGivenUp = 16 };
+
+  static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
+  static std::optional<int> Index(Vec2 p);
+  static Vec2 Centre(int index);
+  bool Has(Vec2 p, uint8_t flag) const;
+  bool IsFrontier(int index) const;
+  int FrontierNear(int index) const;
+  void Set(int index, uint8_t flag);
+  void Clear(int index, uint8_t flag);
+  void AddEvidence(int index, int delta);
+  bool Traversable(int index) const;
+
+  std::vector<uint8_t> cells_;
+  std::vector<int8_t> evidence_;  // > 0: a wall (see AddEvidence)
+  std::vector<uint8_t> blocked_;  // walls within kBlockRadius
+  bool changed_ = true;
+  std::optional<Pose2> last_view_;  // pose and pan of the last update
+  double last_pan_ = 0;
+  int planned_from_ = -1;
+  int visited_from_ = -1;  // the cell Visit last marked around
+  std::vector<Vec2> path_;
+  Vec2 frontier_;  // the frontier the last plan leads to
+  // Scratch for Plan: the cell each reached cell was reached from (-1: not reached), the cells
+  // reached, the queue.
+  std::vector<int32_t> parent_;
+  std::vector<int32_t> touched_;
+  std::vector<int32_t> queue_;
+};
+
+}  // namespace mbl

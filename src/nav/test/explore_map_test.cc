@@ -1,0 +1,162 @@
+// The explorer's grid (ExploreMap) against the ground truth of a real micromouse maze, after the
+// navigation goal-module has driven in it with the shipped table: what it calls traversable is
+// clear of the true walls, what it calls walls are true walls, and MX follows its ways.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/rng.h"
+#include "nav/explore_map.h"
+#include "nav/nav_config.h"
+#include "nav/navigation_module.h"
+#include "sim/scene_loader.h"
+#include "sim/sim_robot.h"
+
+namespace mbl {
+namespace {
+
+double DistanceToSegment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp(((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / (ab.x * ab.x + ab.y * ab.y), 0.0, 1.0);
+  return Norm(p - (a + t * ab));
+}
+
+double DistanceToWalls(const WorldModel& world, Vec2 p) {
+  double best = 1e9;
+  for (const Wall& w : world.walls) best = std::min(best, DistanceToSegment(p, w.a, w.b) - w.thickness / 2);
+  return best;
+}
+
+// The shipped table in the 50.txt competition maze for `seconds` of simulated time.
+struct MazeRun {
+  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  RuleTable table = RuleTable::Load(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt", NavigationVocabulary());
+  NavConfig config = LoadNavConfig(std::string(MBL_SOURCE_DIR) + "/tables/navigation.yaml");
+  Rng rng{1};
+  SimRobot robot{world, [] {
+                   SimRobotOptions o;
+                   o.seed = 1;
+                   return o;
+                 }()};
+  NavigationModule nav{"find_goal", world.robot, table, config, NavGoal{}, rng};
+  int mx_goals = 0;
+  std::vector<Vec2> true_path;  // the robot's true positions, one every 2 cm
+  std::optional<ExploreMap> planning;  // the map at the first decision after 60 s with a way
+
+  explicit MazeRun(double seconds) {
+    SensorData data = robot.Sense();
+    std::string previous;
+    while (data.time < seconds && nav.Status() == ModuleStatus::kRunning) {
+      robot.Act(nav.Tick(data));
+      data = robot.Sense();
+      const Vec2 p = robot.TruePose().Position();
+      if (true_path.empty() || Norm(p - true_path.back()) >= 0.02) true_path.push_back(p);
+      const InterimGoal& goal = nav.State().goal;
+      if (goal.action == "MX" && goal.kind != GoalKind::kNone && goal.set_time == nav.State().time) ++mx_goals;
+      if (!planning && data.time > 60 && !nav.State().Pursuing() && !nav.State().explore.Path().empty()) {
+        planning = nav.State().explore;
+      }
+    }
+  }
+};
+
+class ExploreMapInAMaze : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { run_ = new MazeRun(240); }
+  static void TearDownTestSuite() { delete run_; }
+  static MazeRun* run_;
+};
+MazeRun* ExploreMapInAMaze::run_ = nullptr;
+
+// Cell centres over the maze (the grid's cells are aligned with the odometry frame's origin, and
+// the odometry frame starts as the world frame at the start pose).
+template <typename F>
+void ForEachCell(const WorldModel& world, F&& f) {
+  const double c = ExploreMap::kCell;
+  for (double y = c / 2; y < world.height; y += c) {
+    for (double x = c / 2; x < world.width; x += c) f(Vec2{x, y});
+  }
+}
+
+TEST_F(ExploreMapInAMaze, TraversableCellsAreClearOfTheTrueWalls) {
+  const ExploreMap& map = run_->nav.State().explore;
+  int traversable = 0, too_close = 0;
+  ForEachCell(run_->world, [&](Vec2 p) {
+    if (!map.Traversable(p)) return;
+    ++traversable;
+    // The robot's radius is 0.093 m; a cell counts as clear when its centre is 0.06 m clear.
+    too_close += DistanceToWalls(run_->world, p) < 0.06;
+  });
+  EXPECT_GT(traversable, 400) << "the robot explored hardly anything";
+  EXPECT_LE(too_close, traversable / 50) << too_close << " of " << traversable << " traversable cells hug a true wall";
+}
+
+TEST_F(ExploreMapInAMaze, WallCellsAreTrueWalls) {
+  const ExploreMap& map = run_->nav.State().explore;
+  int walls = 0, phantom = 0;
+  ForEachCell(run_->world, [&](Vec2 p) {
+    if (!map.Wall(p)) return;
+    ++walls;
+    phantom += DistanceToWalls(run_->world, p) > 0.08;  // more than a cell and a half off
+  });
+  EXPECT_GT(walls, 200);
+  EXPECT_LE(phantom, walls / 10) << phantom << " of " << walls << " wall cells are far from any true wall";
+}
+
+TEST_F(ExploreMapInAMaze, VisitedCellsAreWhereTheRobotTrulyWas) {
+  const ExploreMap& map = run_->nav.State().explore;
+  int visited = 0, astray = 0;
+  ForEachCell(run_->world, [&](Vec2 p) {
+    if (!map.Visited(p)) return;
+    ++visited;
+    double nearest = 1e9;
+    for (const Vec2& q : run_->true_path) nearest = std::min(nearest, Norm(p - q));
+    astray += nearest > 0.12 + 0.036 + 0.02;  // visit radius, half a cell's diagonal, sampling
+  });
+  EXPECT_GT(visited, 300);
+  EXPECT_EQ(astray, 0) << "visited cells away from the true path: odometry or marking is off";
+}
+
+TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
+  EXPECT_GT(run_->mx_goals, 20) << "the shipped table hardly ever chose MX in a maze";
+  ASSERT_TRUE(run_->planning) << "no way to a frontier after 60 s in a 16 x 16 maze";
+  ExploreMap map = *run_->planning;  // a copy: planning changes its scratch
+  const std::vector<Vec2>* path = &map.Path();
+  for (size_t k = 1; k < path->size(); ++k) {
+    EXPECT_TRUE(map.Traversable((*path)[k])) << "step " << k;
+    EXPECT_NEAR(Norm((*path)[k] - (*path)[k - 1]), ExploreMap::kCell, k == 1 ? ExploreMap::kCell : 1e-9);
+  }
+  const Vec2 frontier = map.PathFrontier();
+  EXPECT_TRUE(map.Frontier(frontier));
+  EXPECT_LE(Norm(frontier - path->back()), ExploreMap::kFrontierReach * ExploreMap::kCell * std::sqrt(2.0) + 1e-9);
+  EXPECT_NEAR(map.PathLength(), static_cast<double>(path->size() - 1) * ExploreMap::kCell, 1e-9);
+
+  // A frontier given up is no longer one, and the next plan leads elsewhere.
+  map.GiveUp(frontier);
+  EXPECT_FALSE(map.Frontier(frontier));
+  const std::vector<Vec2>& next = map.Plan(path->front());
+  if (!next.empty()) {
+    EXPECT_GT(Norm(map.PathFrontier() - frontier), 0.1);
+  }
+}
+
+TEST(ExploreMap, AFreshMapKnowsNothingAndPlansNothing) {
+  ExploreMap map;
+  EXPECT_TRUE(map.Plan({0, 0}).empty());
+  EXPECT_FALSE(map.Traversable({0, 0}));
+  EXPECT_EQ(map.Picture().width, 0);
+  map.Visit({0.3, 0.2});
+  EXPECT_TRUE(map.Visited({0.3, 0.2}));
+  EXPECT_TRUE(map.Traversable({0.3, 0.2}));
+  EXPECT_FALSE(map.Frontier({0.3, 0.2}));  // visited cells are never frontiers
+  EXPECT_GT(map.Picture(2).width, 0);
+  // Outside the grid nothing is stored and nothing breaks.
+  map.Visit({1e4, -1e4});
+  EXPECT_FALSE(map.Visited({1e4, -1e4}));
+  EXPECT_TRUE(map.Plan({1e4, 0}).empty());
+}
+
+}  // namespace
+}  // namespace mbl
