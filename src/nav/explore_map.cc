@@ -22,6 +22,20 @@ double SquaredDistance(Vec2 a, Vec2 b) { return (a.x - b.x) * (a.x - b.x) + (a.y
 
 }  // namespace
 
+// Calls f(index, squared distance) for every cell whose centre is within `radius` of `p`.
+template <typename F>
+void ExploreMap::ForCellsWithin(Vec2 p, double radius, F&& f) {
+  const int r = static_cast<int>(std::ceil(radius / kCell));
+  const int cx = CellOf(p.x), cy = CellOf(p.y);
+  for (int y = std::max(cy - r, 0); y <= std::min(cy + r, kN - 1); ++y) {
+    for (int x = std::max(cx - r, 0); x <= std::min(cx + r, kN - 1); ++x) {
+      const int i = y * kN + x;
+      const double d2 = SquaredDistance(Centre(i), p);
+      if (d2 <= radius * radius) f(i, d2);
+    }
+  }
+}
+
 ExploreMap::ExploreMap()
     : cells_(static_cast<size_t>(kN) * kN, 0),
       evidence_(cells_.size(), 0),
@@ -124,18 +138,10 @@ void ExploreMap::AddEvidence(int index, int delta) {
   } else {
     Clear(index, kWall);
   }
-  changed_ = true;
-  const Vec2 q = Centre(index);
-  const int r = static_cast<int>(std::ceil(kBlockRadius / kCell));
-  const int cx = index % kN, cy = index / kN;
-  for (int y = std::max(cy - r, 0); y <= std::min(cy + r, kN - 1); ++y) {
-    for (int x = std::max(cx - r, 0); x <= std::min(cx + r, kN - 1); ++x) {
-      const int i = y * kN + x;
-      if (SquaredDistance(Centre(i), q) > kBlockRadius * kBlockRadius) continue;
-      uint8_t& b = blocked_[static_cast<size_t>(i)];
-      b = static_cast<uint8_t>(wall ? b + 1 : b - 1);
-    }
-  }
+  ForCellsWithin(Centre(index), kBlockRadius, [&](int i, double) {
+    uint8_t& b = blocked_[static_cast<size_t>(i)];
+    b = static_cast<uint8_t>(wall ? b + 1 : b - 1);
+  });
 }
 
 bool ExploreMap::Traversable(int index) const {
@@ -147,17 +153,10 @@ void ExploreMap::Visit(Vec2 p) {
   if (!here || *here == visited_from_) return;
   visited_from_ = *here;
   // The robot's body is here: no wall within its radius (phantom walls die), floor under it.
-  const int r = static_cast<int>(std::ceil(kVisitRadius / kCell));
-  const int cx = *here % kN, cy = *here / kN;
-  for (int y = std::max(cy - r, 0); y <= std::min(cy + r, kN - 1); ++y) {
-    for (int x = std::max(cx - r, 0); x <= std::min(cx + r, kN - 1); ++x) {
-      const int i = y * kN + x;
-      const double d2 = SquaredDistance(Centre(i), p);
-      if (d2 > kVisitRadius * kVisitRadius) continue;
-      Set(i, kVisited | kSeen);
-      if (d2 <= kBodyRadius * kBodyRadius) AddEvidence(i, -kMaxEvidence);
-    }
-  }
+  ForCellsWithin(p, kVisitRadius, [&](int i, double d2) {
+    Set(i, kVisited | kSeen);
+    if (d2 <= kBodyRadius * kBodyRadius) AddEvidence(i, -kMaxEvidence);
+  });
 }
 
 bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
@@ -171,14 +170,7 @@ bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
 }
 
 void ExploreMap::GiveUp(Vec2 p) {
-  const int r = static_cast<int>(std::ceil(kGiveUpRadius / kCell));
-  const int cx = CellOf(p.x), cy = CellOf(p.y);
-  for (int y = std::max(cy - r, 0); y <= std::min(cy + r, kN - 1); ++y) {
-    for (int x = std::max(cx - r, 0); x <= std::min(cx + r, kN - 1); ++x) {
-      const int i = y * kN + x;
-      if (SquaredDistance(Centre(i), p) <= kGiveUpRadius * kGiveUpRadius) Set(i, kGivenUp);
-    }
-  }
+  ForCellsWithin(p, kGiveUpRadius, [&](int i, double) { Set(i, kGivenUp); });
 }
 
 // A frontier within reach of the sensors from traversable cell `index`: in the cell or up to

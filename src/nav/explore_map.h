@@ -13,7 +13,6 @@
 // frontier is within the sensors' reach. `mbl run --explore-map FILE.png` draws the map.
 // Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
 // wheels slip, e.g. against a wall).
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -39,8 +38,8 @@ class ExploreMap {
   void Visit(Vec2 p);
   /// Shortest way (4-connected, through traversable cells) from `from` to the nearest cell with
   /// a frontier within kFrontierReach cells, as cell centres from the robot's cell to that cell;
-  /// empty when none is reachable. Replans only
-  /// when the map changed or the robot entered another cell since the last call.
+  /// empty when none is reachable. Replans only when the map changed or the robot entered
+  /// another cell since the last call.
   const std::vector<Vec2>& Plan(Vec2 from);
   /// The frontier the way leads to (meaningful when Path is not empty).
   Vec2 PathFrontier() const { return frontier_; }
@@ -70,12 +69,14 @@ class ExploreMap {
   Image Picture(int scale = 4) const;
 
  private:
-  enum : uint8_t { kWall = 2, kVisited = 4, kSeen = 8, kGivenUp = 16 };
+  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8 };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
   static std::optional<int> Index(Vec2 p);
   static Vec2 Centre(int index);
   bool Has(Vec2 p, uint8_t flag) const;
+  template <typename F>
+  static void ForCellsWithin(Vec2 p, double radius, F&& f);
   bool IsFrontier(int index) const;
   int FrontierNear(int index) const;
   void Set(int index, uint8_t flag);
