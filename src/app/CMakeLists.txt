@@ -21,7 +21,7 @@ add_executable(mbl
 )
 # Running a scene (mbl run, eval, plan; the navigation benchmark links it too).
 add_library(mbl_run STATIC run_scene.cc)
-target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav)
+target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav PRIVATE mbl_record)  # record: base64 for --svg's grid
 
 target_link_libraries(mbl PRIVATE mbl_run mbl_core mbl_sim mbl_nav CLI11::CLI11)
 target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl perceive draws the map

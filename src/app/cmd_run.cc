@@ -38,7 +38,8 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--record", *record, "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
   auto trace = std::make_shared<bool>(false);
   auto explore_png = std::make_shared<std::string>();
-  cmd->add_option("--explore-map", *explore_png, "Write the explorer's remembered map (MX) at the end of the run to this PNG file");
+  cmd->add_option("--explore-map", *explore_png,
+                  "Write the explorer's remembered map (MX) at the end of the run to this PNG file (and under the path in --svg)");
   cmd->add_option("--svg", *svg, "Write the world with the true path driven to this SVG file");
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
@@ -59,14 +60,15 @@ void AddRunCommand(CLI::App& app) {
     o->progress = !*json;
     std::string path;  // SVG polyline points of the true path, every 0.1 s
     double next = 0;
+    ExploreMap::Image grid;  // the explorer's map at the end of the run
     std::unique_ptr<RunRecorder> recorder;
     if (!record->empty()) recorder = std::make_unique<RunRecorder>(*record, *scene, world, *o);
     const auto observe = [&](const SimRobot& robot, const NavigationModule& nav, const SensorData& data, const Command& command) {
       if (recorder) recorder->Observe(robot, nav, data, command);
       if (*trace) TraceDecision(nav, std::cerr);
       if (!explore_png->empty() && nav.Status() != ModuleStatus::kRunning) {
-        const ExploreMap::Image image = nav.State().explore.Picture();
-        if (image.width > 0) WritePngFile(*explore_png, {image.rgb.data(), image.width, image.height, 3, 0});
+        grid = nav.State().explore.Picture();
+        if (grid.width > 0) WritePngFile(*explore_png, {grid.rgba.data(), grid.width, grid.height, 4, 0});
       }
       if (svg->empty() || data.time < next) return;
       next = data.time + 0.1;
@@ -75,7 +77,7 @@ void AddRunCommand(CLI::App& app) {
     };
     const RunResult r = RunScene(world, *o, observe);
     if (recorder) recorder->Close();
-    if (!svg->empty()) WritePathSvg(world, path, *svg);
+    if (!svg->empty()) WritePathSvg(world, path, *svg, &grid);
     if (*json) {
       std::cout << RunResultJson(r).dump(2) << "\n";
     } else {

@@ -7,8 +7,10 @@
 #include <cstdio>
 
 #include "core/file.h"
+#include "core/png.h"
 #include "learn/learned_driver.h"
 #include "nav/baselines.h"
+#include "record/frame.h"
 #include "sim/builtin_files.h"
 #include "sim/clock.h"
 #include "sim/world_svg.h"
@@ -34,9 +36,18 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
   return std::make_unique<learn::LearnedDriver>(learn::LoadQTable(options.qtable));
 }
 
-void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file) {
+void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,
+                  const ExploreMap::Image* grid) {
   SvgOptions options;
-  options.overlay = "<polyline fill='none' stroke='#1e90ff' stroke-width='0.02' points='" + points + "'/>";
+  if (grid && grid->width > 0) {
+    // The group is y-up; the picture's rows run top down, so it is flipped back about its top.
+    const std::string png = EncodePng({grid->rgba.data(), grid->width, grid->height, 4, 0});
+    options.overlay = "<image opacity='0.75' image-rendering='pixelated' preserveAspectRatio='none' transform='translate(" +
+                      std::to_string(grid->origin.x) + " " + std::to_string(grid->origin.y + grid->size_y) +
+                      ") scale(1 -1)' width='" + std::to_string(grid->size_x) + "' height='" +
+                      std::to_string(grid->size_y) + "' href='data:image/png;base64," + record::Base64(png) + "'/>";
+  }
+  options.overlay += "<polyline fill='none' stroke='#1e90ff' stroke-width='0.02' points='" + points + "'/>";
   WriteFileAtomically(file, WorldToSvg(world, options), "SVG");  // the console's reader never sees half
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/rule.h"
+#include "nav/explore_map.h"
 #include "nav/nav_config.h"
 #include "nav/navigation_module.h"
 #include "sim/sim_robot.h"
@@ -51,7 +52,10 @@ using TickObserver = std::function<void(const SimRobot&, const NavigationModule&
 
 /// Writes the world with a driven path (SVG polyline points "x,y x,y ...", metres) to an SVG
 /// file (`mbl run --svg`, the console's write_path). InputError when it cannot be written.
-void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file);
+/// `grid`, when given, is the explorer's map drawn translucent under the path: odometry starts at
+/// the true pose, so where it parts from the true walls the robot's belief or its odometry is wrong.
+void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,
+                  const ExploreMap::Image* grid = nullptr);
 
 /// Runs the goal-module (or a baseline controller) until it succeeds, fails or the time limit.
 RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer = {});

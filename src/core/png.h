@@ -7,7 +7,7 @@
 
 namespace mbl {
 
-/// 8-bit pixels, rows top to bottom, `stride` bytes apart; 1 channel (grey) or 3 (R, G, B).
+/// 8-bit pixels, rows top to bottom, `stride` bytes apart; 1 channel (grey), 3 (R, G, B) or 4 (R, G, B, alpha).
 struct PngPixels {
   const uint8_t* data = nullptr;
   int width = 0;

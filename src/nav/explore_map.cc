@@ -9,8 +9,15 @@ namespace {
 constexpr int kN = ExploreMap::kSize;
 constexpr int32_t kFreshMm = 60;       // a bin counts as just sensed within this much motion
 constexpr double kStep = 0.04;         // m between samples along a ray (under a cell)
-constexpr double kBlockRadius = 0.115; // m around a wall cell's centre: the robot's centre cannot
-                                       // go (its radius, 0.093, plus half a cell)
+// A wall cell's centre is up to half a cell from the wall's face, so distances to walls are known
+// to +-0.025 m. A 0.36 m corridor leaves the robot (radius 0.093) a band of 0.17 m; blocking its
+// radius plus half a cell left one cell of it, or none. So the grid blocks only what the robot
+// surely cannot pass and makes the plan keep away from walls by cost: the radial map checks
+// every move anyway.
+constexpr double kBlockRadius = 0.07;  // m around a wall cell's centre: the robot's centre cannot go
+constexpr double kNearRadius = 0.13;   // m around a wall cell's centre: a plan goes there at a cost
+constexpr int kStepCost = 1;           // per cell of a plan
+constexpr int kNearCost = 4;           // per cell near a wall
 constexpr double kBodyRadius = 0.08;   // m around the robot's centre: no wall there
 constexpr int kWallEvidence = 3;       // a boundary point in the cell
 constexpr int kFloorEvidence = 1;      // floor seen through the cell
@@ -40,6 +47,8 @@ ExploreMap::ExploreMap()
     : cells_(static_cast<size_t>(kN) * kN, 0),
       evidence_(cells_.size(), 0),
       blocked_(cells_.size(), 0),
+      near_(cells_.size(), 0),
+      cost_(cells_.size(), -1),
       parent_(cells_.size(), -1) {}
 
 std::optional<int> ExploreMap::Index(Vec2 p) {
@@ -127,7 +136,8 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
 // Walls are believed by evidence: a boundary point adds, floor seen through the cell takes away.
 // A single phantom edge (the silhouette of a wall's end, a base misplaced by a pixel far away)
 // is then outweighed by the floor seen through it, while a real wall is seen again every frame.
-// Cells within kBlockRadius of a wall count it in blocked_: the robot's centre cannot go there.
+// Cells within kBlockRadius of a wall count it in blocked_ (the robot's centre cannot go there),
+// cells within kNearRadius in near_ (a plan avoids them).
 void ExploreMap::AddEvidence(int index, int delta) {
   int8_t& e = evidence_[static_cast<size_t>(index)];
   e = static_cast<int8_t>(std::clamp(e + delta, -kMaxEvidence, kMaxEvidence));
@@ -138,9 +148,10 @@ void ExploreMap::AddEvidence(int index, int delta) {
   } else {
     Clear(index, kWall);
   }
-  ForCellsWithin(Centre(index), kBlockRadius, [&](int i, double) {
-    uint8_t& b = blocked_[static_cast<size_t>(i)];
-    b = static_cast<uint8_t>(wall ? b + 1 : b - 1);
+  ForCellsWithin(Centre(index), kNearRadius, [&](int i, double d2) {
+    const auto count = [wall](uint8_t& n) { n = static_cast<uint8_t>(wall ? n + 1 : n - 1); };
+    count(near_[static_cast<size_t>(i)]);
+    if (d2 <= kBlockRadius * kBlockRadius) count(blocked_[static_cast<size_t>(i)]);
   });
 }
 
@@ -201,31 +212,47 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   planned_from_ = *start;
   path_.clear();
 
-  // Breadth-first through traversable cells to the nearest with a frontier near. parent_ is reset
-  // through touched_, so a plan costs what it explores, not the whole grid.
-  for (int32_t i : touched_) parent_[static_cast<size_t>(i)] = -1;
+  // Dijkstra through traversable cells to the cheapest with a frontier near. Steps cost
+  // kStepCost, plus kNearCost beside a wall, so a ring of buckets indexed by cost modulo the
+  // dearest step is the priority queue (Dial's algorithm). cost_ and parent_ are reset through
+  // touched_, so a plan costs what it explores, not the whole grid.
+  static_assert(kStepCost + kNearCost < std::tuple_size_v<decltype(buckets_)>, "a step must not wrap the ring");
+  for (int32_t i : touched_) cost_[static_cast<size_t>(i)] = -1;
   touched_.clear();
-  queue_.clear();
-  parent_[static_cast<size_t>(*start)] = *start;
-  touched_.push_back(*start);
-  queue_.push_back(*start);
+  for (auto& bucket : buckets_) bucket.clear();
+  const auto reach = [&](int i, int via, int32_t cost) {
+    cost_[static_cast<size_t>(i)] = cost;
+    parent_[static_cast<size_t>(i)] = via;
+    touched_.push_back(i);
+    buckets_[static_cast<size_t>(cost) % buckets_.size()].push_back(i);
+  };
+  reach(*start, *start, 0);
+  size_t pending = 1;
   int found = -1;
-  for (size_t head = 0; head < queue_.size(); ++head) {
-    const int i = queue_[head];
-    if (const int f = FrontierNear(i); f >= 0) {
-      found = i;
-      frontier_ = Centre(f);
-      break;
+  for (int32_t cost = 0; pending > 0 && found < 0; ++cost) {
+    std::vector<int32_t>& bucket = buckets_[static_cast<size_t>(cost) % buckets_.size()];
+    pending -= bucket.size();
+    for (size_t k = 0; k < bucket.size() && found < 0; ++k) {  // steps cost >= 1: no pushes here
+      const int i = bucket[k];
+      if (cost_[static_cast<size_t>(i)] != cost) continue;  // reached cheaper since
+      if (const int f = FrontierNear(i); f >= 0) {
+        found = i;
+        frontier_ = Centre(f);
+        break;
+      }
+      const int x = i % kN, y = i / kN;
+      const int neighbours[4] = {x > 0 ? i - 1 : -1, x < kN - 1 ? i + 1 : -1, y > 0 ? i - kN : -1,
+                                 y < kN - 1 ? i + kN : -1};
+      for (int n : neighbours) {
+        if (n < 0 || !Traversable(n)) continue;
+        const int32_t c = cost + kStepCost + (near_[static_cast<size_t>(n)] > 0 ? kNearCost : 0);
+        const int32_t old = cost_[static_cast<size_t>(n)];
+        if (old >= 0 && old <= c) continue;
+        reach(n, i, c);
+        ++pending;
+      }
     }
-    const int x = i % kN, y = i / kN;
-    const int neighbours[4] = {x > 0 ? i - 1 : -1, x < kN - 1 ? i + 1 : -1, y > 0 ? i - kN : -1,
-                               y < kN - 1 ? i + kN : -1};
-    for (int n : neighbours) {
-      if (n < 0 || parent_[static_cast<size_t>(n)] >= 0 || !Traversable(n)) continue;
-      parent_[static_cast<size_t>(n)] = i;
-      touched_.push_back(n);
-      queue_.push_back(n);
-    }
+    bucket.clear();
   }
   if (found < 0) return path_;
   for (int i = found; i != *start; i = parent_[static_cast<size_t>(i)]) path_.push_back(Centre(i));
@@ -247,13 +274,16 @@ ExploreMap::Image ExploreMap::Picture(int scale) const {
   x0 = std::max(x0 - 2, 0), y0 = std::max(y0 - 2, 0), x1 = std::min(x1 + 2, kN - 1), y1 = std::min(y1 + 2, kN - 1);
   image.width = (x1 - x0 + 1) * scale;
   image.height = (y1 - y0 + 1) * scale;
-  image.rgb.resize(static_cast<size_t>(image.width) * image.height * 3);
-  const auto paint = [&](int x, int y, uint8_t r, uint8_t g, uint8_t b) {
+  image.rgba.resize(static_cast<size_t>(image.width) * image.height * 4);
+  image.origin = Centre(y0 * kN + x0) - Vec2{kCell / 2, kCell / 2};
+  image.size_x = (x1 - x0 + 1) * kCell;
+  image.size_y = (y1 - y0 + 1) * kCell;
+  const auto paint = [&](int x, int y, uint8_t r, uint8_t g, uint8_t b, uint8_t a = 255) {
     for (int dy = 0; dy < scale; ++dy) {
       for (int dx = 0; dx < scale; ++dx) {
         const size_t row = static_cast<size_t>((y1 - y) * scale + dy), col = static_cast<size_t>((x - x0) * scale + dx);
-        uint8_t* px = &image.rgb[(row * static_cast<size_t>(image.width) + col) * 3];
-        px[0] = r, px[1] = g, px[2] = b;
+        uint8_t* px = &image.rgba[(row * static_cast<size_t>(image.width) + col) * 4];
+        px[0] = r, px[1] = g, px[2] = b, px[3] = a;
       }
     }
   };
@@ -274,7 +304,7 @@ ExploreMap::Image ExploreMap::Picture(int scale) const {
       } else if (c & kSeen) {
         paint(x, y, 110, 110, 110);
       } else {
-        paint(x, y, 70, 70, 70);
+        paint(x, y, 70, 70, 70, 0);
       }
     }
   }

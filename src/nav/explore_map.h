@@ -13,6 +13,7 @@
 // frontier is within the sensors' reach. `mbl run --explore-map FILE.png` draws the map.
 // Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
 // wheels slip, e.g. against a wall).
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -36,9 +37,9 @@ class ExploreMap {
   void Update(const Pose2& odometry, double camera_pan, const SpatialMap& map);
   /// The robot is at `p`: cells within 0.12 m are visited floor, and no wall is within its body.
   void Visit(Vec2 p);
-  /// Shortest way (4-connected, through traversable cells) from `from` to the nearest cell with
-  /// a frontier within kFrontierReach cells, as cell centres from the robot's cell to that cell;
-  /// empty when none is reachable. Replans only when the map changed or the robot entered
+  /// Cheapest way (4-connected, through traversable cells, dearer beside walls) from `from` to
+  /// the nearest cell with a frontier within kFrontierReach cells, as cell centres from the
+  /// robot's cell to that cell; empty when none is reachable. Replans only when the map changed or the robot entered
   /// another cell since the last call.
   const std::vector<Vec2>& Plan(Vec2 from);
   /// The frontier the way leads to (meaningful when Path is not empty).
@@ -59,12 +60,15 @@ class ExploreMap {
   bool Frontier(Vec2 p) const;
 
   /// A picture of the map for people (`scale` pixels per cell, +y up, cropped to what is known):
-  /// unknown dark, seen floor grey, traversable lighter, visited pale blue, walls black,
+  /// unknown transparent, seen floor grey, traversable lighter, visited pale blue, walls black,
   /// frontiers green, Path red.
   struct Image {
-    std::vector<uint8_t> rgb;
+    std::vector<uint8_t> rgba;
     int width = 0;
     int height = 0;
+    Vec2 origin;          ///< odometry-frame point at the picture's bottom-left corner
+    double size_x = 0;    ///< m the picture spans
+    double size_y = 0;
   };
   Image Picture(int scale = 4) const;
 
@@ -87,6 +91,7 @@ class ExploreMap {
   std::vector<uint8_t> cells_;
   std::vector<int8_t> evidence_;  // > 0: a wall (see AddEvidence)
   std::vector<uint8_t> blocked_;  // walls within kBlockRadius
+  std::vector<uint8_t> near_;     // walls within kNearRadius
   bool changed_ = true;
   std::optional<Pose2> last_view_;  // pose and pan of the last update
   double last_pan_ = 0;
@@ -94,11 +99,12 @@ class ExploreMap {
   int visited_from_ = -1;  // the cell Visit last marked around
   std::vector<Vec2> path_;
   Vec2 frontier_;  // the frontier the last plan leads to
-  // Scratch for Plan: the cell each reached cell was reached from (-1: not reached), the cells
-  // reached, the queue.
+  // Scratch for Plan: the cost of each reached cell (-1: not reached) and the cell it was reached
+  // from, the cells reached, the queue's buckets (one per cost modulo the dearest step + 1).
+  std::vector<int32_t> cost_;
   std::vector<int32_t> parent_;
   std::vector<int32_t> touched_;
-  std::vector<int32_t> queue_;
+  std::array<std::vector<int32_t>, 6> buckets_;
 };
 
 }  // namespace mbl

@@ -64,30 +64,38 @@ bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bear
   return MoveTo(s, bearing, distance, action, speed);
 }
 
-// MX: along the remembered map's way to the nearest frontier: to the farthest point of the way
-// within max_move that the map shows straight in reach, as far as the radial map allows now.
-// When the radial map does not allow min_move that way, face it first (the camera will look);
-// when already facing it, or when the way's end is reached and the frontier is still there (the
-// sensors cannot see it from here), the frontier is given up, so the next plan picks another.
+// MX: along the remembered map's way to the nearest frontier. Of the way's points within
+// max_move that the map shows in a straight line, the farthest that the radial map lets the robot
+// go towards (at least min_move, or all the way to a nearer point): hugging a wall, the robot may
+// not go straight along it but can angle back to the middle. When the radial map allows none of
+// them, face the way first (the camera will look); when already facing it, the frontier is given
+// up, so the next plan picks another. At the way's end the robot turns to face the frontier;
+// if it is still there when faced, the sensors cannot see it from here and it is given up.
 bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   const std::vector<Vec2>& path = s.explore.Path();
   if (path.empty()) return false;
   const Vec2 here = s.odometry.Position();
+  const auto bearing_to = [&](Vec2 q) {
+    const Vec2 local = s.odometry.ToLocal(q);
+    return std::atan2(local.y, local.x);
+  };
   if (Norm(path.back() - here) < c.min_move) {  // there, and the frontier did not go away
+    const double bearing = bearing_to(s.explore.PathFrontier());
+    if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
     s.explore.GiveUp(s.explore.PathFrontier());
     return false;
   }
-  size_t pick = 1;
+  std::optional<double> farthest;  // bearing of the farthest point in a straight line
   for (size_t k = path.size() - 1; k >= 1; --k) {
-    if (Norm(path[k] - here) <= c.max_move && s.explore.StraightTraversable(here, path[k])) {
-      pick = k;
-      break;
-    }
+    const double want = Norm(path[k] - here);
+    // A point within twice the tolerance would count as reached at once: no move at all.
+    if (want > c.max_move || want < 2 * c.point_tolerance || !s.explore.StraightTraversable(here, path[k])) continue;
+    const double bearing = bearing_to(path[k]);
+    if (!farthest) farthest = bearing;
+    const double accessible = AccessibleAlong(p.Map(), bearing);
+    if (accessible >= std::min(want, c.min_move)) return MoveTo(s, bearing, std::min(want, accessible), "MX");
   }
-  const Vec2 local = s.odometry.ToLocal(path[pick]);
-  const double bearing = std::atan2(local.y, local.x);
-  const double go = std::min(Norm(local), AccessibleAlong(p.Map(), bearing));
-  if (go >= c.min_move) return MoveTo(s, bearing, go, "MX");
+  const double bearing = farthest ? *farthest : bearing_to(path[1]);
   if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
   s.explore.GiveUp(s.explore.PathFrontier());
   return false;

@@ -37,6 +37,13 @@ TEST(Png, RgbRoundTripsWithAStride) {
   EXPECT_EQ(back, std::vector<uint8_t>({255, 0, 0, 0, 255, 0, 0, 0, 255, 10, 20, 30, 40, 50, 60, 70, 80, 90}));
 }
 
+TEST(Png, RgbaKeepsItsAlpha) {
+  const std::vector<uint8_t> rgba = {1, 2, 3, 255, 4, 5, 6, 0};  // opaque, then transparent
+  int w = 0, h = 0;
+  EXPECT_EQ(Decode(EncodePng({rgba.data(), 2, 1, 4, 0}), PNG_FORMAT_RGBA, &w, &h), rgba);
+  EXPECT_EQ(w, 2);
+}
+
 TEST(Png, GreyRoundTripsAtEveryCompressionLevel) {
   std::vector<uint8_t> grey(40 * 30);
   for (size_t i = 0; i < grey.size(); ++i) grey[i] = static_cast<uint8_t>(i * 7);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -51,12 +52,24 @@ TEST(Navigation, SameSeedSameRun) {
 TEST(Navigation, WritesTheExplorersMapAtTheEnd) {
   const std::string png = ::testing::TempDir() + "/explore.png";
   std::remove(png.c_str());
-  const Result r = Mbl("run " + kSource + "/worlds/eval/maze1.sim --seed 2 --time-limit 30 --json --explore-map " + png);
+  const std::string svg = ::testing::TempDir() + "/explore.svg";
+  const std::string run = "run " + kSource + "/worlds/eval/maze1.sim --seed 2 --time-limit 30 --json --svg " + svg;
+  const Result r = Mbl(run + " --explore-map " + png);
   EXPECT_EQ(r.code, 1) << r.out;  // 30 s is too short for maze1: timed out, and the map written
   std::ifstream in(png, std::ios::binary);
-  std::string head(8, '\0');
-  ASSERT_TRUE(in.read(head.data(), 8)) << png << " was not written";
-  EXPECT_EQ(head, std::string("\x89PNG\r\n\x1a\n", 8));
+  std::string head(26, '\0');
+  ASSERT_TRUE(in.read(head.data(), 26)) << png << " was not written";
+  EXPECT_EQ(head.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(head[25], 6) << "RGBA: what the robot never saw is transparent";
+  // The SVG shows the map under the true walls and path; without --explore-map it does not.
+  const auto images = [&] {
+    std::ifstream f(svg);
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return text.find("<image") != std::string::npos && text.find("data:image/png;base64,") != std::string::npos;
+  };
+  EXPECT_TRUE(images());
+  EXPECT_EQ(Mbl(run).code, 1);
+  EXPECT_FALSE(images());
   EXPECT_EQ(Mbl("run --controller wall-follower --time-limit 5 --explore-map " + png).code, 2);  // no grid there
 }
 
