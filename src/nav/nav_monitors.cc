@@ -109,7 +109,7 @@ MonitorRegistry<C> MakeNavigationMonitors() {
     if (!GoalKnown(c) || c.state.goal_seen_distance <= 0) return false;
     const double along = AccessibleAlong(c.perception.Map(), GoalBearing(c));
     const double needed = std::min(c.state.goal_seen_distance - c.config.goal_reached_distance, 0.6);
-    return along >= std::max(needed, 0.1);
+    return along >= std::max(needed, c.config.min_move);  // what MG needs to move at all
   });
   add("GOAL_REACHED", "The goal has been reached", [](const C& c) { return c.state.end_goal_reached; });
   add("AOI_LEFT", "There is an area of interest to the left", [](const C& c) { return Interest(c, Side::kLeft); });
