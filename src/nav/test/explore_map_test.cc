@@ -31,13 +31,14 @@ double DistanceToWalls(const WorldModel& world, Vec2 p) {
 
 // The shipped table in the 50.txt competition maze for `seconds` of simulated time.
 struct MazeRun {
+  uint64_t seed;
   WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
   RuleTable table = RuleTable::Load(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt", NavigationVocabulary());
   NavConfig config = LoadNavConfig(std::string(MBL_SOURCE_DIR) + "/tables/navigation.yaml");
-  Rng rng{1};
-  SimRobot robot{world, [] {
+  Rng rng{seed};
+  SimRobot robot{world, [this] {
                    SimRobotOptions o;
-                   o.seed = 1;
+                   o.seed = seed;
                    return o;
                  }()};
   NavigationModule nav{"find_goal", world.robot, table, config, NavGoal{}, rng};
@@ -45,7 +46,7 @@ struct MazeRun {
   std::vector<Vec2> true_path;  // the robot's true positions, one every 2 cm
   std::optional<ExploreMap> planning;  // the map at the first decision after 60 s with a way
 
-  explicit MazeRun(double seconds) {
+  explicit MazeRun(double seconds, uint64_t run_seed = 1) : seed(run_seed) {
     SensorData data = robot.Sense();
     std::string previous;
     while (data.time < seconds && nav.Status() == ModuleStatus::kRunning) {
@@ -122,20 +123,29 @@ TEST_F(ExploreMapInAMaze, VisitedCellsAreWhereTheRobotTrulyWas) {
   EXPECT_EQ(astray, 0) << "visited cells away from the true path: odometry or marking is off";
 }
 
-// The grid exists so that the robot does not re-drive what it has seen: in ten minutes it gets
-// through a good part of the 256 cells instead of shuttling along the first corridors. (It
-// reached 24 when MX gave a frontier up whenever the way's next leg was short; 55 since.)
-TEST_F(ExploreMapInAMaze, TheExplorerGetsAroundTheMaze) {
-  constexpr double kMazeCell = 0.36;  // mbl's default micromouse cell
+// Maze cells (0.36 m, mbl's default) whose centre the robot truly passed within a third of a cell.
+int MazeCellsReached(const MazeRun& run) {
+  constexpr double kMazeCell = 0.36;
   int reached = 0;
   for (int row = 0; row < 16; ++row) {
     for (int col = 0; col < 16; ++col) {
       const Vec2 centre{(col + 0.5) * kMazeCell, (row + 0.5) * kMazeCell};
-      reached += std::any_of(run_->true_path.begin(), run_->true_path.end(),
+      reached += std::any_of(run.true_path.begin(), run.true_path.end(),
                              [&](Vec2 q) { return Norm(q - centre) < kMazeCell / 3; });
     }
   }
-  EXPECT_GE(reached, 45) << "of 256 maze cells";
+  return reached;
+}
+
+// The grid exists so that the robot does not re-drive what it has seen: in ten minutes it gets
+// through a good part of the 256 cells instead of shuttling along the first corridors. One run
+// is one chaotic trajectory (seed 1 alone reached between 16 and 55 in variants equally good
+// overall), so three seeds are summed: 107 when MX gave a frontier up whenever the way's next
+// leg was short, 143 since.
+TEST(ExploreMapCoverage, TheExplorerGetsAroundTheMaze) {
+  int reached = 0;
+  for (uint64_t seed : {1, 2, 3}) reached += MazeCellsReached(MazeRun(600, seed));
+  EXPECT_GE(reached, 125) << "maze cells reached in three runs of 600 s, of 3 x 256";
 }
 
 TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
