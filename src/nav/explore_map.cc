@@ -71,6 +71,7 @@ void ExploreMap::Set(int index, uint8_t flag) {
   if ((c & flag) != flag) {
     c |= flag;
     changed_ = true;
+    Refresh(index);
   }
 }
 
@@ -79,10 +80,22 @@ void ExploreMap::Clear(int index, uint8_t flag) {
   if ((c & flag) != 0) {
     c &= static_cast<uint8_t>(~flag);
     changed_ = true;
+    Refresh(index);
   }
 }
 
-bool ExploreMap::IsFrontier(int index) const {
+void ExploreMap::Refresh(int index) {
+  const int x = index % kN, y = index / kN;
+  const int cells[5] = {index, x > 0 ? index - 1 : -1, x < kN - 1 ? index + 1 : -1, y > 0 ? index - kN : -1,
+                        y < kN - 1 ? index + kN : -1};
+  for (int i : cells) {
+    if (i < 0) continue;
+    uint8_t& c = cells_[static_cast<size_t>(i)];
+    c = static_cast<uint8_t>(ComputeFrontier(i) ? c | kFrontier : c & ~kFrontier);
+  }
+}
+
+bool ExploreMap::ComputeFrontier(int index) const {
   const uint8_t c = cells_[static_cast<size_t>(index)];
   if ((c & kSeen) == 0 || (c & (kVisited | kWall | kGivenUp)) != 0) return false;
   const int x = index % kN, y = index / kN;

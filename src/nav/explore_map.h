@@ -73,7 +73,9 @@ class ExploreMap {
   Image Picture(int scale = 4) const;
 
  private:
-  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8 };
+  // kFrontier is derived (see Refresh): kept with the cell because Plan asks for it some
+  // fifty times per cell it settles.
+  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16 };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
   static std::optional<int> Index(Vec2 p);
@@ -81,7 +83,9 @@ class ExploreMap {
   bool Has(Vec2 p, uint8_t flag) const;
   template <typename F>
   static void ForCellsWithin(Vec2 p, double radius, F&& f);
-  bool IsFrontier(int index) const;
+  bool IsFrontier(int index) const { return (cells_[static_cast<size_t>(index)] & kFrontier) != 0; }
+  bool ComputeFrontier(int index) const;
+  void Refresh(int index);  // kFrontier of the cell and its four neighbours, after its flags changed
   int FrontierNear(int index) const;
   void Set(int index, uint8_t flag);
   void Clear(int index, uint8_t flag);
