@@ -66,8 +66,9 @@ bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bear
 
 // MX: along the remembered map's way to the nearest frontier. Of the way's points within
 // max_move that the map shows in a straight line, the farthest that the radial map lets the robot
-// go towards (at least min_move, or all the way to a nearer point): hugging a wall, the robot may
-// not go straight along it but can angle back to the middle. When the radial map allows none of
+// go towards (at least min_move, or all the way to a nearer point; points that would count as
+// reached at once are skipped): hugging a wall, the robot may not go straight along it but can
+// angle back to the middle. When the radial map allows none of
 // them, face the way first (the camera will look); when already facing it, the frontier is given
 // up, so the next plan picks another. At the way's end the robot turns to face the frontier;
 // if it is still there when faced, the sensors cannot see it from here and it is given up.
@@ -88,7 +89,6 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   std::optional<double> farthest;  // bearing of the farthest point in a straight line
   for (size_t k = path.size() - 1; k >= 1; --k) {
     const double want = Norm(path[k] - here);
-    // A point within twice the tolerance would count as reached at once: no move at all.
     if (want > c.max_move || want < 2 * c.point_tolerance || !s.explore.StraightTraversable(here, path[k])) continue;
     const double bearing = bearing_to(path[k]);
     if (!farthest) farthest = bearing;
