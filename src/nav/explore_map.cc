@@ -98,6 +98,9 @@ void ExploreMap::Refresh(int index) {
 bool ExploreMap::ComputeFrontier(int index) const {
   const uint8_t c = cells_[static_cast<size_t>(index)];
   if ((c & kSeen) == 0 || (c & (kVisited | kWall | kGivenUp)) != 0) return false;
+  // Beside a wall cell, unknown cells are mostly behind the wall (a gap in a thin wall's line of
+  // cells): the robot could look there and see nothing new. A real opening is wider.
+  if (blocked_[static_cast<size_t>(index)] > 0) return false;
   const int x = index % kN, y = index / kN;
   if (x == 0 || y == 0 || x == kN - 1 || y == kN - 1) return false;
   for (int n : {index - 1, index + 1, index - kN, index + kN}) {
@@ -164,7 +167,11 @@ void ExploreMap::AddEvidence(int index, int delta) {
   ForCellsWithin(Centre(index), kNearRadius, [&](int i, double d2) {
     const auto count = [wall](uint8_t& n) { n = static_cast<uint8_t>(wall ? n + 1 : n - 1); };
     count(near_[static_cast<size_t>(i)]);
-    if (d2 <= kBlockRadius * kBlockRadius) count(blocked_[static_cast<size_t>(i)]);
+    if (d2 > kBlockRadius * kBlockRadius) return;
+    uint8_t& blocked = blocked_[static_cast<size_t>(i)];
+    const bool was = blocked > 0;
+    count(blocked);
+    if (was != (blocked > 0)) Refresh(i);  // (a frontier must not be blocked)
   });
 }
 
@@ -199,16 +206,21 @@ void ExploreMap::GiveUp(Vec2 p) {
 
 // A frontier within reach of the sensors from traversable cell `index`: in the cell or up to
 // kFrontierReach cells off along the 8 compass directions, nearest first (a frontier is often in
-// a side opening or beside a wall, where the robot's centre cannot go).
+// a side opening or beside a wall, where the robot's centre cannot go), in sight: the cells
+// between are seen floor. (Round a wall's end, a frontier is near but out of sight; from there
+// the robot would face it, see nothing new, and give it up.)
 int ExploreMap::FrontierNear(int index) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;
   if (IsFrontier(index)) return index;
   static constexpr int kDirections[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
-  for (int k = 1; k <= kFrontierReach; ++k) {
-    for (const auto& d : kDirections) {
-      const int n = index + k * (d[1] * kN + d[0]);
+  unsigned open = 0xff;  // directions not yet blocked
+  for (int k = 1; k <= kFrontierReach && open != 0; ++k) {
+    for (unsigned d = 0; d < 8; ++d) {
+      if ((open & (1u << d)) == 0) continue;
+      const int n = index + k * (kDirections[d][1] * kN + kDirections[d][0]);
       if (IsFrontier(n)) return n;
+      if ((cells_[static_cast<size_t>(n)] & (kSeen | kWall)) != kSeen) open &= ~(1u << d);
     }
   }
   return -1;

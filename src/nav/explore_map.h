@@ -9,9 +9,10 @@
 //   visited   the robot's centre passed within 0.12 m.
 // A cell is traversable when it is seen floor with no wall cell within 0.07 m (what the robot
 // surely cannot pass; cells within 0.13 m of a wall cost a plan more, so ways keep to the
-// middle). A frontier is a seen, unvisited cell beside a cell that is neither seen nor a wall:
-// the edge of the known floor. Plan finds the cheapest way through traversable cells to where a
-// frontier is within the sensors' reach. `mbl run --explore-map FILE.png` draws the map.
+// middle). A frontier is a seen, unvisited cell beside a cell that is neither seen nor a wall,
+// and not within 0.07 m of a wall: the edge of the known floor (beside a wall, the unknown is
+// mostly behind it). Plan finds the cheapest way through traversable cells to where a frontier
+// is within the sensors' reach and in sight. `mbl run --explore-map FILE.png` draws the map.
 // Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
 // wheels slip, e.g. against a wall).
 #include <array>
@@ -39,9 +40,9 @@ class ExploreMap {
   /// The robot is at `p`: cells within 0.12 m are visited floor, and no wall is within its body.
   void Visit(Vec2 p);
   /// Cheapest way (4-connected, through traversable cells, dearer beside walls) from `from` to
-  /// the nearest cell with a frontier within kFrontierReach cells, as cell centres from the
-  /// robot's cell to that cell; empty when none is reachable. Replans only when the map
-  /// changed or the robot entered another cell since the last call.
+  /// the nearest cell with a frontier in sight within kFrontierReach cells, as cell centres
+  /// from the robot's cell to that cell; empty when none is reachable. Replans only when the
+  /// map changed or the robot entered another cell since the last call.
   const std::vector<Vec2>& Plan(Vec2 from);
   /// The frontier the way leads to (meaningful when Path is not empty).
   Vec2 PathFrontier() const { return frontier_; }

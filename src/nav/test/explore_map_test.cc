@@ -141,11 +141,12 @@ int MazeCellsReached(const MazeRun& run) {
 // through a good part of the 256 cells instead of shuttling along the first corridors. One run
 // is one chaotic trajectory (seed 1 alone reached between 16 and 55 in variants equally good
 // overall), so three seeds are summed: 107 when MX gave a frontier up whenever the way's next
-// leg was short, 143 since.
+// leg was short, 143 when frontiers round a corner or in a gap of a wall's cells counted, 208
+// since.
 TEST(ExploreMapCoverage, TheExplorerGetsAroundTheMaze) {
   int reached = 0;
   for (uint64_t seed : {1, 2, 3}) reached += MazeCellsReached(MazeRun(600, seed));
-  EXPECT_GE(reached, 125) << "maze cells reached in three runs of 600 s, of 3 x 256";
+  EXPECT_GE(reached, 170) << "maze cells reached in three runs of 600 s, of 3 x 256";
 }
 
 TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
