@@ -64,14 +64,17 @@ bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bear
   return MoveTo(s, bearing, distance, action, speed);
 }
 
+constexpr double kMxSideStep = DegToRad(30);  // rad: how far off the way MX may step aside
+
 // MX: along the remembered map's way to the nearest frontier. Of the way's points within
 // max_move that the map shows in a straight line, the farthest that the radial map lets the robot
 // go towards (at least min_move, or all the way to a nearer point; points that would count as
 // reached at once are skipped): hugging a wall, the robot may not go straight along it but can
-// angle back to the middle. When the radial map allows none of
-// them, face the way first (the camera will look); when already facing it, the frontier is given
-// up, so the next plan picks another. At the way's end the robot turns to face the frontier;
-// if it is still there when faced, the sensors cannot see it from here and it is given up.
+// angle back to the middle. When the radial map allows none of them, the nearest direction it
+// allows within kMxSideStep of the way, else face the way first (the camera will look); when
+// already facing it, the frontier is given up, so the next plan picks another. At the way's end
+// the robot turns to face the frontier; if it is still there when faced, the sensors cannot see
+// it from here and it is given up.
 bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   const std::vector<Vec2>& path = s.explore.Path();
   if (path.empty()) return false;
@@ -87,13 +90,22 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
     return false;
   }
   std::optional<double> farthest;  // bearing of the farthest point in a straight line
+  double farthest_want = 0;
   for (size_t k = path.size() - 1; k >= 1; --k) {
     const double want = Norm(path[k] - here);
     if (want > c.max_move || want < 2 * c.point_tolerance || !s.explore.StraightTraversable(here, path[k])) continue;
     const double bearing = bearing_to(path[k]);
-    if (!farthest) farthest = bearing;
+    if (!farthest) farthest = bearing, farthest_want = want;
     const double accessible = AccessibleAlong(p.Map(), bearing);
     if (accessible >= std::min(want, c.min_move)) return MoveTo(s, bearing, std::min(want, accessible), "MX");
+  }
+  // The way runs a cell off a corridor's middle, too near a wall for the radial map: go the
+  // nearest way it allows, if close to the way's (the next plan starts from nearer the middle).
+  if (farthest) {
+    if (const auto q = p.Map().NearestAccessiblePoint(*farthest, c.min_move)) {
+      const double bearing = std::atan2(q->y, q->x);
+      if (std::abs(WrapAngle(bearing - *farthest)) <= kMxSideStep) return MoveTo(s, bearing, std::min(Norm(*q), farthest_want), "MX");
+    }
   }
   const double bearing = farthest ? *farthest : bearing_to(path[1]);
   if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
