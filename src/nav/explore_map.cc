@@ -201,7 +201,10 @@ bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
 }
 
 void ExploreMap::GiveUp(Vec2 p) {
-  ForCellsWithin(p, kGiveUpRadius, [&](int i, double) { Set(i, kGivenUp); });
+  ForCellsWithin(p, kGiveUpRadius, [&](int i, double) {
+    if ((cells_[static_cast<size_t>(i)] & kGivenUp) == 0) given_up_.push_back(i);
+    Set(i, kGivenUp);
+  });
 }
 
 // A frontier within reach of the sensors from traversable cell `index`: in the cell or up to
@@ -233,10 +236,25 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
     return path_;
   }
   if (!changed_ && *start == planned_from_) return path_;
-  changed_ = false;
   planned_from_ = *start;
   path_.clear();
+  int found = Search(*start);
+  if (found < 0 && !given_up_.empty()) {
+    // Every frontier left was given up: try them again (from elsewhere, or with more seen, one
+    // may do now) rather than leave the robot to the reactive rules for the rest of the run.
+    for (int i : given_up_) Clear(i, kGivenUp);
+    given_up_.clear();
+    found = Search(*start);
+  }
+  changed_ = false;
+  if (found < 0) return path_;
+  for (int i = found; i != *start; i = parent_[static_cast<size_t>(i)]) path_.push_back(Centre(i));
+  path_.push_back(from);
+  std::reverse(path_.begin(), path_.end());
+  return path_;
+}
 
+int ExploreMap::Search(int start) {
   // Dijkstra through traversable cells to the cheapest with a frontier near. Steps cost
   // kStepCost, plus kNearCost beside a wall, so a ring of buckets indexed by cost modulo the
   // dearest step is the priority queue (Dial's algorithm). cost_ and parent_ are reset through
@@ -251,7 +269,7 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
     touched_.push_back(i);
     buckets_[static_cast<size_t>(cost) % buckets_.size()].push_back(i);
   };
-  reach(*start, *start, 0);
+  reach(start, start, 0);
   size_t pending = 1;
   int found = -1;
   for (int32_t cost = 0; pending > 0 && found < 0; ++cost) {
@@ -279,11 +297,7 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
     }
     bucket.clear();
   }
-  if (found < 0) return path_;
-  for (int i = found; i != *start; i = parent_[static_cast<size_t>(i)]) path_.push_back(Centre(i));
-  path_.push_back(from);
-  std::reverse(path_.begin(), path_.end());
-  return path_;
+  return found;
 }
 
 ExploreMap::Image ExploreMap::Picture(int scale) const {

@@ -53,7 +53,8 @@ class ExploreMap {
 
   /// Whether every cell on the segment from `a` to `b` is traversable.
   bool StraightTraversable(Vec2 a, Vec2 b) const;
-  /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers.
+  /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers
+  /// (until no other frontier is reachable: then Plan tries the given-up ones again).
   void GiveUp(Vec2 p);
 
   bool Traversable(Vec2 p) const { return Index(p) && Traversable(*Index(p)); }
@@ -89,6 +90,7 @@ class ExploreMap {
   bool ComputeFrontier(int index) const;
   void Refresh(int index);  // kFrontier of the cell and its four neighbours, after its flags changed
   int FrontierNear(int index) const;
+  int Search(int start);  // Plan's search: the cell it ends at, or -1
   void Set(int index, uint8_t flag);
   void Clear(int index, uint8_t flag);
   void AddEvidence(int index, int delta);
@@ -103,6 +105,7 @@ class ExploreMap {
   double last_pan_ = 0;
   int planned_from_ = -1;
   int visited_from_ = -1;  // the cell Visit last marked around
+  std::vector<int32_t> given_up_;  // cells marked kGivenUp
   std::vector<Vec2> path_;
   Vec2 frontier_;  // the frontier the last plan leads to
   // Scratch for Plan: the cost of each reached cell (-1: not reached) and the cell it was reached

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <vector>
 
 #include "core/rng.h"
 #include "nav/explore_map.h"
@@ -141,12 +143,12 @@ int MazeCellsReached(const MazeRun& run) {
 // through a good part of the 256 cells instead of shuttling along the first corridors. One run
 // is one chaotic trajectory (seed 1 alone reached between 16 and 55 in variants equally good
 // overall), so three seeds are summed: 107 when MX gave a frontier up whenever the way's next
-// leg was short, 143 when frontiers round a corner or in a gap of a wall's cells counted, 208
-// since.
+// leg was short, 143 when frontiers round a corner or in a gap of a wall's cells counted, about
+// 200 when a frontier given up stayed given up, 292 since.
 TEST(ExploreMapCoverage, TheExplorerGetsAroundTheMaze) {
   int reached = 0;
   for (uint64_t seed : {1, 2, 3}) reached += MazeCellsReached(MazeRun(600, seed));
-  EXPECT_GE(reached, 170) << "maze cells reached in three runs of 600 s, of 3 x 256";
+  EXPECT_GE(reached, 240) << "maze cells reached in three runs of 600 s, of 3 x 256";
 }
 
 TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
@@ -186,6 +188,33 @@ TEST(ExploreMap, AFreshMapKnowsNothingAndPlansNothing) {
   map.Visit({1e4, -1e4});
   EXPECT_FALSE(map.Visited({1e4, -1e4}));
   EXPECT_TRUE(map.Plan({1e4, 0}).empty());
+}
+
+// A PSD fan seeing nothing within 1 m ahead leaves a wedge of seen floor whose every cell borders
+// the unknown. Giving its frontiers up one after another, the plan moves on while any is left,
+// and then tries the given-up ones again rather than go quiet for the rest of the run.
+TEST(ExploreMap, GivenUpFrontiersAreTriedAgainWhenNoOtherIsLeft) {
+  SpatialMap radial;
+  std::vector<PsdRay> fan;
+  for (int deg = -4; deg <= 4; ++deg) fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 1.0});
+  radial.Update({}, {}, fan);
+  ExploreMap map;
+  map.Visit({0, 0});
+  map.Update({}, 0, radial);
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  const Vec2 first = map.PathFrontier();
+  std::vector<Vec2> given_up;
+  bool tried_again = false;
+  for (int n = 0; n < 20 && !tried_again; ++n) {
+    given_up.push_back(map.PathFrontier());
+    map.GiveUp(map.PathFrontier());
+    ASSERT_FALSE(map.Plan({0, 0}).empty()) << "after " << n + 1 << " give-ups";
+    const Vec2 next = map.PathFrontier();
+    tried_again = std::any_of(given_up.begin(), given_up.end(), [&](Vec2 g) { return Norm(next - g) < 0.2; });
+  }
+  EXPECT_TRUE(tried_again);
+  EXPECT_GE(given_up.size(), 2u) << "another frontier was left after the first give-up";
+  EXPECT_LT(Norm(map.PathFrontier() - first), 1e-9) << "tried again, the nearest comes first";
 }
 
 }  // namespace

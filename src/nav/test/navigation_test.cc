@@ -40,6 +40,15 @@ TEST(Navigation, FindsTheCanInTheDefaultWarehouse) {
   EXPECT_LT(j["sim_time_s"].get<double>(), 900);
 }
 
+// The shared serpentine: ten 10 m corridors, the can at the far end. The robot must keep
+// exploring through every U-turn; before given-up frontiers were tried again it never got there.
+TEST(Navigation, FindsTheCanAtTheFarEndOfTheSerpentine) {
+  const Result r = Mbl("run " + kSource + "/worlds/eval/serp-sm.sim --seed 2 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["ground_truth_goal_distance_m"].get<double>(), 0.5);
+}
+
 TEST(Navigation, SameSeedSameRun) {
   const Result a = Mbl("run --seed 3 --time-limit 60 --json");
   const Result b = Mbl("run --seed 3 --time-limit 60 --json");
