@@ -1,11 +1,13 @@
 // The navigation goal-module's wall time for 15 simulated minutes at --speed max: the whole
 // control loop (physics, PSDs, camera rendering at 10 Hz, vision, the map, monitors, rule
-// selection, driver) at 50 Hz, in the 16 x 16 micromouse maze 50.txt, which the robot does not
-// solve in 900 s, so every iteration runs the full time. Counter "rtf": simulated seconds per
-// wall second. (Process start-up, about 0.02 s, comes on top for `mbl run`.)
+// selection, driver) at 50 Hz, in the 16 x 16 micromouse maze 50.txt with its can taken away,
+// so the robot explores for the full time whatever it does (with the can it now finds it in
+// about 600 s). Counter "rtf": simulated seconds per wall second. (Process start-up, about
+// 0.02 s, comes on top for `mbl run`.)
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "app/run_scene.h"
 #include "sim/scene_loader.h"
@@ -14,7 +16,9 @@ namespace mbl {
 namespace {
 
 void BM_NavigationRun15Min(benchmark::State& state) {
-  const WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  std::erase_if(world.objects, [](const WorldObject& o) { return o.kind == ObjectKind::kCan; });
+  world.goals.clear();
   app::RunOptions options;
   options.seed = 1;
   options.time_limit = 900;
@@ -22,6 +26,7 @@ void BM_NavigationRun15Min(benchmark::State& state) {
   for (auto _ : state) {
     const app::RunResult result = app::RunScene(world, options);
     sim_time += result.sim_time;
+    if (result.sim_time < 900) state.SkipWithError("the run ended before 900 s");
     benchmark::DoNotOptimize(result.path_length);
   }
   state.counters["rtf"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
