@@ -48,6 +48,7 @@ ExploreMap::ExploreMap()
       evidence_(cells_.size(), 0),
       blocked_(cells_.size(), 0),
       near_(cells_.size(), 0),
+      block_frontiers_(static_cast<size_t>(kBlocks) * kBlocks, 0),
       cost_(cells_.size(), -1),
       parent_(cells_.size(), -1) {}
 
@@ -91,7 +92,11 @@ void ExploreMap::Refresh(int index) {
   for (int i : cells) {
     if (i < 0) continue;
     uint8_t& c = cells_[static_cast<size_t>(i)];
-    c = static_cast<uint8_t>(ComputeFrontier(i) ? c | kFrontier : c & ~kFrontier);
+    const bool frontier = ComputeFrontier(i);
+    if (frontier == ((c & kFrontier) != 0)) continue;
+    c = static_cast<uint8_t>(frontier ? c | kFrontier : c & ~kFrontier);
+    int32_t& count = block_frontiers_[static_cast<size_t>(BlockOf(i))];
+    count += frontier ? 1 : -1;
   }
 }
 
@@ -215,6 +220,15 @@ void ExploreMap::GiveUp(Vec2 p) {
 int ExploreMap::FrontierNear(int index) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;
+  // Most cells a plan settles have no frontier anywhere near: the (at most four) blocks under
+  // the reach's square say so at once.
+  int32_t frontiers = 0;
+  for (int by = (y - kFrontierReach) / kBlock; by <= (y + kFrontierReach) / kBlock; ++by) {
+    for (int bx = (x - kFrontierReach) / kBlock; bx <= (x + kFrontierReach) / kBlock; ++bx) {
+      frontiers += block_frontiers_[static_cast<size_t>(by * kBlocks + bx)];
+    }
+  }
+  if (frontiers == 0) return -1;
   if (IsFrontier(index)) return index;
   static constexpr int kDirections[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
   unsigned open = 0xff;  // directions not yet blocked

@@ -100,6 +100,13 @@ class ExploreMap {
   std::vector<int8_t> evidence_;  // > 0: a wall (see AddEvidence)
   std::vector<uint8_t> blocked_;  // walls within kBlockRadius
   std::vector<uint8_t> near_;     // walls within kNearRadius
+  // Frontier cells per block of kBlock x kBlock cells (kBlock > 2 kFrontierReach, so the reach
+  // around a cell overlaps at most four blocks).
+  static constexpr int kBlock = 16;
+  static constexpr int kBlocks = kSize / kBlock;
+  static_assert(kBlock > 2 * kFrontierReach && kSize % kBlock == 0);
+  static int BlockOf(int index) { return (index / kSize / kBlock) * kBlocks + (index % kSize) / kBlock; }
+  std::vector<int32_t> block_frontiers_;
   bool changed_ = true;
   std::optional<Pose2> last_view_;  // pose and pan of the last update
   double last_pan_ = 0;
