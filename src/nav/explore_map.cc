@@ -48,6 +48,7 @@ ExploreMap::ExploreMap()
       evidence_(cells_.size(), 0),
       blocked_(cells_.size(), 0),
       near_(cells_.size(), 0),
+      give_ups_(cells_.size(), 0),
       block_frontiers_(static_cast<size_t>(kBlocks) * kBlocks, 0),
       cost_(cells_.size(), -1),
       parent_(cells_.size(), -1) {}
@@ -207,6 +208,8 @@ bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
 
 void ExploreMap::GiveUp(Vec2 p) {
   ForCellsWithin(p, kGiveUpRadius, [&](int i, double) {
+    uint8_t& times = give_ups_[static_cast<size_t>(i)];
+    times = static_cast<uint8_t>(std::min(times + 1, 255));
     if ((cells_[static_cast<size_t>(i)] & kGivenUp) == 0) given_up_.push_back(i);
     Set(i, kGivenUp);
   });
@@ -253,11 +256,18 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   planned_from_ = *start;
   path_.clear();
   int found = Search(*start);
-  if (found < 0 && !given_up_.empty()) {
-    // Every frontier left was given up: try them again (from elsewhere, or with more seen, one
-    // may do now) rather than leave the robot to the reactive rules for the rest of the run.
-    for (int i : given_up_) Clear(i, kGivenUp);
-    given_up_.clear();
+  while (found < 0 && !given_up_.empty()) {
+    // Every frontier left was given up: try again those given up least often (from elsewhere,
+    // or with more seen, one may do now) rather than leave the robot to the reactive rules for
+    // the rest of the run, or send it back to the same hopeless corner each time.
+    const auto times = [&](int32_t i) { return give_ups_[static_cast<size_t>(i)]; };
+    const uint8_t fewest = times(*std::min_element(given_up_.begin(), given_up_.end(),
+                                                   [&](int32_t a, int32_t b) { return times(a) < times(b); }));
+    std::erase_if(given_up_, [&](int32_t i) {
+      if (times(i) != fewest) return false;
+      Clear(i, kGivenUp);
+      return true;
+    });
     found = Search(*start);
   }
   changed_ = false;

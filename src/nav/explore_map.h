@@ -54,7 +54,7 @@ class ExploreMap {
   /// Whether every cell on the segment from `a` to `b` is traversable.
   bool StraightTraversable(Vec2 a, Vec2 b) const;
   /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers
-  /// (until no other frontier is reachable: then Plan tries the given-up ones again).
+  /// (until no other frontier is reachable: then Plan tries again those given up least often).
   void GiveUp(Vec2 p);
 
   bool Traversable(Vec2 p) const { return Index(p) && Traversable(*Index(p)); }
@@ -100,6 +100,7 @@ class ExploreMap {
   std::vector<int8_t> evidence_;  // > 0: a wall (see AddEvidence)
   std::vector<uint8_t> blocked_;  // walls within kBlockRadius
   std::vector<uint8_t> near_;     // walls within kNearRadius
+  std::vector<uint8_t> give_ups_; // how often the cell was within a given-up frontier's radius
   // Frontier cells per block of kBlock x kBlock cells (kBlock > 2 kFrontierReach, so the reach
   // around a cell overlaps at most four blocks).
   static constexpr int kBlock = 16;

@@ -144,11 +144,12 @@ int MazeCellsReached(const MazeRun& run) {
 // is one chaotic trajectory (seed 1 alone reached between 16 and 55 in variants equally good
 // overall), so three seeds are summed: 107 when MX gave a frontier up whenever the way's next
 // leg was short, 143 when frontiers round a corner or in a gap of a wall's cells counted, about
-// 200 when a frontier given up stayed given up, 292 since.
+// 200 when a frontier given up stayed given up, 261 since (292 when retries took every given-up
+// frontier at once, the evaluation's successes 112 against 117 now: one 600 s run is chaotic).
 TEST(ExploreMapCoverage, TheExplorerGetsAroundTheMaze) {
   int reached = 0;
   for (uint64_t seed : {1, 2, 3}) reached += MazeCellsReached(MazeRun(600, seed));
-  EXPECT_GE(reached, 240) << "maze cells reached in three runs of 600 s, of 3 x 256";
+  EXPECT_GE(reached, 230) << "maze cells reached in three runs of 600 s, of 3 x 256";
 }
 
 TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
@@ -192,29 +193,49 @@ TEST(ExploreMap, AFreshMapKnowsNothingAndPlansNothing) {
 
 // A PSD fan seeing nothing within 1 m ahead leaves a wedge of seen floor whose every cell borders
 // the unknown. Giving its frontiers up one after another, the plan moves on while any is left,
-// and then tries the given-up ones again rather than go quiet for the rest of the run.
-TEST(ExploreMap, GivenUpFrontiersAreTriedAgainWhenNoOtherIsLeft) {
-  SpatialMap radial;
-  std::vector<PsdRay> fan;
-  for (int deg = -4; deg <= 4; ++deg) fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 1.0});
-  radial.Update({}, {}, fan);
+// and then tries the given-up ones again rather than go quiet for the rest of the run: first
+// those given up least often.
+struct GivenUpWedge : ::testing::Test {
   ExploreMap map;
-  map.Visit({0, 0});
-  map.Update({}, 0, radial);
-  ASSERT_FALSE(map.Plan({0, 0}).empty());
-  const Vec2 first = map.PathFrontier();
   std::vector<Vec2> given_up;
-  bool tried_again = false;
-  for (int n = 0; n < 20 && !tried_again; ++n) {
-    given_up.push_back(map.PathFrontier());
-    map.GiveUp(map.PathFrontier());
-    ASSERT_FALSE(map.Plan({0, 0}).empty()) << "after " << n + 1 << " give-ups";
-    const Vec2 next = map.PathFrontier();
-    tried_again = std::any_of(given_up.begin(), given_up.end(), [&](Vec2 g) { return Norm(next - g) < 0.2; });
+  void SetUp() override {
+    SpatialMap radial;
+    std::vector<PsdRay> fan;
+    for (int deg = -4; deg <= 4; ++deg) fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 1.0});
+    radial.Update({}, {}, fan);
+    map.Visit({0, 0});
+    map.Update({}, 0, radial);
+    ASSERT_FALSE(map.Plan({0, 0}).empty());
   }
-  EXPECT_TRUE(tried_again);
+  // Gives the plan's frontiers up until the plan returns to one given up before; false if the
+  // plan ran out instead, or 20 give-ups did not get there.
+  bool GiveUpUntilTriedAgain() {
+    for (int n = 0; n < 20; ++n) {
+      given_up.push_back(map.PathFrontier());
+      map.GiveUp(map.PathFrontier());
+      if (map.Plan({0, 0}).empty()) return false;
+      const Vec2 next = map.PathFrontier();
+      if (std::any_of(given_up.begin(), given_up.end(), [&](Vec2 g) { return Norm(next - g) < 0.2; })) return true;
+    }
+    return false;
+  }
+};
+
+TEST_F(GivenUpWedge, TriedAgainWhenNoOtherIsLeftNearestFirst) {
+  const Vec2 first = map.PathFrontier();
+  ASSERT_TRUE(GiveUpUntilTriedAgain());
   EXPECT_GE(given_up.size(), 2u) << "another frontier was left after the first give-up";
-  EXPECT_LT(Norm(map.PathFrontier() - first), 1e-9) << "tried again, the nearest comes first";
+  EXPECT_LT(Norm(map.PathFrontier() - first), 1e-9);
+}
+
+TEST_F(GivenUpWedge, TheOneGivenUpTwiceWaitsForTheOthers) {
+  const Vec2 first = map.PathFrontier();
+  map.GiveUp(first);  // twice: the others below once
+  map.GiveUp(first);
+  given_up.push_back(first);
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  ASSERT_TRUE(GiveUpUntilTriedAgain());
+  EXPECT_GE(Norm(map.PathFrontier() - first), 0.2);
 }
 
 }  // namespace
