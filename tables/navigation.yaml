@@ -20,6 +20,8 @@ min_move_m: 0.15             # MM / MC / steps give up when less is accessible
 # Interim goals.
 heading_tolerance_deg: 4     # a heading goal is reached within this
 point_tolerance_m: 0.06      # a point goal is reached within this
+keep_clearance_m: 0.01       # ... and cancelled once an obstacle is within the robot's radius
+                             # plus this of its way (setting it needs the map's 0.03 m clearance)
 near_interim_m: 0.20         # NEAR_INTERIM
 suspend_time_s: 0.5          # SUSPEND holds still this long
 

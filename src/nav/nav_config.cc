@@ -32,6 +32,7 @@ const std::map<std::string, Key>& Keys() {
       {"min_move_m", {&NavConfig::min_move, 1}},
       {"heading_tolerance_deg", {&NavConfig::heading_tolerance, kDeg}},
       {"point_tolerance_m", {&NavConfig::point_tolerance, 1}},
+      {"keep_clearance_m", {&NavConfig::keep_clearance, 1}},
       {"near_interim_m", {&NavConfig::near_interim, 1}},
       {"suspend_time_s", {&NavConfig::suspend_time, 1}},
       {"goal_reached_distance_m", {&NavConfig::goal_reached_distance, 1}},

@@ -23,6 +23,8 @@ struct NavConfig {
   // Interim goals.
   double heading_tolerance = DegToRad(4);  ///< rad, a heading goal is reached within this
   double point_tolerance = 0.06;           ///< m, a point goal is reached within this
+  double keep_clearance = 0.01;            ///< m, a point goal is cancelled when an obstacle comes
+                                           ///< within the robot's radius plus this of its way
   double near_interim = 0.20;              ///< m, NEAR_INTERIM holds within this of a point goal
   double suspend_time = 0.5;               ///< s, SUSPEND holds still this long
   // The end goal.

@@ -71,14 +71,18 @@ void NavigationModule::UpdateState(const SensorData& data) {
 
   UpdateEndGoal(s, perception_, goal_, config_, data.camera.has_value());
 
-  // The interim goal: reached, or cancelled when no longer accessible.
+  // The interim goal: reached, or cancelled when no longer accessible. Set only where the map
+  // shows it accessible (radius plus 3 cm clearance, known floor), it is kept while its way is
+  // clear by a smaller margin: at the edge of what is accessible, boundary noise of a few
+  // millimetres cancelled every second goal (uk2017f seed 1: 384 MX goals in 900 s).
   if (s.goal.kind == GoalKind::kHeading) {
     if (std::abs(WrapAngle(s.goal.heading - s.odometry.theta)) <= config_.heading_tolerance) EndMotionGoal(s);
   } else if (s.goal.kind == GoalKind::kPoint) {
     const Vec2 local = s.odometry.ToLocal(s.goal.point);
+    const double radius = perception_.Map().Config().robot_radius_mm / 1000.0;
     if (Norm(local) <= config_.point_tolerance) {
       EndMotionGoal(s);
-    } else if (s.goal.action != "LEARN" && !perception_.Map().IsAccessible(local)) {
+    } else if (s.goal.action != "LEARN" && !perception_.Map().WayClear(local, radius + config_.keep_clearance)) {
       // (A LEARN goal is the learner's to end: it lies on the learner's grid, which reaches
       // beyond what the camera has seen; the learning driver gives it up when it leaves the grid.)
       EndMotionGoal(s);

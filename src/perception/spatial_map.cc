@@ -424,6 +424,19 @@ bool SpatialMap::IsAccessible(Vec2 point) const {
   return r <= accessible_mm_[static_cast<size_t>(BinOf(FastAtan2(point.y, point.x)))];
 }
 
+bool SpatialMap::WayClear(Vec2 point, double radius) const {
+  const double px = 1000.0 * point.x, py = 1000.0 * point.y, r = 1000.0 * radius;
+  const double length2 = px * px + py * py;
+  for (size_t b = 0; b < kBins; ++b) {
+    if (!IsObstacle(source_[b])) continue;
+    const double qx = x_mm_[b], qy = y_mm_[b];
+    const double t = length2 > 0 ? std::clamp((qx * px + qy * py) / length2, 0.0, 1.0) : 0.0;
+    const double dx = qx - t * px, dy = qy - t * py;
+    if (dx * dx + dy * dy < r * r) return false;
+  }
+  return true;
+}
+
 std::optional<Vec2> SpatialMap::NearestAccessiblePoint(double bearing, double min_distance) const {
   const int b0 = BinOf(bearing);
   const int32_t need = std::max<int32_t>(1, Mm(min_distance));

@@ -129,6 +129,11 @@ class SpatialMap {
   size_t UnknownSectors(std::span<Sector> out) const;
   /// True when the robot's centre can safely move to `point` (robot frame, m).
   bool IsAccessible(Vec2 point) const;
+  /// True unless an obstacle point lies within `radius` (m) of the straight way from the robot's
+  /// centre to `point` (robot frame, m): what a goal already set must keep. Looser than
+  /// IsAccessible (no clearance, no need for known floor), so that noise at the edge of what
+  /// is accessible does not cancel goals one after another.
+  bool WayClear(Vec2 point, double radius) const;
   /// The point (robot frame, m) at the accessible distance along the bin nearest to `bearing`
   /// whose accessible distance is at least `min_distance`; nullopt when no bin qualifies.
   std::optional<Vec2> NearestAccessiblePoint(double bearing, double min_distance) const;

@@ -41,6 +41,27 @@ TEST(SpatialMap, StartsUnknown) {
   EXPECT_DOUBLE_EQ(map.UnknownFraction({-kPi, kPi - 0.01}), 1.0);
 }
 
+// A goal already set is kept while no obstacle point comes within the given radius of its way,
+// also where the map's stricter accessibility (clearance, known floor) no longer holds.
+TEST(SpatialMap, WayClearLooksForObstaclesAlongTheWayOnly) {
+  SpatialMap map;
+  // A wall parallel to the way, 0.11 m to the left of it (from 0.3 to 1.0 m ahead).
+  std::vector<FloorRay> rays;
+  for (double x = 0.3; x <= 1.0; x += 0.01) rays.push_back({{x, 0.11}, true});
+  map.Update({}, rays, {});
+  const double radius = 0.093;
+  EXPECT_TRUE(map.WayClear({0.9, 0}, radius));
+  EXPECT_FALSE(map.IsAccessible({0.9, 0}));  // 0.11 m is inside radius plus clearance
+  EXPECT_FALSE(map.WayClear({0.9, 0}, 0.12));
+  EXPECT_FALSE(map.WayClear({0.9, 0.05}, radius));  // a way nearer the wall
+  EXPECT_TRUE(map.WayClear({0.2, 0}, 0.12));        // stops short of the wall's start
+  EXPECT_TRUE(map.WayClear({0, -0.5}, radius));     // nothing is known there, nothing blocks
+  // An obstacle beyond the point, within the radius of the point itself, blocks it.
+  map.Update({}, WallAt(1.0), {});
+  EXPECT_FALSE(map.WayClear({0.95, 0}, radius));
+  EXPECT_TRUE(map.WayClear({0.85, 0}, radius));
+}
+
 TEST(SpatialMap, BinsAreDegreesAnticlockwiseFromTheHeading) {
   EXPECT_EQ(BinOf(0), 0);
   EXPECT_EQ(BinOf(DegToRad(90)), 90);
