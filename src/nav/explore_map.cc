@@ -182,7 +182,7 @@ void ExploreMap::AddEvidence(int index, int delta) {
 }
 
 bool ExploreMap::Traversable(int index) const {
-  return (cells_[static_cast<size_t>(index)] & kSeen) != 0 && blocked_[static_cast<size_t>(index)] == 0;
+  return (cells_[static_cast<size_t>(index)] & (kSeen | kAvoid)) == kSeen && blocked_[static_cast<size_t>(index)] == 0;
 }
 
 void ExploreMap::Visit(Vec2 p) {
@@ -192,8 +192,21 @@ void ExploreMap::Visit(Vec2 p) {
   // The robot's body is here: no wall within its radius (phantom walls die), floor under it.
   ForCellsWithin(p, kVisitRadius, [&](int i, double d2) {
     Set(i, kVisited | kSeen);
-    if (d2 <= kBodyRadius * kBodyRadius) AddEvidence(i, -kMaxEvidence);
+    if (d2 > kBodyRadius * kBodyRadius) return;
+    AddEvidence(i, -kMaxEvidence);
+    Clear(i, kAvoid);
   });
+}
+
+void ExploreMap::Avoid(Vec2 a, Vec2 b) {
+  const double length = Norm(b - a);
+  const int steps = static_cast<int>(std::ceil(length / (kCell / 2)));
+  for (int k = 1; k <= steps; ++k) {
+    const auto i = Index(a + (static_cast<double>(k) / steps) * (b - a));
+    if (!i || (cells_[static_cast<size_t>(*i)] & kAvoid) != 0 || Norm(Centre(*i) - a) <= kBodyRadius) continue;
+    Set(*i, kAvoid);
+    avoided_.push_back(*i);
+  }
 }
 
 bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
@@ -256,18 +269,23 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   planned_from_ = *start;
   path_.clear();
   int found = Search(*start);
-  while (found < 0 && !given_up_.empty()) {
-    // Every frontier left was given up: try again those given up least often (from elsewhere,
-    // or with more seen, one may do now) rather than leave the robot to the reactive rules for
-    // the rest of the run, or send it back to the same hopeless corner each time.
-    const auto times = [&](int32_t i) { return give_ups_[static_cast<size_t>(i)]; };
-    const uint8_t fewest = times(*std::min_element(given_up_.begin(), given_up_.end(),
-                                                   [&](int32_t a, int32_t b) { return times(a) < times(b); }));
-    std::erase_if(given_up_, [&](int32_t i) {
-      if (times(i) != fewest) return false;
-      Clear(i, kGivenUp);
-      return true;
-    });
+  while (found < 0 && (!given_up_.empty() || !avoided_.empty())) {
+    // Every frontier left was given up, or every way avoided: try again those given up least
+    // often (from elsewhere, or with more seen, one may do now) and every way (what blocked it
+    // may have been noise) rather than leave the robot to the reactive rules for the rest of
+    // the run, or send it back to the same hopeless corner each time.
+    if (!given_up_.empty()) {
+      const auto times = [&](int32_t i) { return give_ups_[static_cast<size_t>(i)]; };
+      const uint8_t fewest = times(*std::min_element(given_up_.begin(), given_up_.end(),
+                                                     [&](int32_t a, int32_t b) { return times(a) < times(b); }));
+      std::erase_if(given_up_, [&](int32_t i) {
+        if (times(i) != fewest) return false;
+        Clear(i, kGivenUp);
+        return true;
+      });
+    }
+    for (int32_t i : avoided_) Clear(i, kAvoid);
+    avoided_.clear();
     found = Search(*start);
   }
   changed_ = false;

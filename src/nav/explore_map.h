@@ -53,6 +53,10 @@ class ExploreMap {
 
   /// Whether every cell on the segment from `a` to `b` is traversable.
   bool StraightTraversable(Vec2 a, Vec2 b) const;
+  /// The way from `a` to `b` is blocked although the grid shows it open (it squeezes past a wall
+  /// closer than the robot may go): its cells, beyond the robot's body at `a`, are not
+  /// traversable until the robot's body passes over them or given-up frontiers are tried again.
+  void Avoid(Vec2 a, Vec2 b);
   /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers
   /// (until no other frontier is reachable: then Plan tries again those given up least often).
   void GiveUp(Vec2 p);
@@ -78,7 +82,7 @@ class ExploreMap {
  private:
   // kFrontier is derived (see Refresh): kept with the cell because Plan asks for it some
   // fifty times per cell it settles.
-  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16 };
+  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16, kAvoid = 32 };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
   static std::optional<int> Index(Vec2 p);
@@ -114,6 +118,7 @@ class ExploreMap {
   int planned_from_ = -1;
   int visited_from_ = -1;  // the cell Visit last marked around
   std::vector<int32_t> given_up_;  // cells marked kGivenUp
+  std::vector<int32_t> avoided_;   // cells marked kAvoid (some may have been cleared since)
   std::vector<Vec2> path_;
   Vec2 frontier_;  // the frontier the last plan leads to
   // Scratch for Plan: the cost of each reached cell (-1: not reached) and the cell it was reached

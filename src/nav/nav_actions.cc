@@ -72,9 +72,10 @@ constexpr double kMxSideStep = DegToRad(30);  // rad: how far off the way MX may
 // reached at once are skipped): hugging a wall, the robot may not go straight along it but can
 // angle back to the middle. When the radial map allows none of them, the nearest direction it
 // allows within kMxSideStep of the way, else face the way first (the camera will look); when
-// already facing it, the frontier is given up, so the next plan picks another. At the way's end
-// the robot turns to face the frontier; if it is still there when faced, the sensors cannot see
-// it from here and it is given up.
+// already facing it, the way's first leg is avoided (the next plan goes round) if the frontier
+// is far, else the frontier is given up, so the next plan picks another. At the way's end the
+// robot turns to face the frontier; if it is still there when faced, the sensors cannot see it
+// from here and it is given up.
 bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   const std::vector<Vec2>& path = s.explore.Path();
   if (path.empty()) return false;
@@ -109,6 +110,11 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   }
   const double bearing = farthest ? *farthest : bearing_to(path[1]);
   if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
+  if (farthest && s.explore.PathLength() > c.max_move) {
+    // Blocked here, far from the frontier: the way, not the frontier, is at fault.
+    s.explore.Avoid(here, here + farthest_want * Vec2{std::cos(s.odometry.theta + *farthest), std::sin(s.odometry.theta + *farthest)});
+    return false;
+  }
   s.explore.GiveUp(s.explore.PathFrontier());
   return false;
 }

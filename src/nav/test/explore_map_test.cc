@@ -144,12 +144,13 @@ int MazeCellsReached(const MazeRun& run) {
 // is one chaotic trajectory (seed 1 alone reached between 16 and 55 in variants equally good
 // overall), so three seeds are summed: 107 when MX gave a frontier up whenever the way's next
 // leg was short, 143 when frontiers round a corner or in a gap of a wall's cells counted, about
-// 200 when a frontier given up stayed given up, 261 since (292 when retries took every given-up
-// frontier at once, the evaluation's successes 112 against 117 now: one 600 s run is chaotic).
+// 200 when a frontier given up stayed given up, 261 when a way blocked far from its frontier gave
+// the frontier up (292 when retries took every given-up frontier at once, though the
+// evaluation's successes were 112 against 117: one 600 s run is chaotic), 316 since.
 TEST(ExploreMapCoverage, TheExplorerGetsAroundTheMaze) {
   int reached = 0;
   for (uint64_t seed : {1, 2, 3}) reached += MazeCellsReached(MazeRun(600, seed));
-  EXPECT_GE(reached, 230) << "maze cells reached in three runs of 600 s, of 3 x 256";
+  EXPECT_GE(reached, 270) << "maze cells reached in three runs of 600 s, of 3 x 256";
 }
 
 TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
@@ -236,6 +237,30 @@ TEST_F(GivenUpWedge, TheOneGivenUpTwiceWaitsForTheOthers) {
   ASSERT_FALSE(map.Plan({0, 0}).empty());
   ASSERT_TRUE(GiveUpUntilTriedAgain());
   EXPECT_GE(Norm(map.PathFrontier() - first), 0.2);
+}
+
+// The robot drove 1 m along a PSD fan's wedge of seen floor, so the frontiers are beyond; ways to
+// them are avoided where MX found them blocked, until the body passes there, or, when nothing
+// else is left, everything is tried again.
+TEST(ExploreMap, AvoidedWaysAreNotTraversableUntilPassedOrTriedAgain) {
+  SpatialMap radial;
+  std::vector<PsdRay> fan;
+  for (int deg = -4; deg <= 4; ++deg) fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 2.0});
+  radial.Update({}, {}, fan);
+  ExploreMap map;
+  map.Update({}, 0, radial);
+  for (double x = 1.0; x >= 0; x -= 0.05) map.Visit({x, 0});
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  ASSERT_GT(map.PathLength(), 0.6);
+  for (double y = -0.1; y <= 0.1 + 1e-9; y += 0.025) map.Avoid({0, y}, {0.6, y});  // the whole band
+  EXPECT_TRUE(map.Traversable({0.05, 0})) << "under the robot's body";
+  EXPECT_FALSE(map.Traversable({0.3, 0}));
+  map.Visit({0.3, 0});
+  EXPECT_TRUE(map.Traversable({0.3, 0})) << "the body passed";
+  EXPECT_FALSE(map.Traversable({0.5, 0}));
+  // The band cut every way: tried again rather than no plan.
+  EXPECT_FALSE(map.Plan({0, 0}).empty());
+  EXPECT_TRUE(map.Traversable({0.5, 0}));
 }
 
 }  // namespace
