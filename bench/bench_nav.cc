@@ -1,9 +1,9 @@
 // The navigation goal-module's wall time for 15 simulated minutes at --speed max: the whole
 // control loop (physics, PSDs, camera rendering at 10 Hz, vision, the map, monitors, rule
 // selection, driver) at 50 Hz, in the 16 x 16 micromouse maze 50.txt with its can taken away,
-// so the robot explores for the full time whatever it does (with the can it now finds it in
-// about 600 s). Counter "rtf": simulated seconds per wall second. (Process start-up, about
-// 0.02 s, comes on top for `mbl run`.)
+// so the robot explores for the full time whatever it does (with the can, whether seed 1 finds
+// it within 900 s changes with the table: it did in 594 s for a while). Counter "rtf": simulated
+// seconds per wall second. (Process start-up, about 0.02 s, comes on top for `mbl run`.)
 #include <benchmark/benchmark.h>
 
 #include <string>
