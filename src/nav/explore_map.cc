@@ -198,25 +198,29 @@ void ExploreMap::Visit(Vec2 p) {
   });
 }
 
-void ExploreMap::Avoid(Vec2 a, Vec2 b) {
-  const double length = Norm(b - a);
-  const int steps = static_cast<int>(std::ceil(length / (kCell / 2)));
+// Calls f(index) for the cells under samples every half cell along the segment from `a`
+// (excluded) to `b`, std::nullopt for samples off the grid; stops when f returns false.
+template <typename F>
+void ExploreMap::ForCellsAlong(Vec2 a, Vec2 b, F&& f) {
+  const int steps = static_cast<int>(std::ceil(Norm(b - a) / (kCell / 2)));
   for (int k = 1; k <= steps; ++k) {
-    const auto i = Index(a + (static_cast<double>(k) / steps) * (b - a));
-    if (!i || (cells_[static_cast<size_t>(*i)] & kAvoid) != 0 || Norm(Centre(*i) - a) <= kBodyRadius) continue;
-    Set(*i, kAvoid);
-    avoided_.push_back(*i);
+    if (!f(Index(a + (static_cast<double>(k) / steps) * (b - a)))) return;
   }
 }
 
+void ExploreMap::Avoid(Vec2 a, Vec2 b) {
+  ForCellsAlong(a, b, [&](std::optional<int> i) {
+    if (!i || (cells_[static_cast<size_t>(*i)] & kAvoid) != 0 || Norm(Centre(*i) - a) <= kBodyRadius) return true;
+    Set(*i, kAvoid);
+    avoided_.push_back(*i);
+    return true;
+  });
+}
+
 bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
-  const double length = Norm(b - a);
-  const int steps = static_cast<int>(std::ceil(length / (kCell / 2)));
-  for (int k = 1; k <= steps; ++k) {
-    const auto i = Index(a + (static_cast<double>(k) / steps) * (b - a));
-    if (!i || !Traversable(*i)) return false;
-  }
-  return true;
+  bool clear = true;
+  ForCellsAlong(a, b, [&](std::optional<int> i) { return clear = i && Traversable(*i); });
+  return clear;
 }
 
 void ExploreMap::GiveUp(Vec2 p) {

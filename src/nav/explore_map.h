@@ -90,6 +90,8 @@ class ExploreMap {
   bool Has(Vec2 p, uint8_t flag) const;
   template <typename F>
   static void ForCellsWithin(Vec2 p, double radius, F&& f);
+  template <typename F>
+  static void ForCellsAlong(Vec2 a, Vec2 b, F&& f);
   bool IsFrontier(int index) const { return (cells_[static_cast<size_t>(index)] & kFrontier) != 0; }
   bool ComputeFrontier(int index) const;
   void Refresh(int index);  // kFrontier of the cell and its four neighbours, after its flags changed

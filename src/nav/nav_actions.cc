@@ -91,12 +91,12 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
     return false;
   }
   std::optional<double> farthest;  // bearing of the farthest point in a straight line
-  double farthest_want = 0;
+  Vec2 farthest_point;
   for (size_t k = path.size() - 1; k >= 1; --k) {
     const double want = Norm(path[k] - here);
     if (want > c.max_move || want < 2 * c.point_tolerance || !s.explore.StraightTraversable(here, path[k])) continue;
     const double bearing = bearing_to(path[k]);
-    if (!farthest) farthest = bearing, farthest_want = want;
+    if (!farthest) farthest = bearing, farthest_point = path[k];
     const double accessible = AccessibleAlong(p.Map(), bearing);
     if (accessible >= std::min(want, c.min_move)) return MoveTo(s, bearing, std::min(want, accessible), "MX");
   }
@@ -105,14 +105,14 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   if (farthest) {
     if (const auto q = p.Map().NearestAccessiblePoint(*farthest, c.min_move)) {
       const double bearing = std::atan2(q->y, q->x);
-      if (std::abs(WrapAngle(bearing - *farthest)) <= kMxSideStep) return MoveTo(s, bearing, std::min(Norm(*q), farthest_want), "MX");
+      if (std::abs(WrapAngle(bearing - *farthest)) <= kMxSideStep) return MoveTo(s, bearing, std::min(Norm(*q), Norm(farthest_point - here)), "MX");
     }
   }
   const double bearing = farthest ? *farthest : bearing_to(path[1]);
   if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
   if (farthest && s.explore.PathLength() > c.max_move) {
     // Blocked here, far from the frontier: the way, not the frontier, is at fault.
-    s.explore.Avoid(here, here + farthest_want * Vec2{std::cos(s.odometry.theta + *farthest), std::sin(s.odometry.theta + *farthest)});
+    s.explore.Avoid(here, farthest_point);
     return false;
   }
   s.explore.GiveUp(s.explore.PathFrontier());
