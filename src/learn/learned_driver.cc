@@ -1,6 +1,7 @@
 #include "learn/learned_driver.h"
 
 #include <algorithm>
+#include <vector>
 #include <cmath>
 
 #include "learn/kinematics.h"
@@ -57,14 +58,18 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
     // The best clear action that drives and was ever learnt from (above the initial value;
     // lowest index among ties, as Best). Turning on the spot is left to the cautious fallback,
     // which cannot oscillate.
-    best = -1;
+    // Candidates best first, so that only those better than the one taken are checked (in
+    // narrow corridors most arcs are blocked, and each check walks the arc).
+    std::vector<std::pair<double, int>> order;  // (-Q, action): sorted, best first, lowest index among ties
     for (int a = 0; a < actions_.Count(); ++a) {
-      const Action candidate = actions_.Get(a);
-      if (a == greedy || candidate.v == 0 || !learnt(a)) continue;
-      if (best >= 0 && table_.Q(s, a) <= table_.Q(s, best)) continue;
-      if (ArcClear(*map, candidate, distance, decel)) best = a;
+      if (a != greedy && actions_.Get(a).v != 0 && learnt(a)) order.emplace_back(-table_.Q(s, a), a);
     }
-    if (best < 0) return Cautious(goal);
+    std::sort(order.begin(), order.end());
+    const auto clear = std::find_if(order.begin(), order.end(), [&](const auto& c) {
+      return ArcClear(*map, actions_.Get(c.second), distance, decel);
+    });
+    if (clear == order.end()) return Cautious(goal);
+    best = clear->second;
   }
   const Action a = actions_.Get(best);
   cmd.v = a.v;
