@@ -15,12 +15,13 @@
 namespace mbl {
 namespace {
 
-void BM_NavigationRun15Min(benchmark::State& state) {
+void BM_NavigationRun15Min(benchmark::State& state, const char* driver) {
   WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
   std::erase_if(world.objects, [](const WorldObject& o) { return o.kind == ObjectKind::kCan; });
   world.goals.clear();
   app::RunOptions options;
   options.seed = 1;
+  options.driver = driver;
   options.time_limit = 900;
   double sim_time = 0;
   for (auto _ : state) {
@@ -31,7 +32,9 @@ void BM_NavigationRun15Min(benchmark::State& state) {
   }
   state.counters["rtf"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_NavigationRun15Min)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+// learned: the default driver (tables/driver.q); cautious: rotate, then go.
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned, "learned")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, cautious, "cautious")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace mbl

@@ -39,8 +39,7 @@ void AddConsoleCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max' (default 1: real time)");
-  cmd->add_option("--driver", o->driver, "Trajectory driver: cautious | learned (needs --qtable)");
-  cmd->add_option("--qtable", o->qtable, "Q-table of the learned driver (mbl learn)");
+  CLI::Option* driver = AddDriverOptions(*cmd, *o);
   cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")->check(CLI::Range(0, 65535));
   cmd->add_option("--bind", server->bind, "Address to listen on (default loopback only)");
   cmd->add_option("--web-dir", server->web_dir, "Directory of the built web page (default: the source tree's web/dist)");
@@ -51,7 +50,7 @@ void AddConsoleCommand(CLI::App& app) {
                 "Watch the robot learn to drive (dissertation 3.2): tables/learning.mbt in an empty world, the Q window "
                 "shows the table as it learns, Save Q table writes it (--qtable, default learned.q)");
   cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")->check(CLI::NonNegativeNumber);
-  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode] {
+  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode, driver] {
     o->speed = ParseSpeed(*speed);
     ConsoleSettings settings;
     settings.display_hz = *display_hz;
@@ -80,11 +79,8 @@ void AddConsoleCommand(CLI::App& app) {
         if (!scene->scene.empty()) throw InputError({"<command line>", 0, 0}, "give a SCENE or --replay FILE, not both");
         RunReplayConsole(web, *replay, settings, stop);
       } else {
-        if (o->driver != "cautious" && o->driver != "learned") {
-          throw InputError({"--driver", 0, 0}, "expected cautious or learned, got '" + o->driver + "'");
-        }
         if (settings.learn) {
-          if (!scene->scene.empty() || !o->rules.empty() || o->driver != "cautious") {
+          if (!scene->scene.empty() || !o->rules.empty() || driver->count() > 0) {
             throw InputError({"--learn", 0, 0}, "learning runs tables/learning.mbt in an empty world: give no SCENE, --rules or --driver");
           }
           if (o->qtable.empty()) o->qtable = "learned.q";

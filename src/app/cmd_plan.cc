@@ -25,12 +25,14 @@ void AddPlanCommand(CLI::App& app) {
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
+  AddDriverOptions(*cmd, *o);
   cmd->add_flag("--json", *json, "Print the outcomes as JSON");
   cmd->callback([recipe_file, scene, o, json] {
     const Recipe recipe = LoadRecipe(*recipe_file);
     const WorldModel world = LoadScene(*scene);
     const RuleTable table = LoadNavigationTable(o->rules);
     const NavConfig config = LoadNavigationConfig(o->config);
+    MakeDriver(*o);  // validates --driver / --qtable before the plan starts
 
     Rng rng(o->seed);
     SimRobotOptions sim_options;
@@ -48,7 +50,7 @@ void AddPlanCommand(CLI::App& app) {
       } else if (step.module != "find_goal") {
         return nullptr;
       }
-      return std::make_unique<NavigationModule>(step.module, world.robot, table, c, goal, rng);
+      return std::make_unique<NavigationModule>(step.module, world.robot, table, c, goal, rng, MakeDriver(*o));
     };
     Planner planner(recipe, factory);
     planner.SetObserver([&](const GoalModule&, const SensorData& data, const Command&) {

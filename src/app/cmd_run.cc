@@ -14,6 +14,15 @@
 
 namespace mbl::app {
 
+CLI::Option* AddDriverOptions(CLI::App& cmd, RunOptions& options) {
+  CLI::Option* driver = cmd.add_option("--driver", options.driver,
+                                       "Trajectory driver: learned (follows a Q-table from mbl learn) | cautious (rotates to "
+                                       "face each point, then drives at cautious_speed_m_s)")
+                            ->capture_default_str();
+  cmd.add_option("--qtable", options.qtable, "Q-table of the learned driver; default: the shipped tables/driver.q");
+  return driver;
+}
+
 nlohmann::json RunResultJson(const RunResult& r) {
   return {{"status", StatusName(r.status)},
           {"reason", ReasonName(r.reason)},
@@ -47,8 +56,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max'");
   cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)");
-  cmd->add_option("--driver", o->driver, "Trajectory driver: cautious | learned (needs --qtable)");
-  cmd->add_option("--qtable", o->qtable, "Q-table of the learned driver (mbl learn)");
+  AddDriverOptions(*cmd, *o);
   cmd->add_flag("--json", *json, "Print the result as JSON");
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
   cmd->callback([scene, o, speed, json, svg, record, trace, explore_png] {

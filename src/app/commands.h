@@ -6,6 +6,8 @@
 
 namespace mbl::app {
 
+struct RunOptions;
+
 /// Where a subcommand's callback leaves the process exit code.
 int& ExitCode();
 
@@ -27,5 +29,9 @@ void AddPerceiveCommand(CLI::App& app);
 void AddLearnCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddConsoleCommand(CLI::App& app);
+
+/// --driver and --qtable (the rules controller's trajectory driver) into `options`, for the
+/// commands that run the navigation goal-module; returns the --driver option.
+CLI::Option* AddDriverOptions(CLI::App& cmd, RunOptions& options);
 
 }  // namespace mbl::app

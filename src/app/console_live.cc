@@ -119,7 +119,7 @@ class LiveSession {
       params.replay = 8;
       learner_ = std::make_unique<learn::QLearner>(learn::DefaultProblem(world_.robot), params, options_.seed);
     } else if (options_.driver == "learned") {
-      qtable_ = learn::LoadQTable(options_.qtable);
+      qtable_ = LoadDriverTable(options_);
     }
     Restart();
   }
@@ -604,7 +604,7 @@ nlohmann::json LiveSession::QTableJson() const {
                {"goal", {now.goal.x, now.goal.y}},
                {"path", path}};
   }
-  qtable_json_ = {{"file", options_.qtable},
+  qtable_json_ = {{"file", learner_ ? options_.qtable : DriverTableName(options_)},
                   {"learning", learner_ != nullptr},
                   {"steps", table.trained_steps},
                   {"episodes", learner_ ? learner_->Episodes() : 0},

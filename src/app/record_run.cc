@@ -131,8 +131,9 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
       options.config.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.yaml" : options.config;
   recorder_.Attach(kRulesAttachment, "text/plain", Required(ReadRunFile(rules_name), rules_name));
   recorder_.Attach(kConfigAttachment, "application/yaml", Required(ReadRunFile(config_name), config_name));
-  if (!options.qtable.empty()) {
-    recorder_.Attach(kQTableAttachment, "application/octet-stream", Required(ReadRunFile(options.qtable), options.qtable));
+  const std::string qtable_name = options.driver == "learned" ? DriverTableName(options) : "";
+  if (!qtable_name.empty()) {
+    recorder_.Attach(kQTableAttachment, "application/octet-stream", Required(ReadRunFile(qtable_name), qtable_name));
   }
 
   // For `mbl why`: the rules and monitors by index and slot.
@@ -154,7 +155,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                   {"time_limit_s", Exact(options.time_limit)},
                   {"controller", options.controller},
                   {"driver", options.driver},
-                  {"qtable", options.qtable},
+                  {"qtable", qtable_name},
                   {"scene", world.files.empty() ? "" : world.files.front()},
                   {"scene_arg", scene.scene},
                   {"cell_size_m", Exact(scene.cell_size)},

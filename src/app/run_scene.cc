@@ -29,11 +29,22 @@ NavConfig LoadNavigationConfig(const std::string& path) {
   return ParseNavConfig(std::string(*BuiltinFile(shipped)), std::string(kBuiltinPrefix) + shipped);
 }
 
+std::string DriverTableName(const RunOptions& options) {
+  return options.qtable.empty() ? std::string(kBuiltinPrefix) + "tables/driver.q" : options.qtable;
+}
+
+learn::QTable LoadDriverTable(const RunOptions& options) {
+  if (!options.qtable.empty()) return learn::LoadQTable(options.qtable);
+  return learn::ParseQTable(*BuiltinFile("tables/driver.q"), DriverTableName(options));
+}
+
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
-  if (options.driver == "cautious") return nullptr;  // the module's default
-  if (options.driver != "learned") throw InputError({"--driver", 0, 0}, "expected cautious or learned, got '" + options.driver + "'");
-  if (options.qtable.empty()) throw InputError({"--qtable", 0, 0}, "--driver learned needs --qtable FILE (mbl learn writes one)");
-  return std::make_unique<learn::LearnedDriver>(learn::LoadQTable(options.qtable));
+  if (options.driver == "cautious") {
+    if (!options.qtable.empty()) throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
+    return nullptr;  // the module's default
+  }
+  if (options.driver != "learned") throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + options.driver + "'");
+  return std::make_unique<learn::LearnedDriver>(LoadDriverTable(options));
 }
 
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,

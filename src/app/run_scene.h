@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/rule.h"
+#include "learn/qtable.h"
 #include "nav/explore_map.h"
 #include "nav/nav_config.h"
 #include "nav/navigation_module.h"
@@ -23,8 +24,8 @@ struct RunOptions {
   double speed = std::numeric_limits<double>::infinity();  ///< sim seconds per wall second
   bool progress = false;      ///< a progress line on stderr
   std::string controller = "rules";  ///< rules | wall-follower | random-walk
-  std::string driver = "cautious";   ///< trajectory driver of the rules controller: cautious | learned
-  std::string qtable;                ///< qtable.q file of the learned driver
+  std::string driver = "learned";    ///< trajectory driver of the rules controller: learned | cautious
+  std::string qtable;                ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
 };
 
 struct RunResult {
@@ -43,8 +44,12 @@ struct RunResult {
 RuleTable LoadNavigationTable(const std::string& path);
 NavConfig LoadNavigationConfig(const std::string& path);
 
-/// The trajectory driver `options` ask for (nullptr: the cautious default). InputError for an
-/// unknown driver or a bad Q-table.
+/// The Q-table file of the learned driver: `options.qtable`, or the shipped "builtin:tables/driver.q".
+std::string DriverTableName(const RunOptions& options);
+/// The learned driver's Q-table (InputError when bad).
+learn::QTable LoadDriverTable(const RunOptions& options);
+/// The trajectory driver `options` ask for (nullptr: the goal-module's own, the cautious one).
+/// InputError for an unknown driver or a bad Q-table.
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options);
 
 /// Called after every control tick (recorders, displays, tests).

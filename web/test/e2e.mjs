@@ -250,7 +250,8 @@ async function testLive() {
     await shot(page, "live.png");
 
     await page.click("#btn-q");
-    check(((await page.locator("#q-info").textContent()) ?? "").includes("no Q-table loaded"), "live: without a learned driver the Q window says no Q-table loaded");
+    const shipped = (await page.locator("#q-info").textContent()) ?? "";
+    check(shipped.includes("builtin:tables/driver.q") && /\d+ states/.test(shipped), "live: by default the Q window shows the shipped driver table", shipped);
     await page.click("#q-win .close");
 
     // Frame-to-screen latency at 10 Hz over >= 100 frames.

@@ -55,7 +55,7 @@ TEST(LearnCli, LearnedDriverFindsTheCanFasterWithoutCollisions) {
   const std::string table = Temp("nav.q");
   ASSERT_EQ(Mbl("learn --qtable " + table + " --steps 100000 --seed 1").code, 0);
   const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square1.sim --seed 1 --json";
-  const Result cautious = Mbl("run " + scene), learned = Mbl("run " + scene + " --driver learned --qtable " + table);
+  const Result cautious = Mbl("run " + scene + " --driver cautious"), learned = Mbl("run " + scene + " --driver learned --qtable " + table);
   ASSERT_EQ(cautious.code, 0) << cautious.out;
   ASSERT_EQ(learned.code, 0) << learned.out;
   const auto c = nlohmann::json::parse(cautious.out), l = nlohmann::json::parse(learned.out);
@@ -64,13 +64,32 @@ TEST(LearnCli, LearnedDriverFindsTheCanFasterWithoutCollisions) {
   EXPECT_LT(l["sim_time_s"].get<double>(), c["sim_time_s"].get<double>());
 }
 
+// Navigation drives with the shipped table unless told otherwise, and that table is exactly what
+// its recorded command learns (after a change to the learner: run it again into tables/driver.q,
+// and re-measure the evaluation in the README).
+TEST(LearnCli, RunsDriveWithTheShippedTableWhichItsCommandReproduces) {
+  const std::string shipped = std::string(MBL_SOURCE_DIR) + "/tables/driver.q", table = Temp("driver.q");
+  ASSERT_EQ(Mbl("learn --qtable " + table + " --steps 200000 --seed 1").code, 0);
+  EXPECT_EQ(Read(table), Read(shipped)) << "tables/driver.q is not what mbl learn --steps 200000 --seed 1 gives";
+  const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square5.sim --seed 2 --json";
+  const Result by_default = Mbl("run " + scene), given = Mbl("run " + scene + " --driver learned --qtable " + shipped),
+               cautious = Mbl("run " + scene + " --driver cautious");
+  ASSERT_EQ(by_default.code, 0) << by_default.out;
+  ASSERT_EQ(given.code, 0) << given.out;
+  ASSERT_EQ(cautious.code, 0) << cautious.out;
+  auto a = nlohmann::json::parse(by_default.out), b = nlohmann::json::parse(given.out), c = nlohmann::json::parse(cautious.out);
+  for (auto* j : {&a, &b, &c}) j->erase("wall_time_s"), j->erase("real_time_factor");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
 TEST(LearnCli, BadFilesExit2WithTheirPlace) {
   const std::string bad = Temp("bad.q");
   std::ofstream(bad) << "mbl-qtable 1\nstates rings 2 sectors x\n";
   Result r = Mbl("run --driver learned --qtable " + bad);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("bad.q:2:"), std::string::npos) << r.out;
-  EXPECT_EQ(Mbl("run --driver learned").code, 2);
+  EXPECT_EQ(Mbl("run --driver cautious --qtable " + bad).code, 2);  // a table the driver would not use
   EXPECT_EQ(Mbl("run --driver fast --qtable " + bad).code, 2);
   const std::string demo = Temp("bad.demo");
   std::ofstream(demo) << "mbl-demos 1\n1 2 3\n";
