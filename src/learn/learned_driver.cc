@@ -1,8 +1,8 @@
 #include "learn/learned_driver.h"
 
 #include <algorithm>
-#include <vector>
 #include <cmath>
+#include <vector>
 
 #include "learn/kinematics.h"
 
@@ -57,10 +57,9 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
   if (map != nullptr && !(learnt(greedy) && ArcClear(*map, actions_.Get(greedy), distance, decel))) {
     // The best clear action that drives and was ever learnt from (above the initial value;
     // lowest index among ties, as Best). Turning on the spot is left to the cautious fallback,
-    // which cannot oscillate.
-    // Candidates best first, so that only those better than the one taken are checked (in
-    // narrow corridors most arcs are blocked, and each check walks the arc).
-    std::vector<std::pair<double, int>> order;  // (-Q, action): sorted, best first, lowest index among ties
+    // which cannot oscillate. Candidates are checked best first, so no arc worse than the one
+    // taken is walked (in narrow corridors most arcs are blocked).
+    std::vector<std::pair<double, int>> order;  // (-Q, action), sorted
     for (int a = 0; a < actions_.Count(); ++a) {
       if (a != greedy && actions_.Get(a).v != 0 && learnt(a)) order.emplace_back(-table_.Q(s, a), a);
     }
