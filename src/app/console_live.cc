@@ -119,7 +119,7 @@ class LiveSession {
       params.replay = 8;
       learner_ = std::make_unique<learn::QLearner>(learn::DefaultProblem(world_.robot), params, options_.seed);
     } else if (options_.driver == "learned") {
-      qtable_ = LoadDriverTable(options_);
+      qtable_ = LoadDriverTable(options_.qtable);
     }
     Restart();
   }

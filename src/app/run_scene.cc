@@ -29,13 +29,17 @@ NavConfig LoadNavigationConfig(const std::string& path) {
   return ParseNavConfig(std::string(*BuiltinFile(shipped)), std::string(kBuiltinPrefix) + shipped);
 }
 
+namespace {
+constexpr std::string_view kShippedDriverTable = "tables/driver.q";
+}  // namespace
+
 std::string DriverTableName(const RunOptions& options) {
-  return options.qtable.empty() ? std::string(kBuiltinPrefix) + "tables/driver.q" : options.qtable;
+  return options.qtable.empty() ? std::string(kBuiltinPrefix) + std::string(kShippedDriverTable) : options.qtable;
 }
 
-learn::QTable LoadDriverTable(const RunOptions& options) {
-  if (!options.qtable.empty()) return learn::LoadQTable(options.qtable);
-  return learn::ParseQTable(*BuiltinFile("tables/driver.q"), DriverTableName(options));
+learn::QTable LoadDriverTable(const std::string& path) {
+  if (!path.empty()) return learn::LoadQTable(path);
+  return learn::ParseQTable(*BuiltinFile(kShippedDriverTable), std::string(kBuiltinPrefix) + std::string(kShippedDriverTable));
 }
 
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
@@ -44,7 +48,7 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
     return nullptr;  // the module's default
   }
   if (options.driver != "learned") throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + options.driver + "'");
-  return std::make_unique<learn::LearnedDriver>(LoadDriverTable(options));
+  return std::make_unique<learn::LearnedDriver>(LoadDriverTable(options.qtable));
 }
 
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,

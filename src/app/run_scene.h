@@ -46,8 +46,8 @@ NavConfig LoadNavigationConfig(const std::string& path);
 
 /// The Q-table file of the learned driver: `options.qtable`, or the shipped "builtin:tables/driver.q".
 std::string DriverTableName(const RunOptions& options);
-/// The learned driver's Q-table (InputError when bad).
-learn::QTable LoadDriverTable(const RunOptions& options);
+/// The learned driver's Q-table from `path`; "" = the shipped one (InputError when bad).
+learn::QTable LoadDriverTable(const std::string& path);
 /// The trajectory driver `options` ask for (nullptr: the goal-module's own, the cautious one).
 /// InputError for an unknown driver or a bad Q-table.
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options);
