@@ -188,6 +188,7 @@ TEST(RuleTable, SaveToFileAndLoad) {
   const RuleTable back = RuleTable::Load(path, TestVocabulary());
   EXPECT_EQ(back.Save(), t.Save());
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  std::filesystem::remove(path);
   try {
     RuleTable::Load("/nonexistent/x.mbt", TestVocabulary());
     FAIL();
