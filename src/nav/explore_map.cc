@@ -24,6 +24,7 @@ constexpr int kFloorEvidence = 1;      // floor seen through the cell
 constexpr int kMaxEvidence = 12;
 constexpr double kVisitRadius = 0.12;  // m around the robot: visited
 constexpr double kGiveUpRadius = 0.2;  // m around a frontier given up: no frontiers
+constexpr int kSweepReach = 4;          // cells: a sweep goes where no visited cell is this near
 
 double SquaredDistance(Vec2 a, Vec2 b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
 
@@ -224,6 +225,10 @@ bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
 }
 
 void ExploreMap::GiveUp(Vec2 p) {
+  if (sweeping_) {  // the robot got as near as it can: the place counts as swept
+    ForCellsWithin(p, kGiveUpRadius, [&](int i, double) { Set(i, kChecked); });
+    return;
+  }
   ForCellsWithin(p, kGiveUpRadius, [&](int i, double) {
     uint8_t& times = give_ups_[static_cast<size_t>(i)];
     times = static_cast<uint8_t>(std::min(times + 1, 255));
@@ -263,6 +268,18 @@ int ExploreMap::FrontierNear(int index) const {
   return -1;
 }
 
+bool ExploreMap::FarFromTrail(int index) const {
+  if (!Traversable(index)) return false;  // (the search starts from the robot's cell regardless)
+  const int x = index % kN, y = index / kN;
+  if (x < kSweepReach || y < kSweepReach || x >= kN - kSweepReach || y >= kN - kSweepReach) return false;
+  for (int dy = -kSweepReach; dy <= kSweepReach; ++dy) {
+    for (int dx = -kSweepReach; dx <= kSweepReach; ++dx) {
+      if (cells_[static_cast<size_t>(index + dy * kN + dx)] & (kVisited | kChecked)) return false;
+    }
+  }
+  return true;
+}
+
 const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   const auto start = Index(from);
   if (!start) {
@@ -272,6 +289,7 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   if (!changed_ && *start == planned_from_) return path_;
   planned_from_ = *start;
   path_.clear();
+  sweeping_ = false;
   int found = Search(*start);
   while (found < 0 && (!given_up_.empty() || !avoided_.empty())) {
     // Every frontier left was given up, or every way avoided: try again those given up least
@@ -292,6 +310,11 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
     avoided_.clear();
     found = Search(*start);
   }
+  // Every frontier is explored, yet the goal was not found: it may stand where the robot never
+  // went (walls hide a can from afar; floor seen through a faint wall may not be floor). Sweep:
+  // go to the nearest seen place far from the robot's trail rather than wander.
+  sweeping_ = found < 0;
+  if (sweeping_) found = Search(*start);
   changed_ = false;
   if (found < 0) return path_;
   for (int i = found; i != *start; i = parent_[static_cast<size_t>(i)]) path_.push_back(Centre(i));
@@ -324,7 +347,7 @@ int ExploreMap::Search(int start) {
     for (size_t k = 0; k < bucket.size() && found < 0; ++k) {  // steps cost >= 1: no pushes here
       const int i = bucket[k];
       if (cost_[static_cast<size_t>(i)] != cost) continue;  // reached cheaper since
-      if (const int f = FrontierNear(i); f >= 0) {
+      if (const int f = sweeping_ ? (FarFromTrail(i) ? i : -1) : FrontierNear(i); f >= 0) {
         found = i;
         frontier_ = Centre(f);
         break;

@@ -12,7 +12,9 @@
 // middle). A frontier is a seen, unvisited cell beside a cell that is neither seen nor a wall,
 // and not within 0.07 m of a wall: the edge of the known floor (beside a wall, the unknown is
 // mostly behind it). Plan finds the cheapest way through traversable cells to where a frontier
-// is within the sensors' reach and in sight. `mbl run --explore-map FILE.png` draws the map.
+// is within the sensors' reach and in sight; with no frontier left (the goal hides where the
+// robot never went), it sweeps: to the nearest traversable cell 0.2 m clear of the visited ones.
+// `mbl run --explore-map FILE.png` draws the map.
 // Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
 // wheels slip, e.g. against a wall).
 #include <array>
@@ -41,7 +43,8 @@ class ExploreMap {
   void Visit(Vec2 p);
   /// Cheapest way (4-connected, through traversable cells, dearer beside walls) from `from` to
   /// the nearest cell with a frontier in sight within kFrontierReach cells, as cell centres
-  /// from the robot's cell to that cell; empty when none is reachable. Replans only when the
+  /// from the robot's cell to that cell; with no frontier anywhere, to the nearest sweep cell
+  /// (PathFrontier is then that cell). Empty when none is reachable. Replans only when the
   /// map changed or the robot entered another cell since the last call.
   const std::vector<Vec2>& Plan(Vec2 from);
   /// The frontier the way leads to (meaningful when Path is not empty).
@@ -59,6 +62,7 @@ class ExploreMap {
   void Avoid(Vec2 a, Vec2 b);
   /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers
   /// (until no other frontier is reachable: then Plan tries again those given up least often).
+  /// While sweeping, the place counts as swept instead.
   void GiveUp(Vec2 p);
 
   bool Traversable(Vec2 p) const { return Index(p) && Traversable(*Index(p)); }
@@ -82,7 +86,8 @@ class ExploreMap {
  private:
   // kFrontier is derived (see Refresh): kept with the cell because Plan asks for it some
   // fifty times per cell it settles.
-  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16, kAvoid = 32 };
+  // kChecked: a sweep's place the robot could get no nearer to (as good as visited for sweeps).
+  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16, kAvoid = 32, kChecked = 64 };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
   static std::optional<int> Index(Vec2 p);
@@ -97,6 +102,7 @@ class ExploreMap {
   void Refresh(int index);  // kFrontier of the cell and its four neighbours, after its flags changed
   int FrontierNear(int index) const;
   int Search(int start);  // Plan's search: the cell it ends at, or -1
+  bool FarFromTrail(int index) const;  // traversable, no visited or checked cell within kSweepReach
   void Set(int index, uint8_t flag);
   void Clear(int index, uint8_t flag);
   void AddEvidence(int index, int delta);
@@ -123,6 +129,7 @@ class ExploreMap {
   std::vector<int32_t> avoided_;   // cells marked kAvoid (some may have been cleared since)
   std::vector<Vec2> path_;
   Vec2 frontier_;  // the frontier the last plan leads to
+  bool sweeping_ = false;  // no frontier was left: the plan leads to a place far from the trail
   // Scratch for Plan: the cost of each reached cell (-1: not reached) and the cell it was reached
   // from, the cells reached, the queue's buckets (one per cost modulo the dearest step + 1).
   std::vector<int32_t> cost_;

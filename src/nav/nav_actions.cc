@@ -66,7 +66,7 @@ bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bear
 
 constexpr double kMxSideStep = DegToRad(30);  // rad: how far off the way MX may step aside
 
-// MX: along the remembered map's way to the nearest frontier. Of the way's points within
+// MX: along the remembered map's way to the nearest frontier (or, with none left, sweep cell). Of the way's points within
 // max_move that the map shows in a straight line, the farthest that the radial map lets the robot
 // go towards (at least min_move, or all the way to a nearer point; points that would count as
 // reached at once are skipped): hugging a wall, the robot may not go straight along it but can

@@ -179,7 +179,7 @@ MonitorRegistry<C> MakeNavigationMonitors() {
                                           c.config.linger_radius);
   });
 
-  add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place (planned while not pursuing)",
+  add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing)",
       [](const C& c) { return !c.state.explore.Path().empty(); });
 
   scalar("FRONTIER_DISTANCE", "mm", "Length of the way to the nearest unexplored place on the remembered map (0: none)",

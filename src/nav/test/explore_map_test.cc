@@ -263,5 +263,47 @@ TEST(ExploreMap, AvoidedWaysAreNotTraversableUntilPassedOrTriedAgain) {
   EXPECT_TRUE(map.Traversable({0.5, 0}));
 }
 
+// A square room, 1.62 m wide, seen all round from its centre (PSD echoes at every degree): no
+// frontier is left, yet the robot has only stood at the centre. The plan then sweeps: to the
+// nearest seen place far from the trail, the next one once that is visited or given up, and
+// nothing once the robot has been everywhere.
+TEST(ExploreMap, WithNoFrontierLeftThePlanSweepsWhereTheRobotHasNotBeen) {
+  SpatialMap radial;
+  ExploreMap map;
+  // From a few spots near the centre, so the floor seen short of each wall reaches its cells.
+  for (const Vec2 at : {Vec2{0, 0}, Vec2{0.02, 0.01}, Vec2{-0.02, -0.01}, Vec2{0.01, -0.02}, Vec2{-0.01, 0.02}}) {
+    std::vector<PsdRay> ring;
+    for (int deg = 0; deg < 360; ++deg) {
+      const double a = DegToRad(deg), c = std::cos(a), s = std::sin(a);
+      const double to_x = (c > 0 ? 0.81 - at.x : -0.81 - at.x) / c, to_y = (s > 0 ? 0.81 - at.y : -0.81 - at.y) / s;
+      ring.push_back({{0, 0}, a, std::min(std::abs(c) < 1e-9 ? 1e9 : to_x, std::abs(s) < 1e-9 ? 1e9 : to_y), 2.0});
+    }
+    const Pose2 pose{at.x, at.y, 0};
+    radial.Clear();
+    radial.Update(pose, {}, ring);
+    map.Visit(at);
+    map.Update(pose, 0, radial);
+  }
+  for (double y = -0.9; y <= 0.9; y += 0.05) {
+    for (double x = -0.9; x <= 0.9; x += 0.05) ASSERT_FALSE(map.Frontier({x, y})) << x << ", " << y;
+  }
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  const Vec2 first = map.PathFrontier();
+  EXPECT_GT(Norm(first), 0.3) << "beyond the visited disc and the cells beside it";
+  EXPECT_LT(Norm(first), 0.45) << "the nearest such place";
+  EXPECT_TRUE(map.Traversable(first));
+  for (const Vec2& p : std::vector<Vec2>(map.Path())) map.Visit(p);  // the robot goes there
+  ASSERT_FALSE(map.Plan(first).empty());
+  const Vec2 second = map.PathFrontier();
+  EXPECT_GT(Norm(second - first), 0.3);
+  map.GiveUp(second);  // could not get nearer: counts as been there
+  ASSERT_FALSE(map.Plan(first).empty());
+  EXPECT_GT(Norm(map.PathFrontier() - second), 0.2);
+  for (double y = -0.8; y <= 0.8; y += 0.1) {
+    for (double x = -0.8; x <= 0.8; x += 0.1) map.Visit({x, y});
+  }
+  EXPECT_TRUE(map.Plan({0, 0}).empty()) << "swept everywhere";
+}
+
 }  // namespace
 }  // namespace mbl
