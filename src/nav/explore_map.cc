@@ -24,7 +24,7 @@ constexpr int kFloorEvidence = 1;      // floor seen through the cell
 constexpr int kMaxEvidence = 12;
 constexpr double kVisitRadius = 0.12;  // m around the robot: visited
 constexpr double kGiveUpRadius = 0.2;  // m around a frontier given up: no frontiers
-constexpr int kSweepReach = 4;          // cells: a sweep goes where no visited cell is this near
+constexpr int kSweepReach = 4;          // cells: a sweep goes where no visited cell is this near (square)
 
 double SquaredDistance(Vec2 a, Vec2 b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
 
@@ -50,6 +50,7 @@ ExploreMap::ExploreMap()
       blocked_(cells_.size(), 0),
       near_(cells_.size(), 0),
       give_ups_(cells_.size(), 0),
+      trail_near_(cells_.size(), 0),
       block_frontiers_(static_cast<size_t>(kBlocks) * kBlocks, 0),
       cost_(cells_.size(), -1),
       parent_(cells_.size(), -1) {}
@@ -72,9 +73,19 @@ bool ExploreMap::Has(Vec2 p, uint8_t flag) const {
 void ExploreMap::Set(int index, uint8_t flag) {
   uint8_t& c = cells_[static_cast<size_t>(index)];
   if ((c & flag) != flag) {
+    const bool was_trail = (c & (kVisited | kChecked)) != 0;
     c |= flag;
     changed_ = true;
     Refresh(index);
+    if (!was_trail && (c & (kVisited | kChecked)) != 0) {
+      // (Neither flag is ever cleared, so the counts only grow: at most (2 kSweepReach + 1)^2.)
+      const int x = index % kN, y = index / kN;
+      for (int ny = std::max(y - kSweepReach, 0); ny <= std::min(y + kSweepReach, kN - 1); ++ny) {
+        for (int nx = std::max(x - kSweepReach, 0); nx <= std::min(x + kSweepReach, kN - 1); ++nx) {
+          ++trail_near_[static_cast<size_t>(ny * kN + nx)];
+        }
+      }
+    }
   }
 }
 
@@ -269,15 +280,8 @@ int ExploreMap::FrontierNear(int index) const {
 }
 
 bool ExploreMap::FarFromTrail(int index) const {
-  if (!Traversable(index)) return false;  // (the search starts from the robot's cell regardless)
-  const int x = index % kN, y = index / kN;
-  if (x < kSweepReach || y < kSweepReach || x >= kN - kSweepReach || y >= kN - kSweepReach) return false;
-  for (int dy = -kSweepReach; dy <= kSweepReach; ++dy) {
-    for (int dx = -kSweepReach; dx <= kSweepReach; ++dx) {
-      if (cells_[static_cast<size_t>(index + dy * kN + dx)] & (kVisited | kChecked)) return false;
-    }
-  }
-  return true;
+  // (Traversable: the search starts from the robot's cell regardless.)
+  return trail_near_[static_cast<size_t>(index)] == 0 && Traversable(index);
 }
 
 const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {

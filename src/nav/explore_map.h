@@ -113,6 +113,7 @@ class ExploreMap {
   std::vector<uint8_t> blocked_;  // walls within kBlockRadius
   std::vector<uint8_t> near_;     // walls within kNearRadius
   std::vector<uint8_t> give_ups_; // how often the cell was within a given-up frontier's radius
+  std::vector<uint8_t> trail_near_;  // visited or checked cells within kSweepReach (a square)
   // Frontier cells per block of kBlock x kBlock cells (kBlock > 2 kFrontierReach, so the reach
   // around a cell overlaps at most four blocks).
   static constexpr int kBlock = 16;
