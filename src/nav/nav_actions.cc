@@ -66,11 +66,11 @@ bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bear
 
 constexpr double kMxSideStep = DegToRad(30);  // rad: how far off the way MX may step aside
 
-// MX: along the remembered map's way to the nearest frontier (or, with none left, sweep cell). Of the way's points within
-// max_move that the map shows in a straight line, the farthest that the radial map lets the robot
-// go towards (at least min_move, or all the way to a nearer point; points that would count as
-// reached at once are skipped): hugging a wall, the robot may not go straight along it but can
-// angle back to the middle. When the radial map allows none of them, the nearest direction it
+// MX: along the remembered map's way to the nearest frontier (with none left, to the nearest
+// sweep cell). Of the way's points within max_move that the map shows in a straight line, the
+// farthest that the radial map lets the robot go towards (at least min_move, or all the way to
+// a nearer point; points that would count as reached at once are skipped): hugging a wall, the
+// robot may not go straight along it but can angle back to the middle. When the radial map allows none of them, the nearest direction it
 // allows within kMxSideStep of the way, else face the way first (the camera will look); when
 // already facing it, the way's first leg is avoided (the next plan goes round) if the frontier
 // is far, else the frontier is given up, so the next plan picks another. At the way's end the

@@ -182,7 +182,7 @@ MonitorRegistry<C> MakeNavigationMonitors() {
   add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing)",
       [](const C& c) { return !c.state.explore.Path().empty(); });
 
-  scalar("FRONTIER_DISTANCE", "mm", "Length of the way to the nearest unexplored place on the remembered map (0: none)",
+  scalar("FRONTIER_DISTANCE", "mm", "Length of the way FRONTIER_KNOWN found on the remembered map (0: none)",
          [](const C& c) { return c.state.explore.PathLength() * 1000.0; });
   scalar("GOAL_BEARING", "deg", "Bearing of the goal, anticlockwise from ahead (0 when unknown)",
          [](const C& c) { return GoalKnown(c) ? RadToDeg(GoalBearing(c)) : 0.0; });
