@@ -15,13 +15,14 @@
 namespace mbl {
 namespace {
 
-void BM_NavigationRun15Min(benchmark::State& state, const char* driver) {
+void BM_NavigationRun15Min(benchmark::State& state, const char* driver, double camera_latency) {
   WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
   std::erase_if(world.objects, [](const WorldObject& o) { return o.kind == ObjectKind::kCan; });
   world.goals.clear();
   app::RunOptions options;
   options.seed = 1;
   options.driver = driver;
+  options.camera_latency = camera_latency;
   options.time_limit = 900;
   double sim_time = 0;
   for (auto _ : state) {
@@ -32,9 +33,16 @@ void BM_NavigationRun15Min(benchmark::State& state, const char* driver) {
   }
   state.counters["rtf"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
 }
-// learned: the default driver (tables/driver.q); cautious: rotate, then go.
-BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned, "learned")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-BENCHMARK_CAPTURE(BM_NavigationRun15Min, cautious, "cautious")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+// learned: the default driver (tables/driver.q); cautious: rotate, then go. latency_Nms: camera
+// frames arrive N ms after they were taken (--camera-latency), so each renders on a second core.
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned, "learned", 0.0)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, cautious, "cautious", 0.0)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_20ms, "learned", 0.02)
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_40ms, "learned", 0.04)
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_80ms, "learned", 0.08)
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace mbl

@@ -201,6 +201,7 @@ void AddEvalCommand(CLI::App& app) {
       nlohmann::json out = {{"controller", o->controller},
                             {"seeds", *seeds},
                             {"time_limit_s", o->time_limit},
+                            {"camera_latency_s", o->camera_latency},
                             {"success_radius_m", kSuccessRadius}};
       out["scenes"] = nlohmann::json::array();
       for (const SceneScore& s : scores) {

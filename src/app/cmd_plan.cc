@@ -35,9 +35,7 @@ void AddPlanCommand(CLI::App& app) {
     MakeDriver(*o);  // validates --driver / --qtable before the plan starts
 
     Rng rng(o->seed);
-    SimRobotOptions sim_options;
-    sim_options.seed = o->seed;
-    SimRobot robot(world, sim_options);
+    SimRobot robot(world, SimOptions(*o));
     bool started = false;
     Pose2 start;  // odometry pose at the plan's first tick: where return_to_start leads
     const auto factory = [&](const RecipeStep& step) -> std::unique_ptr<GoalModule> {

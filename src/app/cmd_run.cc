@@ -20,6 +20,11 @@ CLI::Option* AddDriverOptions(CLI::App& cmd, RunOptions& options) {
                                        "face each point, then drives at cautious_speed_m_s)")
                             ->capture_default_str();
   cmd.add_option("--qtable", options.qtable, "Q-table of the learned driver; default: the shipped tables/driver.q");
+  cmd.add_option("--camera-latency", options.camera_latency,
+                 "Seconds from taking a camera frame to its arrival, below the frame period (0.1 s); the simulator "
+                 "renders on a second core meanwhile")
+      ->check(CLI::Range(0.0, 0.09))
+      ->capture_default_str();
   return driver;
 }
 

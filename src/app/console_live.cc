@@ -165,9 +165,7 @@ class LiveSession {
 
   void Restart() {
     rng_ = std::make_unique<Rng>(options_.seed);
-    SimRobotOptions sim_options;
-    sim_options.seed = options_.seed;
-    robot_ = std::make_unique<SimRobot>(world_, sim_options);
+    robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_));
     std::unique_ptr<Driver> driver;
     learning_driver_ = nullptr;
     if (learner_) {  // the learner (and what it learnt) outlives a reset

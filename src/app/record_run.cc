@@ -156,6 +156,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                   {"controller", options.controller},
                   {"driver", options.driver},
                   {"qtable", qtable_name},
+                  {"camera_latency_s", Exact(options.camera_latency)},
                   {"scene", world.files.empty() ? "" : world.files.front()},
                   {"scene_arg", scene.scene},
                   {"cell_size_m", Exact(scene.cell_size)},
@@ -239,6 +240,7 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   o.time_limit = ParseExact(m, "time_limit_s", file);
   o.controller = Get(m, "controller", file);
   o.driver = m.count("driver") ? m.at("driver") : "cautious";
+  if (m.count("camera_latency_s")) o.camera_latency = ParseExact(m, "camera_latency_s", file);  // (0 before it was kept)
   std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules}, {kConfigAttachment, &o.config}};
   if (m.count("qtable") && !m.at("qtable").empty()) files.emplace_back(kQTableAttachment, &o.qtable);
   for (const auto& [attachment, target] : files) {

@@ -66,14 +66,19 @@ void WritePathSvg(const WorldModel& world, const std::string& points, const std:
   WriteFileAtomically(file, WorldToSvg(world, options), "SVG");  // the console's reader never sees half
 }
 
+SimRobotOptions SimOptions(const RunOptions& options) {
+  SimRobotOptions sim;
+  sim.seed = options.seed;
+  sim.camera_latency = options.camera_latency;
+  return sim;
+}
+
 RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer) {
   const RuleTable table = LoadNavigationTable(options.rules);
   NavConfig config = LoadNavigationConfig(options.config);
   config.time_limit = options.time_limit;
   Rng rng(options.seed);
-  SimRobotOptions sim_options;
-  sim_options.seed = options.seed;
-  SimRobot robot(world, sim_options);
+  SimRobot robot(world, SimOptions(options));
   std::unique_ptr<GoalModule> module;
   NavigationModule* nav = nullptr;
   if (options.controller == "rules") {

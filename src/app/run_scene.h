@@ -26,7 +26,11 @@ struct RunOptions {
   std::string controller = "rules";  ///< rules | wall-follower | random-walk
   std::string driver = "learned";    ///< trajectory driver of the rules controller: learned | cautious
   std::string qtable;                ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
+  double camera_latency = 0;         ///< s from taking a camera frame to its arrival (SimRobotOptions)
 };
+
+/// The simulated robot of a run: its seed and camera latency.
+SimRobotOptions SimOptions(const RunOptions& options);
 
 struct RunResult {
   ModuleStatus status = ModuleStatus::kRunning;

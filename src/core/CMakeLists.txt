@@ -1,5 +1,6 @@
 add_library(mbl_core
   action.cc
+  background_job.cc
   error.cc
   file.cc
   png.cc
@@ -9,8 +10,9 @@ add_library(mbl_core
   selector.cc
 )
 target_include_directories(mbl_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
+find_package(Threads REQUIRED)
+target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PNG::PNG)
 
 mbl_test(mbl_core_test
-  SOURCES test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc
+  SOURCES test/background_job_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc
   LIBS mbl_core PNG::PNG)

@@ -21,13 +21,33 @@ Perception::Perception(const RobotSpec& spec, PerceptionConfig config)
   }
 }
 
+Pose2 Perception::OdometryAt(double time) const {
+  for (const Past& p : past_)
+    if (p.time == time) return p.odometry;  // (frames are taken on control ticks)
+  return odometry_;  // older than the ring, or not on a tick: the best there is
+}
+
 void Perception::Update(const SensorData& data) {
   odometry_ = data.odometry;
+  past_[past_next_] = {data.time, data.odometry};
+  past_next_ = (past_next_ + 1) % past_.size();
   std::span<const FloorRay> rays;
   if (vision_ && data.camera) {
     vision_->Process(*data.camera);
     rays = vision_->Rays();
     goal_ = vision_->Goal();
+    const Pose2 then = OdometryAt(data.camera->time);
+    if (data.camera->time != data.time && then != odometry_) {
+      const auto now = [&](Vec2 p) { return odometry_.ToLocal(then.ToWorld(p)); };
+      rays_.assign(rays.begin(), rays.end());
+      for (FloorRay& ray : rays_) ray.end = now(ray.end);
+      rays = rays_;
+      if (goal_.visible) {
+        const Vec2 base = now(goal_.distance.value_or(1.0) * Vec2{std::cos(goal_.bearing), std::sin(goal_.bearing)});
+        goal_.bearing = std::atan2(base.y, base.x);
+        if (goal_.distance) goal_.distance = Norm(base);
+      }
+    }
   }
   const size_t n = std::min(psd_.size(), data.psd.size());
   for (size_t i = 0; i < n; ++i) psd_[i].distance = data.psd[i].distance;

@@ -1,6 +1,9 @@
 #pragma once
 // Perception: the entry point the navigation monitors use. Each tick it turns the robot's own
 // SensorData (never ground truth) into the vision results, the spatial map and the thread.
+// A camera frame arrives some time after it was taken (CameraSpec::latency): what it saw is
+// moved from the odometry pose of that moment to the current one before it joins the map.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -30,7 +33,7 @@ class Perception {
   const Thread& Trail() const { return thread_; }
   /// Vision of the last frame; nullopt for a robot without a camera.
   const std::optional<Vision>& Camera() const { return vision_; }
-  /// The goal as seen in the last camera frame (visible = false without one).
+  /// The goal as seen in the last camera frame, robot frame of now (visible = false without one).
   const GoalObservation& Goal() const { return goal_; }
   /// Odometry pose of the last update.
   const Pose2& Odometry() const { return odometry_; }
@@ -43,6 +46,15 @@ class Perception {
   std::vector<PsdRay> psd_;
   GoalObservation goal_;
   Pose2 odometry_;
+  // The odometry of recent updates (ring), to find where the robot was when a frame was taken.
+  struct Past {
+    double time = -1;
+    Pose2 odometry;
+  };
+  std::array<Past, 32> past_{};
+  size_t past_next_ = 0;
+  std::vector<FloorRay> rays_;  // the last frame's rays in the robot frame of now
+  Pose2 OdometryAt(double time) const;
 };
 
 }  // namespace mbl

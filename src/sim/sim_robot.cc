@@ -24,6 +24,7 @@ SimRobot::SimRobot(const WorldModel& model, const SimRobotOptions& options)
     pan_ = pan_target_ = spec.camera->pan;
     tilt_ = spec.camera->tilt;
     camera_steps_ = StepsPer(1.0 / spec.camera->frame_rate, dt);
+    latency_steps_ = std::clamp<int64_t>(std::llround(options_.camera_latency / dt), 0, camera_steps_ - 1);
     if (options_.render_camera) renderer_.emplace(*spec.camera);
   }
   psd_.resize(spec.psds.size());
@@ -84,6 +85,7 @@ void SimRobot::Advance() {
 void SimRobot::FireSensors() {
   const int64_t n = sim_.Steps();
   if (n % psd_steps_ == 0) MeasurePsds();
+  if (in_flight_ && n == in_flight_->arrival_step) DeliverFrame();
   if (renderer_ && n % camera_steps_ == 0) TakeFrame();
 }
 
@@ -113,9 +115,30 @@ void SimRobot::TakeFrame() {
   frame.index = frame_index_++;
   frame.pan = pan_;
   frame.tilt = tilt_;
-  renderer_->Render(sim_.Caster(), sim_.Objects(), ViewFromRobot(cam, sim_.RobotPose(), pan_, tilt_),
-                    sim_.Model().floor_colour, frame.image);
-  frame_ = std::move(frame);
+  const CameraView view = ViewFromRobot(cam, sim_.RobotPose(), pan_, tilt_);
+  if (latency_steps_ == 0) {
+    renderer_->Render(sim_.Caster(), sim_.Objects(), view, sim_.Model().floor_colour, frame.image);
+    frame_ = std::move(frame);
+    return;
+  }
+  const auto& objects = sim_.Objects();
+  in_flight_ = InFlight{std::move(frame), view, {objects.begin(), objects.end()}, sim_.Steps() + latency_steps_};
+  if (options_.render_in_background) render_job_.Start([this] { RenderInFlight(); });
+}
+
+void SimRobot::RenderInFlight() {
+  InFlight& f = *in_flight_;
+  renderer_->Render(sim_.Caster(), f.objects, f.view, sim_.Model().floor_colour, f.frame.image);
+}
+
+void SimRobot::DeliverFrame() {
+  if (options_.render_in_background) {
+    render_job_.Wait();
+  } else {
+    RenderInFlight();
+  }
+  frame_ = std::move(in_flight_->frame);
+  in_flight_.reset();
 }
 
 namespace {

@@ -6,8 +6,12 @@
 // advances to the next control tick (control_period, 20 ms by default) and returns the newest
 // readings; the first call returns the state at t = 0 without advancing. Sensors fire on
 // simulated time at whole multiples of their period (rounded to whole physics steps): PSDs at
-// psd_rate (50 Hz), the camera at CameraSpec::frame_rate (10 Hz). A CameraFrame is in the
-// packet only when a frame was taken since the previous Sense(). Nothing reads the wall clock,
+// psd_rate (50 Hz), the camera at CameraSpec::frame_rate (10 Hz). A frame arrives camera_latency
+// after it was taken (rounded to whole physics steps; 0 by default), and is in the packet only
+// when one arrived since the previous Sense(); its time is when it was taken. Meanwhile it renders
+// on a background thread, from the pose, servo angles and object poses of that moment, so the
+// result does not depend on the thread (render_in_background = false renders it at arrival, for
+// comparison), and a run uses a second core. Nothing reads the wall clock,
 // so the same model, commands and seed give bit-identical SensorData (see HashSensorData).
 //
 // Sensors:
@@ -22,6 +26,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "core/background_job.h"
 #include "robot/sensor_data.h"
 #include "sim/camera.h"
 #include "sim/physics.h"
@@ -35,6 +40,9 @@ struct SimRobotOptions {
   double psd_rate = 50;           ///< Hz, PSD measurement rate
   double psd_noise = 0;           ///< m, standard deviation of the PSD distance noise
   bool render_camera = true;      ///< false: no camera images at all (fast runs)
+  /// s from taking a frame to its arrival (exposure, read-out, transfer), below one frame period.
+  double camera_latency = 0;
+  bool render_in_background = true;  ///< false: render a late frame on the calling thread at arrival
   std::optional<Pose2> start;     ///< overrides the model's start pose
 };
 
@@ -58,6 +66,8 @@ class SimRobot final : public Robot {
   void FireSensors();   // measures the sensors due at the current step
   void MeasurePsds();
   void TakeFrame();
+  void RenderInFlight();
+  void DeliverFrame();
 
   SimRobotOptions options_;
   Simulation sim_;
@@ -66,11 +76,20 @@ class SimRobot final : public Robot {
   bool sensed_ = false;
   std::vector<PsdReading> psd_;
   std::vector<Vec2> psd_dirs_;        // unit beam directions in the robot frame
-  std::optional<CameraFrame> frame_;  // taken since the last Sense()
+  std::optional<CameraFrame> frame_;  // arrived since the last Sense()
   uint64_t frame_index_ = 0;
+  int64_t latency_steps_ = 0;
+  struct InFlight {  // a frame taken, not yet arrived: what it sees, as of when it was taken
+    CameraFrame frame;
+    CameraView view;
+    std::vector<WorldObject> objects;
+    int64_t arrival_step = 0;
+  };
+  std::optional<InFlight> in_flight_;
   double pan_ = 0, pan_target_ = 0, tilt_ = 0;
   Pose2 odometry_;
   int64_t ticks_left_ = 0, ticks_right_ = 0;
+  BackgroundJob render_job_;  // last: destroyed first, so no render outlives what it reads
 };
 
 /// FNV-1a hash of every field of a packet (doubles by their bits), chained through `h`: equal

@@ -45,11 +45,23 @@ Wall WallFacing(double distance, double bearing) {
   return MakeWall(d * n - 2.0 * t, d * n + 2.0 * t);
 }
 
+SimRobotOptions WithLatency(double camera_latency) {
+  SimRobotOptions options;
+  options.camera_latency = camera_latency;
+  return options;
+}
+
 struct SimRun {
-  explicit SimRun(const WorldModel& model) : robot(model), perception(model.robot) { Tick(); }
-  void Tick(Command command = {}) {
+  explicit SimRun(const WorldModel& model, double camera_latency = 0)
+      : robot(model, WithLatency(camera_latency)), perception(model.robot) {
+    for (int i = 0; i < 10 && !Tick(); ++i) {  // until the first camera frame has arrived
+    }
+  }
+  bool Tick(Command command = {}) {  // true when a camera frame arrived
     robot.Act(command);
-    perception.Update(robot.Sense());
+    const SensorData data = robot.Sense();
+    perception.Update(data);
+    return data.camera.has_value();
   }
   // Turns on the spot until the odometry heading has changed by `angle` (rad).
   void Turn(double angle) {
@@ -226,6 +238,28 @@ TEST(PerceptionSim, GoalDetectedAtTheRightBearingAndSide) {
     ASSERT_TRUE(goal.distance);
     EXPECT_NEAR(*goal.distance, Norm(c.at) - 0.033, 0.08);
   }
+}
+
+// A frame that arrives 80 ms after it was taken, while the robot turns at 1.5 rad/s: what it saw
+// is moved to the robot frame of its arrival (without that the can would be 7 degrees off).
+TEST(PerceptionSim, ALateFrameIsSeenFromWhereTheRobotIsNow) {
+  WorldModel model = Scene({});
+  const Vec2 can{1.2, 0.1};
+  model.objects.push_back(RedCan(can));
+  SimRun run(model, 0.08);
+  int checked = 0;
+  for (int i = 0; i < 15; ++i) {
+    if (!run.Tick({0, i < 8 ? 1.5 : -1.5, {}})) continue;
+    const GoalObservation& goal = run.perception.Goal();
+    ASSERT_TRUE(goal.visible) << i;
+    ASSERT_NE(goal.time, run.robot.Time());
+    const Vec2 local = run.perception.Odometry().ToLocal(can);
+    EXPECT_NEAR(goal.bearing, std::atan2(local.y, local.x), DegToRad(2)) << i;
+    ASSERT_TRUE(goal.distance);
+    EXPECT_NEAR(*goal.distance, Norm(local) - 0.033, 0.1) << i;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
 }
 
 // A real maze's wall facing the camera head-on renders only 18 grey levels above the floor. With

@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "sim/clock.h"
 #include "sim/test/sim_test_util.h"
@@ -54,6 +56,7 @@ TEST(SimRobot, SensorsFireOnSimulatedTime) {
     EXPECT_DOUBLE_EQ(s.psd[0].time, s.time);
     if (s.camera) {
       EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);
+      EXPECT_EQ(s.camera->time, s.time);
       EXPECT_EQ(s.camera->index, static_cast<uint64_t>(frames));
       EXPECT_EQ(s.camera->image.width, 160);
       ++frames;
@@ -61,6 +64,54 @@ TEST(SimRobot, SensorsFireOnSimulatedTime) {
     robot.Act({0.2, 0.5, std::nullopt});
   }
   EXPECT_EQ(frames, 11);  // t = 0, 0.1, ..., 1.0
+}
+
+TEST(SimRobot, ALateFrameArrivesItsLatencyAfterItWasTaken) {
+  SimRobotOptions options;
+  options.camera_latency = 0.04;
+  SimRobot robot(test::Room(2), options);
+  int frames = 0;
+  for (int k = 0; k <= 50; ++k) {
+    const SensorData s = robot.Sense();
+    EXPECT_DOUBLE_EQ(s.time, 0.02 * k);
+    EXPECT_DOUBLE_EQ(s.psd[0].time, s.time);
+    if (s.camera) {
+      EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);  // when it was taken ...
+      EXPECT_NEAR(s.time, s.camera->time + 0.04, 1e-12);  // ... it arrives 40 ms later
+      EXPECT_EQ(s.camera->index, static_cast<uint64_t>(frames));
+      EXPECT_EQ(s.camera->image.width, 160);
+      ++frames;
+    }
+    robot.Act({0.2, 0.5, std::nullopt});
+  }
+  EXPECT_EQ(frames, 10);  // taken at t = 0, 0.1, ..., 0.9 (1.0's arrives at 1.04)
+}
+
+// A late frame shows the world as it was when taken: the same frame a camera without latency
+// took then, bit for bit, whether it rendered in the background or at arrival.
+TEST(SimRobot, ALateFrameShowsTheMomentItWasTaken) {
+  SimRobotOptions in_background, at_arrival;
+  in_background.camera_latency = at_arrival.camera_latency = 0.04;
+  at_arrival.render_in_background = false;
+  SimRobot now(test::Room(2)), late(test::Room(2), in_background), late_here(test::Room(2), at_arrival);
+  std::vector<CameraFrame> taken, arrived, arrived_here;
+  uint64_t hash_late = 0, hash_here = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Command turn{0.15, k < 30 ? 1.0 : -1.0, DegToRad(k < 30 ? 40 : -40)};
+    for (auto [robot, frames, hash] : {std::tuple{&now, &taken, static_cast<uint64_t*>(nullptr)},
+                                       std::tuple{&late, &arrived, &hash_late}, std::tuple{&late_here, &arrived_here, &hash_here}}) {
+      const SensorData s = robot->Sense();
+      if (s.camera) frames->push_back(*s.camera);
+      if (hash) *hash = HashSensorData(s, *hash);
+      robot->Act(turn);
+    }
+  }
+  ASSERT_EQ(taken.size(), 12u);
+  ASSERT_EQ(arrived.size(), 12u);  // 1.16 s: the frame of 1.1 s has arrived
+  for (size_t i = 0; i < taken.size(); ++i) EXPECT_EQ(arrived[i], taken[i]) << "frame " << i;
+  EXPECT_EQ(arrived_here, arrived);
+  EXPECT_EQ(hash_here, hash_late);
+  EXPECT_NE(taken[3].image, taken[9].image);  // the robot turned: the frames differ
 }
 
 TEST(SimRobot, PanServoMovesAtItsSpeed) {
