@@ -134,8 +134,11 @@ MonitorRegistry<C> MakeNavigationMonitors() {
   add("CAM_RECENT", "The camera has been turned very recently", [](const C& c) {
     return c.state.time - c.state.camera_command_time < c.config.camera_recent;
   });
+  // A late frame taken in the last moment of a motion is as good as one after it (perception
+  // moves what it saw to the pose of now), so a motion's end waits as long as it would with
+  // frames that arrive at once; a new pan still needs a frame taken after it settled.
   add("STALE_VIEW", "No camera frame has been processed since the robot last moved or turned the camera", [](const C& c) {
-    return c.state.last_frame_time < std::max(c.state.motion_end_time, c.state.camera_settle_time);
+    return c.state.last_frame_time < std::max(c.state.motion_end_time - c.state.frame_latency, c.state.camera_settle_time);
   });
   add("PREV_FL", "Previous interim goal was: turn to the area of interest on the left",
       [](const C& c) { return c.state.previous_goal == "FL"; });

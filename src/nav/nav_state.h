@@ -137,7 +137,8 @@ struct NavState {
   double motion_decision_time = -std::numeric_limits<double>::infinity(); ///< s, last motion goal set
   double motion_end_time = 0;         ///< s, when the last motion goal ended (reached, cancelled, stopped)
   double camera_settle_time = 0;      ///< s, when the commanded pan was (or will be) reached
-  double last_frame_time = -std::numeric_limits<double>::infinity();      ///< s, newest processed frame
+  double last_frame_time = -std::numeric_limits<double>::infinity();      ///< s, newest processed frame (taken)
+  double frame_latency = 0;           ///< s from taking the newest frame to its arrival
   double goal_seen_time = -std::numeric_limits<double>::infinity();       ///< s, goal last visible
   double goal_seen_bearing = 0;       ///< rad, odometry frame, where the goal was last seen
   double goal_seen_distance = 0;      ///< m, 0 when its base was not in view

@@ -65,7 +65,10 @@ void NavigationModule::UpdateState(const SensorData& data) {
   s.headings.Add(data.time, data.odometry.theta);
   s.positions.Add(data.time, data.odometry.Position());
   s.visits.Add(data.odometry.Position(), dt);
-  if (data.camera) s.last_frame_time = data.camera->time;
+  if (data.camera) {
+    s.last_frame_time = data.camera->time;
+    s.frame_latency = data.time - data.camera->time;
+  }
   s.explore.Visit(data.odometry.Position());
   if (data.camera) s.explore.Update(s.odometry, data.camera_pan, perception_.Map());
 

@@ -49,6 +49,21 @@ TEST(Navigation, FindsTheCanAtTheFarEndOfTheSerpentine) {
   EXPECT_LE(j["ground_truth_goal_distance_m"].get<double>(), 0.5);
 }
 
+// With frames 80 ms late (rendered on a second thread) the can is still found, and two runs are
+// the same bit for bit: the threads never decide anything.
+TEST(Navigation, FindsTheCanWithLateCameraFramesTheSameWayEachTime) {
+  const Result a = Mbl("run --seed 1 --camera-latency 0.08 --json");
+  const Result b = Mbl("run --seed 1 --camera-latency 0.08 --json");
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_LE(ja["ground_truth_goal_distance_m"].get<double>(), 0.5);
+  for (const char* key : {"path_length_m", "decisions", "sim_time_s", "ground_truth_goal_distance_m"}) {
+    EXPECT_EQ(ja[key], jb[key]) << key;
+  }
+  const Result bad = Mbl("run --camera-latency 0.1");
+  EXPECT_EQ(bad.code, 2);
+}
+
 TEST(Navigation, SameSeedSameRun) {
   const Result a = Mbl("run --seed 3 --time-limit 60 --json");
   const Result b = Mbl("run --seed 3 --time-limit 60 --json");
