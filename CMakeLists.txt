@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MBL_WERROR "Treat warnings as errors" ON)
 option(MBL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MBL_TSAN "Build with ThreadSanitizer" OFF)
 option(MBL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(MBL_BENCH "Build Google Benchmark targets" ON)
 
@@ -32,6 +33,10 @@ if(MBL_FUZZ)
   # Instrument every library for coverage; the fuzz targets themselves link libFuzzer.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MBL_TSAN)
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
 endif()
 if(MBL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: release build + tests, ASan+UBSan build + tests, and a brief run of
-# every libFuzzer target. `scripts/test.sh --quick` runs the release tests only.
+# The whole test suite: release build + tests, ASan+UBSan build + tests, ThreadSanitizer on the
+# threaded code's tests, and a brief run of every libFuzzer target. `scripts/test.sh --quick`
+# runs the release tests only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=0
@@ -13,5 +14,9 @@ if ((quick)); then exit 0; fi
 
 scripts/build.sh asan
 ctest --preset asan --parallel 2 --timeout 1800
+
+# The code that runs on a second thread (a late camera frame's rendering) under ThreadSanitizer.
+scripts/build.sh tsan mbl_core_test physics_test perception_sim_test
+ctest --preset tsan --parallel 2 --timeout 900 -R '^(BackgroundJob|SimRobot|PerceptionSim)\.'
 
 scripts/fuzz.sh "${MBL_FUZZ_SECONDS:-20}"
