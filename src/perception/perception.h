@@ -1,8 +1,9 @@
 #pragma once
 // Perception: the entry point the navigation monitors use. Each tick it turns the robot's own
 // SensorData (never ground truth) into the vision results, the spatial map and the thread.
-// A camera frame arrives some time after it was taken (CameraSpec::latency): what it saw is
-// moved from the odometry pose of that moment to the current one before it joins the map.
+// A camera frame may arrive some time after it was taken (a real camera's read-out, or the
+// simulator's --camera-latency): what it saw is moved from the odometry pose of that moment to the
+// current one before it joins the map.
 #include <array>
 #include <optional>
 #include <vector>
