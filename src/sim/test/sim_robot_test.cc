@@ -47,28 +47,10 @@ TEST(SimRobot, PsdRangeLimits) {
   EXPECT_EQ(close.Sense().psd[0].distance, 0.05);  // nearer than min_range
 }
 
-TEST(SimRobot, SensorsFireOnSimulatedTime) {
-  SimRobot robot(test::Room(2));
-  int frames = 0;
-  for (int k = 0; k <= 50; ++k) {
-    const SensorData s = robot.Sense();
-    EXPECT_DOUBLE_EQ(s.time, 0.02 * k);
-    EXPECT_DOUBLE_EQ(s.psd[0].time, s.time);
-    if (s.camera) {
-      EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);
-      EXPECT_EQ(s.camera->time, s.time);
-      EXPECT_EQ(s.camera->index, static_cast<uint64_t>(frames));
-      EXPECT_EQ(s.camera->image.width, 160);
-      ++frames;
-    }
-    robot.Act({0.2, 0.5, std::nullopt});
-  }
-  EXPECT_EQ(frames, 11);  // t = 0, 0.1, ..., 1.0
-}
-
-TEST(SimRobot, ALateFrameArrivesItsLatencyAfterItWasTaken) {
+// Sensors fire on simulated time; a frame comes `latency` after it was taken, with its own time.
+void ExpectSensorsOnSimulatedTime(double latency, int expected_frames) {
   SimRobotOptions options;
-  options.camera_latency = 0.04;
+  options.camera_latency = latency;
   SimRobot robot(test::Room(2), options);
   int frames = 0;
   for (int k = 0; k <= 50; ++k) {
@@ -76,15 +58,26 @@ TEST(SimRobot, ALateFrameArrivesItsLatencyAfterItWasTaken) {
     EXPECT_DOUBLE_EQ(s.time, 0.02 * k);
     EXPECT_DOUBLE_EQ(s.psd[0].time, s.time);
     if (s.camera) {
-      EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);  // when it was taken ...
-      EXPECT_NEAR(s.time, s.camera->time + 0.04, 1e-12);  // ... it arrives 40 ms later
+      EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);       // when it was taken ...
+      EXPECT_NEAR(s.time, s.camera->time + latency, 1e-12);  // ... and when it arrived
+      if (latency == 0) {
+        EXPECT_EQ(s.camera->time, s.time);  // exactly: in the packet of the tick it was taken
+      }
       EXPECT_EQ(s.camera->index, static_cast<uint64_t>(frames));
       EXPECT_EQ(s.camera->image.width, 160);
       ++frames;
     }
     robot.Act({0.2, 0.5, std::nullopt});
   }
-  EXPECT_EQ(frames, 10);  // taken at t = 0, 0.1, ..., 0.9 (1.0's arrives at 1.04)
+  EXPECT_EQ(frames, expected_frames);
+}
+
+TEST(SimRobot, SensorsFireOnSimulatedTime) {
+  ExpectSensorsOnSimulatedTime(0, 11);  // t = 0, 0.1, ..., 1.0
+}
+
+TEST(SimRobot, ALateFrameArrivesItsLatencyAfterItWasTaken) {
+  ExpectSensorsOnSimulatedTime(0.04, 10);  // taken at t = 0, 0.1, ..., 0.9 (1.0's arrives at 1.04)
 }
 
 // A late frame shows the world as it was when taken: the same frame a camera without latency
