@@ -36,8 +36,8 @@ void Perception::Update(const SensorData& data) {
     vision_->Process(*data.camera);
     rays = vision_->Rays();
     goal_ = vision_->Goal();
-    const Pose2 then = OdometryAt(data.camera->time);
-    if (data.camera->time != data.time && then != odometry_) {
+    const Pose2 then = data.camera->time == data.time ? odometry_ : OdometryAt(data.camera->time);
+    if (then != odometry_) {
       const auto now = [&](Vec2 p) { return odometry_.ToLocal(then.ToWorld(p)); };
       rays_.assign(rays.begin(), rays.end());
       for (FloorRay& ray : rays_) ray.end = now(ray.end);
