@@ -39,7 +39,7 @@ void AddConsoleCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max' (default 1: real time)");
-  CLI::Option* driver = AddDriverOptions(*cmd, *o);
+  CLI::Option* driver = AddRunOptions(*cmd, *o);
   cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")->check(CLI::Range(0, 65535));
   cmd->add_option("--bind", server->bind, "Address to listen on (default loopback only)");
   cmd->add_option("--web-dir", server->web_dir, "Directory of the built web page (default: the source tree's web/dist)");

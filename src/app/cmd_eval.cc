@@ -138,7 +138,7 @@ void AddEvalCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)")->capture_default_str();
-  AddDriverOptions(*cmd, *o);
+  AddRunOptions(*cmd, *o);
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--cell-size", args->cell_size, "Micromouse cell size in metres")->capture_default_str();

@@ -25,7 +25,7 @@ void AddPlanCommand(CLI::App& app) {
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
-  AddDriverOptions(*cmd, *o);
+  AddRunOptions(*cmd, *o);
   cmd->add_flag("--json", *json, "Print the outcomes as JSON");
   cmd->callback([recipe_file, scene, o, json] {
     const Recipe recipe = LoadRecipe(*recipe_file);

@@ -14,7 +14,7 @@
 
 namespace mbl::app {
 
-CLI::Option* AddDriverOptions(CLI::App& cmd, RunOptions& options) {
+CLI::Option* AddRunOptions(CLI::App& cmd, RunOptions& options) {
   CLI::Option* driver = cmd.add_option("--driver", options.driver,
                                        "Trajectory driver: learned (follows a Q-table from mbl learn) | cautious (rotates to "
                                        "face each point, then drives at cautious_speed_m_s)")
@@ -61,7 +61,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max'");
   cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)");
-  AddDriverOptions(*cmd, *o);
+  AddRunOptions(*cmd, *o);
   cmd->add_flag("--json", *json, "Print the result as JSON");
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
   cmd->callback([scene, o, speed, json, svg, record, trace, explore_png] {

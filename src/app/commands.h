@@ -30,8 +30,8 @@ void AddLearnCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddConsoleCommand(CLI::App& app);
 
-/// --driver and --qtable (the rules controller's trajectory driver) and --camera-latency into
-/// `options`, for the commands that run the navigation goal-module; returns the --driver option.
-CLI::Option* AddDriverOptions(CLI::App& cmd, RunOptions& options);
+/// The options of the commands that run the navigation goal-module: --driver and --qtable (the
+/// rules controller's trajectory driver) and --camera-latency, into `options`; returns --driver.
+CLI::Option* AddRunOptions(CLI::App& cmd, RunOptions& options);
 
 }  // namespace mbl::app
