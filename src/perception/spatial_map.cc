@@ -13,7 +13,7 @@ constexpr double kDegPerRad = 180.0 / kPi;
 constexpr int16_t kFar16 = std::numeric_limits<int16_t>::max();  // (accessibility is <= 30 m)
 
 int Wrap(int bin) { return ((bin % kBins) + kBins) % kBins; }
-// Wrap for bins within one turn of 0..359 (no division).
+// Wrap for bins within one turn of 0..359 (no division; the loops over bins and runs stay in it).
 int WrapNear(int bin) { return bin < 0 ? bin + kBins : bin >= kBins ? bin - kBins : bin; }
 // Inlined rounding and length (std::lround and std::hypot are library calls, and this runs for
 // every column and bin of every update).
@@ -306,7 +306,7 @@ void SpatialMap::Derive() {
   // farther (the far side is where a new corridor may open).
   interest_mm_.fill(0);
   for (int i = 0; i < kBins; ++i) {
-    const int j = Wrap(i + 1);
+    const int j = WrapNear(i + 1);
     const auto ui = static_cast<size_t>(i), uj = static_cast<size_t>(j);
     if (unknown_[ui] || unknown_[uj]) continue;
     const bool i_near = range_mm_[ui] < range_mm_[uj];
@@ -317,7 +317,7 @@ void SpatialMap::Derive() {
     if (far - near < std::max(config_.jump_mm, near * config_.jump_percent / 100)) continue;
     const int width = std::max(1, static_cast<int>(std::ceil(RadToDeg(std::atan2(config_.interest_width_mm, near)))));
     for (int n = 0; n < width; ++n) {
-      const auto b = static_cast<size_t>(Wrap(far_bin + dir * n));
+      const auto b = static_cast<size_t>(WrapNear(far_bin + dir * n));
       if (unknown_[b]) break;
       const int32_t acc = accessible_mm_[b];
       if (acc >= config_.min_interest_mm) interest_mm_[b] = std::max(interest_mm_[b], std::min(acc, near));
@@ -340,7 +340,7 @@ template <typename F>
 void SpatialMap::ForSector(Sector sector, F&& f) const {
   const int from = BinOf(sector.from);
   const int count = Wrap(BinOf(sector.to) - from) + 1;
-  for (int n = 0; n < count; ++n) f(static_cast<size_t>(Wrap(from + n)));
+  for (int n = 0; n < count; ++n) f(static_cast<size_t>(WrapNear(from + n)));
 }
 
 SectorAccess SpatialMap::Access(Sector sector) const {
@@ -375,10 +375,10 @@ void ForRuns(P&& pred, F&& f) {
     return;
   }
   for (int n = 1; n <= kBins; ++n) {
-    const int b = Wrap(start + n);
+    const int b = WrapNear(start + n);
     if (!pred(b)) continue;
     int len = 0;
-    while (len < kBins && pred(Wrap(b + len))) ++len;
+    while (len < kBins && pred(WrapNear(b + len))) ++len;
     f(b, len);
     n += len;
   }
@@ -389,7 +389,7 @@ void SpatialMap::FindInterestAreas() {
   interest_by_side_.fill(std::nullopt);
   ForRuns([&](int b) { return interest_mm_[static_cast<size_t>(b)] > 0; },
           [&](int first, int len) {
-            const int centre = Wrap(first + len / 2);
+            const int centre = WrapNear(first + len / 2);
             AreaOfInterest area;
             area.bearing = WrapAngle(DegToRad(first + 0.5 * (len - 1)));
             area.size = len;

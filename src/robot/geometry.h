@@ -12,7 +12,11 @@ inline constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
 
 /// Wraps an angle into [-pi, pi).
 inline double WrapAngle(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
+  // Most angles are in range already: fmod(s, 2 pi) is s exactly then, so skipping the library
+  // call gives the same bits (the monitors wrap hundreds of heading differences a tick).
+  const double s = a + kPi;
+  if (s >= 0 && s < 2.0 * kPi) return s - kPi;
+  a = std::fmod(s, 2.0 * kPi);
   if (a < 0) a += 2.0 * kPi;
   return a - kPi;
 }
