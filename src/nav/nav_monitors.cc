@@ -160,13 +160,13 @@ MonitorRegistry<C> MakeNavigationMonitors() {
     return AccessibleAlong(c.perception.Map(), -kPi / 2) >= c.config.side_access;
   });
   add("TURNED_LEFT", "In the recent past our heading changed to the left", [](const C& c) {
-    return c.state.headings.Change(c.state.time, c.config.heading_window) >= c.config.heading_change;
+    return c.state.heading_change >= c.config.heading_change;
   });
   add("STRAIGHT", "In the recent past our heading did not change", [](const C& c) {
-    return std::abs(c.state.headings.Change(c.state.time, c.config.heading_window)) < c.config.heading_change;
+    return std::abs(c.state.heading_change) < c.config.heading_change;
   });
   add("TURNED_RIGHT", "In the recent past our heading changed to the right", [](const C& c) {
-    return c.state.headings.Change(c.state.time, c.config.heading_window) <= -c.config.heading_change;
+    return c.state.heading_change <= -c.config.heading_change;
   });
   add("GOAL_KNOWN", "The goal was seen recently", GoalKnown);
   add("NOVEL_LEFT", "The area of interest on the left leads where we have hardly been",

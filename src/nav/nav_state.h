@@ -146,6 +146,7 @@ struct NavState {
   int goal_close_frames = 0;          ///< camera frames in a row that saw the goal within reach
   bool end_goal_reached = false;      ///< the goal-module's goal is reached (from perception / odometry)
   HeadingHistory headings;
+  double heading_change = 0;          ///< rad, headings.Change over the config's heading_window (three monitors ask)
   PositionHistory positions;
   VisitMap visits;
   ExploreMap explore;                 ///< the long memory of the maze (MX, FRONTIER_*)

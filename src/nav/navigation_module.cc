@@ -63,6 +63,7 @@ void NavigationModule::UpdateState(const SensorData& data) {
   s.time = data.time;
   s.odometry = data.odometry;
   s.headings.Add(data.time, data.odometry.theta);
+  s.heading_change = s.headings.Change(data.time, config_.heading_window);
   s.positions.Add(data.time, data.odometry.Position());
   s.visits.Add(data.odometry.Position(), dt);
   if (data.camera) {
