@@ -15,7 +15,8 @@ struct ThreadPoint {
   int32_t x_mm = 0;       ///< mm, odometry frame
   int32_t y_mm = 0;       ///< mm, odometry frame
   bool interest = false;  ///< an area of interest was visible from here
-  Vec2 Position() const { return {x_mm / 1000.0, y_mm / 1000.0}; }  ///< m
+  Vec2 position;          ///< m, the same point (kept: DEAD_END scans every point every tick)
+  Vec2 Position() const { return position; }  ///< m
 };
 
 class Thread {
