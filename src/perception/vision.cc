@@ -157,15 +157,20 @@ void Vision::FindGoal(double time) {
   // units), so red, which wraps around h = 0, becomes one band around 120 and needs one inRange.
   const cv::Scalar low(120 - t.hue_low_max, t.saturation_min, t.value_min);
   const cv::Scalar high(120 + (180 - t.hue_high_min), 255, 255);
-  for (int row = 0; row < raw_.rows; ++row) {
-    cv::Mat mask = goal_mask_.row(row);
+  // Runs of candidate rows are converted together: every OpenCV call and Mat header costs
+  // about as much as converting a row (the pixels' results do not depend on the grouping).
+  for (int row = 0; row < raw_.rows;) {
     if (!goal_rows_[static_cast<size_t>(row)]) {
-      std::memset(mask.data, 0, static_cast<size_t>(raw_.cols));
+      std::memset(goal_mask_.ptr<uint8_t>(row), 0, static_cast<size_t>(raw_.cols));
+      ++row;
       continue;
     }
-    cv::Mat hsv = hsv_.row(row);
-    cv::cvtColor(raw_.row(row), hsv, cv::COLOR_BGR2HSV);
+    int end = row + 1;
+    while (end < raw_.rows && goal_rows_[static_cast<size_t>(end)]) ++end;
+    cv::Mat hsv = hsv_.rowRange(row, end), mask = goal_mask_.rowRange(row, end);
+    cv::cvtColor(raw_.rowRange(row, end), hsv, cv::COLOR_BGR2HSV);
     cv::inRange(hsv, low, high, mask);
+    row = end;
   }
   goal_.time = time;
   const cv::Rect box = cv::boundingRect(goal_mask_);
