@@ -62,7 +62,9 @@ struct Vec2 {
 };
 inline double Dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double Norm(Vec2 a) { return std::hypot(a.x, a.y); }
+// (Not std::hypot: a library call, guarding against overflow no distance here comes near; the
+// monitors, driver and explorer take millions of norms a run.)
+inline double Norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 
 struct Vec3 {
   double x = 0;  ///< m
