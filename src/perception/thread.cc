@@ -5,9 +5,8 @@
 namespace mbl {
 
 void Thread::Update(const Pose2& odometry, bool interest_visible) {
-  ThreadPoint here{static_cast<int32_t>(std::lround(odometry.x * 1000.0)),
-                   static_cast<int32_t>(std::lround(odometry.y * 1000.0)), interest_visible, {}};
-  here.position = {here.x_mm / 1000.0, here.y_mm / 1000.0};
+  const ThreadPoint here(static_cast<int32_t>(std::lround(odometry.x * 1000.0)),
+                         static_cast<int32_t>(std::lround(odometry.y * 1000.0)), interest_visible);
   if (size_ > 0) {
     ThreadPoint& newest = points_[head_];
     const int64_t dx = here.x_mm - newest.x_mm, dy = here.y_mm - newest.y_mm;

@@ -12,11 +12,16 @@
 namespace mbl {
 
 struct ThreadPoint {
+  ThreadPoint() = default;
+  ThreadPoint(int32_t x, int32_t y, bool interest_visible)
+      : x_mm(x), y_mm(y), interest(interest_visible), position{x / 1000.0, y / 1000.0} {}
   int32_t x_mm = 0;       ///< mm, odometry frame
   int32_t y_mm = 0;       ///< mm, odometry frame
   bool interest = false;  ///< an area of interest was visible from here
-  Vec2 position;          ///< m, the same point (kept: DEAD_END scans every point every tick)
   Vec2 Position() const { return position; }  ///< m
+
+ private:
+  Vec2 position;  // m, the same point, kept: DEAD_END scans every point every tick
 };
 
 class Thread {
