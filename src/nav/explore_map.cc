@@ -145,17 +145,12 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
   const auto& ages = map.AgeMm();
   const auto& ranges = map.RangeMm();
   const auto& access = map.AccessibleMm();
-  // Each bin's direction is the heading turned by the bin's bearing (the bins' cos and sin once:
-  // a sin and cos per bin and frame was 3 % of a run).
-  static const auto kBinDirs = [] {
-    std::array<Vec2, kBins> dirs{};
-    for (int b = 0; b < kBins; ++b) dirs[static_cast<size_t>(b)] = {std::cos(BearingOf(b)), std::sin(BearingOf(b))};
-    return dirs;
-  }();
+  // Each bin's direction is the heading turned by the bin's (a sin and cos per bin and frame was
+  // 3 % of a run).
   const double ct = std::cos(odometry.theta), st = std::sin(odometry.theta);
   for (int bin = 0; bin < kBins; ++bin) {
     if (sources[bin] == Source::kNone || ages[bin] > kFreshMm) continue;
-    const Vec2 b = kBinDirs[static_cast<size_t>(bin)];
+    const Vec2 b = BinDirection(bin);
     const double cs = ct * b.x - st * b.y, sn = st * b.x + ct * b.y;
     // Floor counts as seen up to an obstacle's base (short of its cell); a bin without one (the
     // camera found no edge, a PSD no echo) only vouches for as far as it is accessible:

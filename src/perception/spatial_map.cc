@@ -51,6 +51,10 @@ const char* SourceName(Source source) {
 
 int BinOf(double bearing) { return Wrap(Round(RadToDeg(bearing))); }
 double BearingOf(int bin) { return WrapAngle(DegToRad(bin)); }
+Vec2 BinDirection(int bin) {
+  const auto b = static_cast<size_t>(bin);
+  return {Deg().cos[b], Deg().sin[b]};
+}
 
 SpatialMap::SpatialMap(MapConfig config) : config_(config) {
   const double reach = config_.robot_radius_mm + config_.clearance_mm;

@@ -90,6 +90,8 @@ struct AreaOfInterest {
 int BinOf(double bearing);
 /// Bearing of a bin's centre, rad in [-pi, pi).
 double BearingOf(int bin);
+/// Unit vector along a bin's centre (robot frame), bin 0..359: from a table, no sin or cos.
+Vec2 BinDirection(int bin);
 
 class SpatialMap {
  public:
