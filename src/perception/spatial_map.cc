@@ -49,7 +49,11 @@ const char* SourceName(Source source) {
   return "?";
 }
 
-int BinOf(double bearing) { return Wrap(Round(RadToDeg(bearing))); }
+int BinOf(double bearing) {
+  // Bearings are mostly within a turn of 0 (atan2's): two integer divisions cost more than the rest.
+  const int32_t bin = Round(RadToDeg(bearing));
+  return bin >= -kBins && bin < 2 * kBins ? WrapNear(bin) : Wrap(bin);
+}
 double BearingOf(int bin) { return WrapAngle(DegToRad(bin)); }
 Vec2 BinDirection(int bin) {
   const auto b = static_cast<size_t>(bin);
@@ -94,18 +98,23 @@ void SpatialMap::Clear() {
 
 void SpatialMap::Update(const Pose2& odometry, std::span<const FloorRay> camera,
                         std::span<const PsdRay> psd) {
+  changed_ = false;
   Move(odometry);
   fresh_.fill(0);
   AddCamera(camera);
   AddPsd(psd);
-  Derive();
+  // Derive reads only the points: a robot standing still between camera frames (camera looks,
+  // waiting for a frame) sees the same PSD echoes, so the derived bins stand too.
+  if (changed_) Derive();
 }
 
 void SpatialMap::Set(int bin, double x_mm, double y_mm, Source source) {
   const auto b = static_cast<size_t>(bin);
-  x_mm_[b] = Round(x_mm);
-  y_mm_[b] = Round(y_mm);
-  range_mm_[b] = Round(Len({x_mm, y_mm}));
+  const int32_t x = Round(x_mm), y = Round(y_mm), range = Round(Len({x_mm, y_mm}));
+  changed_ |= x != x_mm_[b] || y != y_mm_[b] || range != range_mm_[b] || source != source_[b] || age_mm_[b] != 0;
+  x_mm_[b] = x;
+  y_mm_[b] = y;
+  range_mm_[b] = range;
   source_[b] = source;
   age_mm_[b] = 0;
   fresh_[b] = 1;
@@ -133,6 +142,7 @@ void SpatialMap::Move(const Pose2& odometry) {
   const Vec2 t = old.ToLocal(odometry.Position());
   const double dtheta = WrapAngle(odometry.theta - old.theta);
   if (t.x == 0 && t.y == 0 && dtheta == 0) return;
+  changed_ = true;
 
   age_carry_ += 1000.0 * Norm(t) + std::abs(RadToDeg(dtheta)) * config_.turn_age_mm_per_deg;
   const auto add = static_cast<int32_t>(age_carry_);

@@ -153,6 +153,7 @@ class SpatialMap {
   MapConfig config_;
   std::optional<Pose2> pose_;
   double age_carry_ = 0;  // sub-millimetre motion not yet added to the ages
+  bool changed_ = false;  // a point changed during this Update (else Derive's results stand)
 
   // State (range_mm_ caches |x, y|).
   Bins<int32_t> x_mm_{}, y_mm_{}, range_mm_{}, age_mm_{};

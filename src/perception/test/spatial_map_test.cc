@@ -122,6 +122,27 @@ TEST(SpatialMap, PsdIsTrustedOverTheCameraAtRange) {
   EXPECT_NEAR(map.BoundaryMm(0), 2000, 2);
 }
 
+// Updates that change no point skip re-deriving the bins; one that does must not.
+TEST(SpatialMap, StandingStillRederivesWhenAnEchoChanges) {
+  SpatialMap map;
+  const PsdRay far{{0.06, 0}, 0, 1.5, 2.0};
+  const PsdRay near{{0.06, 0}, 0, 0.4, 2.0};
+  map.Update({}, WallAt(1.6), std::span(&far, 1));
+  const int32_t open = map.AccessibleMm()[0];
+  map.Update({}, {}, std::span(&far, 1));  // nothing changed
+  EXPECT_EQ(map.AccessibleMm()[0], open);
+  map.Update({}, {}, std::span(&near, 1));  // still, but something came into the beam
+  EXPECT_EQ(map.AccessibleMm()[0], 460 - (93 + 30));  // the echo at 0.46 m less the reach
+  EXPECT_LT(map.AccessibleMm()[0], open);
+  // The same as a map that saw it at once.
+  SpatialMap fresh;
+  fresh.Update({}, WallAt(1.6), std::span(&far, 1));
+  fresh.Update({}, {}, std::span(&near, 1));
+  EXPECT_EQ(map.AccessibleMm(), fresh.AccessibleMm());
+  EXPECT_EQ(map.InterestMm(), fresh.InterestMm());
+  EXPECT_EQ(map.UnknownBins(), fresh.UnknownBins());
+}
+
 TEST(SpatialMap, TurningKeepsPointsRotated) {
   SpatialMap map;
   map.Update({}, WallAt(1.0), {});
