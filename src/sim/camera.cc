@@ -56,6 +56,13 @@ void CameraRenderer::Prepare(double tilt) {
   const double s_max = f_ * a_max / x_min;  // widest azimuth, at a corner
   s_lo_ = std::floor(-s_max);
   bins_ = static_cast<int>(std::ceil(s_max) - s_lo_);
+  // Bin j's ray: (f, s) in the camera's horizontal frame, s at the bin centre, as a unit vector.
+  bin_rays_.resize(static_cast<size_t>(bins_));
+  for (int j = 0; j < bins_; ++j) {
+    const double s = s_lo_ + j + 0.5;
+    const double inv = 1.0 / std::hypot(f_, s);
+    bin_rays_[static_cast<size_t>(j)] = {f_ * inv, s * inv};
+  }
   const double z_top = Z(b_.front()), x_top = X(b_.front());
   max_slope_ = z_top > 0 ? z_top / x_top : z_top / std::hypot(x_top, a_max);
   runs_.clear();
@@ -91,10 +98,7 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
   lim.max_distance = max_slope_ < 0 ? std::min(1e3, h / -max_slope_) : 1e3;  // all rays meet the floor by then
   std::array<RayHit, kMaxRayHits> hits;
   for (int j = 0; j < bins_; ++j) {
-    // Bin j's ray: (f, s) in the camera's horizontal frame, s at the bin centre.
-    const double s = s_lo_ + j + 0.5;
-    const double inv = 1.0 / std::hypot(f_, s);
-    const double lx = f_ * inv, ly = s * inv;
+    const double lx = bin_rays_[static_cast<size_t>(j)].x, ly = bin_rays_[static_cast<size_t>(j)].y;
     const Vec2 d{cyaw * lx - syaw * ly, syaw * lx + cyaw * ly};
     const int n = caster.Cast(view.position, d, lim, objects, hits);
     Face* faces = &faces_[static_cast<size_t>(j) * kHits];

@@ -76,6 +76,7 @@ class CameraRenderer {
   int bins_ = 0;
   double max_slope_ = 0;            // steepest pixel ray's rise per metre
   std::vector<double> b_;           // per row: cy - (row + 0.5)
+  std::vector<Vec2> bin_rays_;      // per bin: unit ray in the camera's horizontal frame
   std::vector<int> column_runs_;    // per column: first run (CSR, width + 1 entries)
   std::vector<Run> runs_;
   std::vector<Face> faces_;         // bins_ * kHits
