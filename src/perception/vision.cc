@@ -138,14 +138,18 @@ void Vision::FindValueAndGoalRows() {
   goal_rows_.assign(static_cast<size_t>(raw_.rows), 0);
   // (Locals: through uint8_t pointers the compiler must assume the members change, and would
   // not vectorise.)
-  const int width = raw_.cols, value_min = t.value_min, saturation = t.saturation_min - 1;
+  // In 16-bit lanes (8 pixels an SSE operation): (v - min) * 255 and (s - 1) * v stay below 2^16.
+  const int width = raw_.cols;
+  const auto value_min = static_cast<uint16_t>(std::clamp(t.value_min, 0, 256));
+  const auto saturation = static_cast<uint16_t>(std::clamp(t.saturation_min - 1, 0, 255));
   for (int row = 0; row < raw_.rows; ++row) {
     const uint8_t* high = value_.ptr<uint8_t>(row);
     const uint8_t* low = low_.ptr<uint8_t>(row);
-    int candidates = 0;
+    uint16_t candidates = 0;
     for (int col = 0; col < width; ++col) {
-      const int hi = high[col], lo = low[col];
-      candidates |= (hi >= value_min) & ((hi - lo) * 255 >= saturation * hi);
+      const uint16_t hi = high[col], lo = low[col];
+      const auto chroma = static_cast<uint16_t>((hi - lo) * 255), need = static_cast<uint16_t>(saturation * hi);
+      candidates |= static_cast<uint16_t>((hi >= value_min) & (chroma >= need));
     }
     goal_rows_[static_cast<size_t>(row)] = static_cast<uint8_t>(candidates);
   }
