@@ -63,14 +63,15 @@ bool DeadEnd(const C& c) {
   const double cs = std::cos(pose.theta), sn = std::sin(pose.theta);
   const double cos30_sq = 0.75;
   int ahead = 0, tea = 0;
-  for (const ThreadPoint& point : trail.Stored()) {  // (counting needs no order)
-    const Vec2 q = point.Position();
-    const double dx = q.x - pose.x, dy = q.y - pose.y;
+  const std::span<const double> xs = trail.StoredX(), ys = trail.StoredY();
+  const std::span<const uint8_t> interest = trail.StoredInterest();
+  for (size_t i = 0; i < xs.size(); ++i) {  // (counting needs no order)
+    const double dx = xs[i] - pose.x, dy = ys[i] - pose.y;
     const double x = cs * dx + sn * dy, y = -sn * dx + cs * dy;
     const double d2 = x * x + y * y;
     const int in = (d2 >= 0.25 * 0.25) & (d2 <= 1.5 * 1.5) & (x >= 0) & (x * x >= cos30_sq * d2);
     ahead += in;
-    tea += in & !point.interest;
+    tea += in & !interest[i];
   }
   const double tea_length = 0.05 * tea;  // m, the thread's point spacing
   return ahead >= 4 && tea * 10 >= ahead * 7 && tea_length + 0.2 >= c.config.dead_end_length * 0.5;

@@ -12,16 +12,10 @@
 namespace mbl {
 
 struct ThreadPoint {
-  ThreadPoint() = default;
-  ThreadPoint(int32_t x, int32_t y, bool interest_visible)
-      : x_mm(x), y_mm(y), interest(interest_visible), position{x / 1000.0, y / 1000.0} {}
   int32_t x_mm = 0;       ///< mm, odometry frame
   int32_t y_mm = 0;       ///< mm, odometry frame
   bool interest = false;  ///< an area of interest was visible from here
-  Vec2 Position() const { return position; }  ///< m
-
- private:
-  Vec2 position;  // m, the same point, kept: DEAD_END scans every point every tick
+  Vec2 Position() const { return {x_mm / 1000.0, y_mm / 1000.0}; }  ///< m
 };
 
 class Thread {
@@ -39,8 +33,11 @@ class Thread {
   size_t Size() const { return size_; }
   /// The age-th newest point (0 = newest), age < Size().
   const ThreadPoint& Recent(size_t age) const { return points_[(head_ + kCapacity - age) % kCapacity]; }
-  /// Every point, in storage order (not by age): for order-free scans.
-  std::span<const ThreadPoint> Stored() const { return {points_.data(), size_}; }
+  /// Every point's position (m, ThreadPoint::Position) and interest flag, in storage order (not
+  /// by age), as columns: DEAD_END counts over all points every tick, and columns vectorise.
+  std::span<const double> StoredX() const { return {x_m_.data(), size_}; }
+  std::span<const double> StoredY() const { return {y_m_.data(), size_}; }
+  std::span<const uint8_t> StoredInterest() const { return {interest_.data(), size_}; }
   /// m of path, counted back from the newest point, since an area of interest was last visible
   /// (the whole thread's length when none was).
   double LengthWithoutInterest() const;
@@ -48,6 +45,8 @@ class Thread {
  private:
   int spacing_mm_;
   std::array<ThreadPoint, kCapacity> points_{};
+  std::array<double, kCapacity> x_m_{}, y_m_{};  // points_' positions, m
+  std::array<uint8_t, kCapacity> interest_{};    // points_' interest flags
   size_t head_ = 0;  // index of the newest point
   size_t size_ = 0;
 };
