@@ -12,9 +12,11 @@ constexpr int32_t kFar = std::numeric_limits<int32_t>::max();
 constexpr double kDegPerRad = 180.0 / kPi;
 constexpr int16_t kFar16 = std::numeric_limits<int16_t>::max();  // (accessibility is <= 30 m)
 
-int Wrap(int bin) { return ((bin % kBins) + kBins) % kBins; }
 // Wrap for bins within one turn of 0..359 (no division; the loops over bins and runs stay in it).
 int WrapNear(int bin) { return bin < 0 ? bin + kBins : bin >= kBins ? bin - kBins : bin; }
+// Any bin to 0..359. Most are within a turn of 0 (atan2's bearings): two integer divisions
+// cost more than the rest of BinOf.
+int Wrap(int bin) { return bin >= -kBins && bin < 2 * kBins ? WrapNear(bin) : ((bin % kBins) + kBins) % kBins; }
 // Inlined rounding and length (std::lround and std::hypot are library calls, and this runs for
 // every column and bin of every update).
 int32_t Round(double v) { return static_cast<int32_t>(std::floor(v + 0.5)); }
@@ -49,11 +51,7 @@ const char* SourceName(Source source) {
   return "?";
 }
 
-int BinOf(double bearing) {
-  // Bearings are mostly within a turn of 0 (atan2's): two integer divisions cost more than the rest.
-  const int32_t bin = Round(RadToDeg(bearing));
-  return bin >= -kBins && bin < 2 * kBins ? WrapNear(bin) : Wrap(bin);
-}
+int BinOf(double bearing) { return Wrap(Round(RadToDeg(bearing))); }
 double BearingOf(int bin) { return WrapAngle(DegToRad(bin)); }
 Vec2 BinDirection(int bin) {
   const auto b = static_cast<size_t>(bin);
