@@ -87,8 +87,8 @@ cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odomet
   }
   // Thread, newest to oldest.
   for (size_t age = 0; age + 1 < thread.Size(); ++age) {
-    const ThreadPoint& a = thread.Recent(age);
-    const ThreadPoint& b = thread.Recent(age + 1);
+    const ThreadPoint a = thread.Recent(age);
+    const ThreadPoint b = thread.Recent(age + 1);
     cv::line(image, px(odometry.ToLocal(a.Position())), px(odometry.ToLocal(b.Position())),
              b.interest ? kLightBlue : kTea, 2, cv::LINE_AA);
   }

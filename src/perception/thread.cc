@@ -8,16 +8,15 @@ void Thread::Update(const Pose2& odometry, bool interest_visible) {
   const ThreadPoint here{static_cast<int32_t>(std::lround(odometry.x * 1000.0)),
                          static_cast<int32_t>(std::lround(odometry.y * 1000.0)), interest_visible};
   if (size_ > 0) {
-    ThreadPoint& newest = points_[head_];
-    const int64_t dx = here.x_mm - newest.x_mm, dy = here.y_mm - newest.y_mm;
+    const int64_t dx = here.x_mm - x_mm_[head_], dy = here.y_mm - y_mm_[head_];
     if (dx * dx + dy * dy < static_cast<int64_t>(spacing_mm_) * spacing_mm_) {  // (exact, no hypot)
-      newest.interest = newest.interest || interest_visible;
-      interest_[head_] = newest.interest;
+      interest_[head_] |= static_cast<uint8_t>(interest_visible);
       return;
     }
     head_ = (head_ + 1) % kCapacity;
   }
-  points_[head_] = here;
+  x_mm_[head_] = here.x_mm;
+  y_mm_[head_] = here.y_mm;
   x_m_[head_] = here.Position().x;
   y_m_[head_] = here.Position().y;
   interest_[head_] = here.interest;

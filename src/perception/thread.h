@@ -32,7 +32,10 @@ class Thread {
 
   size_t Size() const { return size_; }
   /// The age-th newest point (0 = newest), age < Size().
-  const ThreadPoint& Recent(size_t age) const { return points_[(head_ + kCapacity - age) % kCapacity]; }
+  ThreadPoint Recent(size_t age) const {
+    const size_t i = (head_ + kCapacity - age) % kCapacity;
+    return {x_mm_[i], y_mm_[i], interest_[i] != 0};
+  }
   /// Every point's position (m, ThreadPoint::Position) and interest flag, in storage order (not
   /// by age), as columns: DEAD_END counts over all points every tick, and columns vectorise.
   std::span<const double> StoredX() const { return {x_m_.data(), size_}; }
@@ -44,9 +47,11 @@ class Thread {
 
  private:
   int spacing_mm_;
-  std::array<ThreadPoint, kCapacity> points_{};
-  std::array<double, kCapacity> x_m_{}, y_m_{};  // points_' positions, m
-  std::array<uint8_t, kCapacity> interest_{};    // points_' interest flags
+  // The points as columns (storage order), so that scans over all of them vectorise; the metres
+  // are ThreadPoint::Position of the millimetres, kept because DEAD_END reads them every tick.
+  std::array<int32_t, kCapacity> x_mm_{}, y_mm_{};
+  std::array<double, kCapacity> x_m_{}, y_m_{};
+  std::array<uint8_t, kCapacity> interest_{};
   size_t head_ = 0;  // index of the newest point
   size_t size_ = 0;
 };
