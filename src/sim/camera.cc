@@ -98,8 +98,8 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
   lim.max_distance = max_slope_ < 0 ? std::min(1e3, h / -max_slope_) : 1e3;  // all rays meet the floor by then
   std::array<RayHit, kMaxRayHits> hits;
   for (int j = 0; j < bins_; ++j) {
-    const double lx = bin_rays_[static_cast<size_t>(j)].x, ly = bin_rays_[static_cast<size_t>(j)].y;
-    const Vec2 d{cyaw * lx - syaw * ly, syaw * lx + cyaw * ly};
+    const Vec2 ray = bin_rays_[static_cast<size_t>(j)];
+    const Vec2 d{cyaw * ray.x - syaw * ray.y, syaw * ray.x + cyaw * ray.y};
     const int n = caster.Cast(view.position, d, lim, objects, hits);
     Face* faces = &faces_[static_cast<size_t>(j) * kHits];
     for (int k = 0; k < n; ++k) {
