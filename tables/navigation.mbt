@@ -61,6 +61,7 @@ RR 50 2 GOAL_RIGHT !GOAL_PATH !PURSUING !PREV_ROT_LEFT ; the goal shows on the r
 # whole maze seen so far. Where it shows a way to an unexplored place, that usually wins over the
 # openings in view (which may lead back where the robot has been); the openings still get a turn.
 MX 50 200 FRONTIER_KNOWN !PURSUING ; the map shows unexplored floor: go along the way to the nearest
+MX 50 200 WAY_ON PURSUING PREV_MX NEAR_INTERIM ; nearly at the last point of the way: on along it without stopping
 
 # --- Level 0: back-up rules, no area of interest in view --------------------------------------
 SC 0 =ACCESS_AHEAD:0@300,10@1000 STEP_AHEAD !PURSUING !DEAD_END ; nothing of interest: follow the free way ahead

@@ -70,15 +70,19 @@ constexpr double kMxSideStep = DegToRad(30);  // rad: how far off the way MX may
 // sweep cell). Of the way's points within max_move that the map shows in a straight line, the
 // farthest that the radial map lets the robot go towards (at least min_move, or all the way to
 // a nearer point; points that would count as reached at once are skipped): hugging a wall, the
-// robot may not go straight along it but can angle back to the middle. When the radial map allows none of them, the nearest direction it
-// allows within kMxSideStep of the way, else face the way first (the camera will look); when
-// already facing it, the way's first leg is avoided (the next plan goes round) if the frontier
-// is far, else the frontier is given up, so the next plan picks another. At the way's end the
-// robot turns to face the frontier; if it is still there when faced, the sensors cannot see it
-// from here and it is given up.
+// robot may not go straight along it but can angle back to the middle. When the radial map
+// allows none of them, the nearest direction it allows within kMxSideStep of the way, else face
+// the way first (the camera will look); when already facing it, the way's first leg is avoided
+// (the next plan goes round it, or to another frontier). With no straight leg at all the
+// frontier is given up, so the next plan picks another. At the way's end the robot turns to face
+// the frontier; if it is still there when faced, the sensors cannot see it from here and it is
+// given up. Chosen while still pursuing an MX point (WAY_ON), it only sets the next point
+// along the way: the robot drives on instead of stopping at every point.
 bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   const std::vector<Vec2>& path = s.explore.Path();
   if (path.empty()) return false;
+  // Still on the way to the last point: only a point further along, never a turn or a stop.
+  if (s.Pursuing() && !WayGoesOn(s, p.Map(), c)) return false;
   const Vec2 here = s.odometry.Position();
   const auto bearing_to = [&](Vec2 q) {
     const Vec2 local = s.odometry.ToLocal(q);
@@ -90,29 +94,25 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
     s.explore.GiveUp(s.explore.PathFrontier());
     return false;
   }
-  std::optional<double> farthest;  // bearing of the farthest point in a straight line
-  Vec2 farthest_point;
-  for (size_t k = path.size() - 1; k >= 1; --k) {
-    const double want = Norm(path[k] - here);
-    if (want > c.max_move || want < 2 * c.point_tolerance || !s.explore.StraightTraversable(here, path[k])) continue;
-    const double bearing = bearing_to(path[k]);
-    if (!farthest) farthest = bearing, farthest_point = path[k];
-    const double accessible = AccessibleAlong(p.Map(), bearing);
-    if (accessible >= std::min(want, c.min_move)) return MoveTo(s, bearing, std::min(want, accessible), "MX");
-  }
+  const WayStep step = NextWayStep(s, p.Map(), c);
+  if (step.bearing) return MoveTo(s, *step.bearing, step.distance, "MX");
   // The way runs a cell off a corridor's middle, too near a wall for the radial map: go the
   // nearest way it allows, if close to the way's (the next plan starts from nearer the middle).
-  if (farthest) {
-    if (const auto q = p.Map().NearestAccessiblePoint(*farthest, c.min_move)) {
+  if (step.straight) {
+    if (const auto q = p.Map().NearestAccessiblePoint(step.straight_bearing, c.min_move)) {
       const double bearing = std::atan2(q->y, q->x);
-      if (std::abs(WrapAngle(bearing - *farthest)) <= kMxSideStep) return MoveTo(s, bearing, std::min(Norm(*q), Norm(farthest_point - here)), "MX");
+      if (std::abs(WrapAngle(bearing - step.straight_bearing)) <= kMxSideStep) {
+        return MoveTo(s, bearing, std::min(Norm(*q), Norm(*step.straight - here)), "MX");
+      }
     }
   }
-  const double bearing = farthest ? *farthest : bearing_to(path[1]);
+  const double bearing = step.straight ? step.straight_bearing : bearing_to(path[1]);
   if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
-  if (farthest && s.explore.PathLength() > c.max_move) {
-    // Blocked here, far from the frontier: the way, not the frontier, is at fault.
-    s.explore.Avoid(here, farthest_point);
+  if (step.straight) {
+    // Blocked here although the grid shows the way open: the way, not the frontier, is at fault
+    // (giving up a near frontier here gave up openings the robot had only to drive round a
+    // corner to see, apec2012's way into its centre among them).
+    s.explore.Avoid(here, *step.straight);
     return false;
   }
   s.explore.GiveUp(s.explore.PathFrontier());

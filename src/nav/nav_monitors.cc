@@ -16,6 +16,40 @@ double AccessibleAlong(const SpatialMap& map, double bearing) {
   return least / 1000.0;
 }
 
+bool NearingMxGoal(const NavState& state, const NavConfig& config) {
+  return state.goal.kind == GoalKind::kPoint && state.goal.action == "MX" &&
+         Norm(state.goal.point - state.odometry.Position()) < config.near_interim;
+}
+
+WayStep NextWayStep(const NavState& state, const SpatialMap& map, const NavConfig& config) {
+  WayStep step;
+  const std::vector<Vec2>& way = state.explore.Path();
+  const Vec2 here = state.odometry.Position();
+  for (size_t k = way.size(); k-- > 1;) {
+    const double want = Norm(way[k] - here);
+    if (want > config.max_move || want < 2 * config.point_tolerance || !state.explore.StraightTraversable(here, way[k])) {
+      continue;
+    }
+    const Vec2 local = state.odometry.ToLocal(way[k]);
+    const double bearing = std::atan2(local.y, local.x);
+    if (!step.straight) step.straight = way[k], step.straight_bearing = bearing;
+    const double accessible = AccessibleAlong(map, bearing);
+    if (accessible >= std::min(want, config.min_move)) {
+      step.bearing = bearing;
+      step.distance = std::min(want, accessible);
+      break;
+    }
+  }
+  return step;
+}
+
+bool WayGoesOn(const NavState& state, const SpatialMap& map, const NavConfig& config) {
+  const std::vector<Vec2>& way = state.explore.Path();
+  if (way.empty() || Norm(way.back() - state.odometry.Position()) < 2 * config.min_move) return false;
+  const WayStep step = NextWayStep(state, map, config);
+  return step.bearing && step.distance > config.near_interim;
+}
+
 namespace {
 
 using C = NavContext;
@@ -147,6 +181,8 @@ MonitorRegistry<C> MakeNavigationMonitors() {
       [](const C& c) { return c.state.previous_goal == "MC"; });
   add("PREV_FR", "Previous interim goal was: turn to the area of interest on the right",
       [](const C& c) { return c.state.previous_goal == "FR"; });
+  add("PREV_MX", "Previous interim goal was: along the remembered map's way to the unexplored",
+      [](const C& c) { return c.state.previous_goal == "MX"; });
   add("PREV_MG", "Previous interim goal was: proceed to the end goal", [](const C& c) { return c.state.previous_goal == "MG"; });
   add("PREV_ROT_LEFT", "Previous movement goal was a left rotation", [](const C& c) { return c.state.previous_rotation > 0; });
   add("PREV_ROT_RIGHT", "Previous movement goal was a right rotation", [](const C& c) { return c.state.previous_rotation < 0; });
@@ -183,6 +219,8 @@ MonitorRegistry<C> MakeNavigationMonitors() {
                                           c.config.linger_radius);
   });
 
+  add("WAY_ON", "The remembered map's way goes on well past here, open ahead (planned while not pursuing or nearing an MX goal)",
+      [](const C& c) { return WayGoesOn(c.state, c.perception.Map(), c.config); });
   add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing)",
       [](const C& c) { return !c.state.explore.Path().empty(); });
 

@@ -93,8 +93,9 @@ void NavigationModule::UpdateState(const SensorData& data) {
       s.cancelled = true;
     }
   }
-  // Decisions are taken while not pursuing; only then is the way to a frontier needed.
-  if (!s.Pursuing()) s.explore.Plan(s.odometry.Position());
+  // Decisions are taken while not pursuing, and MX chains its points while nearing one; only
+  // then is the way to a frontier needed.
+  if (!s.Pursuing() || NearingMxGoal(s, config_)) s.explore.Plan(s.odometry.Position());
 }
 
 Command NavigationModule::Tick(const SensorData& data) {
