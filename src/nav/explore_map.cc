@@ -254,8 +254,10 @@ void ExploreMap::GiveUp(Vec2 p) {
 // A frontier within reach of the sensors from traversable cell `index`: in the cell or up to
 // kFrontierReach cells off along the 8 compass directions, nearest first (a frontier is often in
 // a side opening or beside a wall, where the robot's centre cannot go), in sight: the cells
-// between are seen floor. (Round a wall's end, a frontier is near but out of sight; from there
-// the robot would face it, see nothing new, and give it up.)
+// between are seen floor, and a diagonal line also the two cells it passes between. (Round a
+// wall's end, a frontier is near but out of sight; from there the robot would face it, see
+// nothing new, and give it up. Diagonal lines slipped past walls' corners so: on apec2012 the
+// frontiers on the way into the centre were given up and tried again for the whole run.)
 int ExploreMap::FrontierNear(int index) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;
@@ -274,7 +276,18 @@ int ExploreMap::FrontierNear(int index) const {
   for (int k = 1; k <= kFrontierReach && open != 0; ++k) {
     for (unsigned d = 0; d < 8; ++d) {
       if ((open & (1u << d)) == 0) continue;
-      const int n = index + k * (kDirections[d][1] * kN + kDirections[d][0]);
+      const int dx = kDirections[d][0], dy = kDirections[d][1];
+      const int n = index + k * (dy * kN + dx);
+      if (dx != 0 && dy != 0) {
+        // A diagonal step passes between two cells: both must be seen floor, or the sight line
+        // squeezes past a wall's corner (the frontier beyond is round the corner, out of sight).
+        const int from = n - (dy * kN + dx);
+        if ((cells_[static_cast<size_t>(from + dx)] & (kSeen | kWall)) != kSeen ||
+            (cells_[static_cast<size_t>(from + dy * kN)] & (kSeen | kWall)) != kSeen) {
+          open &= ~(1u << d);
+          continue;
+        }
+      }
       if (IsFrontier(n)) return n;
       if ((cells_[static_cast<size_t>(n)] & (kSeen | kWall)) != kSeen) open &= ~(1u << d);
     }

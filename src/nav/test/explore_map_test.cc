@@ -146,7 +146,8 @@ int MazeCellsReached(const MazeRun& run) {
 // leg was short, 143 when frontiers round a corner or in a gap of a wall's cells counted, about
 // 200 when a frontier given up stayed given up, 261 when a way blocked far from its frontier gave
 // the frontier up (292 when retries took every given-up frontier at once, though the
-// evaluation's successes were 112 against 117: one 600 s run is chaotic), 316 since.
+// evaluation's successes were 112 against 117: one 600 s run is chaotic), 316 since (312 once
+// MX drove on along its way and diagonal sight lines stopped slipping past walls' corners).
 TEST(ExploreMapCoverage, TheExplorerGetsAroundTheMaze) {
   int reached = 0;
   for (uint64_t seed : {1, 2, 3}) reached += MazeCellsReached(MazeRun(600, seed));
@@ -190,6 +191,25 @@ TEST(ExploreMap, AFreshMapKnowsNothingAndPlansNothing) {
   map.Visit({1e4, -1e4});
   EXPECT_FALSE(map.Visited({1e4, -1e4}));
   EXPECT_TRUE(map.Plan({1e4, 0}).empty());
+}
+
+// One PSD echo 0.5 m off along the diagonal of the grid's cells: a line of seen floor, one cell
+// wide, whose cells all border the unknown (frontiers). Beside its first cell, the frontier is in
+// sight; from the cell after that, the diagonal line to the second passes between two unknown
+// cells, as a line past a wall's corner does: out of sight, so no plan ends there.
+TEST(ExploreMap, ADiagonalSightLineMustNotPassBetweenUnknownCells) {
+  SpatialMap radial;
+  const Pose2 pose{0.025, 0.025, 0};  // a cell's centre
+  const std::vector<PsdRay> echo = {{{0, 0}, DegToRad(45), 0.5, 2.0}};
+  radial.Update(pose, {}, echo);
+  ExploreMap map;
+  map.Update(pose, 0, radial);
+  ASSERT_TRUE(map.Frontier({0.025, 0.025}));
+  ASSERT_TRUE(map.Frontier({0.075, 0.075}));
+  ASSERT_FALSE(map.Traversable({0.125, 0.025})) << "the cells beside the line are unknown";
+  ASSERT_FALSE(map.Plan({0.075, 0.025}).empty()) << "beside the line's first cell";
+  EXPECT_LT(Norm(map.PathFrontier() - Vec2{0.025, 0.025}), 1e-9);
+  EXPECT_TRUE(map.Plan({0.125, 0.025}).empty()) << "seen only between the unknown cells (0.075, 0.025) and (0.125, 0.075)";
 }
 
 // A PSD fan seeing nothing within 1 m ahead leaves a wedge of seen floor whose every cell borders
