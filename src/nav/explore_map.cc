@@ -110,6 +110,7 @@ void ExploreMap::Refresh(int index) {
     c = static_cast<uint8_t>(frontier ? c | kFrontier : c & ~kFrontier);
     int32_t& count = block_frontiers_[static_cast<size_t>(BlockOf(i))];
     count += frontier ? 1 : -1;
+    frontiers_ += frontier ? 1 : -1;
   }
 }
 
@@ -310,7 +311,9 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   planned_from_ = *start;
   path_.clear();
   sweeping_ = false;
-  int found = Search(*start);
+  // (With no frontier cell anywhere, a search for one would settle every reachable cell in
+  // vain: once the maze is explored, that was most of a run's time.)
+  int found = frontiers_ > 0 ? Search(*start) : -1;
   while (found < 0 && (!given_up_.empty() || !avoided_.empty())) {
     // Every frontier left was given up, or every way avoided: try again those given up least
     // often (from elsewhere, or with more seen, one may do now) and every way (what blocked it
@@ -328,7 +331,7 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
     }
     for (int32_t i : avoided_) Clear(i, kAvoid);
     avoided_.clear();
-    found = Search(*start);
+    found = frontiers_ > 0 ? Search(*start) : -1;
   }
   // Every frontier is explored, yet the goal was not found: it may stand where the robot never
   // went (walls hide a can from afar; floor seen through a faint wall may not be floor). Sweep:
