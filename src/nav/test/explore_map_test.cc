@@ -31,10 +31,10 @@ double DistanceToWalls(const WorldModel& world, Vec2 p) {
   return best;
 }
 
-// The shipped table in the 50.txt competition maze for `seconds` of simulated time.
+// The shipped table in a competition maze (50.txt unless told) for `seconds` of simulated time.
 struct MazeRun {
   uint64_t seed;
-  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  WorldModel world;
   RuleTable table = RuleTable::Load(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt", NavigationVocabulary());
   NavConfig config = LoadNavConfig(std::string(MBL_SOURCE_DIR) + "/tables/navigation.yaml");
   Rng rng{seed};
@@ -45,19 +45,27 @@ struct MazeRun {
                  }()};
   NavigationModule nav{"find_goal", world.robot, table, config, NavGoal{}, rng};
   int mx_goals = 0;
+  int mx_goals_driving = 0;  // set while the robot truly drove faster than 0.15 m/s
   std::vector<Vec2> true_path;  // the robot's true positions, one every 2 cm
+  std::vector<Pose2> true_poses;  // every tick's
   std::optional<ExploreMap> planning;  // the map at the first decision after 60 s with a way
 
-  explicit MazeRun(double seconds, uint64_t run_seed = 1) : seed(run_seed) {
+  explicit MazeRun(double seconds, uint64_t run_seed = 1, const std::string& maze = "50.txt")
+      : seed(run_seed), world(LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/" + maze)) {
     SensorData data = robot.Sense();
     std::string previous;
     while (data.time < seconds && nav.Status() == ModuleStatus::kRunning) {
       robot.Act(nav.Tick(data));
       data = robot.Sense();
+      true_poses.push_back(robot.TruePose());
       const Vec2 p = robot.TruePose().Position();
       if (true_path.empty() || Norm(p - true_path.back()) >= 0.02) true_path.push_back(p);
       const InterimGoal& goal = nav.State().goal;
-      if (goal.action == "MX" && goal.kind != GoalKind::kNone && goal.set_time == nav.State().time) ++mx_goals;
+      if (goal.action == "MX" && goal.kind != GoalKind::kNone && goal.set_time == nav.State().time) {
+        ++mx_goals;
+        const size_t n = true_poses.size();
+        if (n >= 2 && Norm(true_poses[n - 1].Position() - true_poses[n - 2].Position()) > 0.15 * 0.02) ++mx_goals_driving;
+      }
       if (!planning && data.time > 60 && !nav.State().Pursuing() && !nav.State().explore.Path().empty()) {
         planning = nav.State().explore;
       }
@@ -175,6 +183,16 @@ TEST_F(ExploreMapInAMaze, MxFollowsTheWaysTheMapPlans) {
   if (!next.empty()) {
     EXPECT_GT(Norm(map.PathFrontier() - frontier), 0.1);
   }
+}
+
+// MX sets a point at most max_move (1.2 m) along the way. Nearing it, it sets the next (WAY_ON)
+// instead of stopping there, looking left and right and starting again: many MX points are set
+// while the robot drives at speed (97 of 238 in two minutes here; none with only the rule for a
+// robot standing still).
+TEST(ExploreMapDriving, MxSetsItsNextPointWhileTheRobotDrivesOn) {
+  const MazeRun run(120, 1, "apec2012.txt");
+  ASSERT_GT(run.mx_goals, 20);
+  EXPECT_GT(run.mx_goals_driving, run.mx_goals / 4) << "of " << run.mx_goals << " MX points";
 }
 
 TEST(ExploreMap, AFreshMapKnowsNothingAndPlansNothing) {
