@@ -255,10 +255,12 @@ void ExploreMap::GiveUp(Vec2 p) {
 // A frontier within reach of the sensors from traversable cell `index`: in the cell or up to
 // kFrontierReach cells off along the 8 compass directions, nearest first (a frontier is often in
 // a side opening or beside a wall, where the robot's centre cannot go), in sight: the cells
-// between are seen floor, and a diagonal line also the two cells it passes between. (Round a
-// wall's end, a frontier is near but out of sight; from there the robot would face it, see
-// nothing new, and give it up. Diagonal lines slipped past walls' corners so: on apec2012 the
-// frontiers on the way into the centre were given up and tried again for the whole run.)
+// between (and, for a diagonal line, the two cells it passes between) are seen floor with no
+// wall within kBlockRadius. (Round a wall's end, a frontier is near but out of sight; from there
+// the robot would face it, see nothing new, and give it up. Lines slipped past walls' corners
+// so, diagonally or grazing a wall's end: the robot stands a few centimetres off its cell's
+// centre. On apec2012 the frontiers on the way into the centre were given up and tried again for
+// the whole run.)
 int ExploreMap::FrontierNear(int index) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;
@@ -280,20 +282,24 @@ int ExploreMap::FrontierNear(int index) const {
       const int dx = kDirections[d][0], dy = kDirections[d][1];
       const int n = index + k * (dy * kN + dx);
       if (dx != 0 && dy != 0) {
-        // A diagonal step passes between two cells: both must be seen floor, or the sight line
+        // A diagonal step passes between two cells: both must be clear, or the sight line
         // squeezes past a wall's corner (the frontier beyond is round the corner, out of sight).
         const int from = n - (dy * kN + dx);
-        if ((cells_[static_cast<size_t>(from + dx)] & (kSeen | kWall)) != kSeen ||
-            (cells_[static_cast<size_t>(from + dy * kN)] & (kSeen | kWall)) != kSeen) {
+        if (!SightClear(from + dx) || !SightClear(from + dy * kN)) {
           open &= ~(1u << d);
           continue;
         }
       }
       if (IsFrontier(n)) return n;
-      if ((cells_[static_cast<size_t>(n)] & (kSeen | kWall)) != kSeen) open &= ~(1u << d);
+      if (!SightClear(n)) open &= ~(1u << d);
     }
   }
   return -1;
+}
+
+bool ExploreMap::SightClear(int index) const {
+  const auto i = static_cast<size_t>(index);
+  return (cells_[i] & (kSeen | kWall)) == kSeen && blocked_[i] == 0;
 }
 
 bool ExploreMap::FarFromTrail(int index) const {

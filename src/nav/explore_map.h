@@ -101,6 +101,7 @@ class ExploreMap {
   bool ComputeFrontier(int index) const;
   void Refresh(int index);  // kFrontier of the cell and its four neighbours, after its flags changed
   int FrontierNear(int index) const;
+  bool SightClear(int index) const;  // a sight line may pass the cell: seen floor, no wall within kBlockRadius
   int Search(int start);  // Plan's search: the cell it ends at, or -1
   bool FarFromTrail(int index) const;  // traversable, no visited or checked cell within kSweepReach
   void Set(int index, uint8_t flag);

@@ -230,6 +230,24 @@ TEST(ExploreMap, ADiagonalSightLineMustNotPassBetweenUnknownCells) {
   EXPECT_TRUE(map.Plan({0.125, 0.025}).empty()) << "seen only between the unknown cells (0.075, 0.025) and (0.125, 0.075)";
 }
 
+// One echo 0.5 m ahead: a row of seen floor, one cell wide, all frontiers past the visited disc
+// round the robot. A second echo puts a wall cell beside the row 0.15 m ahead: the row's cell
+// under it is within kBlockRadius of the wall, and a sight line grazing a wall's end so does not
+// see past it (the robot stands a few centimetres off a cell's centre), so no plan ends here.
+TEST(ExploreMap, ASightLineMustNotGrazeAWall) {
+  SpatialMap radial;
+  const Pose2 pose{0.025, 0.025, 0};
+  const std::vector<PsdRay> echoes = {{{0, 0}, 0, 0.5, 2.0}, {{0, 0}, std::atan2(0.05, 0.15), std::hypot(0.05, 0.15), 2.0}};
+  radial.Update(pose, {}, echoes);
+  ExploreMap map;
+  map.Visit({0.025, 0.025});
+  map.Update(pose, 0, radial);
+  ASSERT_TRUE(map.Wall({0.175, 0.075}));
+  ASSERT_TRUE(map.Frontier({0.225, 0.025})) << "the first frontier past the wall";
+  ASSERT_FALSE(map.Frontier({0.175, 0.025})) << "beside a wall: no frontier";
+  EXPECT_TRUE(map.Plan({0.025, 0.025}).empty()) << "the way to (0.225, 0.025) grazes the wall at (0.175, 0.075)";
+}
+
 // A PSD fan seeing nothing within 1 m ahead leaves a wedge of seen floor whose every cell borders
 // the unknown. Giving its frontiers up one after another, the plan moves on while any is left,
 // and then tries the given-up ones again rather than go quiet for the rest of the run: first
