@@ -123,7 +123,6 @@ class ExploreMap {
   static int BlockOf(int index) { return (index / kSize / kBlock) * kBlocks + (index % kSize) / kBlock; }
   std::vector<int32_t> block_frontiers_;
   int32_t frontiers_ = 0;  // frontier cells in all
-
   bool changed_ = true;
   std::optional<Pose2> last_view_;  // pose and pan of the last update
   double last_pan_ = 0;

@@ -219,9 +219,9 @@ MonitorRegistry<C> MakeNavigationMonitors() {
                                           c.config.linger_radius);
   });
 
-  add("WAY_ON", "The remembered map's way goes on well past here, open ahead (planned while not pursuing or nearing an MX goal)",
+  add("WAY_ON", "The remembered map's way goes on well past here, open ahead (planned while not pursuing or nearing an MX point)",
       [](const C& c) { return WayGoesOn(c.state, c.perception.Map(), c.config); });
-  add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing)",
+  add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing or nearing an MX point)",
       [](const C& c) { return !c.state.explore.Path().empty(); });
 
   scalar("FRONTIER_DISTANCE", "mm", "Length of the way FRONTIER_KNOWN found on the remembered map (0: none)",

@@ -45,7 +45,7 @@ struct WayStep {
 };
 WayStep NextWayStep(const NavState& state, const SpatialMap& map, const NavConfig& config);
 /// WAY_ON: the way goes on well past here (it ends more than 2 min_move off) and its next step
-/// is open and longer than 2 near_interim, so MX can set a point beyond the one being neared.
+/// is open and longer than near_interim, so MX can set a point beyond the one being neared.
 bool WayGoesOn(const NavState& state, const SpatialMap& map, const NavConfig& config);
 
 }  // namespace mbl
