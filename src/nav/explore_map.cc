@@ -52,6 +52,7 @@ ExploreMap::ExploreMap()
       give_ups_(cells_.size(), 0),
       trail_near_(cells_.size(), 0),
       block_frontiers_(static_cast<size_t>(kBlocks) * kBlocks, 0),
+      block_unlooked_(block_frontiers_.size(), 0),
       cost_(cells_.size(), -1),
       parent_(cells_.size(), -1) {}
 
@@ -65,13 +66,13 @@ Vec2 ExploreMap::Centre(int index) {
   return {((index % kN) - kN / 2 + 0.5) * kCell, ((index / kN) - kN / 2 + 0.5) * kCell};
 }
 
-bool ExploreMap::Has(Vec2 p, uint8_t flag) const {
+bool ExploreMap::Has(Vec2 p, uint16_t flag) const {
   const auto i = Index(p);
   return i && (cells_[static_cast<size_t>(*i)] & flag) != 0;
 }
 
-void ExploreMap::Set(int index, uint8_t flag) {
-  uint8_t& c = cells_[static_cast<size_t>(index)];
+void ExploreMap::Set(int index, uint16_t flag) {
+  uint16_t& c = cells_[static_cast<size_t>(index)];
   if ((c & flag) != flag) {
     const bool was_trail = (c & (kVisited | kChecked)) != 0;
     c |= flag;
@@ -89,10 +90,10 @@ void ExploreMap::Set(int index, uint8_t flag) {
   }
 }
 
-void ExploreMap::Clear(int index, uint8_t flag) {
-  uint8_t& c = cells_[static_cast<size_t>(index)];
+void ExploreMap::Clear(int index, uint16_t flag) {
+  uint16_t& c = cells_[static_cast<size_t>(index)];
   if ((c & flag) != 0) {
-    c &= static_cast<uint8_t>(~flag);
+    c &= static_cast<uint16_t>(~flag);
     changed_ = true;
     Refresh(index);
   }
@@ -102,20 +103,30 @@ void ExploreMap::Refresh(int index) {
   const int x = index % kN, y = index / kN;
   const int cells[5] = {index, x > 0 ? index - 1 : -1, x < kN - 1 ? index + 1 : -1, y > 0 ? index - kN : -1,
                         y < kN - 1 ? index + kN : -1};
+  const auto derive = [&](int i, uint16_t flag, bool now, std::vector<int32_t>& blocks, int32_t& total) {
+    uint16_t& c = cells_[static_cast<size_t>(i)];
+    if (now == ((c & flag) != 0)) return;
+    c = static_cast<uint16_t>(now ? c | flag : c & ~flag);
+    blocks[static_cast<size_t>(BlockOf(i))] += now ? 1 : -1;
+    total += now ? 1 : -1;
+  };
   for (int i : cells) {
     if (i < 0) continue;
-    uint8_t& c = cells_[static_cast<size_t>(i)];
-    const bool frontier = ComputeFrontier(i);
-    if (frontier == ((c & kFrontier) != 0)) continue;
-    c = static_cast<uint8_t>(frontier ? c | kFrontier : c & ~kFrontier);
-    int32_t& count = block_frontiers_[static_cast<size_t>(BlockOf(i))];
-    count += frontier ? 1 : -1;
-    frontiers_ += frontier ? 1 : -1;
+    derive(i, kFrontier, ComputeFrontier(i), block_frontiers_, frontiers_);
+    derive(i, kUnlooked, ComputeUnlooked(i), block_unlooked_, unlooked_);
   }
 }
 
+// Floor a PSD saw but the camera never did (beside the robot, where the camera did not look): a
+// can there is an echo like any other. Not where the robot's body went, nor where it could not
+// stand near (as for frontiers).
+bool ExploreMap::ComputeUnlooked(int index) const {
+  const uint16_t c = cells_[static_cast<size_t>(index)];
+  return (c & (kSeen | kWall | kVisited | kChecked | kCameraSeen)) == kSeen && blocked_[static_cast<size_t>(index)] == 0;
+}
+
 bool ExploreMap::ComputeFrontier(int index) const {
-  const uint8_t c = cells_[static_cast<size_t>(index)];
+  const uint16_t c = cells_[static_cast<size_t>(index)];
   if ((c & kSeen) == 0 || (c & (kVisited | kWall | kGivenUp)) != 0) return false;
   // Beside a wall cell, unknown cells are mostly behind the wall (a gap in a thin wall's line of
   // cells): the robot could look there and see nothing new. A real opening is wider.
@@ -157,6 +168,8 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
     // camera found no edge, a PSD no echo) only vouches for as far as it is accessible:
     // low-contrast walls at a grazing angle give such bins through walls.
     const double seen = IsObstacle(sources[bin]) ? ranges[bin] / 1000.0 - kCell : std::max(access[bin], 0) / 1000.0;
+    const bool camera = sources[bin] == Source::kCamera || sources[bin] == Source::kCameraFree;
+    const uint16_t flags = camera ? kSeen | kCameraSeen : kSeen;
     int last = -1;
     for (double d = 0; d <= seen; d += kStep) {
       const auto i = Index({odometry.x + d * cs, odometry.y + d * sn});
@@ -164,10 +177,13 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
       if (*i == last) continue;
       last = *i;
       AddEvidence(*i, -kFloorEvidence);
-      Set(*i, kSeen);
+      Set(*i, flags);
     }
     if (!IsObstacle(sources[bin])) continue;
-    if (const auto i = Index(odometry.ToWorld(map.Point(bin)))) AddEvidence(*i, kWallEvidence);
+    if (const auto i = Index(odometry.ToWorld(map.Point(bin)))) {
+      AddEvidence(*i, kWallEvidence);
+      if (camera) Set(*i, kCameraSeen);
+    }
   }
 }
 
@@ -233,6 +249,11 @@ void ExploreMap::Avoid(Vec2 a, Vec2 b) {
   });
 }
 
+void ExploreMap::ClearAvoided() {
+  for (int32_t i : avoided_) Clear(i, kAvoid);
+  avoided_.clear();
+}
+
 bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
   bool clear = true;
   ForCellsAlong(a, b, [&](std::optional<int> i) { return clear = i && Traversable(*i); });
@@ -240,7 +261,7 @@ bool ExploreMap::StraightTraversable(Vec2 a, Vec2 b) const {
 }
 
 void ExploreMap::GiveUp(Vec2 p) {
-  if (sweeping_) {  // the robot got as near as it can: the place counts as swept
+  if (aim_ != Aim::kFrontier) {  // the robot got as near as it can: the place counts as swept
     ForCellsWithin(p, kGiveUpRadius, [&](int i, double) { Set(i, kChecked); });
     return;
   }
@@ -252,28 +273,29 @@ void ExploreMap::GiveUp(Vec2 p) {
   });
 }
 
-// A frontier within reach of the sensors from traversable cell `index`: in the cell or up to
-// kFrontierReach cells off along the 8 compass directions, nearest first (a frontier is often in
-// a side opening or beside a wall, where the robot's centre cannot go), in sight: the cells
-// between (and, for a diagonal line, the two cells it passes between) are seen floor with no
-// wall within kBlockRadius. (Round a wall's end, a frontier is near but out of sight; from there
+// A target (frontier, or floor to look at) within reach of the sensors from traversable cell
+// `index`: in the cell or up to kFrontierReach cells off along the 8 compass directions, nearest
+// first (a frontier is often in a side opening or beside a wall, where the robot's centre cannot
+// go), in sight: the cells between (and, for a diagonal line, the two cells it passes between)
+// are seen floor with no wall within kBlockRadius. (Round a wall's end, a frontier is near but out of sight; from there
 // the robot would face it, see nothing new, and give it up. Lines slipped past walls' corners
 // so, diagonally or grazing a wall's end: the robot stands a few centimetres off its cell's
 // centre. On apec2012 the frontiers on the way into the centre were given up and tried again for
 // the whole run.)
-int ExploreMap::FrontierNear(int index) const {
+int ExploreMap::TargetNear(int index, uint16_t target, const std::vector<int32_t>& blocks) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;
   // Most cells a plan settles have no frontier anywhere near: the (at most four) blocks under
   // the reach's square say so at once.
-  int32_t frontiers = 0;
+  int32_t targets = 0;
   for (int by = (y - kFrontierReach) / kBlock; by <= (y + kFrontierReach) / kBlock; ++by) {
     for (int bx = (x - kFrontierReach) / kBlock; bx <= (x + kFrontierReach) / kBlock; ++bx) {
-      frontiers += block_frontiers_[static_cast<size_t>(by * kBlocks + bx)];
+      targets += blocks[static_cast<size_t>(by * kBlocks + bx)];
     }
   }
-  if (frontiers == 0) return -1;
-  if (IsFrontier(index)) return index;
+  if (targets == 0) return -1;
+  const auto is_target = [&](int i) { return (cells_[static_cast<size_t>(i)] & target) != 0; };
+  if (is_target(index)) return index;
   static constexpr int kDirections[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
   unsigned open = 0xff;  // directions not yet blocked
   for (int k = 1; k <= kFrontierReach && open != 0; ++k) {
@@ -290,7 +312,7 @@ int ExploreMap::FrontierNear(int index) const {
           continue;
         }
       }
-      if (IsFrontier(n)) return n;
+      if (is_target(n)) return n;
       if (!SightClear(n)) open &= ~(1u << d);
     }
   }
@@ -316,11 +338,13 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   if (!changed_ && *start == planned_from_) return path_;
   planned_from_ = *start;
   path_.clear();
-  sweeping_ = false;
+  aim_ = Aim::kFrontier;
   // (With no frontier cell anywhere, a search for one would settle every reachable cell in
   // vain: once the maze is explored, that was most of a run's time.)
   int found = frontiers_ > 0 ? Search(*start) : -1;
-  while (found < 0 && (!given_up_.empty() || !avoided_.empty())) {
+  // (Ways are tried again only for a frontier: with none left, clearing them each plan undid
+  // every Avoid at once, and a sweep stood re-avoiding the same way every tick.)
+  while (found < 0 && (!given_up_.empty() || (!avoided_.empty() && frontiers_ > 0))) {
     // Every frontier left was given up, or every way avoided: try again those given up least
     // often (from elsewhere, or with more seen, one may do now) and every way (what blocked it
     // may have been noise) rather than leave the robot to the reactive rules for the rest of
@@ -335,15 +359,25 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
         return true;
       });
     }
-    for (int32_t i : avoided_) Clear(i, kAvoid);
-    avoided_.clear();
+    if (frontiers_ > 0) ClearAvoided();
     found = frontiers_ > 0 ? Search(*start) : -1;
   }
-  // Every frontier is explored, yet the goal was not found: it may stand where the robot never
-  // went (walls hide a can from afar; floor seen through a faint wall may not be floor). Sweep:
-  // go to the nearest seen place far from the robot's trail rather than wander.
-  sweeping_ = found < 0;
-  if (sweeping_) found = Search(*start);
+  // Every frontier is explored, yet the goal was not found: it may stand where only a PSD saw
+  // (an echo off a can looks like one off a wall), so look there first; else where the robot
+  // never went (walls hide a can from afar; floor seen through a faint wall may not be floor).
+  // Sweep: go to the nearest seen place far from the robot's trail rather than wander.
+  if (found < 0 && unlooked_ > 0) {
+    aim_ = Aim::kLook;
+    found = Search(*start);
+  }
+  if (found < 0) {
+    aim_ = Aim::kSweep;
+    found = Search(*start);
+    if (found < 0 && !avoided_.empty()) {
+      ClearAvoided();
+      found = Search(*start);
+    }
+  }
   changed_ = false;
   if (found < 0) return path_;
   for (int i = found; i != *start; i = parent_[static_cast<size_t>(i)]) path_.push_back(Centre(i));
@@ -376,7 +410,10 @@ int ExploreMap::Search(int start) {
     for (size_t k = 0; k < bucket.size() && found < 0; ++k) {  // steps cost >= 1: no pushes here
       const int i = bucket[k];
       if (cost_[static_cast<size_t>(i)] != cost) continue;  // reached cheaper since
-      if (const int f = sweeping_ ? (FarFromTrail(i) ? i : -1) : FrontierNear(i); f >= 0) {
+      if (const int f = aim_ == Aim::kSweep  ? (FarFromTrail(i) ? i : -1)
+                        : aim_ == Aim::kLook ? TargetNear(i, kUnlooked, block_unlooked_)
+                                             : TargetNear(i, kFrontier, block_frontiers_);
+          f >= 0) {
         found = i;
         frontier_ = Centre(f);
         break;
@@ -427,12 +464,14 @@ ExploreMap::Image ExploreMap::Picture(int scale) const {
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const int i = y * kN + x;
-      const uint8_t c = cells_[static_cast<size_t>(i)];
+      const uint16_t c = cells_[static_cast<size_t>(i)];
       if (IsFrontier(i)) {
         paint(x, y, 40, 200, 60);
       } else if (Traversable(i)) {
         if (c & kVisited) {
           paint(x, y, 170, 200, 235);
+        } else if (c & kUnlooked) {
+          paint(x, y, 190, 170, 110);
         } else {
           paint(x, y, 150, 150, 150);
         }

@@ -4,7 +4,8 @@
 // two; in a 16 x 16 maze the reactive rules then re-drive corridors they have already seen. This
 // grid over the odometry frame keeps, for the whole run:
 //   seen      floor a sensor saw: along each bin up to its obstacle's base, or, for a bin without
-//             one (no edge, no echo), as far as it is accessible,
+//             one (no edge, no echo), as far as it is accessible; and whether the camera saw it
+//             (a can is only recognised by its colour: to a PSD it is an echo like a wall's),
 //   wall      the obstacle bases seen in the cell outweigh the floor seen through it,
 //   visited   the robot's centre passed within 0.12 m.
 // A cell is traversable when it is seen floor with no wall cell within 0.07 m (what the robot
@@ -12,8 +13,9 @@
 // middle). A frontier is a seen, unvisited cell beside a cell that is neither seen nor a wall,
 // and not within 0.07 m of a wall: the edge of the known floor (beside a wall, the unknown is
 // mostly behind it). Plan finds the cheapest way through traversable cells to where a frontier
-// is within the sensors' reach and in sight; with no frontier left (the goal hides where the
-// robot never went), it sweeps: to the nearest traversable cell 0.2 m clear of the visited ones.
+// is within the sensors' reach and in sight; with no frontier left, it looks: to where floor only
+// a PSD saw is in sight; with none of that left either (the goal hides where the robot never
+// went), it sweeps: to the nearest traversable cell 0.2 m clear of the visited ones.
 // `mbl run --explore-map FILE.png` draws the map.
 // Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
 // wheels slip, e.g. against a wall).
@@ -43,11 +45,13 @@ class ExploreMap {
   void Visit(Vec2 p);
   /// Cheapest way (4-connected, through traversable cells, dearer beside walls) from `from` to
   /// the nearest cell with a frontier in sight within kFrontierReach cells, as cell centres
-  /// from the robot's cell to that cell; with no frontier anywhere, to the nearest sweep cell
-  /// (PathFrontier is then that cell). Empty when none is reachable. Replans only when the
-  /// map changed or the robot entered another cell since the last call.
+  /// from the robot's cell to that cell; with no frontier anywhere, the same for floor only a
+  /// PSD saw; with none of that either, to the nearest sweep cell (PathFrontier is then that
+  /// cell). Empty when none is reachable. Replans only when the map changed or the robot
+  /// entered another cell since the last call.
   const std::vector<Vec2>& Plan(Vec2 from);
-  /// The frontier the way leads to (meaningful when Path is not empty).
+  /// The frontier (or floor to look at, or sweep cell) the way leads to (meaningful when Path is
+  /// not empty).
   Vec2 PathFrontier() const { return frontier_; }
   /// The way Plan found last (empty when none).
   const std::vector<Vec2>& Path() const { return path_; }
@@ -62,7 +66,7 @@ class ExploreMap {
   void Avoid(Vec2 a, Vec2 b);
   /// The frontier at `p` cannot be reached or seen: cells within 0.2 m of it are no frontiers
   /// (until no other frontier is reachable: then Plan tries again those given up least often).
-  /// While sweeping, the place counts as swept instead.
+  /// While looking or sweeping, the place counts as looked at and swept instead.
   void GiveUp(Vec2 p);
 
   bool Traversable(Vec2 p) const { return Index(p) && Traversable(*Index(p)); }
@@ -71,8 +75,8 @@ class ExploreMap {
   bool Frontier(Vec2 p) const;
 
   /// A picture of the map for people (`scale` pixels per cell, +y up, cropped to what is known):
-  /// unknown transparent, seen floor grey, traversable lighter, visited pale blue, walls black,
-  /// frontiers green, Path red.
+  /// unknown transparent, seen floor grey, traversable lighter (tan where only a PSD saw it),
+  /// visited pale blue, walls black, frontiers green, Path red.
   struct Image {
     std::vector<uint8_t> rgba;
     int width = 0;
@@ -87,29 +91,38 @@ class ExploreMap {
   // kFrontier is derived (see Refresh): kept with the cell because Plan asks for it some
   // fifty times per cell it settles.
   // kChecked: a sweep's place the robot could get no nearer to (as good as visited for sweeps).
-  enum : uint8_t { kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16, kAvoid = 32, kChecked = 64 };
+  // kCameraSeen: the camera saw the cell (floor, or an obstacle's base in it); kUnlooked
+  // (derived, like kFrontier): seen floor only a PSD saw, where a can would go unrecognised.
+  enum : uint16_t {
+    kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16, kAvoid = 32, kChecked = 64,
+    kCameraSeen = 128, kUnlooked = 256
+  };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
   static std::optional<int> Index(Vec2 p);
   static Vec2 Centre(int index);
-  bool Has(Vec2 p, uint8_t flag) const;
+  bool Has(Vec2 p, uint16_t flag) const;
   template <typename F>
   static void ForCellsWithin(Vec2 p, double radius, F&& f);
   template <typename F>
   static void ForCellsAlong(Vec2 a, Vec2 b, F&& f);
   bool IsFrontier(int index) const { return (cells_[static_cast<size_t>(index)] & kFrontier) != 0; }
   bool ComputeFrontier(int index) const;
-  void Refresh(int index);  // kFrontier of the cell and its four neighbours, after its flags changed
-  int FrontierNear(int index) const;
+  bool ComputeUnlooked(int index) const;
+  void Refresh(int index);  // kFrontier and kUnlooked of the cell and its four neighbours
+  // A cell flagged `target` (kFrontier or kUnlooked, counted per block in `blocks`) in sight
+  // within kFrontierReach of `index`, or -1.
+  int TargetNear(int index, uint16_t target, const std::vector<int32_t>& blocks) const;
   bool SightClear(int index) const;  // a sight line may pass the cell: seen floor, no wall within kBlockRadius
   int Search(int start);  // Plan's search: the cell it ends at, or -1
   bool FarFromTrail(int index) const;  // traversable, no visited or checked cell within kSweepReach
-  void Set(int index, uint8_t flag);
-  void Clear(int index, uint8_t flag);
+  void ClearAvoided();
+  void Set(int index, uint16_t flag);
+  void Clear(int index, uint16_t flag);
   void AddEvidence(int index, int delta);
   bool Traversable(int index) const;
 
-  std::vector<uint8_t> cells_;
+  std::vector<uint16_t> cells_;
   std::vector<int8_t> evidence_;  // > 0: a wall (see AddEvidence)
   std::vector<uint8_t> blocked_;  // walls within kBlockRadius
   std::vector<uint8_t> near_;     // walls within kNearRadius
@@ -123,6 +136,8 @@ class ExploreMap {
   static int BlockOf(int index) { return (index / kSize / kBlock) * kBlocks + (index % kSize) / kBlock; }
   std::vector<int32_t> block_frontiers_;
   int32_t frontiers_ = 0;  // frontier cells in all
+  std::vector<int32_t> block_unlooked_;  // the same for kUnlooked
+  int32_t unlooked_ = 0;
   bool changed_ = true;
   std::optional<Pose2> last_view_;  // pose and pan of the last update
   double last_pan_ = 0;
@@ -132,7 +147,10 @@ class ExploreMap {
   std::vector<int32_t> avoided_;   // cells marked kAvoid (some may have been cleared since)
   std::vector<Vec2> path_;
   Vec2 frontier_;  // the frontier the last plan leads to
-  bool sweeping_ = false;  // no frontier was left: the plan leads to a place far from the trail
+  // What the last plan leads to: a frontier, else a cell to look at (kUnlooked), else a place
+  // far from the trail.
+  enum class Aim : uint8_t { kFrontier, kLook, kSweep };
+  Aim aim_ = Aim::kFrontier;
   // Scratch for Plan: the cost of each reached cell (-1: not reached) and the cell it was reached
   // from, the cells reached, the queue's buckets (one per cost modulo the dearest step + 1).
   std::vector<int32_t> cost_;

@@ -319,27 +319,37 @@ TEST(ExploreMap, AvoidedWaysAreNotTraversableUntilPassedOrTriedAgain) {
   EXPECT_TRUE(map.Traversable({0.5, 0}));
 }
 
-// A square room, 1.62 m wide, seen all round from its centre (PSD echoes at every degree): no
-// frontier is left, yet the robot has only stood at the centre. The plan then sweeps: to the
-// nearest seen place far from the trail, the next one once that is visited or given up, and
-// nothing once the robot has been everywhere.
-TEST(ExploreMap, WithNoFrontierLeftThePlanSweepsWhereTheRobotHasNotBeen) {
+// A square room, 1.62 m wide, seen all round from its centre (the camera's floor rays, or PSD
+// echoes, at every degree): no frontier is left, yet the robot has only stood at the centre.
+void SeeSquareRoom(ExploreMap& map, bool camera) {
   SpatialMap radial;
-  ExploreMap map;
   // From a few spots near the centre, so the floor seen short of each wall reaches its cells.
   for (const Vec2 at : {Vec2{0, 0}, Vec2{0.02, 0.01}, Vec2{-0.02, -0.01}, Vec2{0.01, -0.02}, Vec2{-0.01, 0.02}}) {
     std::vector<PsdRay> ring;
+    std::vector<FloorRay> view;
     for (int deg = 0; deg < 360; ++deg) {
       const double a = DegToRad(deg), c = std::cos(a), s = std::sin(a);
       const double to_x = (c > 0 ? 0.81 - at.x : -0.81 - at.x) / c, to_y = (s > 0 ? 0.81 - at.y : -0.81 - at.y) / s;
-      ring.push_back({{0, 0}, a, std::min(std::abs(c) < 1e-9 ? 1e9 : to_x, std::abs(s) < 1e-9 ? 1e9 : to_y), 2.0});
+      const double d = std::min(std::abs(c) < 1e-9 ? 1e9 : to_x, std::abs(s) < 1e-9 ? 1e9 : to_y);
+      if (camera) {
+        view.push_back({d * Vec2{c, s}, true, 0.1});
+      } else {
+        ring.push_back({{0, 0}, a, d, 2.0});
+      }
     }
     const Pose2 pose{at.x, at.y, 0};
     radial.Clear();
-    radial.Update(pose, {}, ring);
+    radial.Update(pose, view, ring);
     map.Visit(at);
     map.Update(pose, 0, radial);
   }
+}
+
+// The plan then sweeps: to the nearest seen place far from the trail, the next one once that is
+// visited or given up, and nothing once the robot has been everywhere.
+TEST(ExploreMap, WithNoFrontierLeftThePlanSweepsWhereTheRobotHasNotBeen) {
+  ExploreMap map;
+  SeeSquareRoom(map, true);
   for (double y = -0.9; y <= 0.9; y += 0.05) {
     for (double x = -0.9; x <= 0.9; x += 0.05) ASSERT_FALSE(map.Frontier({x, y})) << x << ", " << y;
   }
@@ -359,6 +369,40 @@ TEST(ExploreMap, WithNoFrontierLeftThePlanSweepsWhereTheRobotHasNotBeen) {
     for (double x = -0.8; x <= 0.8; x += 0.1) map.Visit({x, y});
   }
   EXPECT_TRUE(map.Plan({0, 0}).empty()) << "swept everywhere";
+}
+
+// A way MX found blocked while sweeping stays avoided: the next plan goes round it or elsewhere
+// (clearing every avoided way at each plan, as is done for frontiers, kept the robot standing,
+// avoiding the same way every tick).
+TEST(ExploreMap, WhileSweepingAnAvoidedWayStaysAvoided) {
+  ExploreMap map;
+  SeeSquareRoom(map, true);
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  const Vec2 first = map.PathFrontier();
+  map.Avoid({0, 0}, first);
+  ASSERT_FALSE(map.Traversable(0.6 * first));
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  EXPECT_FALSE(map.Traversable(0.6 * first));
+  for (const Vec2& p : map.Path()) EXPECT_TRUE(map.Traversable(p) || Norm(p) < 0.08) << p.x << ", " << p.y;
+}
+
+// Seen by PSDs only, the room's floor may hide a can (its echo is like a wall's): before it
+// sweeps, the plan leads to where the unlooked floor is in sight, the next such place once that
+// one is given up, and, once the camera has seen the room, on to the sweep.
+TEST(ExploreMap, WithNoFrontierLeftThePlanFirstLooksWhereOnlyAPsdSaw) {
+  ExploreMap map;
+  SeeSquareRoom(map, false);
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  const Vec2 first = map.PathFrontier();
+  EXPECT_GT(Norm(first), 0.12) << "beyond the visited disc";
+  EXPECT_LT(Norm(first), 0.3) << "the nearest unlooked floor, much nearer than a sweep's place";
+  EXPECT_LE(Norm(map.Path().back() - first), ExploreMap::kFrontierReach * ExploreMap::kCell + 1e-9);
+  map.GiveUp(first);  // looked, saw nothing
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  EXPECT_GT(Norm(map.PathFrontier() - first), 0.2);
+  SeeSquareRoom(map, true);
+  ASSERT_FALSE(map.Plan({0, 0}).empty());
+  EXPECT_GT(Norm(map.PathFrontier()), 0.3) << "the sweep's place, as in a room the camera saw";
 }
 
 }  // namespace
