@@ -104,6 +104,7 @@ RunResult RunScene(const WorldModel& world, const RunOptions& options, const Tic
     if (observer && nav) observer(robot, *nav, data, command);
     if (module->Status() != ModuleStatus::kRunning) break;
     pacer.WaitUntil(data.time);
+    robot.Recycle(std::move(data));
     data = robot.Sense();
     const Pose2 now = robot.TruePose();
     result.path_length += Norm(now.Position() - last.Position());

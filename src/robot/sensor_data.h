@@ -59,6 +59,9 @@ class Robot {
   virtual SensorData Sense() = 0;
   /// Applies a command until the next one.
   virtual void Act(const Command& command) = 0;
+  /// Hands back a packet the caller is done with, so that its buffers (the camera image) can be
+  /// reused for later ones rather than allocated and zeroed anew.
+  virtual void Recycle(SensorData&& /*data*/) {}
 };
 
 }  // namespace mbl

@@ -108,9 +108,15 @@ void SimRobot::MeasurePsds() {
   }
 }
 
+void SimRobot::Recycle(SensorData&& data) {
+  if (data.camera) spare_rgb_ = std::move(data.camera->image.rgb);
+}
+
 void SimRobot::TakeFrame() {
   const CameraSpec& cam = *Spec().camera;
   CameraFrame frame;
+  frame.image.rgb = std::move(spare_rgb_);  // (Render overwrites every pixel)
+  spare_rgb_.clear();
   frame.time = sim_.Time();
   frame.index = frame_index_++;
   frame.pan = pan_;

@@ -52,6 +52,7 @@ class SimRobot final : public Robot {
 
   SensorData Sense() override;
   void Act(const Command& command) override;
+  void Recycle(SensorData&& data) override;
 
   /// Ground truth, for evaluation and display only: never part of SensorData.
   Pose2 TruePose() const { return sim_.RobotPose(); }
@@ -77,6 +78,7 @@ class SimRobot final : public Robot {
   std::vector<PsdReading> psd_;
   std::vector<Vec2> psd_dirs_;        // unit beam directions in the robot frame
   std::optional<CameraFrame> frame_;  // arrived since the last Sense()
+  std::vector<uint8_t> spare_rgb_;    // a recycled image buffer for the next frame
   uint64_t frame_index_ = 0;
   int64_t latency_steps_ = 0;
   struct InFlight {  // a frame taken, not yet arrived: what it sees, as of when it was taken

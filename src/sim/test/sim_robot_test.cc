@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <tuple>
@@ -153,6 +154,26 @@ uint64_t RunHash(uint64_t seed, double speed, double seconds) {
     robot.Act({0.4, s.time < 0.5 ? 0.5 : -0.5, s.time});
   }
   return h;
+}
+
+// A recycled packet's image buffer is drawn over for a later frame: every pixel, so frames are
+// the same as with fresh buffers (here the buffer handed back is filled with junk first).
+TEST(SimRobot, RecycledImageBuffersGiveTheSameFrames) {
+  WorldModel world = test::Room(1);
+  world.objects = {test::MakeObject(ObjectKind::kCan, {0.5, 0.02, 0})};
+  SimRobot fresh(world), recycling(world);
+  int frames = 0;
+  for (int k = 0; k < 50; ++k) {
+    SensorData a = fresh.Sense(), b = recycling.Sense();
+    ASSERT_EQ(a, b) << "tick " << k;
+    frames += a.camera.has_value();
+    if (b.camera) std::fill(b.camera->image.rgb.begin(), b.camera->image.rgb.end(), uint8_t{0xab});
+    recycling.Recycle(std::move(b));
+    const Command turn{0.2, 0.6, k * 0.02};
+    fresh.Act(turn);
+    recycling.Act(turn);
+  }
+  EXPECT_GE(frames, 4);
 }
 
 TEST(SimRobot, DeterministicForASeed) {
