@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "perception/test/synthetic_camera.h"
@@ -92,8 +93,12 @@ TEST(Vision, ImagesKeepTheirBuffers) {
   const uint8_t* raw = vision.Raw().data;
   const uint8_t* edges = vision.Edges().data;
   const uint8_t* mask = vision.GoalMask().data;
-  vision.Process(Render(WallAhead(1.5), spec, 0.2, spec.tilt));
+  const CameraFrame second = Render(WallAhead(1.5), spec, 0.2, spec.tilt);
+  vision.Process(second);
   EXPECT_EQ(vision.Raw().data, raw);
+  // Raw is the frame itself (put together again from its planes).
+  ASSERT_EQ(vision.Raw().total() * 3, second.image.rgb.size());
+  EXPECT_TRUE(std::equal(second.image.rgb.begin(), second.image.rgb.end(), vision.Raw().data));
   EXPECT_EQ(vision.Edges().data, edges);
   EXPECT_EQ(vision.GoalMask().data, mask);
   EXPECT_EQ(vision.Edges().rows, spec.height);
