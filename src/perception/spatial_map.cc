@@ -283,16 +283,20 @@ void SpatialMap::Derive() {
   }
   // Known-free limit: the bin and its neighbours must be known that far, less the robot's reach.
   // (known_ holds k bins of padding either side, so the window needs no wrapping.)
+  // (Window by window, each a pass over all bins: these loops vectorise, the per-bin ones did not.)
   const auto uk = static_cast<size_t>(k);
-  for (size_t n = 0; n < kBins + 2 * uk; ++n) {
-    const size_t b = (n + kBins - uk) % kBins;
-    known_[n] = unknown_[b] ? 0 : range_mm_[b];
+  int32_t* known = known_.data();
+  for (size_t b = 0; b < kBins; ++b) known[b + uk] = unknown_[b] ? 0 : range_mm_[b];
+  for (size_t n = 0; n < uk; ++n) {
+    known[n] = known[n + kBins];               // bins k before 0: 360 - k ..
+    known[uk + kBins + n] = known[uk + n];     // bins past 359: 0 ..
   }
-  for (size_t b = 0; b < kBins; ++b) {
-    int32_t known = kFar;
-    for (size_t n = b; n <= b + 2 * uk; ++n) known = std::min(known, known_[n]);
-    accessible_mm_[b] = std::max(0, known - static_cast<int32_t>(reach));
+  Bins<int32_t>& least = accessible_mm_;
+  std::copy_n(known, kBins, least.begin());
+  for (size_t d = 1; d <= 2 * uk; ++d) {
+    for (size_t b = 0; b < kBins; ++b) least[b] = std::min(least[b], known[b + d]);
   }
+  for (size_t b = 0; b < kBins; ++b) least[b] = std::max(0, least[b] - static_cast<int32_t>(reach));
   // Obstacles: the robot's disc (radius + clearance) moving along bin b stops where it would
   // touch the obstacle point, i.e. at d cos(delta) - sqrt(reach^2 - (d sin(delta))^2), read from
   // the table built in the constructor.
