@@ -66,7 +66,7 @@ SpatialMap::SpatialMap(MapConfig config) : config_(config) {
     throw std::invalid_argument("map: awareness_mm must be 1..30000 and known_half_width_deg 0..90");
   }
   known_.assign(kBins + 2 * static_cast<size_t>(config_.known_half_width_deg), 0);
-  limit_.assign(static_cast<size_t>(steps) * 181, kFar16);
+  limit_.assign(static_cast<size_t>(steps) * kLimitRow, kFar16);
   limit_width_.assign(static_cast<size_t>(steps), 90);
   const Trig& deg = Deg();
   for (int s = 0; s < steps; ++s) {
@@ -77,8 +77,8 @@ SpatialMap::SpatialMap(MapConfig config) : config_(config) {
       const double inside = reach * reach - lateral * lateral;
       if (inside > 0) {
         const auto limit = static_cast<int16_t>(std::max(0, static_cast<int32_t>(d * deg.cos[a] - std::sqrt(inside))));
-        limit_[static_cast<size_t>(s) * 181 + 90 + a] = limit;
-        limit_[static_cast<size_t>(s) * 181 + 90 - a] = limit;
+        limit_[static_cast<size_t>(s) * kLimitRow + 90 + a] = limit;
+        limit_[static_cast<size_t>(s) * kLimitRow + 90 - a] = limit;
       }
     }
   }
@@ -308,9 +308,10 @@ void SpatialMap::Derive() {
     if (!IsObstacle(source_[uj])) continue;
     const int s = std::min(range_mm_[uj] / kLimitStepMm, max_step);
     const int w = limit_width_[static_cast<size_t>(s)];
-    const int16_t* row = &limit_[static_cast<size_t>(s) * 181 + 90 - static_cast<size_t>(w)];
+    const int16_t* row = &limit_[static_cast<size_t>(s) * kLimitRow + 90 - static_cast<size_t>(w)];
     int16_t* out = &reach_[uj + 90 - static_cast<size_t>(w)];
-    for (int n = 0; n <= 2 * w; ++n) out[n] = std::min(out[n], row[n]);
+    const int blocks = (2 * w + 1 + 7) / 8;
+    for (int n = 0; n < 8 * blocks; ++n) out[n] = std::min(out[n], row[n]);
   }
   for (size_t b = 0; b < kBins; ++b) {
     int16_t acc = reach_[b + 90];

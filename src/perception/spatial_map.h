@@ -162,15 +162,18 @@ class SpatialMap {
   Bins<int32_t> accessible_mm_{}, interest_mm_{};
   Bins<uint8_t> unknown_{};
   // Where the robot's disc, moving along a bin, touches an obstacle point d mm away a degrees
-  // off that bin: limit_[s * 181 + 90 + a], a = -90..90, for d = s * kLimitStepMm (rounded
+  // off that bin: limit_[s * kLimitRow + 90 + a], a = -90..90, for d = s * kLimitStepMm (rounded
   // down: conservative), and how many degrees either side an obstacle at that distance reaches.
   // Built once. reach_ is the accessibility with 90 bins of padding either side, so the loop over
   // offsets is contiguous (it vectorises); the padding folds back onto the bins afterwards.
-  // Both are int16 (mm, awareness is at most 30 m) so SSE2's 8-lane pminsw does the loop.
+  // Both are int16 (mm, awareness is at most 30 m) so SSE2's 8-lane pminsw does the loop. The
+  // loop runs in whole blocks of 8 (no scalar tail), so rows and reach_ have room past the
+  // window: entries beyond an obstacle's reach are kFar16 and change nothing.
   static constexpr int kLimitStepMm = 4;
+  static constexpr size_t kLimitRow = 192;  // >= 90 - w + (2 w + 1 rounded up to 8), any w <= 90
   std::vector<int16_t> limit_;
   std::vector<int16_t> limit_width_;
-  std::array<int16_t, kBins + 180> reach_{};
+  std::array<int16_t, kBins + 180 + 8> reach_{};
   std::vector<int32_t> known_;  // per bin with known_half_width_deg padding: range, 0 if unknown
   // The largest area of interest per Side, found once per Derive (monitors ask many times a tick).
   std::array<std::optional<AreaOfInterest>, 3> interest_by_side_{};
