@@ -277,15 +277,15 @@ void ExploreMap::GiveUp(Vec2 p) {
 // `index`: in the cell or up to kFrontierReach cells off along the 8 compass directions, nearest
 // first (a frontier is often in a side opening or beside a wall, where the robot's centre cannot
 // go), in sight: the cells between (and, for a diagonal line, the two cells it passes between)
-// are seen floor with no wall within kBlockRadius. (Round a wall's end, a frontier is near but out of sight; from there
-// the robot would face it, see nothing new, and give it up. Lines slipped past walls' corners
-// so, diagonally or grazing a wall's end: the robot stands a few centimetres off its cell's
-// centre. On apec2012 the frontiers on the way into the centre were given up and tried again for
-// the whole run.)
+// are seen floor with no wall within kBlockRadius. (Round a wall's end, a frontier is near but
+// out of sight; from there the robot would face it, see nothing new, and give it up. Lines
+// slipped past walls' corners so, diagonally or grazing a wall's end: the robot stands a few
+// centimetres off its cell's centre. On apec2012 the frontiers on the way into the centre were
+// given up and tried again for the whole run.)
 int ExploreMap::TargetNear(int index, uint16_t target, const std::vector<int32_t>& blocks) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;
-  // Most cells a plan settles have no frontier anywhere near: the (at most four) blocks under
+  // Most cells a plan settles have no target anywhere near: the (at most four) blocks under
   // the reach's square say so at once.
   int32_t targets = 0;
   for (int by = (y - kFrontierReach) / kBlock; by <= (y + kFrontierReach) / kBlock; ++by) {

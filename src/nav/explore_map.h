@@ -90,7 +90,7 @@ class ExploreMap {
  private:
   // kFrontier is derived (see Refresh): kept with the cell because Plan asks for it some
   // fifty times per cell it settles.
-  // kChecked: a sweep's place the robot could get no nearer to (as good as visited for sweeps).
+  // kChecked: a look's or a sweep's place given up (looked at, and as good as visited for sweeps).
   // kCameraSeen: the camera saw the cell (floor, or an obstacle's base in it); kUnlooked
   // (derived, like kFrontier): seen floor only a PSD saw, where a can would go unrecognised.
   enum : uint16_t {
@@ -146,7 +146,7 @@ class ExploreMap {
   std::vector<int32_t> given_up_;  // cells marked kGivenUp
   std::vector<int32_t> avoided_;   // cells marked kAvoid (some may have been cleared since)
   std::vector<Vec2> path_;
-  Vec2 frontier_;  // the frontier the last plan leads to
+  Vec2 frontier_;  // the frontier (floor to look at, sweep place) the last plan leads to
   // What the last plan leads to: a frontier, else a cell to look at (kUnlooked), else a place
   // far from the trail.
   enum class Aim : uint8_t { kFrontier, kLook, kSweep };
