@@ -108,8 +108,7 @@ void Vision::FindBoundary() {
   search_top_ = first;
   std::memset(edges_.data, 0, static_cast<size_t>(top) * edges_.step);  // (setTo allocates)
   if (height - first < 3) return;  // no floor within awareness in view
-  cv::Mat roi_edges = edges_.rowRange(top, height);
-  cv::Canny(value_.rowRange(top, height), roi_edges, config_.canny_low, config_.canny_high);
+  canny_.Detect(value_, top, config_.canny_low, config_.canny_high, edges_);  // = cv::Canny on the rows
 
   const double free_row = std::max(far_row, 0.5);
   for (int col = 0; col < width; ++col) {

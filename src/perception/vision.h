@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "perception/canny.h"
 #include "robot/camera_model.h"
 #include "robot/geometry.h"
 #include "robot/robot_spec.h"
@@ -93,6 +94,7 @@ class Vision {
   mutable cv::Mat raw_;
   mutable bool raw_current_ = false;
   cv::Mat hsv_, value_, edges_, goal_mask_;
+  CannyEdges canny_;
   std::array<cv::Mat, 3> planes_;  // R, G, B (scratch)
   cv::Mat low_;                    // min(R, G, B) (scratch)
   std::vector<uint8_t> goal_rows_;  // per row: 1 = holds a goal candidate pixel
