@@ -9,9 +9,11 @@
 namespace mbl::learn {
 
 LearnedDriver::LearnedDriver(QTable table)
-    : table_(std::move(table)), states_(table_.Def().states), actions_(table_.Def().actions) {}
+    : table_(std::move(table)), states_(table_.Def().states), actions_(table_.Def().actions),
+      arcs_(static_cast<size_t>(actions_.Count())) {}
 
-bool LearnedDriver::ArcClear(const SpatialMap& map, Action a, double goal_distance, double decel) const {
+bool LearnedDriver::ArcClear(const SpatialMap& map, int index, double goal_distance, double decel) const {
+  const Action a = actions_.Get(index);
   const double speed = std::abs(a.v);
   if (speed <= 0) return true;
   const double length =
@@ -19,11 +21,21 @@ bool LearnedDriver::ArcClear(const SpatialMap& map, Action a, double goal_distan
   constexpr double kSpacing = 0.02;  // m between checked points
   const double footprint = map.Config().robot_radius_mm / 1000.0;
   const int n = std::max(1, static_cast<int>(std::ceil(length / kSpacing)));
+  ArcPoints& arc = arcs_[static_cast<size_t>(index)];
+  if (arc.length != length) {
+    arc.length = length;
+    arc.at.clear();
+    arc.side.clear();
+  }
   for (int k = 1; k <= n; ++k) {
-    // The point on the arc and two beside it: a margin for walls seen only at the view's edge.
-    const Pose2 p = IntegrateArc(a, length * k / (n * speed));
-    const Vec2 side{-kSideMargin * std::sin(p.theta), kSideMargin * std::cos(p.theta)};
-    const Vec2 at = p.Position();
+    const auto i = static_cast<size_t>(k - 1);
+    if (i == arc.at.size()) {
+      // The point on the arc and two beside it: a margin for walls seen only at the view's edge.
+      const Pose2 p = IntegrateArc(a, length * k / (n * speed));
+      arc.at.push_back(p.Position());
+      arc.side.push_back({-kSideMargin * std::sin(p.theta), kSideMargin * std::cos(p.theta)});
+    }
+    const Vec2 at = arc.at[i], side = arc.side[i];
     if (!map.IsAccessible(at)) return false;
     for (const Vec2 beside : {at + side, at - side}) {
       // (Points inside the robot's present footprint are free by definition.)
@@ -54,7 +66,7 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
   const int greedy = table_.Best(s);
   int best = greedy;
   const auto learnt = [&](int a) { return table_.Q(s, a) > table_.Def().q_init; };
-  if (map != nullptr && !(learnt(greedy) && ArcClear(*map, actions_.Get(greedy), distance, decel))) {
+  if (map != nullptr && !(learnt(greedy) && ArcClear(*map, greedy, distance, decel))) {
     // The best clear action that drives and was ever learnt from (above the initial value;
     // lowest index among ties, as Best). Turning on the spot is left to the cautious fallback,
     // which cannot oscillate. Candidates are checked best first, so no arc worse than the one
@@ -65,7 +77,7 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
     }
     std::sort(order.begin(), order.end());
     const auto clear = std::find_if(order.begin(), order.end(), [&](const auto& c) {
-      return ArcClear(*map, actions_.Get(c.second), distance, decel);
+      return ArcClear(*map, c.second, distance, decel);
     });
     if (clear == order.end()) return Cautious(goal);
     best = clear->second;

@@ -10,6 +10,8 @@
 // action's duration plus the braking distance, up to the goal) stays in accessible space; when
 // no driving action is clear it does as the cautious driver: turn to face the goal, then go
 // straight. It also slows down so that it can stop at the goal.
+#include <vector>
+
 #include "learn/grid.h"
 #include "learn/qtable.h"
 #include "nav/driver.h"
@@ -23,10 +25,11 @@ class LearnedDriver final : public Driver {
   /// The command for a point goal at `goal` (robot frame), before speed scaling; with a map,
   /// the best action whose arc is clear on it, braking at `decel` (m/s^2).
   Command ForGoal(Vec2 goal, const SpatialMap* map, double decel) const;
-  /// Whether holding `a` keeps the robot's centre (and points kSideMargin beside it) in the
-  /// map's accessible space over the action's duration plus the distance to brake at `decel`
-  /// (m/s^2), or up to `goal_distance` if that is shorter.
-  bool ArcClear(const SpatialMap& map, Action a, double goal_distance, double decel) const;
+  /// Whether holding action `a` (an index of the table's actions) keeps the robot's centre (and
+  /// points kSideMargin beside it) in the map's accessible space over the action's duration plus
+  /// the distance to brake at `decel` (m/s^2), or up to `goal_distance` if that is shorter.
+  /// (Not thread-safe: it keeps the arcs' points, see arcs_.)
+  bool ArcClear(const SpatialMap& map, int a, double goal_distance, double decel) const;
 
  private:
   static constexpr double kFaceTolerance = 0.1;  // rad
@@ -38,6 +41,15 @@ class LearnedDriver final : public Driver {
   QTable table_;
   StateGrid states_;
   ActionGrid actions_;
+  // Per action, the arc's checked points so far (centre, and the offset to the points beside
+  // it) for the arc length they were made for: they depend on nothing else, and ForGoal checks
+  // the same few arcs at the same length tick after tick (their sines and cosines were 4 % of a
+  // run). Filled as far as a check got, so a check that stops early computes no more.
+  struct ArcPoints {
+    double length = -1;  // m
+    std::vector<Vec2> at, side;
+  };
+  mutable std::vector<ArcPoints> arcs_;
 };
 
 }  // namespace mbl::learn

@@ -75,9 +75,9 @@ TEST_F(LearnedDriverOnMap, TakesTheBestActionWhoseArcIsClear) {
   LearnedDriver driver(table_);
   const SpatialMap open = MapWith([](double) { return 0.0; });
   const SpatialMap box = MapWith([](double deg) { return deg > 35 && deg < 90 ? 0.3 : 0.0; });
-  EXPECT_FALSE(driver.ArcClear(box, actions_.Get(left), 0.8, 1.2));
-  EXPECT_TRUE(driver.ArcClear(box, actions_.Get(straight), 0.8, 1.2));
-  EXPECT_TRUE(driver.ArcClear(open, actions_.Get(left), 0.8, 1.2));
+  EXPECT_FALSE(driver.ArcClear(box, left, 0.8, 1.2));
+  EXPECT_TRUE(driver.ArcClear(box, straight, 0.8, 1.2));
+  EXPECT_TRUE(driver.ArcClear(open, left, 0.8, 1.2));
 
   const Command free = driver.Drive(nav_, RobotSpec{}, &open);
   EXPECT_GT(free.omega, 0);  // nothing in the way: the table's choice
