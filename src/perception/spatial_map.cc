@@ -23,6 +23,22 @@ int32_t Round(double v) { return static_cast<int32_t>(std::floor(v + 0.5)); }
 double Len(Vec2 v) { return std::sqrt(v.x * v.x + v.y * v.y); }
 int32_t Mm(double metres) { return Round(metres * 1000.0); }
 
+// The known-free limit of every bin: the least of known[b .. b + window) (known is padded so
+// that the window needs no wrapping), less the robot's reach, at least 0. Window by window, each
+// a pass over all bins; __restrict, as the loops vectorise only when the arrays cannot overlap.
+void KnownFreeLimit(const int32_t* __restrict known, size_t window, int32_t reach, int32_t* __restrict least) {
+  for (size_t b = 0; b < kBins; ++b) least[b] = known[b];
+  for (size_t d = 1; d < window; ++d) {
+    for (size_t b = 0; b < kBins; ++b) least[b] = std::min(least[b], known[b + d]);
+  }
+  for (size_t b = 0; b < kBins; ++b) least[b] = std::max(0, least[b] - reach);
+}
+
+// out[n] = min(out[n], row[n]) for whole blocks of 8 lanes (one 16-bit SIMD operation each).
+void MinBlocks(const int16_t* __restrict row, int blocks, int16_t* __restrict out) {
+  for (int n = 0; n < 8 * blocks; ++n) out[n] = std::min(out[n], row[n]);
+}
+
 // cos and sin of every whole degree.
 struct Trig {
   std::array<double, kBins> cos{}, sin{};
@@ -278,25 +294,20 @@ void SpatialMap::AddPsd(std::span<const PsdRay> rays) {
 void SpatialMap::Derive() {
   const int k = config_.known_half_width_deg;
   const double reach = config_.robot_radius_mm + config_.clearance_mm;
-  for (size_t b = 0; b < kBins; ++b) {
-    unknown_[b] = source_[b] == Source::kNone || age_mm_[b] > config_.stale_age_mm;
+  const int32_t stale = config_.stale_age_mm;
+  for (size_t b = 0; b < kBins; ++b) {  // (| rather than ||: no branch, so it vectorises)
+    unknown_[b] = static_cast<uint8_t>((source_[b] == Source::kNone) | (age_mm_[b] > stale));
   }
   // Known-free limit: the bin and its neighbours must be known that far, less the robot's reach.
   // (known_ holds k bins of padding either side, so the window needs no wrapping.)
-  // (Window by window, each a pass over all bins: these loops vectorise, the per-bin ones did not.)
   const auto uk = static_cast<size_t>(k);
   int32_t* known = known_.data();
-  for (size_t b = 0; b < kBins; ++b) known[b + uk] = unknown_[b] ? 0 : range_mm_[b];
+  for (size_t b = 0; b < kBins; ++b) known[b + uk] = range_mm_[b] * (1 - unknown_[b]);  // 0 if unknown
   for (size_t n = 0; n < uk; ++n) {
     known[n] = known[n + kBins];               // bins k before 0: 360 - k ..
     known[uk + kBins + n] = known[uk + n];     // bins past 359: 0 ..
   }
-  Bins<int32_t>& least = accessible_mm_;
-  std::copy_n(known, kBins, least.begin());
-  for (size_t d = 1; d <= 2 * uk; ++d) {
-    for (size_t b = 0; b < kBins; ++b) least[b] = std::min(least[b], known[b + d]);
-  }
-  for (size_t b = 0; b < kBins; ++b) least[b] = std::max(0, least[b] - static_cast<int32_t>(reach));
+  KnownFreeLimit(known, 2 * uk + 1, static_cast<int32_t>(reach), accessible_mm_.data());
   // Obstacles: the robot's disc (radius + clearance) moving along bin b stops where it would
   // touch the obstacle point, i.e. at d cos(delta) - sqrt(reach^2 - (d sin(delta))^2), read from
   // the table built in the constructor.
@@ -310,8 +321,7 @@ void SpatialMap::Derive() {
     const int w = limit_width_[static_cast<size_t>(s)];
     const int16_t* row = &limit_[static_cast<size_t>(s) * kLimitRow + 90 - static_cast<size_t>(w)];
     int16_t* out = &reach_[uj + 90 - static_cast<size_t>(w)];
-    const int blocks = (2 * w + 1 + 7) / 8;
-    for (int n = 0; n < 8 * blocks; ++n) out[n] = std::min(out[n], row[n]);
+    MinBlocks(row, (2 * w + 1 + 7) / 8, out);
   }
   for (size_t b = 0; b < kBins; ++b) {
     int16_t acc = reach_[b + 90];
