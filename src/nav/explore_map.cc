@@ -158,7 +158,7 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
   const auto& ranges = map.RangeMm();
   const auto& access = map.AccessibleMm();
   // Each bin's direction is the heading turned by the bin's (a sin and cos per bin and frame was
-  // 3 % of a run).
+  // 3 % of a run), and so is each obstacle point.
   const double ct = std::cos(odometry.theta), st = std::sin(odometry.theta);
   for (int bin = 0; bin < kBins; ++bin) {
     if (sources[bin] == Source::kNone || ages[bin] > kFreshMm) continue;
@@ -180,7 +180,8 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
       Set(*i, flags);
     }
     if (!IsObstacle(sources[bin])) continue;
-    if (const auto i = Index(odometry.ToWorld(map.Point(bin)))) {
+    const Vec2 q = map.Point(bin);  // (odometry.ToWorld, with the sine and cosine from above)
+    if (const auto i = Index({odometry.x + ct * q.x - st * q.y, odometry.y + st * q.x + ct * q.y})) {
       AddEvidence(*i, kWallEvidence);
       if (camera) Set(*i, kCameraSeen);
     }
