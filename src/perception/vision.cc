@@ -23,6 +23,20 @@ Side SideOf(double bearing, double ahead_half_width) {
   return Side::kAhead;
 }
 
+namespace {
+
+// max(R, G, B) and min(R, G, B) of `pixels` interleaved RGB pixels, in one pass that vectorises
+// (with __restrict; twice as fast as splitting into planes and four OpenCV max/min calls).
+void MaxAndMin(const uint8_t* __restrict rgb, size_t pixels, uint8_t* __restrict high, uint8_t* __restrict low) {
+  for (size_t i = 0; i < pixels; ++i) {
+    const uint8_t r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
+    high[i] = std::max(std::max(r, g), b);
+    low[i] = std::min(std::min(r, g), b);
+  }
+}
+
+}  // namespace
+
 Vision::Vision(const CameraSpec& spec, VisionConfig config)
     : spec_(spec), config_(config), camera_(spec, spec.pan, spec.tilt) {
   // Camera images are tiny (160 x 120): OpenCV's thread pool costs more in hand-offs than it
@@ -37,7 +51,6 @@ void Vision::Allocate(int width, int height) {
   raw_.create(height, width, CV_8UC3);
   edges_ = cv::Mat::zeros(height, width, CV_8UC1);
   hsv_.create(height, width, CV_8UC3);
-  for (cv::Mat& plane : planes_) plane.create(height, width, CV_8UC1);
   value_.create(height, width, CV_8UC1);
   low_.create(height, width, CV_8UC1);
   goal_mask_ = cv::Mat::zeros(height, width, CV_8UC1);
@@ -53,8 +66,7 @@ void Vision::Process(const CameraFrame& frame) {
       image.width == 0) {
     return;  // malformed frame: nothing seen
   }
-  frame_ = cv::Mat(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
-  raw_current_ = false;
+  std::memcpy(raw_.data, image.rgb.data(), image.rgb.size());  // (Allocate made raw_ continuous)
   camera_ = CameraModel(spec_, frame.pan, frame.tilt);
   // The edges run on HSV's value channel, max(R, G, B), which carries the edges of red and grey
   // alike. Converting the whole frame to HSV for the goal cost more than the rest of vision, so
@@ -64,25 +76,16 @@ void Vision::Process(const CameraFrame& frame) {
   FindValueAndGoalRows();
   FindBoundary();
   FindGoal(frame.time);
-  frame_ = cv::Mat();
-}
-
-const cv::Mat& Vision::Raw() const {
-  if (!raw_current_) {
-    cv::merge(planes_.data(), planes_.size(), raw_);  // (split and merge are exact)
-    raw_current_ = true;
-  }
-  return raw_;
 }
 
 // Sub-pixel row of the floor/obstacle boundary near Canny's edge pixel `row`: with floor-coverage
 // fractions c_k of rows a..b (0 = obstacle colour at a, 1 = floor colour at b), a step at y has
 // sum(c_k) = b + 1 - y. Exact for a sharp step, and recovers anti-aliased renderings too.
 double Vision::RefineRow(int col, int row) const {
-  const int a = std::max(row - 2, 0), b = std::min(row + 2, frame_.rows - 1);
+  const int a = std::max(row - 2, 0), b = std::min(row + 2, raw_.rows - 1);
   if (b - a < 2) return row + 0.5;
-  const uint8_t* top = frame_.ptr<uint8_t>(a) + 3 * col;
-  const uint8_t* bottom = frame_.ptr<uint8_t>(b) + 3 * col;
+  const uint8_t* top = raw_.ptr<uint8_t>(a) + 3 * col;
+  const uint8_t* bottom = raw_.ptr<uint8_t>(b) + 3 * col;
   int channel = 0, best = -1;
   for (int c = 0; c < 3; ++c) {
     const int step = std::abs(bottom[c] - top[c]);
@@ -92,14 +95,14 @@ double Vision::RefineRow(int col, int row) const {
   if (std::abs(f - w) < 8) return row + 0.5;
   double sum = 0;
   for (int k = a; k <= b; ++k) {
-    const double value = frame_.ptr<uint8_t>(k)[3 * col + channel];
+    const double value = raw_.ptr<uint8_t>(k)[3 * col + channel];
     sum += std::clamp((value - w) / (f - w), 0.0, 1.0);
   }
   return std::clamp(b + 1 - sum, row - 1.0, row + 2.0);
 }
 
 void Vision::FindBoundary() {
-  const int width = frame_.cols, height = frame_.rows;
+  const int width = raw_.cols, height = raw_.rows;
   // Only the floor within awareness is searched, from two rows beyond it (the map clips what
   // lies beyond) down; Canny gets two more rows so the first searched row has neighbours.
   const double far_row = std::max(camera_.FloorRow(config_.awareness), camera_.HorizonRow());
@@ -137,21 +140,15 @@ void Vision::FindBoundary() {
 // has no goal pixel.
 void Vision::FindValueAndGoalRows() {
   const GoalThresholds& t = config_.goal;
-  // Planes, then max and min of them: OpenCV vectorises these, a loop over interleaved RGB does
-  // not vectorise.
-  cv::split(frame_, planes_.data());
-  cv::max(planes_[0], planes_[1], value_);
-  cv::max(value_, planes_[2], value_);
-  cv::min(planes_[0], planes_[1], low_);
-  cv::min(low_, planes_[2], low_);
-  goal_rows_.assign(static_cast<size_t>(frame_.rows), 0);
+  MaxAndMin(raw_.ptr<uint8_t>(), raw_.total(), value_.ptr<uint8_t>(), low_.ptr<uint8_t>());
+  goal_rows_.assign(static_cast<size_t>(raw_.rows), 0);
   // (Locals: through uint8_t pointers the compiler must assume the members change, and would
   // not vectorise.)
   // In 16-bit lanes (8 pixels an SSE operation): (v - min) * 255 and (s - 1) * v stay below 2^16.
-  const int width = frame_.cols;
+  const int width = raw_.cols;
   const auto value_min = static_cast<uint16_t>(std::clamp(t.value_min, 0, 256));
   const auto saturation = static_cast<uint16_t>(std::clamp(t.saturation_min - 1, 0, 255));
-  for (int row = 0; row < frame_.rows; ++row) {
+  for (int row = 0; row < raw_.rows; ++row) {
     const uint8_t* high = value_.ptr<uint8_t>(row);
     const uint8_t* low = low_.ptr<uint8_t>(row);
     uint16_t candidates = 0;
@@ -172,16 +169,16 @@ void Vision::FindGoal(double time) {
   const cv::Scalar high(120 + (180 - t.hue_high_min), 255, 255);
   // Runs of candidate rows are converted together: every OpenCV call and Mat header costs
   // about as much as converting a row (the pixels' results do not depend on the grouping).
-  for (int row = 0; row < frame_.rows;) {
+  for (int row = 0; row < raw_.rows;) {
     if (!goal_rows_[static_cast<size_t>(row)]) {
-      std::memset(goal_mask_.ptr<uint8_t>(row), 0, static_cast<size_t>(frame_.cols));
+      std::memset(goal_mask_.ptr<uint8_t>(row), 0, static_cast<size_t>(raw_.cols));
       ++row;
       continue;
     }
     int end = row + 1;
-    while (end < frame_.rows && goal_rows_[static_cast<size_t>(end)]) ++end;
+    while (end < raw_.rows && goal_rows_[static_cast<size_t>(end)]) ++end;
     cv::Mat hsv = hsv_.rowRange(row, end), mask = goal_mask_.rowRange(row, end);
-    cv::cvtColor(frame_.rowRange(row, end), hsv, cv::COLOR_BGR2HSV);
+    cv::cvtColor(raw_.rowRange(row, end), hsv, cv::COLOR_BGR2HSV);
     cv::inRange(hsv, low, high, mask);
     row = end;
   }
@@ -200,7 +197,7 @@ void Vision::FindGoal(double time) {
   goal_.width = std::abs(WrapAngle(bearing_at(box.x, mid_v) - bearing_at(box.x + box.width, mid_v)));
   goal_.side = SideOf(goal_.bearing, config_.ahead_half_width);
   // The base is in view unless the blob touches the image bottom.
-  if (box.y + box.height < frame_.rows) {
+  if (box.y + box.height < raw_.rows) {
     if (auto base = camera_.FloorPoint(box.x + 0.5 * box.width, box.y + box.height)) {
       goal_.distance = Norm(*base);
     }

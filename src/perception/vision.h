@@ -71,9 +71,7 @@ class Vision {
   const CameraModel& Camera() const { return camera_; }
   const VisionConfig& Config() const { return config_; }
 
-  /// CV_8UC3, RGB: the last frame, put together from its planes when asked for (processing reads
-  /// the frame's own pixels; copying every frame in was 2.5 % of a run). Not thread-safe.
-  const cv::Mat& Raw() const;
+  const cv::Mat& Raw() const { return raw_; }          ///< CV_8UC3, RGB: the last frame
   const cv::Mat& Edges() const { return edges_; }       ///< CV_8UC1, 255 on edges (lower part)
   const cv::Mat& Value() const { return value_; }       ///< CV_8UC1, max(R, G, B): what edges run on
   const cv::Mat& GoalMask() const { return goal_mask_; }///< CV_8UC1, 255 on red
@@ -90,13 +88,10 @@ class Vision {
   CameraSpec spec_;
   VisionConfig config_;
   CameraModel camera_;
-  cv::Mat frame_;  // during Process only: a header over the frame's pixels (never written)
-  mutable cv::Mat raw_;
-  mutable bool raw_current_ = false;
+  cv::Mat raw_;  // a copy of the last frame: the frame's own buffer goes back to the robot
   cv::Mat hsv_, value_, edges_, goal_mask_;
   CannyEdges canny_;
-  std::array<cv::Mat, 3> planes_;  // R, G, B (scratch)
-  cv::Mat low_;                    // min(R, G, B) (scratch)
+  cv::Mat low_;  // min(R, G, B) (scratch)
   std::vector<uint8_t> goal_rows_;  // per row: 1 = holds a goal candidate pixel
   std::vector<FloorRay> rays_;
   size_t ray_count_ = 0;
