@@ -54,7 +54,8 @@ ExploreMap::ExploreMap()
       block_frontiers_(static_cast<size_t>(kBlocks) * kBlocks, 0),
       block_unlooked_(block_frontiers_.size(), 0),
       cost_(cells_.size(), -1),
-      parent_(cells_.size(), -1) {}
+      parent_(cells_.size(), -1),
+      failed_cells_(cells_.size(), 0) {}
 
 std::optional<int> ExploreMap::Index(Vec2 p) {
   const int x = CellOf(p.x), y = CellOf(p.y);
@@ -75,6 +76,7 @@ void ExploreMap::Set(int index, uint16_t flag) {
   uint16_t& c = cells_[static_cast<size_t>(index)];
   if ((c & flag) != flag) {
     const bool was_trail = (c & (kVisited | kChecked)) != 0;
+    if ((flag & ~c & kSeen) != 0) Loosen(index, kAllAims);  // (more floor to go or see across)
     c |= flag;
     changed_ = true;
     Refresh(index);
@@ -93,6 +95,7 @@ void ExploreMap::Set(int index, uint16_t flag) {
 void ExploreMap::Clear(int index, uint16_t flag) {
   uint16_t& c = cells_[static_cast<size_t>(index)];
   if ((c & flag) != 0) {
+    if ((c & flag & (kWall | kAvoid)) != 0) Loosen(index, kAllAims);  // (a wall or an avoided way gone)
     c &= static_cast<uint16_t>(~flag);
     changed_ = true;
     Refresh(index);
@@ -103,17 +106,18 @@ void ExploreMap::Refresh(int index) {
   const int x = index % kN, y = index / kN;
   const int cells[5] = {index, x > 0 ? index - 1 : -1, x < kN - 1 ? index + 1 : -1, y > 0 ? index - kN : -1,
                         y < kN - 1 ? index + kN : -1};
-  const auto derive = [&](int i, uint16_t flag, bool now, std::vector<int32_t>& blocks, int32_t& total) {
+  const auto derive = [&](int i, uint16_t flag, bool now, std::vector<int32_t>& blocks, int32_t& total, Aim aim) {
     uint16_t& c = cells_[static_cast<size_t>(i)];
     if (now == ((c & flag) != 0)) return;
     c = static_cast<uint16_t>(now ? c | flag : c & ~flag);
     blocks[static_cast<size_t>(BlockOf(i))] += now ? 1 : -1;
     total += now ? 1 : -1;
+    if (now) Loosen(i, 1u << static_cast<unsigned>(aim));
   };
   for (int i : cells) {
     if (i < 0) continue;
-    derive(i, kFrontier, ComputeFrontier(i), block_frontiers_, frontiers_);
-    derive(i, kUnlooked, ComputeUnlooked(i), block_unlooked_, unlooked_);
+    derive(i, kFrontier, ComputeFrontier(i), block_frontiers_, frontiers_, Aim::kFrontier);
+    derive(i, kUnlooked, ComputeUnlooked(i), block_unlooked_, unlooked_, Aim::kLook);
   }
 }
 
@@ -210,7 +214,10 @@ void ExploreMap::AddEvidence(int index, int delta) {
     uint8_t& blocked = blocked_[static_cast<size_t>(i)];
     const bool was = blocked > 0;
     count(blocked);
-    if (was != (blocked > 0)) Refresh(i);  // (a frontier must not be blocked)
+    if (was != (blocked > 0)) {
+      if (was) Loosen(i, kAllAims);  // (no longer blocked)
+      Refresh(i);  // (a frontier must not be blocked)
+    }
   });
 }
 
@@ -388,6 +395,42 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
 }
 
 int ExploreMap::Search(int start) {
+  const auto aim = static_cast<size_t>(aim_);
+  const auto bit = static_cast<uint8_t>(1u << aim);
+  FailedSearch& failed = failed_[aim];
+  if (failed.valid && (failed_cells_[static_cast<size_t>(start)] & bit) != 0) {
+    return -1;  // (start is one of the cells that search settled: it reaches no more than they did)
+  }
+  const int found = SearchFrom(start);
+  if (found >= 0) return found;
+  for (int32_t i : failed.cells) failed_cells_[static_cast<size_t>(i)] &= static_cast<uint8_t>(~bit);
+  failed.cells = touched_;  // (a failed search settles every cell it reaches)
+  failed.x0 = failed.y0 = kN;
+  failed.x1 = failed.y1 = -1;
+  for (int32_t i : failed.cells) {
+    failed_cells_[static_cast<size_t>(i)] |= bit;
+    failed.x0 = std::min(failed.x0, i % kN), failed.x1 = std::max(failed.x1, i % kN);
+    failed.y0 = std::min(failed.y0, i / kN), failed.y1 = std::max(failed.y1, i / kN);
+  }
+  failed.valid = true;
+  return -1;
+}
+
+void ExploreMap::Loosen(int index, unsigned aims) {
+  // Within sight reach of a settled cell (or next to one): the search might now reach further,
+  // see across, or find a target. (kFrontierReach >= 1 covers "next to".)
+  const int x = index % kN, y = index / kN;
+  for (size_t a = 0; a < failed_.size(); ++a) {
+    FailedSearch& f = failed_[a];
+    if (!f.valid || (aims & (1u << a)) == 0) continue;
+    if (x >= f.x0 - kFrontierReach && x <= f.x1 + kFrontierReach && y >= f.y0 - kFrontierReach &&
+        y <= f.y1 + kFrontierReach) {
+      f.valid = false;
+    }
+  }
+}
+
+int ExploreMap::SearchFrom(int start) {
   // Dijkstra through traversable cells to the cheapest with a frontier near. Steps cost
   // kStepCost, plus kNearCost beside a wall, so a ring of buckets indexed by cost modulo the
   // dearest step is the priority queue (Dial's algorithm). cost_ and parent_ are reset through

@@ -114,7 +114,8 @@ class ExploreMap {
   // within kFrontierReach of `index`, or -1.
   int TargetNear(int index, uint16_t target, const std::vector<int32_t>& blocks) const;
   bool SightClear(int index) const;  // a sight line may pass the cell: seen floor, no wall within kBlockRadius
-  int Search(int start);  // Plan's search: the cell it ends at, or -1
+  int Search(int start);  // Plan's search for aim_: the cell it ends at, or -1 (see failed_)
+  int SearchFrom(int start);  // the search itself
   bool FarFromTrail(int index) const;  // traversable, no visited or checked cell within kSweepReach
   void ClearAvoided();
   void Set(int index, uint16_t flag);
@@ -157,6 +158,22 @@ class ExploreMap {
   std::vector<int32_t> parent_;
   std::vector<int32_t> touched_;
   std::array<std::vector<int32_t>, 6> buckets_;
+  // A search that fails settles every cell it can reach and finds no target in sight of any. A
+  // search from any of those cells fails alike until something loosens near them: floor newly
+  // seen, a wall or an avoided way gone, a cell no longer blocked (more to go through or see
+  // across), a new target (Loosen). Walls, blocks and avoided ways added, and targets gone, only
+  // shrink what a search can reach or find. So each aim keeps its last failed search's cells
+  // (bit `aim` of failed_cells_) and their bounding box until loosened; in a long run with
+  // unreachable frontiers the repeated failed searches had been half of the wall time.
+  struct FailedSearch {
+    bool valid = false;
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // cells' bounding box
+    std::vector<int32_t> cells;
+  };
+  static constexpr unsigned kAllAims = 7;
+  void Loosen(int index, unsigned aims);  // invalidates the failed searches (bit per aim) near index
+  std::array<FailedSearch, 3> failed_;
+  std::vector<uint8_t> failed_cells_;
 };
 
 }  // namespace mbl

@@ -230,6 +230,25 @@ TEST(ExploreMap, ADiagonalSightLineMustNotPassBetweenUnknownCells) {
   EXPECT_TRUE(map.Plan({0.125, 0.025}).empty()) << "seen only between the unknown cells (0.075, 0.025) and (0.125, 0.075)";
 }
 
+// A plan that found nothing is kept for the cells its search reached, until something near them
+// loosens (ExploreMap::Loosen). Here: the diagonal line above, planned from where no frontier is
+// in sight; a visit far away changes the map but not that; floor newly seen along the robot's
+// row puts frontiers in sight, and the plan must search again and find them.
+TEST(ExploreMap, AFailedPlanIsSearchedAgainOnceNewFloorIsSeenNearIt) {
+  SpatialMap radial;
+  const Pose2 pose{0.025, 0.025, 0};
+  radial.Update(pose, {}, std::vector<PsdRay>{{{0, 0}, DegToRad(45), 0.5, 2.0}});
+  ExploreMap map;
+  map.Update(pose, 0, radial);
+  ASSERT_TRUE(map.Plan({0.125, 0.025}).empty());
+  map.Visit({3.0, 3.0});
+  ASSERT_TRUE(map.Plan({0.125, 0.025}).empty()) << "nothing changed near the line";
+  radial.Update(pose, {}, std::vector<PsdRay>{{{0, 0}, 0, 0.5, 2.0}});
+  map.Update({0.03, 0.025, 0}, 0, radial);  // (moved 5 mm: an update from the same pose is skipped)
+  ASSERT_TRUE(map.Traversable({0.125, 0.025}));
+  EXPECT_FALSE(map.Plan({0.125, 0.025}).empty());
+}
+
 // One echo 0.5 m ahead: a row of seen floor, one cell wide, all frontiers past the visited disc
 // round the robot. A second echo puts a wall cell beside the row 0.15 m ahead: the row's cell
 // under it is within kBlockRadius of the wall, and a sight line grazing a wall's end so does not
