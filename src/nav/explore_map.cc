@@ -394,11 +394,18 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   return path_;
 }
 
+int ExploreMap::AimAt(int index) const {
+  return aim_ == Aim::kSweep  ? (FarFromTrail(index) ? index : -1)
+         : aim_ == Aim::kLook ? TargetNear(index, kUnlooked, block_unlooked_)
+                              : TargetNear(index, kFrontier, block_frontiers_);
+}
+
 int ExploreMap::Search(int start) {
   const auto aim = static_cast<size_t>(aim_);
   const auto bit = static_cast<uint8_t>(1u << aim);
   FailedSearch& failed = failed_[aim];
-  if (failed.valid && (failed_cells_[static_cast<size_t>(start)] & bit) != 0) {
+  if (failed.valid && (failed_cells_[static_cast<size_t>(start)] & bit) != 0 && StillFails(failed, bit)) {
+    failed.loosened.clear();
     return -1;  // (start is one of the cells that search settled: it reaches no more than they did)
   }
   const int found = SearchFrom(start);
@@ -412,20 +419,47 @@ int ExploreMap::Search(int start) {
     failed.x0 = std::min(failed.x0, i % kN), failed.x1 = std::max(failed.x1, i % kN);
     failed.y0 = std::min(failed.y0, i / kN), failed.y1 = std::max(failed.y1, i / kN);
   }
+  failed.loosened.clear();
   failed.valid = true;
   return -1;
 }
 
+bool ExploreMap::StillFails(const FailedSearch& failed, uint8_t bit) const {
+  const auto settled = [&](int i) { return (failed_cells_[static_cast<size_t>(i)] & bit) != 0; };
+  for (const int32_t c : failed.loosened) {
+    const int x = c % kN, y = c / kN;
+    // A cell the search can now step onto from one it settled: new ground to search.
+    if (!settled(c) && Traversable(c)) {
+      if ((x > 0 && settled(c - 1)) || (x < kN - 1 && settled(c + 1)) || (y > 0 && settled(c - kN)) ||
+          (y < kN - 1 && settled(c + kN))) {
+        return false;
+      }
+    }
+    // A settled cell within sight reach of the change that now sees a target.
+    for (int ny = std::max(y - kFrontierReach, 0); ny <= std::min(y + kFrontierReach, kN - 1); ++ny) {
+      for (int nx = std::max(x - kFrontierReach, 0); nx <= std::min(x + kFrontierReach, kN - 1); ++nx) {
+        if (settled(ny * kN + nx) && AimAt(ny * kN + nx) >= 0) return false;
+      }
+    }
+  }
+  return true;
+}
+
 void ExploreMap::Loosen(int index, unsigned aims) {
-  // Within sight reach of a settled cell (or next to one): the search might now reach further,
-  // see across, or find a target. (kFrontierReach >= 1 covers "next to".)
+  // Only within sight reach of the settled cells (or next to one) can a change matter; there it
+  // is checked when a search from them is asked for again (StillFails), or, past kMaxLoosened
+  // changes, the search is simply done again. (kFrontierReach >= 1 covers "next to".)
   const int x = index % kN, y = index / kN;
   for (size_t a = 0; a < failed_.size(); ++a) {
     FailedSearch& f = failed_[a];
     if (!f.valid || (aims & (1u << a)) == 0) continue;
     if (x >= f.x0 - kFrontierReach && x <= f.x1 + kFrontierReach && y >= f.y0 - kFrontierReach &&
         y <= f.y1 + kFrontierReach) {
-      f.valid = false;
+      if (f.loosened.size() < kMaxLoosened) {
+        f.loosened.push_back(index);
+      } else {
+        f.valid = false;
+      }
     }
   }
 }
@@ -454,10 +488,7 @@ int ExploreMap::SearchFrom(int start) {
     for (size_t k = 0; k < bucket.size() && found < 0; ++k) {  // steps cost >= 1: no pushes here
       const int i = bucket[k];
       if (cost_[static_cast<size_t>(i)] != cost) continue;  // reached cheaper since
-      if (const int f = aim_ == Aim::kSweep  ? (FarFromTrail(i) ? i : -1)
-                        : aim_ == Aim::kLook ? TargetNear(i, kUnlooked, block_unlooked_)
-                                             : TargetNear(i, kFrontier, block_frontiers_);
-          f >= 0) {
+      if (const int f = AimAt(i); f >= 0) {
         found = i;
         frontier_ = Centre(f);
         break;

@@ -159,19 +159,25 @@ class ExploreMap {
   std::vector<int32_t> touched_;
   std::array<std::vector<int32_t>, 6> buckets_;
   // A search that fails settles every cell it can reach and finds no target in sight of any. A
-  // search from any of those cells fails alike until something loosens near them: floor newly
-  // seen, a wall or an avoided way gone, a cell no longer blocked (more to go through or see
-  // across), a new target (Loosen). Walls, blocks and avoided ways added, and targets gone, only
-  // shrink what a search can reach or find. So each aim keeps its last failed search's cells
-  // (bit `aim` of failed_cells_) and their bounding box until loosened; in a long run with
-  // unreachable frontiers the repeated failed searches had been half of the wall time.
+  // search from any of those cells fails alike unless something loosened near them since: floor
+  // newly seen, a wall or an avoided way gone, a cell no longer blocked (more to go through or
+  // see across), a new target (Loosen). Walls, blocks and avoided ways added, and targets gone,
+  // only shrink what a search can reach or find. So each aim keeps its last failed search's cells
+  // (bit `aim` of failed_cells_) and bounding box, and the cells loosened near them since; a
+  // search asked for again from one of those cells checks just around the loosened cells
+  // (StillFails). In a long run with unreachable frontiers, the repeated failed searches had
+  // been half of the wall time.
   struct FailedSearch {
     bool valid = false;
     int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // cells' bounding box
     std::vector<int32_t> cells;
+    std::vector<int32_t> loosened;  // cells loosened within reach of the box since
   };
   static constexpr unsigned kAllAims = 7;
-  void Loosen(int index, unsigned aims);  // invalidates the failed searches (bit per aim) near index
+  static constexpr size_t kMaxLoosened = 64;  // more, and searching again is cheaper than checking
+  void Loosen(int index, unsigned aims);      // notes a loosening change (bit per aim) at index
+  bool StillFails(const FailedSearch& failed, uint8_t bit) const;
+  int AimAt(int index) const;  // the target a search for aim_ ends with from index, or -1
   std::array<FailedSearch, 3> failed_;
   std::vector<uint8_t> failed_cells_;
 };
