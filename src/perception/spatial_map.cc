@@ -296,7 +296,8 @@ void SpatialMap::Derive() {
   const double reach = config_.robot_radius_mm + config_.clearance_mm;
   const int32_t stale = config_.stale_age_mm;
   for (size_t b = 0; b < kBins; ++b) {  // (| rather than ||: no branch, so it vectorises)
-    unknown_[b] = static_cast<uint8_t>((source_[b] == Source::kNone) | (age_mm_[b] > stale));
+    const int none = source_[b] == Source::kNone, stale_age = age_mm_[b] > stale;
+    unknown_[b] = static_cast<uint8_t>(none | stale_age);
   }
   // Known-free limit: the bin and its neighbours must be known that far, less the robot's reach.
   // (known_ holds k bins of padding either side, so the window needs no wrapping.)
