@@ -61,7 +61,8 @@ mbl_find_opencv()  # defines OpenCV_LIBS / OpenCV_INCLUDE_DIRS
 
 # Shipped data (tables, robots, worlds) is found relative to the source tree in tests.
 set(MBL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-set(MBL_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared CACHE PATH "The shared/ folder with other people's world files")
+# Other people's files (EyeSim worlds, micromouse mazes) that tests and benchmarks open: worlds/third_party/SOURCES.md.
+set(MBL_THIRD_PARTY_DIR ${CMAKE_CURRENT_SOURCE_DIR}/worlds/third_party)
 
 add_subdirectory(src/core)
 add_subdirectory(src/robot)
@@ -79,3 +80,6 @@ endif()
 if(MBL_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# A clone of this repository alone must build and pass: nothing may refer to files beside it.
+add_test(NAME self_contained COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-self-contained.sh)

@@ -5,7 +5,7 @@ target_link_libraries(mbl_bench_engine PRIVATE mbl_core benchmark::benchmark ben
 # Simulator real-time factor in japan-1982.maz (physics + PSDs, and with the camera).
 add_executable(mbl_bench_sim bench_sim.cc)
 target_link_libraries(mbl_bench_sim PRIVATE mbl_sim benchmark::benchmark benchmark::benchmark_main)
-target_compile_definitions(mbl_bench_sim PRIVATE MBL_SHARED_DIR="${MBL_SHARED_DIR}")
+target_compile_definitions(mbl_bench_sim PRIVATE MBL_THIRD_PARTY_DIR="${MBL_THIRD_PARTY_DIR}")
 
 # One perception update per 160x120 frame (edges + map update + derived arrays).
 add_executable(mbl_bench_perception bench_perception.cc)
@@ -19,4 +19,4 @@ target_link_libraries(mbl_bench_learn PRIVATE mbl_learn benchmark::benchmark ben
 # runs the full 900 s (issue target: well under 2 s of wall time).
 add_executable(mbl_bench_nav bench_nav.cc)
 target_link_libraries(mbl_bench_nav PRIVATE mbl_run benchmark::benchmark benchmark::benchmark_main)
-target_compile_definitions(mbl_bench_nav PRIVATE MBL_SHARED_DIR="${MBL_SHARED_DIR}")
+target_compile_definitions(mbl_bench_nav PRIVATE MBL_THIRD_PARTY_DIR="${MBL_THIRD_PARTY_DIR}")

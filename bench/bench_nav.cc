@@ -16,7 +16,7 @@ namespace mbl {
 namespace {
 
 void BM_NavigationRun15Min(benchmark::State& state, const char* driver, double camera_latency) {
-  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  WorldModel world = LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/50.txt");
   std::erase_if(world.objects, [](const WorldObject& o) { return o.kind == ObjectKind::kCan; });
   world.goals.clear();
   app::RunOptions options;

@@ -16,7 +16,7 @@ namespace mbl {
 namespace {
 
 const WorldModel& Maze() {
-  static const WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/eyesim/japan-1982.maz");
+  static const WorldModel world = LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/eyesim/japan-1982.maz");
   return world;
 }
 

@@ -5,7 +5,7 @@ The mazes themselves are copied next to the scenes so `mbl eval worlds/eval/*.si
 clone. Worlds (.wld) get hand-placed cans, listed in WORLDS below."""
 import collections, os, shutil, sys
 
-SHARED = os.path.join(os.path.dirname(__file__), '..', '..', 'shared', 'worlds', 'eyesim')
+SHARED = os.path.join(os.path.dirname(__file__), '..', 'worlds', 'third_party', 'eyesim')
 OUT = os.path.join(os.path.dirname(__file__), '..', 'worlds', 'eval')
 MARKERS = 'SsUuDdLlRr'
 # Mazes without room for the 186 mm S4Y robot.

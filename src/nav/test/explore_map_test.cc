@@ -51,7 +51,7 @@ struct MazeRun {
   std::optional<ExploreMap> planning;  // the map at the first decision after 60 s with a way
 
   explicit MazeRun(double seconds, uint64_t run_seed = 1, const std::string& maze = "50.txt")
-      : seed(run_seed), world(LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/" + maze)) {
+      : seed(run_seed), world(LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/" + maze)) {
     SensorData data = robot.Sense();
     std::string previous;
     while (data.time < seconds && nav.Status() == ModuleStatus::kRunning) {

@@ -12,7 +12,7 @@ namespace mbl {
 namespace {
 
 struct Fixture {
-  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/eyesim/rect4.maz");
+  WorldModel world = LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/eyesim/rect4.maz");
   RuleTable table = RuleTable::Load(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt", NavigationVocabulary());
   NavConfig config = LoadNavConfig(std::string(MBL_SOURCE_DIR) + "/tables/navigation.yaml");
   Rng rng{5};

@@ -267,7 +267,7 @@ TEST(PerceptionSim, ALateFrameIsSeenFromWhereTheRobotIsNow) {
 // the horizon" straight through it. In the shared 50.txt maze, from (1.59, 5.24) facing north,
 // the outer wall is 0.52-0.6 m away across the whole view.
 TEST(PerceptionSim, ALowContrastWallFacingTheCameraIsSeen) {
-  WorldModel world = LoadScene(std::string(MBL_SHARED_DIR) + "/worlds/micromouse/50.txt");
+  WorldModel world = LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/50.txt");
   world.start = {1.59, 5.24, DegToRad(90)};
   SimRun run(world);
   for (int i = 0; i < 10; ++i) run.Tick();  // a camera frame

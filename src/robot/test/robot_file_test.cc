@@ -7,7 +7,7 @@
 namespace mbl {
 namespace {
 
-std::string Shared(const std::string& name) { return std::string(MBL_SHARED_DIR) + "/worlds/eyesim/" + name; }
+std::string Shared(const std::string& name) { return std::string(MBL_THIRD_PARTY_DIR) + "/eyesim/" + name; }
 
 std::string ErrorOf(const std::string& text) {
   try {

@@ -65,13 +65,13 @@ TEST_F(SimTree, MazeSearchWithSimRootDefaultingToTheSimDirectory) {
 }
 
 TEST(Sim, SharedFilesNameTheMissingEyeSimTree) {
-  const std::string shared = fs::path(MBL_SHARED_DIR).lexically_normal().string();
+  const std::string shared = fs::path(MBL_THIRD_PARTY_DIR).lexically_normal().string();
   const std::string pan = EyeSim("PanTilt.sim");
   EXPECT_EQ(ErrorOf([&] { LoadScene(pan); }),
-            pan + ":2:7: cannot open file '" + shared + "/worlds/eyesim/worlds/worlds/Soccer1998.wld' (%sim% is the .sim's directory unless --sim-root DIR is given)");
+            pan + ":2:7: cannot open file '" + shared + "/eyesim/worlds/worlds/Soccer1998.wld' (%sim% is the .sim's directory unless --sim-root DIR is given)");
   const std::string maze = EyeSim("MazeSearch.sim");
   EXPECT_EQ(ErrorOf([&] { LoadScene(maze); }),
-            maze + ":2:6: cannot open file '" + shared + "/worlds/eyesim/worlds/mazes/maze1.maz' (%sim% is the .sim's directory unless --sim-root DIR is given)");
+            maze + ":2:6: cannot open file '" + shared + "/eyesim/worlds/mazes/maze1.maz' (%sim% is the .sim's directory unless --sim-root DIR is given)");
   SceneOptions options;
   options.sim_root = "/elsewhere";
   EXPECT_EQ(ErrorOf([&] { LoadScene(maze, options); }),

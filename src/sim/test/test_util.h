@@ -11,9 +11,9 @@
 
 namespace mbl::test {
 
-inline std::string EyeSim(const std::string& name) { return std::string(MBL_SHARED_DIR) + "/worlds/eyesim/" + name; }
+inline std::string EyeSim(const std::string& name) { return std::string(MBL_THIRD_PARTY_DIR) + "/eyesim/" + name; }
 inline std::string Micromouse(const std::string& name) {
-  return std::string(MBL_SHARED_DIR) + "/worlds/micromouse/" + name;
+  return std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/" + name;
 }
 
 inline std::string Slurp(const std::string& path) {
