@@ -14,5 +14,5 @@ find_package(Threads REQUIRED)
 target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PNG::PNG)
 
 mbl_test(mbl_core_test
-  SOURCES test/background_job_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc
+  SOURCES test/background_job_test.cc test/file_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc
   LIBS mbl_core PNG::PNG)

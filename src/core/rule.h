@@ -3,7 +3,7 @@
 //
 // A rule line:   ACTION LEVEL WEIGHT [SUPPORT...] [; comment]
 //   LEVEL   integer; only the applicable rules on the highest level compete.
-//   WEIGHT  a number >= 0, or a weight function =SCALAR:w@v,w@v,... (weight w where the scalar
+//   WEIGHT  a number 0..1e6 (kMaxWeight), or a weight function =SCALAR:w@v,w@v,... (weight w where the scalar
 //           monitor equals v, linear between points, constant beyond the ends, v strictly
 //           increasing).
 //   SUPPORT boolean monitors required true (NAME) or false (!NAME).
@@ -28,8 +28,12 @@ struct Vocabulary {
   const ActionSet* actions = nullptr;
 };
 
+/// The largest weight a rule may have: a table's total weight then stays far from overflow
+/// (a million rules at the bound sum to 1e12), so every competing rule's probability is exact.
+inline constexpr double kMaxWeight = 1e6;
+
 struct WeightPoint {
-  double weight = 0;  ///< w, >= 0
+  double weight = 0;  ///< w, 0..kMaxWeight
   double value = 0;   ///< v, the scalar monitor's value
   friend bool operator==(const WeightPoint&, const WeightPoint&) = default;
 };

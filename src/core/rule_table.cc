@@ -90,8 +90,9 @@ class RuleParser {
     std::string_view t = token.text;
     if (t[0] != '=') {
       const auto w = ParseDouble(t);
-      if (!w || *w < 0) {
-        Error(token.column, "expected a weight (a number >= 0, or =SCALAR:w@v,...), got '" + std::string(t) + "'");
+      if (!w || *w < 0 || *w > kMaxWeight) {
+        Error(token.column, "expected a weight (a number 0.." + std::to_string(static_cast<long long>(kMaxWeight)) + ", or =SCALAR:w@v,...), got '" +
+                                std::string(t) + "'");
       } else {
         weight.constant = *w;
       }
@@ -126,8 +127,8 @@ class RuleParser {
       const auto v = at == std::string_view::npos ? std::nullopt : ParseDouble(point.substr(at + 1));
       if (!w || !v) {
         Error(column, "expected a point w@v (two numbers), got '" + std::string(point) + "'");
-      } else if (*w < 0) {
-        Error(column, "expected a weight >= 0 in point '" + std::string(point) + "'");
+      } else if (*w < 0 || *w > kMaxWeight) {
+        Error(column, "expected a weight 0.." + std::to_string(static_cast<long long>(kMaxWeight)) + " in point '" + std::string(point) + "'");
       } else if (!weight.points.empty() && *v <= weight.points.back().value) {
         Error(column, "expected values strictly increasing: " + FormatNumber(*v) + " after " +
                           FormatNumber(weight.points.back().value));
@@ -255,11 +256,7 @@ RuleTable RuleTable::Parse(std::string_view text, const std::string& filename, c
 }
 
 RuleTable RuleTable::Load(const std::string& path, const Vocabulary& vocab) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open rule table");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path, vocab);
+  return Parse(ReadInputFile(path, "rule table"), path, vocab);
 }
 
 Rule RuleTable::ParseCommand(std::string_view command, std::vector<SupportTerm> support, const Vocabulary& vocab) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file.h"
 
 namespace mbl {
 namespace {
@@ -92,11 +93,7 @@ NavConfig ParseNavConfig(const std::string& text, const std::string& filename) {
 }
 
 NavConfig LoadNavConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open navigation config");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseNavConfig(text.str(), path);
+  return ParseNavConfig(ReadInputFile(path, "navigation config"), path);
 }
 
 }  // namespace mbl

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file.h"
 
 namespace mbl {
 
@@ -80,11 +81,7 @@ Recipe ParseRecipe(const std::string& text, const std::string& filename) {
 }
 
 Recipe LoadRecipe(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open recipe");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseRecipe(text.str(), path);
+  return ParseRecipe(ReadInputFile(path, "recipe"), path);
 }
 
 PlanResult Planner::Run(Robot& robot) {

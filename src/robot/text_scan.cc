@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/file.h"
+
 namespace mbl {
 
 std::vector<TextLine> SplitLines(std::string_view text) {
@@ -71,18 +73,6 @@ int ParseInt(const std::string& file, int line, const Token& token, std::string_
   return static_cast<int>(value);
 }
 
-std::string ReadTextFile(const std::string& path, const SourceLocation& where) {
-  std::error_code ec;
-  std::ifstream in;
-  if (std::filesystem::is_regular_file(path, ec)) in.open(path, std::ios::binary);
-  if (!in.is_open()) {
-    SourceLocation at = where;
-    if (at.file.empty()) at.file = path;
-    throw InputError(at, where.file.empty() ? "cannot open file" : "cannot open file '" + path + "'");
-  }
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
+std::string ReadTextFile(const std::string& path, const SourceLocation& where) { return ReadInputFile(path, "file", where); }
 
 }  // namespace mbl

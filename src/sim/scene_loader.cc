@@ -31,13 +31,11 @@ std::optional<std::string> ReadBuiltin(const std::string& path) {
 
 FileReader DiskReader() {
   return [](const std::string& path) -> std::optional<std::string> {
+    // Missing: the caller says where it was named. Anything else wrong with it (a directory,
+    // too large, not UTF-8) is reported as such.
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-    try {
-      return ReadTextFile(path);
-    } catch (const InputError&) {
-      return std::nullopt;
-    }
+    if (!std::filesystem::exists(path, ec)) return std::nullopt;
+    return ReadTextFile(path);
   };
 }
 
@@ -67,7 +65,7 @@ RobotSpec LoadRobot(const std::string& name_or_path) {
 
 WorldModel LoadScene(const std::string& path, const SceneOptions& options) {
   if (!(options.cell_size > 0 && options.cell_size <= 100)) {
-    throw InputError({"<command line>", 0, 0}, "cell size must be between 0 and 100 m");
+    throw InputError({"--cell-size", 0, 0}, "cell size must be between 0 and 100 m");
   }
   const bool builtin = path.empty();
   const std::string name = builtin ? std::string(kBuiltinPrefix) + std::string(kDefaultScene) : path;
@@ -78,6 +76,7 @@ WorldModel LoadScene(const std::string& path, const SceneOptions& options) {
   world.files.insert(world.files.begin(), name);
   if (world.robot.source.empty()) world.robot = *BuiltinRobot("S4Y");  // scenes without a .sim robot
   if (options.goal) AddGoalCan(world, {options.goal->x, options.goal->y, 0});
+  FinishScene(world, name);
   return world;
 }
 

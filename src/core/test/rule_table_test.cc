@@ -72,10 +72,10 @@ TEST(RuleTable, ErrorMessagesNameFileLineColumnAndExpectation) {
   EXPECT_EQ(ErrorOf("# c\nJUMP 1 1\n"), "t.mbt:2:1: unknown action 'JUMP' (see `mbl actions`)");
   EXPECT_EQ(ErrorOf("GO high 1\n"), "t.mbt:1:4: expected an integer level, got 'high'");
   EXPECT_EQ(ErrorOf("GO 1.5 1\n"), "t.mbt:1:4: expected an integer level, got '1.5'");
-  EXPECT_EQ(ErrorOf("GO 1 -2\n"), "t.mbt:1:6: expected a weight (a number >= 0, or =SCALAR:w@v,...), got '-2'");
-  EXPECT_EQ(ErrorOf("GO 1 2x\n"), "t.mbt:1:6: expected a weight (a number >= 0, or =SCALAR:w@v,...), got '2x'");
-  EXPECT_EQ(ErrorOf("GO 1 nan\n"), "t.mbt:1:6: expected a weight (a number >= 0, or =SCALAR:w@v,...), got 'nan'");
-  EXPECT_EQ(ErrorOf("GO 1 inf\n"), "t.mbt:1:6: expected a weight (a number >= 0, or =SCALAR:w@v,...), got 'inf'");
+  EXPECT_EQ(ErrorOf("GO 1 -2\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '-2'");
+  EXPECT_EQ(ErrorOf("GO 1 2x\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '2x'");
+  EXPECT_EQ(ErrorOf("GO 1 nan\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got 'nan'");
+  EXPECT_EQ(ErrorOf("GO 1 inf\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got 'inf'");
   EXPECT_EQ(ErrorOf("GO 1 =X\n"), "t.mbt:1:6: expected ':' after the scalar monitor in weight function '=X'");
   EXPECT_EQ(ErrorOf("GO 1 =:1@2\n"), "t.mbt:1:7: expected a scalar monitor name after '='");
   EXPECT_EQ(ErrorOf("GO 1 =Q:1@2\n"), "t.mbt:1:7: unknown monitor 'Q' (see `mbl monitors`)");
@@ -85,7 +85,13 @@ TEST(RuleTable, ErrorMessagesNameFileLineColumnAndExpectation) {
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,3\n"), "t.mbt:1:13: expected a point w@v (two numbers), got '3'");
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,\n"), "t.mbt:1:13: expected a point w@v (two numbers), got ''");
   EXPECT_EQ(ErrorOf("GO 1 =X:a@2\n"), "t.mbt:1:9: expected a point w@v (two numbers), got 'a@2'");
-  EXPECT_EQ(ErrorOf("GO 1 =X:-1@2\n"), "t.mbt:1:9: expected a weight >= 0 in point '-1@2'");
+  EXPECT_EQ(ErrorOf("GO 1 =X:-1@2\n"), "t.mbt:1:9: expected a weight 0..1000000 in point '-1@2'");
+  // Weights are bounded, so a table's total weight cannot overflow to infinity (where every
+  // rule would show probability 0 and the first would win every draw).
+  EXPECT_EQ(ErrorOf("GO 1 1e308\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '1e308'");
+  EXPECT_EQ(ErrorOf("GO 1 1000000.5\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '1000000.5'");
+  EXPECT_EQ(ErrorOf("GO 1 =X:1e7@2\n"), "t.mbt:1:9: expected a weight 0..1000000 in point '1e7@2'");
+  EXPECT_EQ(ErrorOf("GO 1 1000000\n"), "no error");
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,2@2\n"), "t.mbt:1:13: expected values strictly increasing: 2 after 2");
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,2@1\n"), "t.mbt:1:13: expected values strictly increasing: 1 after 2");
   EXPECT_EQ(ErrorOf("GO 1 1 NOPE\n"), "t.mbt:1:8: unknown monitor 'NOPE' (see `mbl monitors`)");

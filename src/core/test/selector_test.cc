@@ -75,6 +75,21 @@ TEST(Selector, ZeroWeightRulesDropOutAndDoNotHoldTheLevel) {
   EXPECT_DOUBLE_EQ(d.Weight(0), 2.5);
 }
 
+TEST(Selector, RulesAtTheLargestWeightShareTheWheelFairly) {
+  // Two rules at kMaxWeight: their total stays finite, each has probability 1/2, and both win.
+  Fixture f("LEFT 5 1000000\nRIGHT 5 1000000\n");
+  int left = 0;
+  for (uint64_t seed = 1; seed <= 400; ++seed) {
+    const Decision d = f.Select(seed);
+    ASSERT_TRUE(std::isfinite(d.total_weight));
+    EXPECT_DOUBLE_EQ(d.Probability(0), 0.5);
+    EXPECT_DOUBLE_EQ(d.Probability(1), 0.5);
+    left += d.chosen == 0;
+  }
+  EXPECT_GT(left, 150);
+  EXPECT_LT(left, 250);
+}
+
 TEST(Selector, NoRuleLeftMeansContinue) {
   Fixture f("GO 1 1 A\nLEFT 1 0\n");
   const Decision d = f.Select();
