@@ -124,12 +124,12 @@ void AddPerceiveCommand(CLI::App& app) {
   cmd->add_flag("--json", o->json, "Also write DIR/map.json with the per-bin arrays and the goal");
   cmd->add_option("-o,--output", o->out, "Directory to write into (created)")->required();
   cmd->callback([args, o] {
-    const std::vector<double> p = ParseNumberList(o->pose, 3, "--pose");
+    const Pose2 pose = ParsePose(o->pose, "--pose");
     WorldModel world = LoadScene(*args);
     if (!world.robot.camera) throw InputError({world.robot.source, 0, 0}, "the robot has no camera");
-    if (o->pan) world.robot.camera->pan = DegToRad(*o->pan);
+    if (o->pan) world.robot.camera->pan = WrapDegrees(*o->pan);
     SimRobotOptions options;
-    options.start = Pose2{p[0], p[1], DegToRad(p[2])};
+    options.start = pose;
     SimRobot robot(world, options);
     Perception perception(world.robot);
     perception.Update(robot.Sense());

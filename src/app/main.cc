@@ -1,4 +1,5 @@
 // mbl: the command line. `mbl --help` lists every command, `mbl CMD --help` its options.
+#include <cmath>
 #include <exception>
 #include <iostream>
 #include <sstream>
@@ -12,6 +13,30 @@ int& ExitCode() {
   static int code = 0;
   return code;
 }
+namespace {
+
+// Every option that takes a value rejects an empty one, and every number option NaN and the
+// infinities (CLI11 reads "nan" and "inf" as numbers, and NaN passes every range check): one
+// walk over all commands here, so no option can be added without them.
+void RequireMeaningfulValues(CLI::App& app) {
+  static const CLI::Validator non_empty(
+      [](std::string& value) { return value.empty() ? std::string("an empty value is not allowed") : std::string(); }, "", "NONEMPTY");
+  static const CLI::Validator finite(
+      [](std::string& value) {
+        double v = 0;
+        if (CLI::detail::lexical_cast(value, v) && !std::isfinite(v)) return "expected a finite number, got '" + value + "'";
+        return std::string();
+      },
+      "", "FINITE");
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_type_size_max() == 0) continue;  // a flag
+    option->check(non_empty);
+    if (option->get_type_name().find("FLOAT") != std::string::npos) option->check(finite);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) RequireMeaningfulValues(*sub);
+}
+
+}  // namespace
 }  // namespace mbl::app
 
 int main(int argc, char** argv) {
@@ -36,6 +61,7 @@ int main(int argc, char** argv) {
   mbl::app::AddLearnCommand(app);
   mbl::app::AddDemoCommand(app);
   mbl::app::AddConsoleCommand(app);
+  mbl::app::RequireMeaningfulValues(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,9 @@
 #include "app/scene_args.h"
 
+#include <cmath>
+
 #include "robot/text_scan.h"
+#include "sim/world.h"
 
 namespace mbl::app {
 
@@ -28,8 +31,29 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count, const
     }
     start = comma + 1;
   }
-  throw InputError({"<command line>", 0, 0},
-                   option + " expects " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  throw InputError({option, 0, 0}, "expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+}
+
+namespace {
+
+Vec2 InRange(Vec2 p, const std::string& text, const std::string& option) {
+  if (!(std::fabs(p.x) <= kMaxCoordinate && std::fabs(p.y) <= kMaxCoordinate)) {
+    throw InputError({option, 0, 0}, "coordinates beyond 10 km ('" + text + "')");
+  }
+  return p;
+}
+
+}  // namespace
+
+Vec2 ParsePoint(const std::string& text, const std::string& option) {
+  const std::vector<double> xy = ParseNumberList(text, 2, option);
+  return InRange({xy[0], xy[1]}, text, option);
+}
+
+Pose2 ParsePose(const std::string& text, const std::string& option) {
+  const std::vector<double> p = ParseNumberList(text, 3, option);
+  const Vec2 xy = InRange({p[0], p[1]}, text, option);
+  return {xy.x, xy.y, WrapDegrees(p[2])};
 }
 
 SceneOptions ToSceneOptions(const SceneArgs& args) {
@@ -37,8 +61,7 @@ SceneOptions ToSceneOptions(const SceneArgs& args) {
   options.cell_size = args.cell_size;
   options.sim_root = args.sim_root;
   if (!args.goal.empty()) {
-    const std::vector<double> xy = ParseNumberList(args.goal, 2, "--goal");
-    options.goal = Vec2{xy[0], xy[1]};
+    options.goal = ParsePoint(args.goal, "--goal");
   }
   return options;
 }

@@ -31,5 +31,9 @@ WorldModel LoadScene(const SceneArgs& args);
 /// Parses exactly `count` comma-separated numbers, e.g. "1.5,2" for --goal or "1,2,90" for
 /// --pose; InputError naming `option` otherwise.
 std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option);
+/// "X,Y" in metres, each within kMaxCoordinate.
+Vec2 ParsePoint(const std::string& text, const std::string& option);
+/// "X,Y,DEG": a point as ParsePoint and a heading in degrees (any finite value, wrapped).
+Pose2 ParsePose(const std::string& text, const std::string& option);
 
 }  // namespace mbl::app

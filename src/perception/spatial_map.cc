@@ -67,7 +67,13 @@ const char* SourceName(Source source) {
   return "?";
 }
 
-int BinOf(double bearing) { return Wrap(Round(RadToDeg(bearing))); }
+int BinOf(double bearing) {
+  double degrees = RadToDeg(bearing);
+  // Rounding to int is undefined past its range: a huge bearing is reduced first (fmod is
+  // exact), a NaN one (never meant) goes to bin 0 rather than anywhere.
+  if (!(std::fabs(degrees) < 1e9)) degrees = std::isfinite(degrees) ? std::fmod(degrees, 360.0) : 0.0;
+  return Wrap(Round(degrees));
+}
 double BearingOf(int bin) { return WrapAngle(DegToRad(bin)); }
 Vec2 BinDirection(int bin) {
   const auto b = static_cast<size_t>(bin);

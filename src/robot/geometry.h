@@ -21,6 +21,14 @@ inline double WrapAngle(double a) {
   return a - kPi;
 }
 
+/// A direction in degrees, any finite value, as radians: within [-180, 180] exactly DegToRad
+/// (the same bits as ever), beyond it wrapped into [-pi, pi). The degrees are reduced first:
+/// fmod is exact, and the radians of a huge angle (1e308) would overflow the physics' floats.
+inline double WrapDegrees(double deg) {
+  if (deg >= -180.0 && deg <= 180.0) return DegToRad(deg);
+  return WrapAngle(DegToRad(std::fmod(deg, 360.0)));
+}
+
 namespace detail {
 // atan(k / 64), k = 0..64.
 inline const std::array<double, 65>& AtanTable() {

@@ -155,7 +155,7 @@ RobotSpec ParseRobi(std::string_view text, const std::string& filename) {
       if (f.IsNumber(6)) psd.id = f.Int(i++, "PSD id");
       psd.position = {f.Number(i, "PSD x in mm") * kMm, f.Number(i + 1, "PSD y in mm") * kMm,
                       f.Number(i + 2, "PSD z in mm") * kMm};
-      psd.angle = DegToRad(f.Number(i + 3, "PSD angle in degrees"));
+      psd.angle = WrapDegrees(f.Number(i + 3, "PSD angle in degrees"));
       robot.psds.push_back(psd);
     } else if (key == "camera") {
       robot.camera = ParseCamera(f, filename, line.number);

@@ -13,7 +13,6 @@ namespace mbl {
 namespace {
 
 constexpr double kMm = 0.001;
-constexpr double kMaxCoordinate = 1e4;  // m
 
 std::string Lower(std::string_view s) {
   std::string out(s);
@@ -53,7 +52,7 @@ struct Line {
   Pose2 Pose(size_t i, std::string_view what, bool angle_optional = false) const {
     const std::string w(what);
     Pose2 p{Number(i, w + " x in mm") * kMm, Number(i + 1, w + " y in mm") * kMm, 0};
-    if (!angle_optional || i + 2 < tokens.size()) p.theta = DegToRad(Number(i + 2, w + " angle in degrees"));
+    if (!angle_optional || i + 2 < tokens.size()) p.theta = WrapDegrees(Number(i + 2, w + " angle in degrees"));
     if (!(std::fabs(p.x) <= kMaxCoordinate && std::fabs(p.y) <= kMaxCoordinate)) {
       throw InputError({file, text.number, tokens[i].column}, "coordinates beyond 10 km");
     }

@@ -10,7 +10,6 @@ namespace mbl {
 namespace {
 
 constexpr double kMm = 0.001;
-constexpr double kMaxCoordinate = 1e4;  // m
 
 // The values of one line with located, typed accessors.
 struct Line {
@@ -40,7 +39,7 @@ struct Line {
   Pose2 Pose(size_t i, std::string_view what) const {
     const std::string w(what);
     return {Number(i, w + " x in mm") * kMm, Number(i + 1, w + " y in mm") * kMm,
-            DegToRad(Number(i + 2, w + " angle in degrees"))};
+            WrapDegrees(Number(i + 2, w + " angle in degrees"))};
   }
 };
 

@@ -14,6 +14,10 @@ namespace mbl {
 
 using Rgb = std::array<uint8_t, 3>;
 
+/// The largest |x| or |y| of anything in a scene, m. Box2D works in floats: at 10 km a float
+/// still resolves a millimetre; far beyond, positions and contacts lose all precision.
+inline constexpr double kMaxCoordinate = 1e4;
+
 struct Wall {
   Vec2 a;                    ///< m
   Vec2 b;                    ///< m

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+
+#include <cmath>
 #include <vector>
 
 namespace mbl {
@@ -66,6 +69,12 @@ TEST(SpatialMap, BinsAreDegreesAnticlockwiseFromTheHeading) {
   EXPECT_EQ(BinOf(0), 0);
   EXPECT_EQ(BinOf(DegToRad(90)), 90);
   EXPECT_EQ(BinOf(DegToRad(-90)), 270);
+  // Any bearing gets a bin without undefined behaviour (a robot file may name 1e308 degrees).
+  EXPECT_EQ(BinOf(DegToRad(720.0 * 1e9 + 90)), 90);
+  EXPECT_GE(BinOf(1e308), 0);
+  EXPECT_LT(BinOf(1e308), static_cast<int>(kBins));
+  EXPECT_EQ(BinOf(std::nan("")), 0);
+  EXPECT_EQ(BinOf(std::numeric_limits<double>::infinity()), 0);
   EXPECT_EQ(BinOf(DegToRad(-0.4)), 0);
   EXPECT_EQ(BinOf(DegToRad(-0.6)), 359);
   EXPECT_NEAR(BearingOf(270), DegToRad(-90), 1e-12);

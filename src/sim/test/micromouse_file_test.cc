@@ -116,7 +116,7 @@ TEST(Micromouse, MalformedInput) {
   EXPECT_EQ(ErrorOf([] { ParseMicromouse("\n", "m.txt"); }), "m.txt: a micromouse maze needs at least one row of cells");
   SceneOptions bad;
   bad.cell_size = -1;
-  EXPECT_EQ(ErrorOf([&] { LoadScene(Micromouse("50.txt"), bad); }), "<command line>: cell size must be between 0 and 100 m");
+  EXPECT_EQ(ErrorOf([&] { LoadScene(Micromouse("50.txt"), bad); }), "--cell-size: cell size must be between 0 and 100 m");
 }
 
 }  // namespace
