@@ -47,4 +47,6 @@ target_sources(mbl_sim PRIVATE
 target_link_libraries(mbl_sim PRIVATE box2d::box2d)
 mbl_test(physics_test SOURCES test/raycast_test.cc test/camera_test.cc test/physics_test.cc
          test/sim_robot_test.cc LIBS mbl_sim)
+# Scenes at and past the limits, driven with perception (mbl_perception depends on robot only).
+mbl_test(scene_limits_test SOURCES test/scene_limits_test.cc LIBS mbl_sim mbl_perception)
 # --- end of physics, sensors, camera ---

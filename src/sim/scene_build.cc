@@ -1,6 +1,12 @@
 #include "sim/scene_build.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <tuple>
+
+#include "core/error.h"
 
 namespace mbl {
 
@@ -58,5 +64,125 @@ void Warn(WorldModel& world, const std::string& file, int line, int column, cons
 }
 
 std::string SceneName(const std::string& filename) { return std::filesystem::path(filename).stem().string(); }
+
+namespace {
+
+// Walls on one line with the same looks: the line's direction (angle in [0, pi)) and offset,
+// rounded to a nanometre and a nano-radian so that walls written as the same line meet.
+using LineKey = std::tuple<int64_t, int64_t, double, double, Rgb>;
+
+LineKey KeyOf(const Wall& w, Vec2& dir) {
+  const Vec2 d = w.b - w.a;
+  double angle = std::atan2(d.y, d.x);
+  if (angle < 0) angle += kPi;
+  if (angle >= kPi) angle -= kPi;
+  dir = {std::cos(angle), std::sin(angle)};
+  const double offset = dir.x * w.a.y - dir.y * w.a.x;  // signed distance of the line from 0
+  return {std::llround(angle * 1e9), std::llround(offset * 1e9), w.thickness, w.height, w.colour};
+}
+
+size_t MergeOverlappingWalls(std::vector<Wall>& walls) {
+  std::map<LineKey, std::vector<size_t>> lines;
+  std::vector<Vec2> dirs(walls.size());
+  for (size_t i = 0; i < walls.size(); ++i) {
+    if (Norm(walls[i].b - walls[i].a) == 0) continue;  // a point: nothing to merge along
+    lines[KeyOf(walls[i], dirs[i])].push_back(i);
+  }
+  std::vector<bool> removed(walls.size(), false);
+  size_t merged = 0;
+  for (auto& [key, members] : lines) {
+    if (members.size() < 2) continue;
+    const Vec2 u = dirs[members.front()];
+    const Vec2 origin = walls[members.front()].a;
+    struct Span {
+      double from, to;
+      size_t wall;
+    };
+    std::vector<Span> spans;
+    for (size_t i : members) {
+      const double s = Dot(walls[i].a - origin, u), t = Dot(walls[i].b - origin, u);
+      spans.push_back({std::min(s, t), std::max(s, t), i});
+    }
+    std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) {
+      return std::tie(a.from, a.to, a.wall) < std::tie(b.from, b.to, b.wall);
+    });
+    for (size_t k = 0; k < spans.size();) {
+      // A run of spans that overlap by more than a nanometre (touching ones stay apart).
+      size_t end = k + 1;
+      double to = spans[k].to;
+      size_t first = spans[k].wall;
+      while (end < spans.size() && spans[end].from < to - 1e-9) {
+        to = std::max(to, spans[end].to);
+        first = std::min(first, spans[end].wall);
+        ++end;
+      }
+      if (end - k > 1) {
+        const double from = spans[k].from;
+        Wall& keep = walls[first];
+        keep.a = origin + from * u;
+        keep.b = origin + to * u;
+        for (size_t j = k; j < end; ++j) {
+          if (spans[j].wall != first) removed[spans[j].wall] = true;
+        }
+        merged += end - k - 1;
+      }
+      k = end;
+    }
+  }
+  if (merged == 0) return 0;
+  std::vector<Wall> kept;
+  kept.reserve(walls.size() - merged);
+  for (size_t i = 0; i < walls.size(); ++i) {
+    if (!removed[i]) kept.push_back(walls[i]);
+  }
+  walls = std::move(kept);
+  return merged;
+}
+
+// Whether two objects overlap by more than their contact could push apart: their centres nearer
+// than their radii (a box's is its half side, the circle inside it).
+bool Overlap(const WorldObject& a, const WorldObject& b) {
+  return Norm(a.pose.Position() - b.pose.Position()) < a.radius + b.radius - 1e-9;
+}
+
+std::string Mm(Vec2 p) {
+  return std::to_string(std::lround(p.x * 1000)) + " " + std::to_string(std::lround(p.y * 1000)) + " mm";
+}
+
+}  // namespace
+
+void FinishScene(WorldModel& world, const std::string& file) {
+  if (const size_t merged = MergeOverlappingWalls(world.walls)) {
+    Warn(world, file, 0, 0, std::to_string(merged) + " walls overlapped others on the same line and were merged into them");
+  }
+  std::vector<WorldObject> kept;
+  size_t left_out = 0;
+  std::string first;
+  for (const WorldObject& o : world.objects) {
+    const auto other = std::find_if(kept.begin(), kept.end(), [&](const WorldObject& k) { return Overlap(o, k); });
+    if (other == kept.end()) {
+      kept.push_back(o);
+      continue;
+    }
+    if (left_out++ == 0) first = "the object at " + Mm(o.pose.Position()) + " overlaps the one at " + Mm(other->pose.Position());
+    if (o.kind == ObjectKind::kCan) {
+      const auto goal = std::find(world.goals.begin(), world.goals.end(), o.pose.Position());
+      if (goal != world.goals.end()) world.goals.erase(goal);
+    }
+  }
+  if (left_out > 0) {
+    Warn(world, file, 0, 0, first + (left_out == 1 ? " and is left out" : "; it and " + std::to_string(left_out - 1) +
+                                                                        " more objects that overlap others are left out"));
+  }
+  world.objects = std::move(kept);
+  if (world.walls.size() > kMaxWalls) {
+    throw InputError({file, 0, 0}, "the scene has " + std::to_string(world.walls.size()) + " walls; at most " +
+                                       std::to_string(kMaxWalls) + " are supported");
+  }
+  if (world.objects.size() > kMaxObjects) {
+    throw InputError({file, 0, 0}, "the scene has " + std::to_string(world.objects.size()) + " objects; at most " +
+                                       std::to_string(kMaxObjects) + " are supported");
+  }
+}
 
 }  // namespace mbl

@@ -34,6 +34,18 @@ void AddGoalCan(WorldModel& world, Pose2 pose, const std::string& model = "can")
 
 void Warn(WorldModel& world, const std::string& file, int line, int column, const std::string& message);
 
+/// The most walls (after merging) and objects a scene may have: far beyond any warehouse or
+/// 32 x 32 maze (a few thousand walls), and within what a run handles in seconds.
+inline constexpr size_t kMaxWalls = 20000;
+inline constexpr size_t kMaxObjects = 1000;
+
+/// Makes a loaded scene safe to simulate: walls that overlap on one line (duplicates among
+/// them) with the same thickness, height and colour become one wall (the first's place in the
+/// list; walls that only touch are left as they are); an object that overlaps an earlier one is
+/// left out (the contact solver cannot separate stacked bodies); each with a warning against
+/// `file`. Throws InputError when the scene is still larger than kMaxWalls or kMaxObjects.
+void FinishScene(WorldModel& world, const std::string& file);
+
 /// The file name without directories and extension, for WorldModel::name.
 std::string SceneName(const std::string& filename);
 

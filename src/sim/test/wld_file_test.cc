@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <tuple>
 
 #include "sim/test/test_util.h"
 
@@ -59,15 +60,25 @@ TEST(Wld, CurvedMatchesTheText) {
   EXPECT_EQ(w.warnings.size(), 1u);  // floor_texture
 }
 
-class PushedWld : public ::testing::TestWithParam<std::pair<const char*, size_t>> {};
+// (file, wall lines in it, walls loaded): hallway-sm.wld's "2761 720 720 720" overlaps two
+// walls of its line, and the three become one.
+class PushedWld : public ::testing::TestWithParam<std::tuple<const char*, size_t, size_t>> {};
 
 TEST_P(PushedWld, PushFrameMovesWallsAndStart) {
-  const std::string path = EyeSim(GetParam().first);
+  const auto [file, lines, walls] = GetParam();
+  const std::string path = EyeSim(file);
   const WorldModel w = LoadScene(path);
   const auto [count, length] = CountWalls(path);
-  EXPECT_EQ(w.walls.size(), GetParam().second);
-  EXPECT_EQ(w.walls.size(), count);
-  EXPECT_NEAR(WallLength(w), length, 1e-9);
+  EXPECT_EQ(count, lines);
+  EXPECT_EQ(w.walls.size(), walls);
+  if (lines == walls) {
+    EXPECT_NEAR(WallLength(w), length, 1e-9);
+    EXPECT_TRUE(w.warnings.empty());
+  } else {
+    EXPECT_LT(WallLength(w), length);
+    ASSERT_EQ(w.warnings.size(), 1u);
+    EXPECT_EQ(w.warnings[0].message, std::to_string(lines - walls) + " walls overlapped others on the same line and were merged into them");
+  }
   // `push 1199 961 0` then `0 0 0 3600` and `position 360 3420 0`.
   EXPECT_NEAR(w.walls[0].a.x, 1.199, 1e-12);
   EXPECT_NEAR(w.walls[0].a.y, 0.961, 1e-12);
@@ -77,11 +88,11 @@ TEST_P(PushedWld, PushFrameMovesWallsAndStart) {
   EXPECT_DOUBLE_EQ(w.start.theta, 0);
   EXPECT_DOUBLE_EQ(w.width, 12.123);
   EXPECT_DOUBLE_EQ(w.height, 5.672);
-  EXPECT_TRUE(w.warnings.empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, PushedWld,
-                         ::testing::Values(std::pair{"hallway-sm.wld", size_t{30}}, std::pair{"serp-sm.wld", size_t{13}}));
+                         ::testing::Values(std::tuple{"hallway-sm.wld", size_t{30}, size_t{28}},
+                                           std::tuple{"serp-sm.wld", size_t{13}, size_t{13}}));
 
 TEST(Wld, NestedFramesRotateAndPop) {
   const WorldModel w = ParseWld(
