@@ -41,7 +41,13 @@ void AddConsoleCommand(CLI::App& app) {
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max' (default 1: real time)");
   CLI::Option* driver = AddRunOptions(*cmd, *o);
   cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")->check(CLI::Range(0, 65535));
-  cmd->add_option("--bind", server->bind, "Address to listen on (default loopback only)");
+  cmd->add_option("--bind", server->bind,
+                  "Address to listen on (default loopback only; any other needs the token the printed URL carries)");
+  cmd->add_option("--allow-origin", server->allow_origins,
+                  "A web origin besides the console's own whose pages may connect, e.g. https://app.foxglove.dev (repeatable)");
+  auto out_dir = std::make_shared<std::string>(".");
+  cmd->add_option("--out-dir", *out_dir, "Directory that every file an operator command writes goes into (default: the working directory)")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--web-dir", server->web_dir, "Directory of the built web page (default: the source tree's web/dist)");
   cmd->add_option("--display-hz", *display_hz, "Most frames a second sent to the display")->check(CLI::PositiveNumber);
   cmd->add_option("--replay", *replay, "Serve this recording (mbl run --record) instead of running");
@@ -50,16 +56,17 @@ void AddConsoleCommand(CLI::App& app) {
                 "Watch the robot learn to drive (dissertation 3.2): tables/learning.mbt in an empty world, the Q window "
                 "shows the table as it learns, Save Q table writes it (--qtable, default learned.q)");
   cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")->check(CLI::NonNegativeNumber);
-  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode, driver] {
+  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode, driver, out_dir] {
     o->speed = ParseSpeed(*speed);
+    console::CheckBindAddress(server->bind);
     ConsoleSettings settings;
+    settings.out_dir = *out_dir;
     settings.display_hz = *display_hz;
     settings.learn = *learn_mode;
     server->metadata_json = std::string("{\"mode\":\"") + (replay->empty() ? "live" : "replay") + "\"}";
     console::FoxgloveServer web(*server);
     settings.started = [&web] {
-      const std::string host = web.Options().bind == "0.0.0.0" ? "127.0.0.1" : web.Options().bind;
-      std::cout << "mbl console: http://" << host << ":" << web.Port() << "/" << std::endl;
+      std::cout << "mbl console: " << web.Url() << std::endl;
       if (!std::filesystem::is_regular_file(web.Options().web_dir + "/index.html")) {
         std::cerr << "mbl console: no web page in '" << web.Options().web_dir
                   << "' (build it: cd web && npm ci && npm run build); the WebSocket works\n";

@@ -28,7 +28,13 @@ struct ConsoleSettings {
   /// driver Q-learns as it drives; the Q window shows the table as it learns, Save Q table
   /// writes it (to RunOptions::qtable by default).
   bool learn = false;
+  /// Every file the operator names in a command (record, write_path, save, qtable_save) is
+  /// written inside this directory: relative names only, no "..", no way out by a symlink.
+  std::string out_dir = ".";
 };
+
+/// `out_dir` / `name`, or std::invalid_argument saying why `name` may not be written.
+std::string ConfinedPath(const std::string& out_dir, const std::string& name);
 
 /// What a session shares with the server's threads: the queue of commands and the latest
 /// messages for clients that subscribe later.

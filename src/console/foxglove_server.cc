@@ -6,9 +6,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
-
 #include <chrono>
+#include <iostream>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -55,7 +56,63 @@ const char* kBuildPage =
     "<code>--web-dir DIR</code>), then reload. Foxglove or Lichtblick can connect to this port's "
     "WebSocket now (Foxglove WebSocket protocol v1).</p></body></html>";
 
+// "host:port" for a URL (IPv6 in brackets).
+std::string HostPort(const std::string& host, int port) {
+  return (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" + std::to_string(port);
+}
+
+// Whether a Sec-WebSocket-Protocol header offers one of ours.
+bool OffersSubprotocol(const char* header) {
+  if (!header) return false;
+  std::string_view offered(header);
+  while (!offered.empty()) {
+    const size_t comma = offered.find(',');
+    std::string_view item = offered.substr(0, comma);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    for (const char* ours : kSubprotocols) {
+      if (item == ours) return true;
+    }
+    if (comma == std::string_view::npos) break;
+    offered.remove_prefix(comma + 1);
+  }
+  return false;
+}
+
+// Compares in time independent of where the strings differ (the token is a secret).
+bool SameSecret(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string RandomToken() {
+  std::random_device rd;
+  std::string token;
+  for (int i = 0; i < 4; ++i) {
+    char part[9];
+    std::snprintf(part, sizeof part, "%08x", static_cast<unsigned>(rd()));
+    token += part;
+  }
+  return token;
+}
+
 }  // namespace
+
+bool IsLoopback(const std::string& bind) {
+  if (bind == "localhost" || bind == "::1") return true;
+  in_addr v4{};
+  return inet_pton(AF_INET, bind.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
+}
+
+void CheckBindAddress(const std::string& bind) {
+  in_addr v4{};
+  in6_addr v6{};
+  if (bind == "localhost" || inet_pton(AF_INET, bind.c_str(), &v4) == 1 || inet_pton(AF_INET6, bind.c_str(), &v6) == 1) return;
+  throw InputError({"--bind", 0, 0}, "expected an IPv4 address (four numbers 0..255, e.g. 127.0.0.1), an IPv6 address or "
+                                     "'localhost', got '" + bind + "'");
+}
 
 struct FoxgloveServer::Client {
   uint64_t id = 0;
@@ -85,9 +142,10 @@ uint32_t FoxgloveServer::AddChannel(ChannelInfo channel) {
 void FoxgloveServer::Start() {
   static const unsigned init = mg_init_library(0);
   (void)init;
-  const std::string address = options_.bind.find(':') != std::string::npos
-                                  ? "[" + options_.bind + "]:" + std::to_string(options_.port)
-                                  : options_.bind + ":" + std::to_string(options_.port);
+  CheckBindAddress(options_.bind);
+  // Beyond loopback anyone on the network could drive the robot: a token, as notebook servers do.
+  if (options_.token.empty() && !IsLoopback(options_.bind)) options_.token = RandomToken();
+  const std::string address = HostPort(options_.bind == "localhost" ? "127.0.0.1" : options_.bind, options_.port);
   const bool have_web = !options_.web_dir.empty() && std::filesystem::is_regular_file(options_.web_dir + "/index.html");
   const std::string threads = std::to_string(options_.threads);
   std::vector<const char*> opts = {"listening_ports", address.c_str(), "num_threads", threads.c_str(),
@@ -125,7 +183,7 @@ void FoxgloveServer::Stop() {
     std::atomic<bool> stopped{false};
     std::thread waker([this, &stopped] {
       in_addr address{};
-      const std::string host = options_.bind == "0.0.0.0" ? "127.0.0.1" : options_.bind;
+      const std::string host = options_.bind == "0.0.0.0" || options_.bind == "localhost" ? "127.0.0.1" : options_.bind;
       if (inet_pton(AF_INET, host.c_str(), &address) != 1) return;
       for (int i = 0; i < 100 && !stopped; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -171,10 +229,51 @@ int FoxgloveServer::Page(mg_connection* conn, void*) {
   return 200;
 }
 
-int FoxgloveServer::Connect(const mg_connection*, void* self) {
+std::string FoxgloveServer::Url() const {
+  const std::string host = options_.bind == "0.0.0.0" ? "127.0.0.1" : options_.bind == "::" ? "::1" : options_.bind;
+  return "http://" + HostPort(host, port_) + "/" + (options_.token.empty() ? "" : "?token=" + options_.token);
+}
+
+std::string FoxgloveServer::Refusal(const mg_connection* conn) const {
+  if (!OffersSubprotocol(mg_get_header(conn, "Sec-WebSocket-Protocol"))) {
+    return "no Foxglove subprotocol offered (Sec-WebSocket-Protocol: foxglove.websocket.v1 or foxglove.sdk.v1)";
+  }
+  // Browsers send the page's origin with every WebSocket: only the console's own page (on a
+  // loopback name, so a DNS-rebound name is refused too) and --allow-origin ones may connect.
+  if (const char* origin = mg_get_header(conn, "Origin")) {
+    const std::string o(origin);
+    std::vector<std::string> own;
+    for (const char* host : {"127.0.0.1", "localhost", "::1"}) own.push_back("http://" + HostPort(host, port_));
+    if (!IsLoopback(options_.bind)) {
+      // Beyond loopback the token guards the door; the page is wherever it was loaded from.
+      if (const char* host = mg_get_header(conn, "Host")) own.push_back(std::string("http://") + host);
+    }
+    const bool allowed = std::find(own.begin(), own.end(), o) != own.end() ||
+                         std::find(options_.allow_origins.begin(), options_.allow_origins.end(), o) != options_.allow_origins.end();
+    if (!allowed) return "origin '" + o + "' is not the console's own (allow it with --allow-origin " + o + ")";
+  }
+  if (!options_.token.empty()) {
+    const mg_request_info* info = mg_get_request_info(conn);
+    char given[128] = "";
+    const char* query = info && info->query_string ? info->query_string : "";
+    const int n = mg_get_var(query, std::strlen(query), "token", given, sizeof given);
+    if (n <= 0 || !SameSecret(std::string_view(given, static_cast<size_t>(n)), options_.token)) {
+      return "missing or wrong token (open the URL the server printed, with its ?token=...)";
+    }
+  }
+  return "";
+}
+
+int FoxgloveServer::Connect(const mg_connection* conn, void* self) {
   auto* s = static_cast<FoxgloveServer*>(self);
-  std::lock_guard lock(s->mutex_);
-  return s->stop_ ? 1 : 0;  // 0 accepts
+  {
+    std::lock_guard lock(s->mutex_);
+    if (s->stop_) return 1;
+  }
+  const std::string refusal = s->Refusal(conn);
+  if (refusal.empty()) return 0;  // 0 accepts
+  std::cerr << "mbl console: refused a WebSocket: " << refusal << "\n";
+  return 1;
 }
 
 void FoxgloveServer::Ready(mg_connection* conn, void* self) {
@@ -214,6 +313,12 @@ int FoxgloveServer::Data(mg_connection* conn, int bits, char* data, size_t size,
   const int opcode = bits & 0x0f;
   if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
   if (!client || (opcode != kText && opcode != kBinary)) return 1;  // ping, pong, continuation
+  if (size > kMaxClientMessageBytes) {
+    std::lock_guard lock(s->mutex_);
+    s->Status(*client, 2, "message of " + std::to_string(size) + " bytes refused: at most " +
+                              std::to_string(kMaxClientMessageBytes) + " (the connection is closed)");
+    return 0;  // closes the connection
+  }
   const std::string_view bytes(data, size);
   if (opcode == kText) {
     s->HandleText(*client, bytes);

@@ -35,14 +35,30 @@ struct ChannelInfo {
 };
 
 struct ServerOptions {
-  std::string bind = "127.0.0.1";  ///< address to listen on
+  std::string bind = "127.0.0.1";  ///< address to listen on: an IPv4 or IPv6 address, or "localhost"
   int port = 8765;                 ///< 0: any free port (Port() tells which)
   std::string web_dir;             ///< static files; "" or missing: a page saying how to build them
   std::string name = "mbl";        ///< serverInfo name
   std::string metadata_json = "{}";///< serverInfo metadata (a JSON object)
   size_t queue = 64;               ///< messages a client's queue holds before droppable ones drop
   int threads = 8;                 ///< civetweb worker threads (one per open connection)
+  /// Origins (scheme://host[:port]) whose pages may open a WebSocket besides the server's own,
+  /// e.g. "https://app.foxglove.dev". Clients that send no Origin (not browsers) are not checked.
+  std::vector<std::string> allow_origins;
+  /// Required as `?token=...` on the WebSocket URL; "" = none. Start() makes one when the
+  /// server listens beyond loopback and none was given.
+  std::string token;
 };
+
+/// The largest WebSocket message a client may send (commands are a few hundred bytes); a larger
+/// one closes the connection.
+inline constexpr size_t kMaxClientMessageBytes = 1 << 20;
+
+/// Whether `bind` is a loopback address (127.0.0.0/8, ::1, "localhost").
+bool IsLoopback(const std::string& bind);
+/// Throws InputError unless `bind` is an IPv4 address (dotted quad), an IPv6 address, or
+/// "localhost".
+void CheckBindAddress(const std::string& bind);
 
 /// A message a client published on one of its advertised channels.
 struct ClientMessage {
@@ -71,6 +87,8 @@ class FoxgloveServer {
   /// Closes every connection and stops; idempotent.
   void Stop();
   int Port() const { return port_; }
+  /// The page's URL (with the token, when there is one).
+  std::string Url() const;
   const ServerOptions& Options() const { return options_; }
 
   /// Whether any client subscribes to the channel.
@@ -93,6 +111,8 @@ class FoxgloveServer {
   };
   struct Client;
   static int Connect(const mg_connection* conn, void* self);
+  /// Why a WebSocket handshake is refused ("" = accepted): origin, subprotocol, token.
+  std::string Refusal(const mg_connection* conn) const;
   static void Ready(mg_connection* conn, void* self);
   static int Data(mg_connection* conn, int bits, char* data, size_t size, void* self);
   static void Close(const mg_connection* conn, void* self);

@@ -33,7 +33,9 @@ using mbl::test::Client;
 using Clock = std::chrono::steady_clock;
 
 std::string Temp(const std::string& name) { return mbl::test::TempPath(name); }
-const std::string kScene = std::string(MBL_SHARED_DIR) + "/worlds/eyesim/rect4.maz";
+/// The name a command gives for a Temp() file: the console writes into --out-dir (TempDir()).
+std::string InOutDir(const std::string& temp) { return std::filesystem::path(temp).filename().string(); }
+const std::string kScene = std::string(MBL_THIRD_PARTY_DIR) + "/eyesim/rect4.maz";
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -51,7 +53,8 @@ class Console {
       dup2(fds[1], STDOUT_FILENO);
       close(fds[0]);
       close(fds[1]);
-      const std::string command = "exec " + mbl::test::MblPath() + " console " + args + " --port 0 --exit-after 120";
+      const std::string out_dir = args.find("--out-dir") == std::string::npos ? " --out-dir " + ::testing::TempDir() : "";
+      const std::string command = "exec " + mbl::test::MblPath() + " console " + args + out_dir + " --port 0 --exit-after 120";
       execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -63,11 +66,13 @@ class Console {
       const size_t at = text.find("http://127.0.0.1:");
       if (at == std::string::npos) continue;
       port_ = std::stoi(text.substr(at + 17));
+      url_ = text.substr(at, text.find_last_not_of("\r\n") + 1 - at);
       break;
     }
   }
   ~Console() { Stop(); }
   int Port() const { return port_; }
+  const std::string& Url() const { return url_; }  ///< as printed
   /// SIGTERM; returns the exit code (-1 when it did not exit by itself).
   int Stop() {
     if (pid_ <= 0) return code_;
@@ -85,6 +90,7 @@ class Console {
   pid_t pid_ = -1;
   FILE* out_ = nullptr;
   int port_ = 0;
+  std::string url_;
   int code_ = -1;
 };
 
@@ -349,9 +355,61 @@ TEST(Console, SaveRefusesToOverwriteTheBuiltInTable) {
   ASSERT_TRUE(s.has_value());
   EXPECT_NE((*s)["message"].get<std::string>().find("built-in"), std::string::npos);
   const std::string file = Temp("console-saved.mbt");
-  c.Command({{"cmd", "save"}, {"file", file}});
-  ASSERT_TRUE(c.WaitForMessage(3, [&](const json& st) { return st["rules_file"] == file; }));
+  c.Command({{"cmd", "save"}, {"file", InOutDir(file)}});
+  ASSERT_TRUE(c.WaitForMessage(3, [&](const json& st) {
+    return std::filesystem::path(st["rules_file"].get<std::string>()).filename() == InOutDir(file);
+  }));
   EXPECT_EQ(ReadAll(file), ReadAll(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt"));
+}
+
+// A command names only a file inside --out-dir: any web page that got a WebSocket open could
+// otherwise write wherever the console's user can.
+TEST(Console, FilesCommandsWriteStayInTheOutputDirectory) {
+  const std::filesystem::path out = std::filesystem::path(Temp("console-out"));
+  std::filesystem::create_directories(out);
+  const std::filesystem::path outside = std::filesystem::path(Temp("console-outside"));
+  std::filesystem::create_directories(outside);
+  std::filesystem::create_symlink(outside, out / "link");
+  Console server(kScene + " --speed 5 --out-dir " + out.string());
+  ASSERT_GT(server.Port(), 0);
+  Client c(server.Port());
+  ASSERT_TRUE(c.Connected());
+  auto ids = Handshake(c, "live");
+  c.Subscribe(3, ids["/console"]);
+  ASSERT_TRUE(c.WaitForMessage(3));
+  c.Advertise();
+  const std::string absolute = (outside / "abs.mcap").string();
+  const std::vector<std::pair<json, std::string>> refused = {
+      {{{"cmd", "record"}, {"on", true}, {"file", absolute}}, "not an absolute path"},
+      {{{"cmd", "write_path"}, {"file", "../escape.svg"}}, "'..' is not allowed"},
+      {{{"cmd", "save"}, {"file", "a/../../escape.mbt"}}, "'..' is not allowed"},
+      {{{"cmd", "write_path"}, {"file", "link/escape.svg"}}, "leads out of the output directory"},
+      {{{"cmd", "qtable_save"}, {"file", "/tmp/q.q"}}, "not an absolute path"},
+  };
+  for (const auto& [command, why] : refused) {
+    c.Command(command);
+    const auto status = c.WaitForOp("status");
+    ASSERT_TRUE(status.has_value()) << command.dump();
+    EXPECT_NE((*status)["message"].get<std::string>().find(why), std::string::npos) << (*status)["message"];
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(outside));
+  c.Command({{"cmd", "write_path"}, {"file", "inside.svg"}});
+  ASSERT_TRUE(c.WaitForMessage(3, [](const json& st) { return EchoContains(st, "wrote the path"); }));
+  EXPECT_TRUE(std::filesystem::is_regular_file(out / "inside.svg"));
+  EXPECT_EQ(server.Stop(), 0);
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(outside);
+}
+
+TEST(Console, BeyondLoopbackTheUrlCarriesAToken) {
+  Console server(kScene + " --bind 0.0.0.0 --speed 5");
+  ASSERT_GT(server.Port(), 0);
+  const size_t at = server.Url().find("/?token=");
+  ASSERT_NE(at, std::string::npos) << server.Url();
+  EXPECT_FALSE(Client(server.Port()).Connected());  // no token
+  Client c(server.Port(), mbl::test::WithPath(server.Url().substr(at)));
+  ASSERT_TRUE(c.Connected()) << server.Url();
+  Handshake(c, "live");
 }
 
 TEST(Console, PauseStepFreezeRecordPathAndReset) {
@@ -401,7 +459,7 @@ TEST(Console, PauseStepFreezeRecordPathAndReset) {
 
   // Record every tick while the display drops frames; the file has every one.
   const std::string recording = Temp("console-record.mcap");
-  c.Command({{"cmd", "record"}, {"on", true}, {"file", recording}});
+  c.Command({{"cmd", "record"}, {"on", true}, {"file", InOutDir(recording)}});
   ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return st["recording"] == true; }));
   ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return st["recorded_frames"].get<int>() >= 60; }));
   c.Command({{"cmd", "record"}, {"on", false}});
@@ -428,7 +486,7 @@ TEST(Console, PauseStepFreezeRecordPathAndReset) {
 
   // The path so far as SVG.
   const std::string svg = Temp("console-path.svg");
-  c.Command({{"cmd", "write_path"}, {"file", svg}});
+  c.Command({{"cmd", "write_path"}, {"file", InOutDir(svg)}});
   ASSERT_TRUE(c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "wrote the path"); }));
   const std::string text = ReadAll(svg);
   EXPECT_NE(text.find("<svg"), std::string::npos);
@@ -462,7 +520,7 @@ TEST(Console, ManualDrivingWhileRecordingIsADemonstration) {
   c.Advertise();
   const std::string recording = Temp("console-demo.mcap");
   const std::string demos = recording.substr(0, recording.size() - 5) + ".demos";
-  c.Command({{"cmd", "record"}, {"on", true}, {"file", recording}});
+  c.Command({{"cmd", "record"}, {"on", true}, {"file", InOutDir(recording)}});
   c.Command({{"cmd", "manual"}, {"on", true}});
   c.Command({{"cmd", "action"}, {"name", "SC"}});  // a point goal a step ahead
   const auto done = c.WaitForMessage(2, [](const json& st) { return EchoContains(st, "action SC"); });

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "console/test/ws_client.h"
+#include "core/error.h"
 
 namespace mbl::console {
 namespace {
@@ -18,21 +19,23 @@ using nlohmann::json;
 using test::Client;
 using test::Received;
 
+ServerOptions TestOptions() {
+  ServerOptions o;
+  o.port = 0;
+  o.web_dir = "";
+  o.metadata_json = R"({"mode":"test"})";
+  return o;
+}
+
 struct Server {
-  FoxgloveServer server{[] {
-    ServerOptions o;
-    o.port = 0;
-    o.web_dir = "";
-    o.metadata_json = R"({"mode":"test"})";
-    return o;
-  }()};
+  FoxgloveServer server;
   uint32_t a = server.AddChannel({"/a", "test.A", "{}"});
   uint32_t b = server.AddChannel({"/b", "test.B", "{}", "json", false});
   std::mutex mutex;
   std::vector<ClientMessage> messages;
   std::vector<uint32_t> subscribed;
 
-  Server() {
+  explicit Server(ServerOptions options = TestOptions()) : server(std::move(options)) {
     server.OnClientMessage([this](const ClientMessage& m) {
       std::lock_guard lock(mutex);
       messages.push_back(m);
@@ -159,6 +162,84 @@ TEST(FoxgloveServer, StopsWithClientsConnected) {
   s->server.Stop();
   s->server.Stop();  // idempotent
   s.reset();
+}
+
+// What a hostile web page could do while the console runs: open a WebSocket from its own
+// origin (browsers let any page try) and drive the robot. Only the console's own page, the
+// origins the operator allows, and non-browser clients (no Origin) get in.
+TEST(FoxgloveServer, RefusesWebSocketsFromOtherOrigins) {
+  ServerOptions options = TestOptions();
+  options.allow_origins = {"https://app.foxglove.dev"};
+  Server s(options);
+  const std::string port = std::to_string(s.server.Port());
+  EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("http://evil.example")).Connected());
+  // A DNS-rebound name reaches 127.0.0.1 with its own origin: refused too.
+  EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("http://evil.example:" + port)).Connected());
+  EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("http://127.0.0.1:1")).Connected());
+  EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("null")).Connected());
+  for (const std::string& origin : std::vector<std::string>{"http://127.0.0.1:" + port, "http://localhost:" + port, "https://app.foxglove.dev"}) {
+    Client c(s.server.Port(), test::WithOrigin(origin));
+    EXPECT_TRUE(c.Connected()) << origin << ": " << c.Error();
+    EXPECT_TRUE(c.WaitForOp("serverInfo", 5).has_value()) << origin;
+  }
+  Client tool(s.server.Port());  // Foxglove desktop, tests, scripts: no Origin
+  EXPECT_TRUE(tool.Connected());
+}
+
+TEST(FoxgloveServer, RequiresTheFoxgloveSubprotocol) {
+  Server s;
+  EXPECT_FALSE(Client(s.server.Port(), test::WithSubprotocol("")).Connected());
+  EXPECT_FALSE(Client(s.server.Port(), test::WithSubprotocol("chat")).Connected());
+  EXPECT_TRUE(Client(s.server.Port(), test::WithSubprotocol("chat, foxglove.sdk.v1")).Connected());
+  EXPECT_TRUE(Client(s.server.Port(), test::WithSubprotocol("foxglove.websocket.v1")).Connected());
+}
+
+TEST(FoxgloveServer, BeyondLoopbackATokenIsRequired) {
+  ServerOptions options = TestOptions();
+  options.bind = "0.0.0.0";
+  Server s(options);
+  const std::string url = s.server.Url();
+  const size_t at = url.find("?token=");
+  ASSERT_NE(at, std::string::npos) << url;
+  const std::string token = url.substr(at + 7);
+  EXPECT_GE(token.size(), 32u);
+  EXPECT_FALSE(Client(s.server.Port()).Connected());
+  EXPECT_FALSE(Client(s.server.Port(), test::WithPath("/?token=wrong")).Connected());
+  EXPECT_FALSE(Client(s.server.Port(), test::WithPath("/?token=" + token.substr(1))).Connected());
+  Client c(s.server.Port(), test::WithPath("/?token=" + token));
+  EXPECT_TRUE(c.Connected()) << c.Error();
+  EXPECT_TRUE(c.WaitForOp("serverInfo", 5).has_value());
+  // On loopback there is none: the URL is the plain one.
+  Server local;
+  EXPECT_EQ(local.server.Url(), "http://127.0.0.1:" + std::to_string(local.server.Port()) + "/");
+}
+
+TEST(FoxgloveServer, ARefusedBindAddressIsNamed) {
+  for (const char* bad : {"999.999.1.1", "1.2.3", "example.com", "127.0.0.1 ", ""}) {
+    ServerOptions options = TestOptions();
+    options.bind = bad;
+    FoxgloveServer server(options);
+    try {
+      server.Start();
+      ADD_FAILURE() << "'" << bad << "' was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--bind: expected an IPv4 address"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(IsLoopback("127.0.0.1") && IsLoopback("127.1.2.3") && IsLoopback("::1") && IsLoopback("localhost"));
+  EXPECT_FALSE(IsLoopback("0.0.0.0") || IsLoopback("::") || IsLoopback("192.168.1.5"));
+}
+
+TEST(FoxgloveServer, AnOversizedMessageClosesTheConnection) {
+  Server s;
+  Client c(s.server.Port());
+  ASSERT_TRUE(c.Connected());
+  ASSERT_TRUE(c.WaitForOp("advertise", 5).has_value());
+  c.SendText(std::string(kMaxClientMessageBytes + 1, ' '));
+  ASSERT_TRUE(Eventually([&] { return s.server.ClientCount() == 0; }));
+  // Others are still served.
+  Client d(s.server.Port());
+  EXPECT_TRUE(d.Connected());
 }
 
 }  // namespace

@@ -20,16 +20,39 @@ struct Received {
   std::string data;
 };
 
+/// The handshake a Foxglove client sends; tests of the server's checks change a part of it.
+struct Handshake {
+  std::string path = "/";
+  std::string origin;  ///< "" = no Origin header (not a browser)
+  std::string subprotocol = "foxglove.websocket.v1";  ///< "" = none offered
+};
+inline Handshake WithPath(std::string path) {
+  Handshake h;
+  h.path = std::move(path);
+  return h;
+}
+inline Handshake WithOrigin(std::string origin) {
+  Handshake h;
+  h.origin = std::move(origin);
+  return h;
+}
+inline Handshake WithSubprotocol(std::string subprotocol) {
+  Handshake h;
+  h.subprotocol = std::move(subprotocol);
+  return h;
+}
+
 /// A Foxglove WebSocket client on civetweb's client API.
 class Client {
  public:
-  explicit Client(int port) {
+  explicit Client(int port, const Handshake& h = Handshake()) {
     mg_init_library(0);
     char error[256] = "";
     // civetweb 1.15's client has no subprotocol argument; its extensions header line carries one.
-    conn_ = mg_connect_websocket_client_extensions("127.0.0.1", port, 0, error, sizeof error, "/", nullptr,
-                                                   "x-none\r\nSec-WebSocket-Protocol: foxglove.websocket.v1", &Client::OnData,
-                                                   &Client::OnClose, this);
+    const std::string extensions = "x-none" + (h.subprotocol.empty() ? "" : "\r\nSec-WebSocket-Protocol: " + h.subprotocol);
+    conn_ = mg_connect_websocket_client_extensions("127.0.0.1", port, 0, error, sizeof error, h.path.c_str(),
+                                                   h.origin.empty() ? nullptr : h.origin.c_str(), extensions.c_str(),
+                                                   &Client::OnData, &Client::OnClose, this);
     error_ = error;
   }
   ~Client() {
