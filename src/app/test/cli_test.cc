@@ -10,7 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -135,4 +138,130 @@ TEST(Cli, BadInputExitsTwoWithTheFileAndLine) {
   EXPECT_EQ(Mbl("render --pose 1,2 -o /tmp/x.png").code, 2);
 }
 
+// Every command and subcommand that `mbl --help` lists, as "learn experiment".
+std::vector<std::string> Commands(const std::string& prefix = "") {
+  std::vector<std::string> out;
+  const Result help = Mbl(prefix + " --help");
+  std::istringstream lines(help.out);
+  bool in_subcommands = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      in_subcommands = true;
+      continue;
+    }
+    std::smatch m;
+    if (in_subcommands && std::regex_match(line, m, std::regex(R"(  ([a-z][a-z-]*)\s.*)"))) {
+      const std::string command = (prefix.empty() ? "" : prefix + " ") + m[1].str();
+      out.push_back(command);
+      for (const std::string& sub : Commands(command)) out.push_back(sub);
+    } else if (line.empty()) {
+      in_subcommands = false;
+    }
+  }
+  return out;
+}
+
+// The options of one command that take a value, by the type its help shows.
+std::vector<std::pair<std::string, std::string>> ValueOptions(const std::string& command) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream lines(Mbl(command + " --help").out);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, std::regex(R"(^  (?:-\w,)?(--[a-z][a-z0-9-]*) (FLOAT|TEXT|INT|UINT))"))) {
+      out.emplace_back(m[1].str(), m[2].str());
+    }
+  }
+  return out;
+}
+
+TEST(Cli, EveryNumberOptionRefusesNanAndInfinityAndEveryOptionAnEmptyValue) {
+  // NaN passed every range check (`--time-limit nan` meant no limit), an empty --rule
+  // dereferenced nothing: each command's every option is tried, as its help lists them.
+  const std::vector<std::string> commands = Commands();
+  ASSERT_GE(commands.size(), 20u);
+  int floats = 0, values = 0;
+  for (const std::string& command : commands) {
+    for (const auto& [option, type] : ValueOptions(command)) {
+      ++values;
+      const Result empty = Mbl(command + " " + option + " ''");
+      EXPECT_EQ(empty.code, 2) << command << " " << option << " '': " << empty.out;
+      // (an option's own range check, when it has one, may speak first: it is refused all the same)
+      EXPECT_NE(empty.out.find(option + ": "), std::string::npos) << command << " " << option << ": " << empty.out;
+      if (type != "FLOAT") continue;
+      ++floats;
+      for (const char* bad : {"nan", "inf", "-inf", "NaN"}) {
+        const Result r = Mbl(command + " " + option + " " + bad);
+        EXPECT_EQ(r.code, 2) << command << " " << option << " " << bad << ": " << r.out;
+        EXPECT_NE(r.out.find(option + ": "), std::string::npos) << command << " " << option << " " << bad << ": " << r.out;
+        EXPECT_EQ(r.out.find("error: "), std::string::npos) << "parsed, then failed later: " << command << " " << option;
+      }
+    }
+  }
+  EXPECT_GE(floats, 20);  // the sweep found the options it is meant to try
+  const Result nan = Mbl("run --time-limit nan");
+  EXPECT_NE(nan.out.find("--time-limit: expected a finite number, got 'nan'"), std::string::npos) << nan.out;
+  EXPECT_NE(Mbl("why x.mcap --rule ''").out.find("--rule: an empty value is not allowed"), std::string::npos);
+  EXPECT_GE(values, 60);
+}
+
+TEST(Cli, PosesAndAnglesAreValidatedOnInput) {
+  // These aborted inside Box2D (exit 134) or overflowed an int in the spatial map.
+  for (const char* args : {"run --goal 1e38,0", "drive --goal 1e308,0 --cmd 0.1,0,1", "plan " MBL_SOURCE_DIR "/tables/find-and-return.yaml --goal 1e308,0"}) {
+    const Result r = Mbl(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    EXPECT_NE(r.out.find("--goal: coordinates beyond 10 km"), std::string::npos) << args << ": " << r.out;
+  }
+  const std::string out = mbl::test::TempPath("perceive-huge");
+  const Result far = Mbl("perceive --pose 1e38,1,2 -o " + out);
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.out.find("--pose: coordinates beyond 10 km ('1e38,1,2')"), std::string::npos) << far.out;
+  // A heading of any finite size is a direction: 1e308 degrees is some heading.
+  EXPECT_EQ(Mbl("perceive --pose 0.2,0.2,1e308 -o " + out).code, 0);
+  EXPECT_EQ(Mbl("perceive --pose 0.2,0.2,0 --pan 1e308 -o " + out).code, 0);
+  std::filesystem::remove_all(out);
+  const std::string sim = TempFile("huge-angle.sim", "maze warehouse.maz\ncan 900 900 1e308\nrobi S4Y\n");
+  std::filesystem::copy_file(std::string(MBL_SOURCE_DIR) + "/worlds/warehouse.maz",
+                             std::filesystem::path(sim).parent_path() / "warehouse.maz", std::filesystem::copy_options::overwrite_existing);
+  const Result run = Mbl("run " + sim + " --time-limit 3");
+  EXPECT_TRUE(run.code == 0 || run.code == 1) << run.out;  // ran: succeeded or timed out
+}
+
+TEST(Cli, InputsThatAreNotTextFilesAreErrors) {
+  const std::string dir = ::testing::TempDir();
+  Result r = Mbl("check " + dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("cannot read rule table: it is a directory"), std::string::npos) << r.out;
+  r = Mbl("run --rules " + dir);
+  EXPECT_EQ(r.code, 2);
+  r = Mbl("run --rules /dev/zero");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/dev/zero: cannot read rule table: not a regular file"), std::string::npos) << r.out;
+  r = Mbl("run --config /dev/zero");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/dev/zero: cannot read navigation config: not a regular file"), std::string::npos) << r.out;
+  // Invalid UTF-8 passed `check` and then broke every JSON writer, naming no file.
+  const std::string table = TempFile("latin1.mbt", "- 10 1 ; warte auf ein Bild (Br\xe4unl)\n");
+  r = Mbl("check " + table);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(table + ":1:32: invalid UTF-8 in rule table"), std::string::npos) << r.out;
+  const std::string wld = TempFile("latin1.wld", "; M\xfcller\nwidth 2000\nheight 2000\n0 0 2000 0\n");
+  r = Mbl("scene " + wld + " --json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(wld + ":1:4: invalid UTF-8 in file"), std::string::npos) << r.out;
+  const std::string name = TempFile("name\xff.wld", "width 2000\nheight 2000\n0 0 2000 0\n");
+  r = Mbl("scene '" + name + "' --json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("is not valid UTF-8"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("json.exception"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ConsoleBindAddressesAreParsedStrictly) {
+  // 999.999.1.1 was taken for 231.231.1.1.
+  const Result r = Mbl("console --bind 999.999.1.1 --exit-after 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--bind: expected an IPv4 address"), std::string::npos) << r.out;
+  EXPECT_EQ(Mbl("console --bind example.com --exit-after 1").code, 2);
+}
+
 }  // namespace
+
