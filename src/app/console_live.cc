@@ -1,5 +1,6 @@
 // The live console session: the navigation run on the calling thread, operator commands applied
 // between ticks (docs/console.md).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -54,6 +55,25 @@ bool SessionMailbox::Latest(uint32_t channel, uint64_t& time_ns, std::string& pa
 
 StopServer::~StopServer() { server.Stop(); }
 
+std::string ConfinedPath(const std::string& out_dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path relative(name);
+  if (name.empty()) throw std::invalid_argument("give a file name");
+  if (relative.is_absolute() || relative.has_root_name() || relative.has_root_directory()) {
+    throw std::invalid_argument("'" + name + "': give a name relative to the output directory, not an absolute path");
+  }
+  for (const fs::path& part : relative) {
+    if (part == "..") throw std::invalid_argument("'" + name + "': '..' is not allowed (files stay in the output directory)");
+  }
+  // A symlink inside the directory could still point out of it.
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(out_dir), ec);
+  const fs::path target = fs::weakly_canonical(fs::absolute(out_dir) / relative, ec);
+  const auto [end, at] = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+  if (ec || end != root.end()) throw std::invalid_argument("'" + name + "' leads out of the output directory");
+  return (fs::path(out_dir) / relative).string();
+}
+
 bool HandleCommand(console::FoxgloveServer& server, console::EchoBox& echo, const console::ClientMessage& m,
                    const std::function<void(const console::CommandArgs&)>& execute) {
   if (m.topic != "/command") {
@@ -85,6 +105,28 @@ std::string Fixed(double v, int digits = 2) {
   return s.str();
 }
 
+// The scene as it truly is, for the page's world view (the robot's map is in odometry).
+nlohmann::json WorldJson(const WorldModel& w) {
+  nlohmann::json walls = nlohmann::json::array();
+  for (const Wall& wall : w.walls) walls.push_back({wall.a.x, wall.a.y, wall.b.x, wall.b.y});
+  nlohmann::json objects = nlohmann::json::array();
+  for (const WorldObject& o : w.objects) {
+    char colour[8];
+    std::snprintf(colour, sizeof colour, "#%02x%02x%02x", o.colour[0], o.colour[1], o.colour[2]);
+    objects.push_back({{"kind", o.kind == ObjectKind::kCan ? "can" : "box"},
+                       {"x", o.pose.x},
+                       {"y", o.pose.y},
+                       {"phi", o.pose.theta},
+                       {"radius", o.radius},
+                       {"colour", colour}});
+  }
+  return {{"width", w.width},
+          {"height", w.height},
+          {"walls", walls},
+          {"objects", objects},
+          {"start", {w.start.x, w.start.y, w.start.theta}}};
+}
+
 // The page's view wedge, goal view and pad limits.
 nlohmann::json RobotJson(const RobotSpec& r) {
   return {{"name", r.name},
@@ -105,6 +147,7 @@ class LiveSession {
         table_(settings.learn ? learn::LearningTable() : LoadNavigationTable(options.rules)),
         config_(settings.learn ? learn::LearningConfig() : LoadNavigationConfig(options.config)),
         monitors_(MonitorsToJson(NavigationMonitors().schema())),
+        world_json_(WorldJson(world)),
         actions_(ActionsToJson(DissertationActions())) {
     config_.time_limit = options.time_limit;
     channels_ = console::AddConsoleChannels(server_, false);
@@ -183,6 +226,9 @@ class LiveSession {
     next_path_time_ = 0;
     finished_ = false;
     camera_pending_ = false;
+    decisions_.clear();
+    decisions_dropped_ = 0;
+    in_control_.reset();
     last_display_ = Clock::time_point{};  // the first frame is displayed
     ResetPacing();
   }
@@ -233,6 +279,7 @@ class LiveSession {
       path_ += std::to_string(p.x) + "," + std::to_string(p.y) + " ";
     }
     const Decision& d = nav_->LastDecision();
+    if (d.chosen >= 0) NoteDecision(d.chosen, nav_->GetSelector().action(d.chosen), execute || stepped);
     if ((execute || stepped) && d.chosen >= 0 && nav_->GetSelector().action(d.chosen) != "-") {
       std::ostringstream line;
       TraceDecision(*nav_, line);
@@ -286,11 +333,51 @@ class LiveSession {
     if (driving && !demo_) demo_ = OpenDemo{goal, action, data_.time};
   }
 
+  /// A decision a tick took: the display shows every one, though it gets at most display_hz
+  /// frames a second while a decision lasts one tick.
+  void NoteDecision(int rule, const std::string& action, bool executed) {
+    if (decisions_.size() >= kMaxNotedDecisions) {
+      decisions_.erase(decisions_.begin());
+      ++decisions_dropped_;
+    }
+    decisions_.push_back({data_.time, rule, action, executed});
+    if (executed && action != "-") in_control_ = decisions_.back();
+  }
+
+  /// The display's extra fields (docs/console.md): the rule in control, the decisions since the
+  /// last display frame, the collision counts. Not recorded: a recording has every frame.
+  std::string DisplayExtras() {
+    nlohmann::json decisions = nlohmann::json::array();
+    for (const NotedDecision& n : decisions_) {
+      decisions.push_back({{"time", n.time}, {"rule", n.rule}, {"action", n.action}, {"executed", n.executed}});
+    }
+    nlohmann::json in_control = nullptr;
+    if (in_control_) {
+      // Still running while the interim goal its action set is pursued.
+      const InterimGoal& g = nav_->State().goal;
+      in_control = {{"rule", in_control_->rule},
+                    {"action", in_control_->action},
+                    {"since", in_control_->time},
+                    {"running", g.kind != GoalKind::kNone && g.action == in_control_->action}};
+    }
+    const CollisionCounts& c = robot_->Sim().Collisions();
+    nlohmann::json objects = nlohmann::json::array();
+    for (const WorldObject& o : robot_->Sim().Objects()) objects.push_back({o.pose.x, o.pose.y, o.pose.theta});
+    const nlohmann::json extras = {{"in_control", in_control},
+                                   {"decisions", decisions},
+                                   {"decisions_dropped", decisions_dropped_},
+                                   {"collisions", {{"walls", c.walls}, {"objects", c.objects}}},
+                                   {"true_objects", objects}};
+    decisions_.clear();
+    decisions_dropped_ = 0;
+    return extras.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+
   void Display() {
     last_display_ = Clock::now();
     const uint64_t t = record::LogTime(frame_.time);
     record::FrameToJson(frame_, text_);
-    Send(channels_.frame, t, console::WithWallTime(text_, console::WallTimeMs()));
+    Send(channels_.frame, t, console::WithWallTime(console::WithFields(text_, DisplayExtras()), console::WallTimeMs()));
     record::MapToJson(frame_, text_);
     Send(channels_.map, t, text_);
     if (camera_pending_) {
@@ -341,6 +428,7 @@ class LiveSession {
                         {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
                         {"qtable", QTableJson()},
                         {"robot", RobotJson(world_.robot)},
+                        {"world", world_json_},
                         {"wall_time_ms", console::WallTimeMs()}};
     Send(channels_.console, record::LogTime(data_.time), s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
@@ -412,6 +500,7 @@ class LiveSession {
     if (cmd == "reset") {
       std::string out = "reset: the run restarts from its first frame (seed " + std::to_string(options_.seed) + ")";
       if (recorder_) out += "; " + StopRecording();
+      recorded_frames_ = 0;
       Restart();
       return out;
     }
@@ -422,7 +511,8 @@ class LiveSession {
       }
       if (recorder_) throw std::invalid_argument("already recording to " + record_file_);
       if (learner_) throw std::invalid_argument("recordings are of navigation runs; learning mode saves the Q-table instead");
-      const std::string file = a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap");
+      const std::string file = ConfinedPath(
+          settings_.out_dir, a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap"));
       RunOptions o = options_;
       if (unsaved_) {  // the recording attaches the table as it is now
         o.rules = (std::filesystem::temp_directory_path() / ("mbl-console-" + std::to_string(getpid()) + "-rules.mbt")).string();
@@ -436,7 +526,7 @@ class LiveSession {
       return "recording every tick to " + file;
     }
     if (cmd == "write_path") {
-      const std::string file = a.String("file");
+      const std::string file = ConfinedPath(settings_.out_dir, a.String("file"));
       WritePathSvg(world_, path_, file);
       return "wrote the path driven so far to " + file;
     }
@@ -465,7 +555,8 @@ class LiveSession {
       return "rule #" + std::to_string(index) + " is now #" + std::to_string(to);
     }
     if (cmd == "save") {
-      std::string file = a.StringOr("file", options_.rules);
+      // The table named on the command line is the operator's; any other goes to the output directory.
+      std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.rules;
       if (file.empty()) {
         throw std::invalid_argument("the built-in table cannot be overwritten: give a file ({\"cmd\":\"save\",\"file\":\"my.mbt\"})");
       }
@@ -476,7 +567,7 @@ class LiveSession {
     }
     if (cmd == "qtable_save") {
       if (!learner_ && !qtable_) throw std::invalid_argument("no Q-table: run with --learn, or --driver learned --qtable FILE");
-      const std::string file = a.StringOr("file", options_.qtable);
+      const std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.qtable;
       if (file.empty()) throw std::invalid_argument("give a file ({\"cmd\":\"qtable_save\",\"file\":\"q.q\"})");
       const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
       learn::SaveQTable(table, file);
@@ -509,7 +600,7 @@ class LiveSession {
   ConsoleSettings settings_;
   RuleTable table_;
   NavConfig config_;
-  nlohmann::json monitors_, actions_;
+  nlohmann::json monitors_, world_json_, actions_;
   std::optional<learn::QTable> qtable_;
   std::unique_ptr<learn::QLearner> learner_;           // learning mode
   learn::LearningDriver* learning_driver_ = nullptr;  // owned by nav_
@@ -524,6 +615,16 @@ class LiveSession {
   std::unique_ptr<NavigationModule> nav_;
   SensorData data_;
   record::Frame frame_;
+  struct NotedDecision {
+    double time = 0;
+    int rule = -1;
+    std::string action;
+    bool executed = false;
+  };
+  static constexpr size_t kMaxNotedDecisions = 64;
+  std::vector<NotedDecision> decisions_;  // since the last display frame
+  uint64_t decisions_dropped_ = 0;
+  std::optional<NotedDecision> in_control_;
   uint64_t index_ = 0;
   std::string text_;
   Image camera_;

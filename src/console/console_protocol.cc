@@ -31,16 +31,26 @@ double WallTimeMs() {
   return std::chrono::duration<double, std::milli>(now).count();
 }
 
-std::string WithWallTime(std::string_view json, double wall_time_ms) {
-  std::string out = "{\"wall_time_ms\":";
-  record::AppendDouble(out, wall_time_ms);
+std::string WithFields(std::string_view json, std::string_view fields) {
   const size_t open = json.find('{');
-  if (open == std::string_view::npos) return std::string(json);
+  const size_t fopen = fields.find('{');
+  const size_t fclose = fields.rfind('}');
+  if (open == std::string_view::npos || fopen == std::string_view::npos || fclose == std::string_view::npos) return std::string(json);
+  const std::string_view inner = fields.substr(fopen + 1, fclose - fopen - 1);
+  if (inner.find_first_not_of(" \t\r\n") == std::string_view::npos) return std::string(json);
+  std::string out(json.substr(0, open + 1));
+  out += inner;
   const std::string_view rest = json.substr(open + 1);
-  const bool empty = rest.find_first_not_of(" \t\r\n") != std::string_view::npos && rest[rest.find_first_not_of(" \t\r\n")] == '}';
-  if (!empty) out += ',';
+  const size_t first = rest.find_first_not_of(" \t\r\n");
+  if (first != std::string_view::npos && rest[first] != '}') out += ',';
   out += rest;
   return out;
+}
+
+std::string WithWallTime(std::string_view json, double wall_time_ms) {
+  std::string field = "{\"wall_time_ms\":";
+  record::AppendDouble(field, wall_time_ms);
+  return WithFields(json, field + "}");
 }
 
 namespace {

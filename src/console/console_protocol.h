@@ -28,6 +28,8 @@ Channels AddConsoleChannels(FoxgloveServer& server, bool replay);
 double WallTimeMs();
 /// `json` (an object's text) with a top-level "wall_time_ms" field added first.
 std::string WithWallTime(std::string_view json, double wall_time_ms);
+/// `json` (an object) with the members of the object `fields` put first.
+std::string WithFields(std::string_view json, std::string_view fields);
 
 /// The /console state's "rules": index, action, level, weight (text), text (the rule line),
 /// comment, support [{name, value}].

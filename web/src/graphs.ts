@@ -48,6 +48,14 @@ export class Graphs {
     canvas.addEventListener("pointercancel", end);
   }
 
+  /** The canvas width in px (the window's, when it is resized). */
+  setWidth(px: number): void {
+    const w = Math.max(300, Math.round(px));
+    if (this.canvas.width === w) return;
+    this.canvas.width = w;
+    this.dirty = true;
+  }
+
   setLabels(labels: string[]): void {
     if (labels.join("\n") === this.labels.join("\n")) return;
     this.labels = labels;

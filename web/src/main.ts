@@ -1,17 +1,20 @@
 // The console page: connects to the server's Foxglove WebSocket (same host and port), shows
 // the frames and the console state, and sends commands on /command (docs/console.md).
+import { ControlTracker, describeDecision, newCollisions, type FrameDecisions } from "./control";
+import { DecisionLog } from "./decisionlog";
 import { byId } from "./dom";
 import { Graphs } from "./graphs";
 import { SpatialMap } from "./map";
 import { MonitorPanel } from "./monitors";
 import { Pad } from "./pad";
-import { FoxgloveConnection } from "./protocol";
+import { FoxgloveConnection, socketUrl } from "./protocol";
 import { drawQ, parseQTable } from "./qwindow";
 import { setRobot } from "./robot";
 import { RuleTable } from "./rules";
 import { LatencyStats } from "./stats";
 import type { Command, ConsoleState, Frame, MapMsg, RawImage, Timeline } from "./types";
 import { drawGoalView, drawRawImage } from "./views";
+import { WorldView } from "./world";
 
 const TOPICS = ["/frame", "/map", "/camera", "/edges", "/console", "/timeline"];
 
@@ -25,6 +28,10 @@ let pendingEdges: RawImage | null = null;
 let stateDirty = false;
 let lastDrawnMap: MapMsg | null = null;
 const stats = new LatencyStats();
+const tracker = new ControlTracker();
+let lastDecisions: FrameDecisions | null = null;
+let collisions: { walls: number; objects: number } | null = null;
+let stateDirtyWorld = true; // the world view needs drawing without a new frame (shown, new world)
 
 const spatial = new SpatialMap(byId<HTMLCanvasElement>("map"));
 const monitors = new MonitorPanel(byId("monitors"), byId("scalars"));
@@ -39,10 +46,11 @@ const graphs = new Graphs(
   (f) => send({ cmd: "seek", frame: f }),
   () => state?.mode === "replay",
 );
+const world = new WorldView(byId<HTMLCanvasElement>("world"));
+const decisionLog = new DecisionLog(byId("decisions"));
 const pad = new Pad(byId<HTMLCanvasElement>("pad"), () => Boolean(state?.manual), (v, omega) => send({ cmd: "drive", v, omega }));
 
-const host = location.host || "127.0.0.1:8765";
-const conn = new FoxgloveConnection(`${location.protocol === "https:" ? "wss" : "ws"}://${host}/`, TOPICS, {
+const conn = new FoxgloveConnection(socketUrl(location), TOPICS, {
   onOpen: () => setConn(true),
   onClose: () => setConn(false),
   onStatus: (level, message) => status(`server: ${message}`, level >= 2),
@@ -122,6 +130,8 @@ function applyState(s: ConsoleState): void {
     echo.textContent = text;
     echo.scrollTop = echo.scrollHeight;
   }
+  world.setWorld(s.world);
+  stateDirtyWorld = true;
   pad.draw();
   if (!byId("q-win").hidden) updateQ();
 }
@@ -167,11 +177,13 @@ function draw(): void {
     spatial.track(frame);
     monitors.update(frame);
     rules.update(frame);
+    showDecisions(frame);
+    showCollisions(frame);
+    world.track(frame);
     drawGoalView(byId<HTMLCanvasElement>("goal-view"), frame);
     const [x, y, th] = frame.odometry;
     byId("frame-info").textContent =
-      `frame ${frame.frame}  t ${frame.t.toFixed(2)} s  odometry ${x.toFixed(3)}, ${y.toFixed(3)}, ${((th * 180) / Math.PI).toFixed(1)}°  ` +
-      `action ${frame.decision.action}  ${frame.status}`;
+      `frame ${frame.frame}  t ${frame.t.toFixed(2)} s  odometry ${x.toFixed(3)}, ${y.toFixed(3)}, ${((th * 180) / Math.PI).toFixed(1)}°  ${frame.status}`;
     if (state?.mode === "replay") graphs.setCurrent(frame.frame);
     else graphs.addLiveFrame(frame);
     drewFrame = frame;
@@ -180,6 +192,10 @@ function draw(): void {
     spatial.draw(frame, map);
   }
   lastDrawnMap = map;
+  if (!byId("world-fig").hidden && (drewFrame || stateDirtyWorld)) {
+    stateDirtyWorld = false;
+    world.draw(frame);
+  }
   if (pendingCamera) {
     drawRawImage(byId<HTMLCanvasElement>("camera-view"), pendingCamera);
     pendingCamera = null;
@@ -198,6 +214,47 @@ function draw(): void {
 }
 requestAnimationFrame(render);
 
+/** The rule in control, the decisions since the previous frame and the toolbar's decision (17, 21). */
+function showDecisions(f: Frame): void {
+  const replay = state?.mode === "replay";
+  const executing = replay || !state ? null : !(state.paused || state.manual || state.frozen);
+  const fd = tracker.update(f, rules.actions(), executing);
+  lastDecisions = fd;
+  rules.setControl(fd.inControl, f.t);
+  rules.flash(fd.between);
+  decisionLog.add(fd);
+  byId("between-count").textContent = decisionLog.count ? `(${decisionLog.count})` : "";
+  const info = byId("decision-info");
+  info.textContent = `decision: ${describeDecision(f, fd.shown, { paused: Boolean(state?.paused), manual: Boolean(state?.manual), replay })}`;
+  info.classList.toggle("unexecuted", fd.shown?.executed === false);
+  const c = fd.inControl;
+  const name = c ? (c.rule >= 0 ? `#${c.rule} ${c.action}` : `${c.action} (rule not known)`) : "";
+  const e = fd.ended;
+  byId("control-info").textContent = c
+    ? `in control: ${name} since t ${c.since.toFixed(2)} s (${Math.max(0, f.t - c.since).toFixed(1)} s)`
+    : `in control: none${e ? ` (last #${e.rule} ${e.action} from t ${e.since.toFixed(2)} s, ended)` : ""}`;
+  byId("in-control").textContent = c ? `in control: ${name}` : "";
+}
+
+/** Collisions (20): a counter, and the map and the world view flash at each new one. */
+function showCollisions(f: Frame): void {
+  const badge = byId("bumps");
+  badge.hidden = !f.collisions;
+  if (!f.collisions) return;
+  const { walls, objects } = f.collisions;
+  badge.textContent = `bumps ${walls + objects} (walls ${walls}, objects ${objects})`;
+  if (newCollisions(collisions, f.collisions) > 0) {
+    spatial.flash();
+    world.flash();
+    for (const id of ["map", "world", "bumps"]) {
+      const e = byId(id);
+      e.classList.add("bump");
+      setTimeout(() => e.classList.remove("bump"), 600);
+    }
+  }
+  collisions = { walls, objects };
+}
+
 // ---- Buttons -----------------------------------------------------------------------------------
 
 function on(id: string, f: () => void): void {
@@ -209,6 +266,9 @@ on("btn-step", () => send({ cmd: "step" }));
 on("btn-freeze", () => send({ cmd: "freeze", on: !state?.frozen }));
 on("btn-reset", () => {
   spatial.clearThread();
+  world.clearPath();
+  tracker.reset();
+  decisionLog.note("— reset —");
   if (state?.mode === "replay") {
     stopPlaying();
     send({ cmd: "seek", frame: 0 }); // replay: back to the first recorded frame
@@ -263,6 +323,47 @@ on("btn-graphs", () => {
   w.hidden = !w.hidden;
   if (!w.hidden && state?.mode === "replay") send({ cmd: "timeline" });
 });
+on("btn-world", () => {
+  const fig = byId("world-fig");
+  fig.hidden = !fig.hidden;
+  byId("col-map").classList.toggle("with-world", !fig.hidden);
+  byId("btn-world").classList.toggle("active", !fig.hidden);
+  stateDirtyWorld = true;
+});
+on("btn-pin", () => {
+  rules.follow = !rules.follow;
+  byId("btn-pin").classList.toggle("active", !rules.follow);
+  if (rules.follow) rules.showControl();
+});
+on("in-control", () => rules.showControl());
+// The echo box's tabs: the server's echo, or every decision.
+for (const [tab, box] of [["tab-echo", "echo"], ["tab-decisions", "decisions"]] as const) {
+  on(tab, () => {
+    for (const [t, b] of [["tab-echo", "echo"], ["tab-decisions", "decisions"]]) {
+      byId(t!).classList.toggle("active", t === tab);
+      byId(b!).hidden = b !== box;
+    }
+    const e = byId(box);
+    e.scrollTop = e.scrollHeight;
+  });
+}
+// The Graphs window docks below the layout (the default) or floats, resizable from its corner.
+on("btn-dock", () => setDocked(!byId("graphs-win").classList.contains("docked")));
+function setDocked(docked: boolean): void {
+  const w = byId("graphs-win");
+  w.classList.toggle("docked", docked);
+  (docked ? byId("dock") : document.body).append(w);
+  byId("btn-dock").textContent = docked ? "float" : "dock";
+  w.style.left = w.style.top = w.style.bottom = "";
+}
+setDocked(true);
+{
+  // The canvas is as wide as the window body (dragging its corner resizes both).
+  const body = byId("graphs-win").querySelector<HTMLElement>(".window-body")!;
+  new ResizeObserver(() => {
+    if (body.clientWidth > 0) graphs.setWidth(body.clientWidth - 12);
+  }).observe(body);
+}
 on("btn-q", () => {
   const w = byId("q-win");
   w.hidden = !w.hidden;
@@ -286,8 +387,10 @@ function makeDraggable(w: HTMLElement): void {
   if (!title) return;
   title.addEventListener("pointerdown", (ev) => {
     if ((ev.target as HTMLElement).tagName === "BUTTON") return;
+    if (w.classList.contains("docked")) return;
     const sx = ev.clientX - w.offsetLeft;
     const sy = ev.clientY - w.offsetTop;
+    w.style.bottom = "auto"; // top and left place it from now on
     const move = (e: PointerEvent): void => {
       w.style.left = `${e.clientX - sx}px`;
       w.style.top = `${e.clientY - sy}px`;
@@ -394,6 +497,10 @@ declare global {
       graphs: Graphs;
       selected: () => string[];
       connected: () => boolean;
+      decisions: () => FrameDecisions | null;
+      flashes: () => Record<number, number>;
+      logged: () => number;
+      collisions: () => { walls: number; objects: number } | null;
     };
   }
 }
@@ -406,4 +513,8 @@ window.mbl = {
   graphs,
   selected: () => [...monitors.selected],
   connected: () => conn.connected,
+  decisions: () => lastDecisions,
+  flashes: () => Object.fromEntries(rules.flashes),
+  logged: () => decisionLog.count,
+  collisions: () => collisions,
 };

@@ -3,7 +3,7 @@
 // unknown directions as red arcs, the camera's field of view as a white outline, the thread
 // (light blue, tea where no area of interest was visible), the interim goal (yellow star for a
 // point, double green arrow for a heading) and the goal (red star when its distance is known,
-// double red arrow when only its bearing is).
+// double red arrow when only its bearing is). A collision rings the robot red for a moment.
 import { robot } from "./robot";
 import type { Frame, MapMsg } from "./types";
 
@@ -27,6 +27,7 @@ export class SpatialMap {
   private readonly ctx: CanvasRenderingContext2D;
   private thread: ThreadPoint[] = [];
   private lastFrame = -1;
+  private flashUntil = 0;
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     const ctx = canvas.getContext("2d");
@@ -44,6 +45,11 @@ export class SpatialMap {
       this.thread.push({ x, y, interest: frame.interest });
       if (this.thread.length > THREAD_MAX) this.thread.splice(0, this.thread.length - THREAD_MAX);
     }
+  }
+
+  /** A collision: a red ring around the robot for a moment. */
+  flash(): void {
+    this.flashUntil = performance.now() + 600;
   }
 
   clearThread(): void {
@@ -204,6 +210,14 @@ export class SpatialMap {
     ctx.lineTo(cx + 6, cy + 6);
     ctx.closePath();
     ctx.fill();
+    if (performance.now() < this.flashUntil) {
+      ctx.strokeStyle = "#ff2020";
+      ctx.lineWidth = 4;
+      ctx.beginPath();
+      ctx.arc(cx, cy, 22, 0, 2 * Math.PI);
+      ctx.stroke();
+      ctx.strokeRect(2, 2, w - 4, h - 4);
+    }
   }
 }
 

@@ -31,6 +31,16 @@ export interface Handlers {
 }
 
 const SUBPROTOCOL = "foxglove.websocket.v1";
+
+/**
+ * The server's WebSocket URL for the page at `loc` (same host and port). A `token` in the page's
+ * query is passed on: a server bound to a non-loopback address rejects WebSockets without it.
+ */
+export function socketUrl(loc: { protocol: string; host: string; search: string }): string {
+  const scheme = loc.protocol === "https:" ? "wss" : "ws";
+  const token = new URLSearchParams(loc.search).get("token");
+  return `${scheme}://${loc.host || "127.0.0.1:8765"}/${token !== null ? `?token=${encodeURIComponent(token)}` : ""}`;
+}
 const OP_MESSAGE_DATA = 0x01;
 const OP_TIME = 0x02;
 const OP_CLIENT_MESSAGE = 0x01;

@@ -50,7 +50,38 @@ export interface Frame {
   command: { v: number; omega: number; camera_pan: number | null };
   status: string;
   reason: string;
+  // Live display frames only (not in recordings):
   wall_time_ms?: number;
+  in_control?: InControlMsg | null;
+  decisions?: DecisionMsg[];
+  decisions_dropped?: number;
+  collisions?: { walls: number; objects: number };
+  true_objects?: Pose[]; // the objects' poses now (they are pushed), as the state's world.objects
+}
+
+/** The last executed chosen rule whose action is still running (its interim goal not reached). */
+export interface InControlMsg {
+  rule: number;
+  action: string;
+  since: number; // s, simulated
+  running?: boolean; // false: its action has ended (then nothing is in control)
+}
+
+/** One decision (a chosen rule, the wait rule `-` too) made since the previous display frame. */
+export interface DecisionMsg {
+  time: number; // s, simulated
+  rule: number;
+  action: string;
+  executed: boolean;
+}
+
+/** The static scene (live simulation; world frame, m). */
+export interface WorldMsg {
+  width: number;
+  height: number;
+  walls: [number, number, number, number][]; // [ax, ay, bx, by]
+  objects: { kind: "can" | "box" | string; x: number; y: number; phi: number; radius: number; colour: string }[];
+  start: Pose;
 }
 
 export interface MapMsg {
@@ -113,6 +144,7 @@ export interface ConsoleState {
   frame_count: number;
   qtable: unknown;
   wall_time_ms: number;
+  world?: WorldMsg | null; // live simulation only
   [extra: string]: unknown;
 }
 

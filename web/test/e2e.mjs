@@ -11,7 +11,11 @@
 // writes the table file; in replay mode dragging the Graphs bar to a frame shows that frame's
 // monitor states and chosen rule (compared with `mbl why --frame N --json`); the Q window draws a
 // learned driver's Q-table (`mbl learn`, `--driver learned`); a Foxglove client
-// subscribes to /frame and decodes a frame. Screenshots go to $MBL_ARTIFACTS or
+// subscribes to /frame and decodes a frame. Issue 26's console items: the rule in control and
+// every decision between display frames (17), scrolling to it and to a new rule (18), the Graphs
+// window docked below (19), collisions (20), the toolbar's decision (21), no favicon 404 and the
+// latency badge off the rule list (22), the true world view beside the map (23), the page's
+// ?token passed on to the WebSocket (1). Screenshots go to $MBL_ARTIFACTS or
 // build/artifacts/console/. Exits 1 on any failure, 2 on bad arguments, 3 on the overall timeout
 // (--timeout S, default 240), 77 (skipped) when chromium, web/node_modules or web/dist is missing;
 // the servers are killed on exit.
@@ -181,6 +185,10 @@ async function openPage(url, name) {
   const page = await context.newPage();
   currentPage = page;
   page.on("pageerror", (e) => fail(`${name}: page error: ${e.message}`));
+  page.badResponses = [];
+  page.on("response", (r) => {
+    if (r.status() >= 400) page.badResponses.push(`${r.status()} ${r.url()}`);
+  });
   page.on("console", (m) => {
     if (m.type() !== "error" || /favicon|Failed to load resource/.test(m.text())) return;
     if (m.text().startsWith("render:")) fail(`${name}: the page failed to draw: ${m.text()}`);
@@ -248,6 +256,7 @@ async function testLive() {
     }), 15000);
     ok("live: the spatial map, the camera view and the edge view are drawn");
     await shot(page, "live.png");
+    await testLiveIssue26(page, server);
 
     await page.click("#btn-q");
     const shipped = (await page.locator("#q-info").textContent()) ?? "";
@@ -302,6 +311,24 @@ async function testLive() {
       return d && d.v === 0 && d.omega === 0;
     }, 5000);
     ok("live: releasing the pad stops");
+
+    // Collisions (26.20): drive straight on by hand until the robot bumps into something.
+    const bumps0 = (await frame(page)).collisions;
+    if (check(bumps0 && typeof bumps0.walls === "number" && typeof bumps0.objects === "number", "live: frames carry the collision counts", JSON.stringify(bumps0))) {
+      const total = (c) => c.walls + c.objects;
+      await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0.5, omega: 0 }));
+      const bumped = await waitFor("a collision", async () => {
+        const c = await page.evaluate(() => window.mbl.collisions());
+        return c && total(c) > total(bumps0) ? c : null;
+      }, 20000, 50).catch(() => null);
+      const flashed = bumped ? await page.evaluate(() => document.getElementById("map").classList.contains("bump")) : false;
+      const badge = (await page.locator("#bumps").textContent()) ?? "";
+      await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0, omega: 0 }));
+      check(Boolean(bumped), "live: driving into a wall by hand counts a collision", JSON.stringify(bumped));
+      check(!bumped || flashed, "live: a collision flashes the map");
+      check(!bumped || badge.startsWith(`bumps ${total(bumped)}`), "live: the collision counter shows the count", badge);
+      await shot(page, "live-bump.png");
+    }
 
     // An action name on the command line performs it (manual mode).
     await page.fill("#cmd", "CC");
@@ -363,6 +390,7 @@ async function testLive() {
     const label = await page.locator("#rules .rule").last().locator(".rule-label").textContent();
     check(/MC 42 \(7\.5\)/.test(label ?? ""), "live: the new panel shows action, level, weight", label ?? "");
     check(s1.unsaved === true, "live: the table is unsaved after the change");
+    check(await inRulesView(page, s1.rules.length - 1), "live: the new rule is scrolled into view (26.18)");
     const warns = await page.evaluate(() => {
       const e = new Event("beforeunload", { cancelable: true });
       window.dispatchEvent(e);
@@ -414,6 +442,158 @@ async function testLive() {
   } finally {
     await stopServer(server);
   }
+}
+
+/** Whether rule panel `index` is wholly inside the rule list's visible area. */
+function inRulesView(page, index) {
+  return page.evaluate((i) => {
+    const box = document.getElementById("rules").getBoundingClientRect();
+    const p = document.querySelector(`#rules .rule[data-index="${i}"]`)?.getBoundingClientRect();
+    return Boolean(p) && p.top >= box.top - 1 && p.bottom <= box.bottom + 1;
+  }, index);
+}
+
+function overlaps(a, b) {
+  return a && b && a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+}
+
+/** Issue 26's items 17-23 and 1 on a live console, before the other live checks touch the rules. */
+async function testLiveIssue26(page, server) {
+  // 22: no favicon request failing, and the latency badge off the rule list.
+  check(page.badResponses.length === 0, "live: no HTTP errors while loading the page (favicon)", page.badResponses.join(" "));
+  check((await page.locator("link[rel=icon]").count()) === 1, "live: the page has its own icon");
+  check(!overlaps(await page.locator("#latency").boundingBox(), await page.locator("#rules").boundingBox()), "live: the latency badge does not cover the rule list");
+
+  // 17: every decision since the previous display frame, and the rule in control.
+  const f = await frame(page);
+  check(Array.isArray(f.decisions) && typeof f.decisions_dropped === "number" && "in_control" in f, "live: frames carry decisions, decisions_dropped and in_control", Object.keys(f).join(" "));
+  const inControl = await waitFor("a rule in control", () => page.evaluate(() => {
+    const c = window.mbl.decisions()?.inControl;
+    return c && c.rule >= 0 ? c : null;
+  }), 20000, 20).catch(() => null);
+  if (check(Boolean(inControl), "live: a rule comes into control", JSON.stringify(inControl))) {
+    // (all read at once: the rule in control changes often)
+    const seen = await page.evaluate(() => {
+      const now = window.mbl.decisions()?.inControl?.rule ?? -1;
+      const box = document.getElementById("rules").getBoundingClientRect();
+      const p = document.querySelector(`#rules .rule[data-index="${now}"]`);
+      const r = p?.getBoundingClientRect();
+      return {
+        now,
+        marked: [...document.querySelectorAll("#rules .rule.ctl")].map((e) => Number(e.dataset.index)),
+        visible: Boolean(r) && r.top >= box.top - 1 && r.bottom <= box.bottom + 1,
+        tag: p?.querySelector(".rule-tag")?.textContent ?? "",
+        info: document.getElementById("control-info").textContent ?? "",
+      };
+    });
+    check(seen.marked.length === 1 && seen.marked[0] === seen.now, "live: its panel is marked in control", `marked ${seen.marked}, in control ${seen.now}`);
+    check(seen.visible, "live: the rule in control is scrolled into view (26.18)", `rule ${seen.now}`);
+    check(/^in control [0-9.]+ s$/.test(seen.tag), "live: the panel says for how long", seen.tag);
+    check(seen.info.startsWith(`in control: #${seen.now} `), "live: the status bar names the rule in control", seen.info);
+  }
+  // Decisions between frames: the log lists them all, marked, and their panels flash.
+  const logged0 = await page.evaluate(() => window.mbl.logged());
+  const sent = await page.evaluate(async () => {
+    let n = 0;
+    let last = window.mbl.decisions(); // already logged
+    const end = performance.now() + 3000;
+    while (performance.now() < end) {
+      const d = window.mbl.decisions();
+      if (d && d !== last) n += d.entries.length;
+      last = d;
+      await new Promise((r) => requestAnimationFrame(r));
+    }
+    return n;
+  });
+  const between = await page.locator("#decisions div.between").count();
+  const logged = (await page.evaluate(() => window.mbl.logged())) - logged0;
+  log(`decisions in 3 s: ${sent} received, ${logged} logged, ${between} between frames so far`);
+  check(sent > 0 && logged >= sent, "live: the echo box's Decisions tab lists every decision received", `${sent} received, ${logged} logged`);
+  const flashes = await page.evaluate(() => Object.values(window.mbl.flashes()).reduce((a, b) => a + b, 0));
+  check(between === 0 || flashes > 0, "live: rules chosen between display frames flash", `${between} between, ${flashes} flashes`);
+  await page.click("#tab-decisions");
+  await shot(page, "live-decisions.png");
+  await page.click("#tab-echo");
+  // 18: the pin stops the list following the rule in control.
+  await page.click("#btn-pin");
+  const pinned = await page.evaluate(async () => {
+    const box = document.getElementById("rules");
+    box.scrollTop = box.scrollHeight;
+    const top = box.scrollTop;
+    await new Promise((r) => setTimeout(r, 2500));
+    return box.scrollTop === top;
+  });
+  await page.click("#btn-pin");
+  check(pinned, "live: Pin stops the rule list scrolling");
+
+  // 21: the toolbar says what was decided; while paused, that it is not executed.
+  const dtext = (await page.locator("#decision-info").textContent()) ?? "";
+  check(/^decision: (no rule chosen|wait \(#\d+ -\) chosen|#\d+ \S+ chosen)/.test(dtext), "live: the status bar says which decision", dtext);
+  await page.click("#btn-pause");
+  await waitFor("paused", async () => (await state(page)).paused === true);
+  const unexecuted = await waitFor("an unexecuted decision", async () => {
+    const t = (await page.locator("#decision-info").textContent()) ?? "";
+    return /not executed \(paused\)/.test(t) ? t : null;
+  }, 15000, 50).catch(() => null);
+  check(Boolean(unexecuted), "live: paused, the shown decision says it is not executed", unexecuted ?? dtext);
+  check((await page.locator("#decisions div.unexecuted").count()) > 0, "live: paused, the decision log marks decisions not executed");
+  await page.click("#btn-pause");
+  await waitFor("resumed", async () => (await state(page)).paused === false);
+
+  // 23: the true world beside the map.
+  const s = await state(page);
+  const w = s.world;
+  if (check(w && Array.isArray(w.walls) && w.walls.length > 0 && Array.isArray(w.objects) && Array.isArray(w.start), "live: the state has the world (walls, objects, start)", JSON.stringify(w)?.slice(0, 200))) {
+    await page.click("#btn-world");
+    await sleep(400);
+    const mapBox = await page.locator("#map").boundingBox();
+    const worldBox = await page.locator("#world").boundingBox();
+    check(worldBox && mapBox && worldBox.x >= mapBox.x + mapBox.width - 1 && Math.abs(worldBox.y - mapBox.y) < 2, "live: the world view is beside the map", `${JSON.stringify(mapBox)} ${JSON.stringify(worldBox)}`);
+    const lit = await page.evaluate(() => {
+      const c = document.getElementById("world");
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      let walls = 0;
+      let robot = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i] === 216 && d[i + 1] === 216 && d[i + 2] === 216) ++walls;
+        if (d[i] === 255 && d[i + 1] === 255 && d[i + 2] === 255) ++robot;
+      }
+      return { walls, robot };
+    });
+    check(lit.walls > 200 && lit.robot > 10, "live: the world view draws the walls and the robot", JSON.stringify(lit));
+    await shot(page, "live-world.png");
+    await page.click("#btn-world");
+  }
+
+  // 19: the Graphs window docks below the views instead of covering them.
+  await page.click("#btn-graphs");
+  await sleep(300);
+  const g = await page.locator("#graphs-win").boundingBox();
+  const covered = [];
+  for (const id of ["map", "goal-view", "camera-view", "edge-view", "pad", "echo", "rules"]) {
+    if (overlaps(g, await page.locator(`#${id}`).boundingBox())) covered.push(id);
+  }
+  check(await page.evaluate(() => document.getElementById("graphs-win").parentElement.id === "dock"), "live: the Graphs window is docked");
+  check(covered.length === 0, "live: the docked Graphs window covers nothing", covered.join(" "));
+  await shot(page, "live-graphs-docked.png");
+  await page.click("#btn-dock");
+  const resize = await page.evaluate(() => getComputedStyle(document.querySelector("#graphs-win .window-body")).resize);
+  check(resize === "both", "live: floating, the Graphs window is resizable", resize);
+  await page.click("#btn-dock");
+  await page.click("#graphs-win .close[data-close]");
+
+  // 1: the page's token goes on to the WebSocket URL.
+  const tokenPage = await page.context().newPage();
+  const urls = [];
+  tokenPage.on("websocket", (ws) => urls.push(ws.url()));
+  await tokenPage.goto(`${server.url}?token=e2e-t%26k`, { waitUntil: "load", timeout: 20000 });
+  await waitFor("the WebSocket", () => urls.length > 0, 5000).catch(() => null);
+  check(urls[0]?.endsWith("/?token=e2e-t%26k"), "live: the page's ?token is passed on to the WebSocket", urls.join(" "));
+  await tokenPage.close();
+  // A fresh run for the checks that follow (the robot may find the goal and stop otherwise).
+  const before = (await frame(page)).frame;
+  await page.click("#btn-reset");
+  await waitFor("the reset", async () => (await frame(page)).frame < before, 10000);
 }
 
 // ---- Replay ----------------------------------------------------------------------------------
@@ -471,6 +651,16 @@ async function testReplay() {
     const pose = (await frame(page)).odometry;
     check(pose.every((v, i) => Math.abs(v - why.odometry[i]) < 1e-9), "replay: the frame's odometry matches mbl why");
     await shot(page, "replay-graphs.png");
+    // Replay has none of the live fields: in control is derived, no collisions, no world.
+    const rf = await frame(page);
+    const derived = await page.evaluate(() => window.mbl.decisions()?.inControl ?? null);
+    check(rf.in_control === undefined && (rf.interim.kind === "none" ? derived === null : derived?.action === rf.interim.action && derived.derived),
+      "replay: the rule in control is derived from the frame's interim goal", `${rf.interim.kind} ${rf.interim.action} -> ${JSON.stringify(derived)}`);
+    check(await page.locator("#bumps").isHidden(), "replay: no collision counter");
+    await page.click("#btn-world");
+    await sleep(300);
+    check(!(s.world ?? null) && (await page.locator("#world").isVisible()), "replay: the world view shows the true path only (no world in replay)");
+    await page.click("#btn-world");
     await page.evaluate(() => document.activeElement?.blur());
     await page.keyboard.press("ArrowRight");
     await waitFor(`frame ${target + 1} after the right arrow`, async () => (await frame(page))?.frame === target + 1, 10000);
