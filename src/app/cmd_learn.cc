@@ -235,7 +235,11 @@ std::string Plot(const std::vector<Arm>& arms, int first_column) {
 
 void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds, int relabel, const std::string& dir, bool json) {
   if (dir.empty()) throw InputError({"-o", 0, 0}, "expected -o DIR");
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError({dir, 0, 0}, "cannot create the output directory" + (ec ? ": " + ec.message() : std::string(": a file is in the way")));
+  }
   const learn::ProblemDef def = learn::DefaultProblem(*BuiltinRobot("S4Y"));
   const learn::Reference ref = learn::ComputeReference(def);
   const std::vector<Arm> arms = {{"plain", 0, false},      {"replay", 8, false}, {"replay+demos", 8, true},

@@ -5,6 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/file.h"
+#include "learn/qtable.h"
+#include "nav/nav_config.h"
 #include "nav/nav_monitors.h"
 #include "sim/builtin_files.h"
 #include "sim/scene_build.h"
@@ -246,6 +249,12 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   for (const auto& [attachment, target] : files) {
     const auto a = reader.FindAttachment(attachment);
     if (!a) throw InputError({file, 0, 0}, std::string("the recording has no ") + attachment + " attachment");
+    // Checked here, so an error names the recording and the attachment, not the copy below.
+    const std::string name = file + " (attachment " + attachment + ")";
+    if (FindInvalidUtf8(a->data)) throw InputError({name, 0, 0}, "invalid UTF-8");
+    if (target == &o.rules) (void)RuleTable::Parse(a->data, name, NavigationVocabulary());
+    if (target == &o.config) (void)ParseNavConfig(a->data, name);
+    if (target == &o.qtable) (void)learn::ParseQTable(a->data, name);
     *target = work_dir + "/" + attachment;
     std::ofstream out(*target, std::ios::binary);
     out << a->data;

@@ -54,6 +54,8 @@ Recipe ParseRecipe(const std::string& text, const std::string& filename) {
       try {
         if (key == "module") {
           step.module = value.as<std::string>();
+          step.line = value.Mark().line + 1;
+          step.column = value.Mark().column + 1;
         } else if (key == "on_failure") {
           const std::string v = value.as<std::string>();
           if (v == "abort") step.on_failure = OnFailure::kAbort;
@@ -86,7 +88,7 @@ Recipe LoadRecipe(const std::string& path) {
 
 PlanResult Planner::Run(Robot& robot) {
   for (const RecipeStep& step : recipe_.steps) {
-    if (!factory_(step)) throw InputError({recipe_.source, step.line, 0}, "unknown goal-module '" + step.module + "'");
+    if (!factory_(step)) throw InputError({recipe_.source, step.line, step.column}, "unknown goal-module '" + step.module + "'");
   }
   PlanResult result;
   result.succeeded = true;

@@ -27,7 +27,8 @@ struct RecipeStep {
   OnFailure on_failure = OnFailure::kAbort;
   int retries = 1;                 ///< extra attempts for kRetry
   std::optional<double> time_limit;///< s
-  int line = 0;                    ///< in the recipe file, for messages
+  int line = 0;                    ///< of `module:`'s value in the recipe file, for messages
+  int column = 0;
 };
 
 struct Recipe {

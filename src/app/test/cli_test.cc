@@ -255,6 +255,21 @@ TEST(Cli, InputsThatAreNotTextFilesAreErrors) {
   EXPECT_EQ(r.out.find("json.exception"), std::string::npos) << r.out;
 }
 
+TEST(Cli, MessagesNameTheFileLineColumnOrOption) {
+  const std::string config = TempFile("list.yaml", "- 1\n- 2\n");
+  Result r = Mbl("run --config " + config);
+  EXPECT_NE(r.out.find(config + ":1:1: expected a map of key: number"), std::string::npos) << r.out;
+  r = Mbl("scene " + TempFile("empty.txt", ""));
+  EXPECT_NE(r.out.find("empty.txt:1:1: a micromouse maze needs at least one row of cells"), std::string::npos) << r.out;
+  r = Mbl("scene --cell-size 0 " + std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/50.txt");
+  EXPECT_NE(r.out.find("--cell-size: cell size must be between 0 and 100 m"), std::string::npos) << r.out;
+  const std::string file = TempFile("a-file", "x");
+  r = Mbl("learn experiment --seeds 1 --steps 100 -o " + file + "/sub");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("error: " + file + "/sub: cannot create the output directory"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("filesystem error"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ConsoleBindAddressesAreParsedStrictly) {
   // 999.999.1.1 was taken for 231.231.1.1.
   const Result r = Mbl("console --bind 999.999.1.1 --exit-after 1");

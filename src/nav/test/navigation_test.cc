@@ -135,7 +135,7 @@ TEST(Navigation, ABadRecipeNamesItsLine) {
   const mbl::test::MblResult r = mbl::test::RunMbl("plan " + recipe);
   EXPECT_EQ(r.code, 2);
   const std::string& out = r.out;
-  EXPECT_NE(out.find(recipe + ":3"), std::string::npos) << out;
+  EXPECT_NE(out.find(recipe + ":3:13: unknown goal-module 'fly_away'"), std::string::npos) << out;
 }
 
 TEST(NavMemory, VisitMapCountsTimeAroundAPlace) {
