@@ -49,3 +49,7 @@ add_dependencies(mbl_learn_cli_test mbl)
 # Recording, why, path and replay end to end.
 mbl_test(mbl_record_cli_test SOURCES test/record_cli_test.cc LIBS nlohmann_json::nlohmann_json mbl_record)
 add_dependencies(mbl_record_cli_test mbl)
+
+# The commands README.md and docs/ show exist with the options they show.
+mbl_test(mbl_docs_test SOURCES test/docs_test.cc)
+add_dependencies(mbl_docs_test mbl)
