@@ -5,20 +5,30 @@
 // it within 900 s changes with the table: it did in 594 s for a while). Counter "rtf": simulated
 // seconds per wall second. (Process start-up, about 0.02 s, comes on top for `mbl run`.)
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "app/record_run.h"
 #include "app/run_scene.h"
 #include "sim/scene_loader.h"
 
 namespace mbl {
 namespace {
 
-void BM_NavigationRun15Min(benchmark::State& state, const char* driver, double camera_latency) {
+WorldModel NoGoal50() {
   WorldModel world = LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/50.txt");
   std::erase_if(world.objects, [](const WorldObject& o) { return o.kind == ObjectKind::kCan; });
   world.goals.clear();
+  return world;
+}
+
+void BM_NavigationRun15Min(benchmark::State& state, const char* driver, double camera_latency) {
+  const WorldModel world = NoGoal50();
   app::RunOptions options;
   options.seed = 1;
   options.driver = driver;
@@ -43,6 +53,46 @@ BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_40ms, "learned", 0.04)
     ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_80ms, "learned", 0.08)
     ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+// What --record costs: the same run plain and recorded (every tick's frame and map, the camera
+// and edge images), with the other core free or busy (a spinning thread, as when two runs share
+// the machine: then the writer thread's work adds to the wall time). Process CPU time is
+// reported as well (the writer thread's included).
+void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
+  const WorldModel world = NoGoal50();
+  app::RunOptions options;
+  options.seed = 1;
+  options.time_limit = 900;
+  std::atomic<bool> stop{false};
+  std::thread spinner;
+  if (busy) {
+    spinner = std::thread([&stop] {
+      volatile uint64_t n = 0;
+      while (!stop.load(std::memory_order_relaxed)) n = n + 1;
+    });
+  }
+  const std::string path = (std::filesystem::temp_directory_path() / ("mbl-bench-" + std::to_string(getpid()) + ".mcap")).string();
+  uint64_t bytes = 0;
+  for (auto _ : state) {
+    std::unique_ptr<app::RunRecorder> recorder;
+    if (record) recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options);
+    const app::RunResult result = app::RunScene(world, options, [&](const SimRobot& robot, const NavigationModule& nav,
+                                                                    const SensorData& data, const Command& command) {
+      if (recorder) recorder->Observe(robot, nav, data, command);
+    });
+    if (recorder) recorder->Close();
+    if (result.sim_time < 900) state.SkipWithError("the run ended before 900 s");
+    if (record) bytes = std::filesystem::file_size(path);
+  }
+  stop = true;
+  if (spinner.joinable()) spinner.join();
+  std::filesystem::remove(path);
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+BENCHMARK_CAPTURE(BM_RecordCost15Min, plain, false, false)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded, true, false)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, plain_busy, false, true)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_busy, true, true)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace mbl

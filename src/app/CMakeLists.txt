@@ -5,7 +5,6 @@ add_executable(mbl
   cmd_vocabulary.cc
   cmd_scene.cc
   cmd_draw.cc
-  scene_args.cc
   cmd_render.cc
   cmd_drive.cc
   cmd_perceive.cc
@@ -13,15 +12,15 @@ add_executable(mbl
   cmd_eval.cc
   cmd_plan.cc
   cmd_learn.cc
-  record_run.cc
   cmd_record.cc
   cmd_console.cc
   console_live.cc
   console_replay.cc
 )
-# Running a scene (mbl run, eval, plan; the navigation benchmark links it too).
-add_library(mbl_run STATIC run_scene.cc)
-target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav PRIVATE mbl_record)  # record: base64 for --svg's grid
+# Running and recording a scene (mbl run, eval, plan; the navigation benchmarks link it too).
+add_library(mbl_run STATIC run_scene.cc record_run.cc scene_args.cc)
+target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav mbl_record CLI11::CLI11)
+target_compile_definitions(mbl_run PRIVATE MBL_VERSION="${PROJECT_VERSION}")  # recordings name it
 
 target_link_libraries(mbl PRIVATE mbl_run mbl_core mbl_sim mbl_nav CLI11::CLI11)
 target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl perceive draws the map

@@ -468,22 +468,26 @@ class RecordedFrames {
  public:
   explicit RecordedFrames(const mcap::McapReader& r)
       : r_(r), frame_(r.FindChannel(kFrameTopic)->id), map_(r.FindChannel(record::kMapTopic) ? r.FindChannel(record::kMapTopic)->id : -1) {}
-  /// The next recorded frame and its map message ("" when the recording has none); false at the end.
+  /// The next recorded frame and its map message ("" when none was recorded at that tick: the
+  /// map is written at the camera rate); false at the end.
   bool Next(std::string& frame, std::string& map) {
-    while ((frames_.empty() || (map_ >= 0 && maps_.empty())) && chunk_ < r_.Chunks().size()) {
+    // A frame's map has its log time and is in the same chunk or the next.
+    while ((frames_.empty() || (map_ >= 0 && (maps_.empty() || maps_.back().first < frames_.front().first))) &&
+           chunk_ < r_.Chunks().size()) {
       r_.ChunkMessages(chunk_++, [&](const mcap::Message& m) {
-        if (m.channel_id == frame_) frames_.emplace_back(m.data);
-        if (m.channel_id == map_) maps_.emplace_back(m.data);
+        if (m.channel_id == frame_) frames_.emplace_back(m.log_time, m.data);
+        if (m.channel_id == map_) maps_.emplace_back(m.log_time, m.data);
         return true;
       });
     }
     if (frames_.empty()) return false;
-    frame = std::move(frames_.front());
+    const uint64_t t = frames_.front().first;
+    frame = std::move(frames_.front().second);
     frames_.pop_front();
-    if (maps_.empty()) {
-      map.clear();
-    } else {
-      map = std::move(maps_.front());
+    while (!maps_.empty() && maps_.front().first < t) maps_.pop_front();
+    map.clear();
+    if (!maps_.empty() && maps_.front().first == t) {
+      map = std::move(maps_.front().second);
       maps_.pop_front();
     }
     return true;
@@ -493,7 +497,7 @@ class RecordedFrames {
   const mcap::McapReader& r_;
   int frame_, map_;
   size_t chunk_ = 0;
-  std::deque<std::string> frames_, maps_;
+  std::deque<std::pair<uint64_t, std::string>> frames_, maps_;  // log time, message
 };
 
 struct StopReplay {};

@@ -7,6 +7,7 @@
 #include "app/record_run.h"
 #include "core/example_vocabulary.h"
 #include "record/frame.h"
+#include "record/ros2_image.h"
 #include "record/mcap.h"
 #include "record/recorder.h"
 
@@ -101,6 +102,17 @@ class ReplaySession {
     return std::string(reader_.MessageAt(ref.chunk, ref.offset).data);
   }
 
+  /// An image message as the page's foxglove.RawImage JSON: recordings keep images as ROS 2
+  /// Images in CDR (older ones as that JSON already).
+  std::string ReadImage(const MessageRefs::Ref& ref) const {
+    const std::string_view data = reader_.MessageAt(ref.chunk, ref.offset).data;
+    const auto image = record::Ros2ImageFromCdr(data);
+    if (!image) return std::string(data);
+    std::string out;
+    record::RawImageToJson(image->time, image->frame_id, image->width, image->height, image->encoding, image->pixels, out);
+    return out;
+  }
+
   void Send(uint32_t channel, uint64_t t, std::string payload) {
     server_.Publish(channel, t, payload);
     mailbox_.Keep(channel, t, std::move(payload));
@@ -116,8 +128,8 @@ class ReplaySession {
     const std::string text = Read(ref);
     Send(channels_.frame, ref.log_time, console::WithWallTime(text, console::WallTimeMs()));
     if (const auto* m = maps_.AtOrBefore(ref.log_time)) Send(channels_.map, m->log_time, Read(*m));
-    if (const auto* c = cameras_.AtOrBefore(ref.log_time)) Send(channels_.camera, c->log_time, Read(*c));
-    if (const auto* e = edges_.AtOrBefore(ref.log_time)) Send(channels_.edges, e->log_time, Read(*e));
+    if (const auto* c = cameras_.AtOrBefore(ref.log_time)) Send(channels_.camera, c->log_time, ReadImage(*c));
+    if (const auto* e = edges_.AtOrBefore(ref.log_time)) Send(channels_.edges, e->log_time, ReadImage(*e));
     server_.BroadcastTime(ref.log_time);
     const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
     std::ostringstream line;

@@ -49,6 +49,10 @@ McapWriter::McapWriter(const std::string& path, WriterOptions options)
   if (options_.compression == "zstd") {
     impl_->zstd = ZSTD_createCCtx();
     ZSTD_CCtx_setParameter(impl_->zstd, ZSTD_c_compressionLevel, options_.zstd_level);
+    // Each zstd frame carries a checksum of its content (XXH64, verified on decompression): it
+    // guards the chunk as the CRC32 of its records would, at a tenth of the cost, so the chunk's
+    // uncompressed_crc is 0 ("not computed", which the MCAP spec allows).
+    ZSTD_CCtx_setParameter(impl_->zstd, ZSTD_c_checksumFlag, 1);
   }
   std::string s(reinterpret_cast<const char*>(kMagic), 8);
   Out o(s);
@@ -165,7 +169,7 @@ void McapWriter::FinishChunk() {
   o.U64(ci.message_start_time);
   o.U64(ci.message_end_time);
   o.U64(ci.uncompressed_size);
-  o.U32(Crc32(m.records));
+  o.U32(m.zstd ? 0 : Crc32(m.records));
   o.Str(ci.compression);
   o.U64(payload.size());
   o.Bytes(payload);

@@ -1,5 +1,7 @@
 #include "record/recorder.h"
 
+#include "record/ros2_image.h"
+
 #include <pthread.h>
 
 #include <cmath>
@@ -31,9 +33,10 @@ Recorder::Recorder(const std::string& path, RecorderOptions options)
   if (options_.images) {
     const uint16_t image_schema =
         options_.png ? writer_.AddSchema("foxglove.CompressedImage", "jsonschema", CompressedImageJsonSchema())
-                     : writer_.AddSchema("foxglove.RawImage", "jsonschema", RawImageJsonSchema());
-    camera_channel_ = writer_.AddChannel(std::string(kCameraTopic), "json", image_schema);
-    edges_channel_ = writer_.AddChannel(std::string(kEdgesTopic), "json", image_schema);
+                     : writer_.AddSchema(std::string(kRos2ImageSchemaName), "ros2msg", std::string(Ros2ImageSchema()));
+    const std::string encoding = options_.png ? "json" : "cdr";
+    camera_channel_ = writer_.AddChannel(std::string(kCameraTopic), encoding, image_schema);
+    edges_channel_ = writer_.AddChannel(std::string(kEdgesTopic), encoding, image_schema);
   }
   if (options_.thread) {
     ring_.resize(std::max<size_t>(options_.queue, 2));
@@ -59,9 +62,9 @@ void Recorder::WriteImage(uint16_t channel, double time, const char* frame_id, c
     EncodePng({image.data, image.cols, image.rows, image.channels(), image.step}, options_.png_compression, png_);
     CompressedImageToJson(time, frame_id, "png", png_, text_);
   } else {
-    // Raw pixels, base64 as Foxglove's JSON encoding wants; zstd squeezes the flat regions.
+    // Raw pixels as a ROS 2 Image in CDR; zstd squeezes the flat regions.
     const cv::Mat m = image.isContinuous() ? image : image.clone();
-    RawImageToJson(time, frame_id, m.cols, m.rows, m.channels() == 3 ? "rgb8" : "mono8",
+    Ros2ImageToCdr(time, frame_id, m.cols, m.rows, m.channels() == 3 ? "rgb8" : "mono8",
                    std::string_view(reinterpret_cast<const char*>(m.data), m.total() * m.elemSize()), text_);
   }
   writer_.Write(channel, LogTime(time), text_);
@@ -72,8 +75,10 @@ void Recorder::Serialise(const Job& job) {
   const uint64_t t = LogTime(frame.time);
   FrameToJson(frame, text_);
   writer_.Write(frame_channel_, t, text_);
-  MapToJson(frame, text_);
-  writer_.Write(map_channel_, t, text_);
+  if (options_.map_every_tick || frame.camera || frame.index == 0) {
+    MapToJson(frame, text_);
+    writer_.Write(map_channel_, t, text_);
+  }
   if (options_.images && !job.camera.empty()) WriteImage(camera_channel_, frame.time, "camera", job.camera);
   if (options_.images && !job.edges.empty()) WriteImage(edges_channel_, frame.time, "camera", job.edges);
   // A deterministic bound on what a crash can lose, whatever the wall-clock pace.

@@ -1,7 +1,8 @@
 #pragma once
 // Recorder: writes Frames to an MCAP file (DESIGN.md section 2: an observer outside the core).
-// Channels: /frame (mbl.Frame JSON), /map (foxglove.LaserScan JSON with MBL's bins), /camera and
-// /edges (foxglove.RawImage, or foxglove.CompressedImage PNG, on ticks with a new camera frame).
+// Channels: /frame (mbl.Frame JSON, every tick), /map (foxglove.LaserScan JSON with MBL's bins,
+// on ticks with a new camera frame unless map_every_tick), /camera and /edges (foxglove.RawImage,
+// or foxglove.CompressedImage PNG, on ticks with a new camera frame).
 // Attachments and metadata make the recording self-contained (scene, robot, rules, config,
 // seed, version).
 //
@@ -35,6 +36,9 @@ inline constexpr std::string_view kRunMetadata = "mbl.run";
 
 struct RecorderOptions {
   bool images = true;             ///< write /camera and /edges
+  /// false: /map on ticks with a new camera frame (10 Hz) and the first; true: every tick. The
+  /// map is six arrays of 360 bins, most of a recording's bytes and its writer's time.
+  bool map_every_tick = false;
   bool png = false;               ///< foxglove.CompressedImage PNG instead of RawImage (slower to write)
   int png_compression = 1;        ///< 0-9, zlib level of the PNGs
   double flush_sim_seconds = 10;  ///< s of simulated time after which the open chunk is written

@@ -145,9 +145,14 @@ TEST(RecordCli, BadRecordingsAreErrors) {
   EXPECT_EQ(Mbl("why " + Recording() + " --frame 99999999").code, 2);
   EXPECT_EQ(Mbl("replay " + junk + " --verify").code, 2);
   EXPECT_EQ(Mbl("run --time-limit 1 --controller wall-follower --record " + Temp("x.mcap")).code, 2);
-  // A corrupted chunk: an error naming the byte, never a crash.
+  // A corrupted chunk (a byte in the middle of its compressed records): an error naming the
+  // byte, never a crash (zstd's content checksum finds it).
   std::string bytes = ReadAll(Recording());
-  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5A);
+  const auto chunks = mbl::mcap::McapReader::Open(Recording()).Chunks();
+  ASSERT_FALSE(chunks.empty());
+  const auto& chunk = chunks[chunks.size() / 2];
+  const size_t at = chunk.chunk_start_offset + chunk.chunk_length - chunk.compressed_size / 2;
+  bytes[at] = static_cast<char>(bytes[at] ^ 0x5A);
   const std::string bad = Temp("bad.mcap");
   std::ofstream(bad, std::ios::binary) << bytes;
   r = Mbl("why " + bad + " --rule MC");

@@ -1,0 +1,36 @@
+#pragma once
+// Camera and edge images in recordings as ROS 2 sensor_msgs/msg/Image in CDR (message encoding
+// "cdr", schema encoding "ros2msg"), which Foxglove and every ROS 2 tool read: the pixels go in
+// as they are, where JSON's foxglove.RawImage needs base64 (a third more bytes to write, hash
+// and compress, and the most of a recorder's time).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace mbl::record {
+
+inline constexpr std::string_view kRos2ImageSchemaName = "sensor_msgs/msg/Image";
+
+/// The ros2msg schema text of sensor_msgs/msg/Image with its dependencies.
+std::string_view Ros2ImageSchema();
+
+struct Ros2Image {
+  double time = 0;            ///< s (header.stamp)
+  std::string frame_id;
+  int width = 0, height = 0;  ///< px
+  std::string encoding;       ///< "rgb8" or "mono8"
+  std::string_view pixels;    ///< rows of `step` bytes (a view into the message)
+  uint32_t step = 0;          ///< bytes per row
+};
+
+/// Little-endian CDR (XCDR1) of a sensor_msgs/msg/Image: `pixels` is height rows of width *
+/// channels bytes.
+void Ros2ImageToCdr(double time, std::string_view frame_id, int width, int height, std::string_view encoding,
+                    std::string_view pixels, std::string& out);
+
+/// The image in a CDR message, or nullopt when the bytes are not one (truncated, lengths that
+/// do not fit, big-endian).
+std::optional<Ros2Image> Ros2ImageFromCdr(std::string_view cdr);
+
+}  // namespace mbl::record
