@@ -10,11 +10,12 @@ endfunction()
 mbl_fuzz_target(fuzz_mbt fuzz_mbt.cc mbl_core)
 
 # Scene and robot file parsers (text buffers only; no disk).
-mbl_fuzz_target(fuzz_robi fuzz_robi.cc mbl_robot)
-mbl_fuzz_target(fuzz_maz fuzz_maz.cc mbl_sim)
-mbl_fuzz_target(fuzz_wld fuzz_wld.cc mbl_sim)
-mbl_fuzz_target(fuzz_sim fuzz_sim.cc mbl_sim)
-mbl_fuzz_target(fuzz_micromouse fuzz_micromouse.cc mbl_sim)
+# Each loaded world is then simulated with perception for a few ticks (world_check.h).
+mbl_fuzz_target(fuzz_robi fuzz_robi.cc mbl_sim mbl_perception)
+mbl_fuzz_target(fuzz_maz fuzz_maz.cc mbl_sim mbl_perception)
+mbl_fuzz_target(fuzz_wld fuzz_wld.cc mbl_sim mbl_perception)
+mbl_fuzz_target(fuzz_sim fuzz_sim.cc mbl_sim mbl_perception)
+mbl_fuzz_target(fuzz_micromouse fuzz_micromouse.cc mbl_sim mbl_perception)
 
 # qtable.q and demonstration files (src/learn).
 mbl_fuzz_target(fuzz_qtable fuzz_qtable.cc mbl_learn)

@@ -8,8 +8,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
+  if (!mbl::fuzz::AsRead(text)) return 0;
   try {
-    mbl::fuzz::CheckWorld(mbl::ParseMaz(text, "fuzz.maz"));
+    mbl::WorldModel w = mbl::ParseMaz(text, "fuzz.maz");
+    mbl::fuzz::CheckWorld(w);
+    mbl::fuzz::CheckSimulates(std::move(w));
   } catch (const mbl::InputError&) {
   }
   return 0;

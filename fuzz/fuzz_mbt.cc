@@ -1,5 +1,6 @@
 // libFuzzer target for the .mbt table parser: any input either parses (and then round-trips
 // exactly and compiles into a selector) or throws TableError; nothing else.
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string_view>
@@ -19,6 +20,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     mbl::Rng rng(1);
     mbl::Decision d;
     selector.Select(values, rng, d);
+    // The wheel of fortune is a distribution: a finite total, probabilities summing to one.
+    if (!std::isfinite(d.total_weight)) std::abort();
+    if (d.total_weight > 0) {
+      double sum = 0;
+      for (int i = 0; i < table.size(); ++i) sum += d.Probability(i);
+      if (std::fabs(sum - 1.0) > 1e-9) std::abort();
+    }
   } catch (const mbl::TableError&) {
   }
   return 0;

@@ -8,8 +8,15 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
+  if (!mbl::fuzz::AsRead(text)) return 0;
   try {
-    mbl::fuzz::CheckRobot(mbl::ParseRobi(text, "fuzz.robi"));
+    const mbl::RobotSpec robot = mbl::ParseRobi(text, "fuzz.robi");
+    mbl::fuzz::CheckRobot(robot);
+    // The robot in a small room: its PSD beams and camera go through the spatial map.
+    static const mbl::WorldModel room = mbl::ParseMaz(" _____\n|     |\n|  S  |\n|_____|\n", "room.maz");
+    mbl::WorldModel w = room;
+    w.robot = robot;
+    mbl::fuzz::CheckSimulates(std::move(w));
   } catch (const mbl::InputError&) {
   }
   return 0;

@@ -33,10 +33,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (it == Files().end()) return std::nullopt;
     return it->second;
   };
+  if (!mbl::fuzz::AsRead(text)) return 0;
   try {
-    const mbl::WorldModel w = mbl::ParseSim(text, "w/fuzz.sim", options, read);
+    mbl::WorldModel w = mbl::ParseSim(text, "w/fuzz.sim", options, read);
     mbl::fuzz::CheckWorld(w);
     mbl::fuzz::CheckRobot(w.robot);
+    mbl::fuzz::CheckSimulates(std::move(w));
   } catch (const mbl::InputError&) {
   }
   return 0;

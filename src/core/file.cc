@@ -5,44 +5,74 @@
 
 namespace mbl {
 
-std::optional<SourceLocation> FindInvalidUtf8(std::string_view text) {
-  int line = 1, column = 1;
+namespace {
+
+// The offset of the first byte that is not part of valid UTF-8, or npos.
+size_t InvalidUtf8At(std::string_view text) {
   size_t i = 0;
   while (i < text.size()) {
     const auto c = static_cast<unsigned char>(text[i]);
-    size_t length = 1;
-    if (c >= 0x80) {
-      // Lead bytes of 2-, 3- and 4-byte sequences; the second byte's range excludes overlong
-      // forms, surrogates and code points past U+10FFFF (RFC 3629).
-      unsigned char lo = 0x80, hi = 0xbf;
-      if (c >= 0xc2 && c <= 0xdf) {
-        length = 2;
-      } else if (c >= 0xe0 && c <= 0xef) {
-        length = 3;
-        if (c == 0xe0) lo = 0xa0;
-        if (c == 0xed) hi = 0x9f;
-      } else if (c >= 0xf0 && c <= 0xf4) {
-        length = 4;
-        if (c == 0xf0) lo = 0x90;
-        if (c == 0xf4) hi = 0x8f;
-      } else {
-        return SourceLocation{"", line, column};
-      }
-      if (i + length > text.size()) return SourceLocation{"", line, column};
-      for (size_t k = 1; k < length; ++k) {
-        const auto b = static_cast<unsigned char>(text[i + k]);
-        if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xbf)) return SourceLocation{"", line, column};
-      }
+    if (c < 0x80) {
+      ++i;
+      continue;
     }
-    if (c == '\n') {
-      ++line;
-      column = 1;
+    // Lead bytes of 2-, 3- and 4-byte sequences; the second byte's range excludes overlong
+    // forms, surrogates and code points past U+10FFFF (RFC 3629).
+    size_t length = 0;
+    unsigned char lo = 0x80, hi = 0xbf;
+    if (c >= 0xc2 && c <= 0xdf) {
+      length = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
     } else {
-      ++column;
+      return i;
+    }
+    if (i + length > text.size()) return i;
+    for (size_t k = 1; k < length; ++k) {
+      const auto b = static_cast<unsigned char>(text[i + k]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xbf)) return i;
     }
     i += length;
   }
-  return std::nullopt;
+  return std::string_view::npos;
+}
+
+}  // namespace
+
+std::optional<SourceLocation> FindInvalidUtf8(std::string_view text) {
+  const size_t at = InvalidUtf8At(text);
+  if (at == std::string_view::npos) return std::nullopt;
+  // Columns count characters (the bytes before `at` are valid UTF-8).
+  int line = 1, column = 1;
+  for (size_t i = 0; i < at; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else if ((c & 0xc0) != 0x80) {
+      ++column;
+    }
+  }
+  return SourceLocation{"", line, column};
+}
+
+std::string EscapeInvalidUtf8(std::string_view text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (size_t at = InvalidUtf8At(text); at != std::string_view::npos; at = InvalidUtf8At(text)) {
+    out += text.substr(0, at);
+    const auto b = static_cast<unsigned char>(text[at]);
+    out += std::string("\\x") + hex[b >> 4] + hex[b & 15];
+    text.remove_prefix(at + 1);
+  }
+  out += text;
+  return out;
 }
 
 std::string ReadInputFile(const std::string& path, const std::string& what, const SourceLocation& where) {

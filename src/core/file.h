@@ -19,6 +19,10 @@ inline constexpr size_t kMaxInputFileBytes = size_t{64} << 20;
 /// The 1-based line and column of the first byte that is not part of valid UTF-8, if any.
 std::optional<SourceLocation> FindInvalidUtf8(std::string_view text);
 
+/// `text` with every byte that is not part of valid UTF-8 written as \xNN: messages that quote
+/// a piece of input (cut anywhere) stay valid UTF-8, as JSON output needs.
+std::string EscapeInvalidUtf8(std::string_view text);
+
 /// A file's whole text. Throws InputError at `where` (or naming `path` when `where` has no file)
 /// when it is missing or not a regular file, too large, or not valid UTF-8 (with its line and
 /// column); `what` names the kind of file in the message, e.g. "rule table".

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/file.h"
 
 namespace mbl {
 
@@ -60,7 +61,8 @@ void AddGoalCan(WorldModel& world, Pose2 pose, const std::string& model) {
 }
 
 void Warn(WorldModel& world, const std::string& file, int line, int column, const std::string& message) {
-  world.warnings.push_back({file, line, column, message});
+  // Warnings quote the input, cut anywhere; they go into JSON, which must be UTF-8.
+  world.warnings.push_back({file, line, column, EscapeInvalidUtf8(message)});
 }
 
 std::string SceneName(const std::string& filename) { return std::filesystem::path(filename).stem().string(); }

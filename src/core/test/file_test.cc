@@ -41,6 +41,14 @@ TEST(FindInvalidUtf8, AcceptsUtf8AndNamesTheFirstBadByte) {
   EXPECT_EQ(after->column, 3);
 }
 
+TEST(EscapeInvalidUtf8, KeepsUtf8AndEscapesTheRest) {
+  EXPECT_EQ(EscapeInvalidUtf8("W\xc3\xa4nde"), "W\xc3\xa4nde");
+  EXPECT_EQ(EscapeInvalidUtf8("unexpected character '\xda' ignored"), "unexpected character '\\xda' ignored");
+  EXPECT_EQ(EscapeInvalidUtf8("\xff\xfe"), "\\xff\\xfe");
+  EXPECT_EQ(EscapeInvalidUtf8("cut \xe2\x86"), "cut \\xe2\\x86");
+  EXPECT_FALSE(FindInvalidUtf8(EscapeInvalidUtf8("a\x80" "b\xc0\xaf" "c\xed\xa0\x80")));
+}
+
 TEST(ReadInputFile, ReadsARegularFile) {
   const std::string path = Temp("input.mbt");
   std::ofstream(path) << "- 10 1 ; w\xc3\xa4it\n";

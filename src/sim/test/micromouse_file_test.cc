@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "core/file.h"
+
 #include <algorithm>
 
 #include "sim/test/test_util.h"
@@ -108,6 +110,14 @@ TEST(Micromouse, OddCharactersWarn) {
   EXPECT_EQ(w.warnings[2].column, 5);
   EXPECT_EQ(w.warnings[2].message, "unexpected character '*' at a wall position; ignored");
   EXPECT_EQ(w.warnings[3].line, 3);
+}
+
+TEST(Micromouse, AWarningQuotingAPieceOfAUtf8CharacterIsStillUtf8) {
+  // fuzz_micromouse found it: a warning quoted one byte of a two-byte character, and every JSON
+  // writer then threw.
+  const WorldModel w = ParseMicromouse("o---o\n| \xc3\xa4 |\no---o\n", "m.txt");
+  ASSERT_FALSE(w.warnings.empty());
+  for (const LoadWarning& warning : w.warnings) EXPECT_FALSE(FindInvalidUtf8(warning.message)) << warning.message;
 }
 
 TEST(Micromouse, MalformedInput) {
