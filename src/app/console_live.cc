@@ -228,7 +228,8 @@ class LiveSession {
     camera_pending_ = false;
     decisions_.clear();
     decisions_dropped_ = 0;
-    in_control_.reset();
+    last_executed_.reset();
+    goal_setter_.reset();
     last_display_ = Clock::time_point{};  // the first frame is displayed
     ResetPacing();
   }
@@ -341,7 +342,12 @@ class LiveSession {
       ++decisions_dropped_;
     }
     decisions_.push_back({data_.time, rule, action, executed});
-    if (executed && action != "-") in_control_ = decisions_.back();
+    if (!executed || action == "-") return;
+    last_executed_ = decisions_.back();
+    // The rule in control is the one whose action set the interim goal being pursued: a later
+    // rule that leaves the goal as it is (a camera action, say) does not take over.
+    const InterimGoal& g = nav_->State().goal;
+    if (g.kind != GoalKind::kNone && g.set_time == data_.time && g.action == action) goal_setter_ = decisions_.back();
   }
 
   /// The display's extra fields (docs/console.md): the rule in control, the decisions since the
@@ -352,13 +358,10 @@ class LiveSession {
       decisions.push_back({{"time", n.time}, {"rule", n.rule}, {"action", n.action}, {"executed", n.executed}});
     }
     nlohmann::json in_control = nullptr;
-    if (in_control_) {
-      // Still running while the interim goal its action set is pursued.
-      const InterimGoal& g = nav_->State().goal;
-      in_control = {{"rule", in_control_->rule},
-                    {"action", in_control_->action},
-                    {"since", in_control_->time},
-                    {"running", g.kind != GoalKind::kNone && g.action == in_control_->action}};
+    const InterimGoal& g = nav_->State().goal;
+    const bool running = goal_setter_ && g.kind != GoalKind::kNone && g.set_time == goal_setter_->time;
+    if (const auto& n = running ? goal_setter_ : last_executed_) {
+      in_control = {{"rule", n->rule}, {"action", n->action}, {"since", n->time}, {"running", running}};
     }
     const CollisionCounts& c = robot_->Sim().Collisions();
     nlohmann::json objects = nlohmann::json::array();
@@ -624,7 +627,8 @@ class LiveSession {
   static constexpr size_t kMaxNotedDecisions = 64;
   std::vector<NotedDecision> decisions_;  // since the last display frame
   uint64_t decisions_dropped_ = 0;
-  std::optional<NotedDecision> in_control_;
+  std::optional<NotedDecision> last_executed_;  // the last executed rule (not the wait rule)
+  std::optional<NotedDecision> goal_setter_;    // the rule whose action set the interim goal
   uint64_t index_ = 0;
   std::string text_;
   Image camera_;

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include "run_mbl.h"
 
@@ -89,4 +90,34 @@ TEST(Docs, EveryMblCommandShownExistsWithTheOptionsShown) {
   EXPECT_GE(checked, 40);  // the pattern finds what it is meant to
 }
 
+// The README's tour, run as a user runs it, line by line, in an empty directory: each command
+// exits 0 (the consoles, which serve until stopped, for a second each on a free port).
+TEST(Docs, TheReadmeTourRuns) {
+  const std::string readme = ReadAll(std::filesystem::path(MBL_SOURCE_DIR) / "README.md");
+  const size_t tour = readme.find("## A five-minute tour");
+  ASSERT_NE(tour, std::string::npos);
+  const size_t open = readme.find("```sh\n", tour);
+  const size_t close = readme.find("```", open + 6);
+  ASSERT_TRUE(open != std::string::npos && close != std::string::npos);
+  std::istringstream lines(readme.substr(open + 6, close - open - 6));
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("tour-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  int run = 0;
+  for (std::string line; std::getline(lines, line);) {
+    line = line.substr(0, line.find('#'));
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    if (line.empty()) continue;
+    ASSERT_EQ(line.rfind("mbl ", 0), 0u) << line;
+    std::string args = line.substr(4);
+    if (args.rfind("console", 0) == 0) args += " --port 0 --exit-after 1";
+    const std::string command = "cd " + dir.string() + " && " + mbl::test::MblPath() + " " + args + " > out.txt 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << line << ":\n" << ReadAll(dir / "out.txt");
+    ++run;
+  }
+  EXPECT_GE(run, 7);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "run.svg"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
+
