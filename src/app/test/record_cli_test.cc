@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -158,6 +159,35 @@ TEST(RecordCli, BadRecordingsAreErrors) {
   r = Mbl("why " + bad + " --rule MC");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("byte"), std::string::npos) << r.out;
+}
+
+// A recording whose rule table attachment does not parse: the error names the recording and
+// the attachment (it named a temporary copy, /tmp/mbl-replay-XXXX/rules.mbt, before).
+TEST(RecordCli, ABadAttachmentIsNamedInTheRecording) {
+  namespace mcap = mbl::mcap;
+  const mcap::McapReader good = mcap::McapReader::Open(Recording());
+  const std::string bad = Temp("bad-attachment.mcap");
+  {
+    mcap::McapWriter w(bad);
+    std::map<uint16_t, uint16_t> schemas, channels;
+    for (const auto& [id, schema] : good.Schemas()) schemas[id] = w.AddSchema(schema.name, schema.encoding, schema.data);
+    for (const auto& [id, channel] : good.Channels()) {
+      channels[id] = w.AddChannel(channel.topic, channel.message_encoding, channel.schema_id ? schemas[channel.schema_id] : 0, channel.metadata);
+    }
+    for (const mcap::Attachment& a : good.Attachments()) {
+      w.AddAttachment(a.name, a.media_type, a.name == "rules.mbt" ? std::string("- 10 1 ; wait\nGO 1 x ; a bad weight\n") : a.data);
+    }
+    for (const mcap::Metadata& m : good.AllMetadata()) w.AddMetadata(m.name, m.metadata);
+    good.AllMessages([&](const mcap::Message& m) {
+      w.Write(channels[m.channel_id], m.log_time, m.data, m.publish_time);
+      return true;
+    });
+    w.Close();
+  }
+  const Result r = Mbl("replay " + bad + " --verify");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(bad + " (attachment rules.mbt):2:"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("mbl-replay-"), std::string::npos) << r.out;
 }
 
 // `mbl run --record` killed with SIGKILL: why and replay still read the complete chunks.
