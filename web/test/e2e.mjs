@@ -312,7 +312,12 @@ async function testLive() {
     }, 5000);
     ok("live: releasing the pad stops");
 
-    // Collisions (26.20): drive straight on by hand until the robot bumps into something.
+    // Collisions (26.20): drive straight on by hand until the robot bumps into something. A run
+    // that found the can meanwhile (a slow machine, a sanitizer build) stands still: reset it.
+    if ((await state(page)).finished) {
+      await page.evaluate(() => window.mbl.send({ cmd: "reset" }));
+      await waitFor("the reset run", async () => (await state(page)).finished === false, 10000);
+    }
     const bumps0 = (await frame(page)).collisions;
     if (check(bumps0 && typeof bumps0.walls === "number" && typeof bumps0.objects === "number", "live: frames carry the collision counts", JSON.stringify(bumps0))) {
       const total = (c) => c.walls + c.objects;
@@ -328,7 +333,9 @@ async function testLive() {
       const flashed = bumped ? await page.evaluate(() => document.getElementById("map").classList.contains("bump")) : false;
       const badge = (await page.locator("#bumps").textContent()) ?? "";
       await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0, omega: 0 }));
-      check(Boolean(bumped), "live: driving into a wall by hand counts a collision", JSON.stringify(bumped));
+      const st = await state(page);
+      check(Boolean(bumped), "live: driving into a wall by hand counts a collision",
+        JSON.stringify({ bumped, manual: st.manual, finished: st.finished, status: st.status, drive: st.drive, time: st.time }));
       check(!bumped || flashed, "live: a collision flashes the map");
       check(!bumped || badge.startsWith(`bumps ${total(bumped)}`), "live: the collision counter shows the count", badge);
       await shot(page, "live-bump.png");
