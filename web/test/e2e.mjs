@@ -322,14 +322,15 @@ async function testLive() {
     if (check(bumps0 && typeof bumps0.walls === "number" && typeof bumps0.objects === "number", "live: frames carry the collision counts", JSON.stringify(bumps0))) {
       const total = (c) => c.walls + c.objects;
       await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0.5, omega: 0 }));
-      // The drive is sent again while waiting: under load a command can arrive while the
-      // session is between states (it is idempotent).
-      let polls = 0;
-      const bumped = await waitFor("a collision", async () => {
+      // Up to 20 simulated seconds of driving (10 m: every aisle ends sooner). Simulated, not
+      // wall time: a sanitizer build on a loaded machine runs the console slower than real time.
+      const t0 = (await state(page)).time;
+      const outcome = await waitFor("a collision", async () => {
         const c = await page.evaluate(() => window.mbl.collisions());
-        if (++polls % 20 === 0) await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0.5, omega: 0 }));
-        return c && total(c) > total(bumps0) ? c : null;
-      }, 30000, 50).catch(() => null);
+        if (c && total(c) > total(bumps0)) return { c };
+        return (await state(page)).time - t0 > 20 ? { c: null } : null;  // 20 s simulated: none
+      }, 150000, 50).catch(() => ({ c: null }));
+      const bumped = outcome.c;
       const flashed = bumped ? await page.evaluate(() => document.getElementById("map").classList.contains("bump")) : false;
       const badge = (await page.locator("#bumps").textContent()) ?? "";
       await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0, omega: 0 }));
