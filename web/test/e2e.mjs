@@ -324,11 +324,11 @@ async function testLive() {
       await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0.5, omega: 0 }));
       // Up to 20 simulated seconds of driving (10 m: every aisle ends sooner). Simulated, not
       // wall time: a sanitizer build on a loaded machine runs the console slower than real time.
-      const t0 = (await state(page)).time;
+      const t0 = (await frame(page)).time;  // frames come at 10 Hz; the state only on changes
       const outcome = await waitFor("a collision", async () => {
         const c = await page.evaluate(() => window.mbl.collisions());
         if (c && total(c) > total(bumps0)) return { c };
-        return (await state(page)).time - t0 > 20 ? { c: null } : null;  // 20 s simulated: none
+        return (await frame(page)).time - t0 > 20 ? { c: null } : null;  // 20 s simulated: none
       }, 150000, 50).catch(() => ({ c: null }));
       const bumped = outcome.c;
       const flashed = bumped ? await page.evaluate(() => document.getElementById("map").classList.contains("bump")) : false;
