@@ -312,23 +312,25 @@ async function testLive() {
     }, 5000);
     ok("live: releasing the pad stops");
 
-    // Collisions (26.20): drive straight on by hand until the robot bumps into something. A run
-    // that found the can meanwhile (a slow machine, a sanitizer build) stands still: reset it.
-    if ((await state(page)).finished) {
-      await page.evaluate(() => window.mbl.send({ cmd: "reset" }));
-      await waitFor("the reset run", async () => (await state(page)).finished === false, 10000);
-    }
+    // Collisions (26.20): from the start pose (a reset: the robot may stand against a wall by
+    // now, where pushing on starts no new contact, or have found the can and stopped), drive
+    // straight on by hand up the first aisle into its end wall.
+    await page.evaluate(() => window.mbl.send({ cmd: "reset" }));
+    await waitFor("the reset run", async () => {
+      const f = await frame(page);
+      return (await state(page)).finished === false && f && f.t < 1;
+    }, 10000);
     const bumps0 = (await frame(page)).collisions;
     if (check(bumps0 && typeof bumps0.walls === "number" && typeof bumps0.objects === "number", "live: frames carry the collision counts", JSON.stringify(bumps0))) {
       const total = (c) => c.walls + c.objects;
       await page.evaluate(() => window.mbl.send({ cmd: "drive", v: 0.5, omega: 0 }));
       // Up to 20 simulated seconds of driving (10 m: every aisle ends sooner). Simulated, not
       // wall time: a sanitizer build on a loaded machine runs the console slower than real time.
-      const t0 = (await frame(page)).time;  // frames come at 10 Hz; the state only on changes
+      const t0 = (await frame(page)).t;  // simulated s; frames come at 10 Hz, the state only on changes
       const outcome = await waitFor("a collision", async () => {
         const c = await page.evaluate(() => window.mbl.collisions());
         if (c && total(c) > total(bumps0)) return { c };
-        return (await frame(page)).time - t0 > 20 ? { c: null } : null;  // 20 s simulated: none
+        return (await frame(page)).t - t0 > 20 ? { c: null } : null;  // 20 s simulated: none
       }, 150000, 50).catch(() => ({ c: null }));
       const bumped = outcome.c;
       const flashed = bumped ? await page.evaluate(() => document.getElementById("map").classList.contains("bump")) : false;
