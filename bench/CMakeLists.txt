@@ -18,5 +18,5 @@ target_link_libraries(mbl_bench_learn PRIVATE mbl_learn benchmark::benchmark ben
 # A 15-minute navigation run at --speed max in a micromouse maze the robot does not solve, so it
 # runs the full 900 s (issue target: well under 2 s of wall time).
 add_executable(mbl_bench_nav bench_nav.cc)
-target_link_libraries(mbl_bench_nav PRIVATE mbl_run benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(mbl_bench_nav PRIVATE mbl_app benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(mbl_bench_nav PRIVATE MBL_THIRD_PARTY_DIR="${MBL_THIRD_PARTY_DIR}")

@@ -75,11 +75,12 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
   uint64_t bytes = 0;
   for (auto _ : state) {
     std::unique_ptr<app::RunRecorder> recorder;
-    if (record) recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options);
-    const app::RunResult result = app::RunScene(world, options, [&](const SimRobot& robot, const NavigationModule& nav,
-                                                                    const SensorData& data, const Command& command) {
-      if (recorder) recorder->Observe(robot, nav, data, command);
-    });
+    std::vector<FrameObserver> observers;
+    if (record) {
+      recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options);
+      observers.push_back([&recorder](const record::Frame& f) { recorder->Observe(f); });
+    }
+    const app::RunResult result = app::RunScene(world, options, observers);
     if (recorder) recorder->Close();
     if (result.sim_time < 900) state.SkipWithError("the run ended before 900 s");
     if (record) bytes = std::filesystem::file_size(path);

@@ -17,15 +17,16 @@ add_executable(mbl
   console_live.cc
   console_replay.cc
 )
-# Running and recording a scene (mbl run, eval, plan; the navigation benchmarks link it too).
-add_library(mbl_run STATIC run_scene.cc record_run.cc scene_args.cc)
-target_link_libraries(mbl_run PUBLIC mbl_nav mbl_sim mbl_learn_nav mbl_record CLI11::CLI11)
-target_compile_definitions(mbl_run PRIVATE MBL_VERSION="${PROJECT_VERSION}")  # recordings name it
+# Building, running and recording a scene's run (mbl run, eval, plan, replay, console, learn
+# --sim; the navigation benchmarks link it too).
+add_library(mbl_app STATIC run_scene.cc record_run.cc scene_args.cc sim_training.cc)
+target_link_libraries(mbl_app PUBLIC mbl_run mbl_plan mbl_nav mbl_sim mbl_learn mbl_record CLI11::CLI11)
+target_compile_definitions(mbl_app PRIVATE MBL_VERSION="${PROJECT_VERSION}")  # recordings name it
 
-target_link_libraries(mbl PRIVATE mbl_run mbl_core mbl_sim mbl_nav CLI11::CLI11)
+target_link_libraries(mbl PRIVATE mbl_app mbl_core mbl_sim mbl_nav CLI11::CLI11)
 target_link_libraries(mbl PRIVATE mbl::opencv)  # mbl perceive draws the map
 target_link_libraries(mbl PRIVATE mbl_perception)
-target_link_libraries(mbl PRIVATE mbl_learn mbl_learn_nav)  # mbl learn, mbl demo, --driver learned
+target_link_libraries(mbl PRIVATE mbl_learn)  # mbl learn, mbl demo, --driver learned
 target_link_libraries(mbl PRIVATE mbl_record)  # --record, why, path, replay
 find_package(Threads REQUIRED)
 target_link_libraries(mbl PRIVATE Threads::Threads)  # mbl eval --jobs
@@ -36,6 +37,9 @@ if(TARGET mbl_web)
 endif()
 target_link_libraries(mbl PRIVATE mbl_console)  # mbl console
 target_compile_definitions(mbl PRIVATE MBL_WEB_DIST="${MBL_WEB_DIST}")
+
+# Learning in the simulator (a whole goal-module driving the learning driver).
+mbl_test(mbl_sim_training_test SOURCES test/sim_training_test.cc LIBS mbl_app)
 
 # The command line end to end (runs the mbl binary).
 mbl_test(mbl_cli_test SOURCES test/cli_test.cc LIBS nlohmann_json::nlohmann_json)

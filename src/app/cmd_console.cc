@@ -10,9 +10,9 @@
 #include "app/commands.h"
 #include "app/console_session.h"
 #include "app/record_run.h"
-#include "learn/sim_training.h"
+#include "app/sim_training.h"
 #include "sim/scene_loader.h"
-#include "sim/clock.h"
+#include "run/pacer.h"
 
 namespace mbl::app {
 
@@ -92,7 +92,7 @@ void AddConsoleCommand(CLI::App& app) {
           }
           if (o->qtable.empty()) o->qtable = "learned.q";
         }
-        const WorldModel world = settings.learn ? learn::LearningWorld(LoadRobot("S4Y")) : LoadScene(*scene);
+        const WorldModel world = settings.learn ? LearningWorld(LoadRobot("S4Y")) : LoadScene(*scene);
         if (!settings.learn) MakeDriver(*o);  // validates --driver / --qtable before serving
         RunLiveConsole(web, *scene, world, *o, settings, stop);
       }

@@ -9,7 +9,8 @@
 #include "app/commands.h"
 #include "app/scene_args.h"
 #include "core/error.h"
-#include "sim/clock.h"
+#include "run/pacer.h"
+#include "run/runner.h"
 #include "sim/sim_robot.h"
 
 namespace mbl::app {
@@ -36,6 +37,40 @@ std::vector<Segment> ParseCommands(const std::string& text) {
   if (segments.empty()) throw InputError({"<command line>", 0, 0}, "--cmd needs at least one 'V,W,SECONDS' segment");
   return segments;
 }
+
+// Plays the segments, each for whole control periods, then succeeds; hashes every packet.
+class OpenLoop final : public GoalModule {
+ public:
+  OpenLoop(const std::vector<Segment>& segments, double control_period) {
+    for (const Segment& s : segments) {
+      for (long long k = std::llround(s.seconds / control_period); k > 0; --k) ticks_.push_back({s.v, s.omega, std::nullopt});
+    }
+  }
+  const std::string& Name() const override { return name_; }
+  Command Tick(const SensorData& data) override {
+    hash_ = HashSensorData(data, hash_);
+    last_ = data;
+    if (next_ == ticks_.size()) {
+      status_ = ModuleStatus::kSucceeded;
+      return Command{};
+    }
+    return ticks_[next_++];
+  }
+  ModuleStatus Status() const override { return status_; }
+  FailReason Reason() const override { return FailReason::kNone; }
+  void Abort() override { status_ = ModuleStatus::kFailed; }
+
+  uint64_t Hash() const { return hash_; }
+  const SensorData& Last() const { return last_; }
+
+ private:
+  std::string name_ = "open_loop";
+  std::vector<Command> ticks_;
+  size_t next_ = 0;
+  uint64_t hash_ = 0xcbf29ce484222325ull;
+  SensorData last_;
+  ModuleStatus status_ = ModuleStatus::kRunning;
+};
 
 nlohmann::json PoseJson(Pose2 p) {
   return {{"x", p.x}, {"y", p.y}, {"heading_deg", RadToDeg(WrapAngle(p.theta))}};
@@ -73,21 +108,10 @@ void AddDriveCommand(CLI::App& app) {
     options.psd_noise = o->psd_noise;
     options.physics.encoder_noise = o->encoder_noise;
     SimRobot robot(world, options);
-    Pacer pacer(speed);
-    // Each segment holds its command for whole control periods.
-    uint64_t hash = 0xcbf29ce484222325ull;
-    SensorData data = robot.Sense();
-    hash = HashSensorData(data, hash);
-    for (const Segment& s : segments) {
-      const auto ticks = std::llround(s.seconds / options.control_period);
-      robot.Act({s.v, s.omega, std::nullopt});
-      for (long long k = 0; k < ticks; ++k) {
-        data = robot.Sense();
-        hash = HashSensorData(data, hash);
-        pacer.WaitUntil(data.time);
-      }
-    }
-    robot.Act({});
+    OpenLoop segments_played(segments, options.control_period);
+    Runner(robot, segments_played, speed).Run();
+    const SensorData& data = segments_played.Last();
+    const uint64_t hash = segments_played.Hash();
     const CollisionCounts& hits = robot.Sim().Collisions();
     nlohmann::json psd = nlohmann::json::array();
     for (size_t k = 0; k < data.psd.size(); ++k) {

@@ -21,9 +21,10 @@
 #include "core/error.h"
 #include "learn/demo.h"
 #include "learn/experiment.h"
-#include "learn/sim_training.h"
 #include "learn/learned_driver.h"
+#include "app/sim_training.h"
 #include "nav/driver.h"
+#include "run/runner.h"
 #include "sim/scene_loader.h"
 #include "sim/sim_robot.h"
 
@@ -131,7 +132,7 @@ void RunLearn(const LearnArgs& args) {
   Progress progress(!args.json);
   const auto train_start = std::chrono::steady_clock::now();
   std::vector<CurvePoint> curve;
-  learn::SimTrainingResult sim_result;
+  SimTrainingResult sim_result;
   if (args.sim) {
     // The simulator: the goal-module with tables/learning.mbt in an empty world (3.2), scored
     // every `every` steps like the kinematic mode.
@@ -144,7 +145,7 @@ void RunLearn(const LearnArgs& args) {
     };
     point(learner, 0);
     int64_t next = every;
-    sim_result = learn::TrainInSimulator(learner, robot, seconds, args.seed, [&](const learn::QLearner& l, double t) {
+    sim_result = TrainInSimulator(learner, robot, seconds, args.seed, [&](const learn::QLearner& l, double t) {
       if (l.Steps() >= next) {
         point(l, t);
         next += every;
@@ -373,39 +374,65 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
   }
 }
 
+// Drives a point goal (odometry frame) with `driver` for at most `limit` ticks. Arrival is judged
+// outside, from ground truth.
+class DriveToPoint final : public GoalModule {
+ public:
+  DriveToPoint(Driver& driver, const RobotSpec& robot, Vec2 goal, int limit)
+      : driver_(driver), robot_(robot), goal_(goal), limit_(limit) {}
+  const std::string& Name() const override { return name_; }
+  Command Tick(const SensorData& data) override {
+    DriveInput input;
+    input.time = data.time;
+    input.odometry = data.odometry;
+    input.goal.kind = GoalKind::kPoint;
+    input.goal.point = goal_;
+    const Command command = driver_.Drive(input, robot_);
+    if (++ticks_ >= limit_) status_ = ModuleStatus::kFailed, reason_ = FailReason::kTimedOut;
+    return command;
+  }
+  ModuleStatus Status() const override { return status_; }
+  FailReason Reason() const override { return reason_; }
+  void Abort() override { status_ = ModuleStatus::kFailed, reason_ = FailReason::kAborted; }
+  void Arrived() { status_ = ModuleStatus::kSucceeded; }
+
+ private:
+  std::string name_ = "drive_to_point";
+  Driver& driver_;
+  const RobotSpec& robot_;
+  Vec2 goal_;
+  int limit_, ticks_ = 0;
+  ModuleStatus status_ = ModuleStatus::kRunning;
+  FailReason reason_ = FailReason::kNone;
+};
+
 // Drives `driver` from the origin to each test goal in an empty Box2D world (acceleration
 // limits, encoder odometry, a decision every 20 ms control tick, as in navigation).
 learn::Evaluation PhysicsEvaluation(const learn::ProblemDef& def, const RobotSpec& robot, Driver& driver,
                                     const learn::Reference& ref) {
   const learn::StateGrid states(def.states);
   const std::vector<Vec2> goals = learn::TestGoals(states);
-  WorldModel world;
-  world.name = "empty";
-  world.robot = robot;
-  world.width = world.height = 10;
+  const WorldModel world = LearningWorld(robot);
   learn::Evaluation e;
   double time = 0, reference = 0, best = 0, turned = 0;
   int failures = 0, reached = 0;
   for (size_t i = 0; i < goals.size(); ++i) {
     SimRobot sim(world);
-    NavState nav;
-    nav.goal.kind = GoalKind::kPoint;
-    nav.goal.point = goals[i];
+    DriveToPoint module(driver, robot, goals[i], 1000);  // 20 s
+    Runner runner(sim, module);
     bool ok = false;
     double t = 0, last_heading = 0, rotation = 0;
-    for (int tick = 0; tick < 1000; ++tick) {  // 20 s
-      const SensorData data = sim.Sense();
-      t = data.time;
-      if (Norm(sim.TruePose().Position() - goals[i]) <= def.states.reach) {
+    runner.AddObserver([&](const record::Frame& f) {
+      if (Norm(f.true_pose.Position() - goals[i]) <= def.states.reach) {
         ok = true;
-        break;
+        t = f.time;
+        module.Arrived();
+        return;
       }
-      rotation += std::abs(WrapAngle(data.odometry.theta - last_heading));
-      last_heading = data.odometry.theta;
-      nav.time = data.time;
-      nav.odometry = data.odometry;
-      sim.Act(driver.Drive(nav, robot, nullptr));
-    }
+      rotation += std::abs(WrapAngle(f.odometry.theta - last_heading));
+      last_heading = f.odometry.theta;
+    });
+    runner.Run();
     if (!ok) {
       ++failures;
       continue;

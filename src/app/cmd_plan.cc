@@ -1,7 +1,8 @@
 // `mbl plan RECIPE.yaml [SCENE]`: the planner runs a recipe of goal-modules on one simulated
 // robot and prints each step's outcome. Modules: find_goal (the red goal, by vision) and
-// return_to_start (the pose where the plan started, by odometry). Exit 0 when the plan
-// succeeded, 1 when it failed, 2 on bad input.
+// return_to_start (the pose where the plan started, by odometry). --record writes a recording
+// that mbl why, path and replay read. Exit 0 when the plan succeeded, 1 when it failed, 2 on bad
+// input.
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include "app/run_scene.h"
 #include "app/scene_args.h"
 #include "core/error.h"
+#include "app/record_run.h"
 #include "plan/planner.h"
 
 namespace mbl::app {
@@ -22,40 +24,29 @@ void AddPlanCommand(CLI::App& app) {
   auto scene = AddSceneArgs(*cmd);
   auto o = std::make_shared<RunOptions>();
   auto json = std::make_shared<bool>(false);
+  auto record = std::make_shared<std::string>();
+  auto trace = std::make_shared<bool>(false);
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
   AddRunOptions(*cmd, *o);
+  cmd->add_option("--record", *record, "Record every tick to this MCAP file (mbl why/path/replay read it)");
+  cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
   cmd->add_flag("--json", *json, "Print the outcomes as JSON");
-  cmd->callback([recipe_file, scene, o, json] {
-    const Recipe recipe = LoadRecipe(*recipe_file);
+  cmd->callback([recipe_file, scene, o, json, record, trace] {
+    o->recipe = *recipe_file;
     const WorldModel world = LoadScene(*scene);
-    const RuleTable table = LoadNavigationTable(o->rules);
-    const NavConfig config = LoadNavigationConfig(o->config);
-    MakeDriver(*o);  // validates --driver / --qtable before the plan starts
-
-    Rng rng(o->seed);
-    SimRobot robot(world, SimOptions(*o));
-    bool started = false;
-    Pose2 start;  // odometry pose at the plan's first tick: where return_to_start leads
-    const auto factory = [&](const RecipeStep& step) -> std::unique_ptr<GoalModule> {
-      NavConfig c = config;
-      if (step.time_limit) c.time_limit = *step.time_limit;
-      NavGoal goal;
-      if (step.module == "return_to_start") {
-        goal.kind = NavGoal::Kind::kPoint;
-        goal.point = started ? start.Position() : Vec2{};
-      } else if (step.module != "find_goal") {
-        return nullptr;
-      }
-      return std::make_unique<NavigationModule>(step.module, world.robot, table, c, goal, rng, MakeDriver(*o));
-    };
-    Planner planner(recipe, factory);
-    planner.SetObserver([&](const GoalModule&, const SensorData& data, const Command&) {
-      if (!started) start = data.odometry;
-      started = true;
-    });
-    const PlanResult result = planner.Run(robot);
+    SceneRun run(world, *o);
+    std::unique_ptr<RunRecorder> recorder;
+    if (!record->empty()) {
+      recorder = std::make_unique<RunRecorder>(*record, *scene, world, *o);
+      run.GetRunner().AddObserver([&recorder](const record::Frame& f) { recorder->Observe(f); });
+    }
+    if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
+    run.Run();
+    if (recorder) recorder->Close();
+    const PlanResult& result = run.Plan()->Result();
+    const SimRobot& robot = run.Robot();
 
     const Vec2 at = robot.TruePose().Position();
     double goal_distance = -1;

@@ -536,15 +536,12 @@ void Replay(const std::string& file, bool verify, bool as_json) {
   RecordedRun run = LoadRecordedRun(r, dir);
   run.options.progress = false;
   RecordedFrames recorded(r);
-  record::Frame frame;
   std::string mine, mine_map, theirs, theirs_map;
   uint64_t index = 0, matched = 0;
   bool ended = false;  // the recording ran out of frames (a truncated file)
   std::string divergence;
   json divergence_json = nullptr;
-  const auto observe = [&](const SimRobot& robot, const NavigationModule& nav, const SensorData& data, const Command& command) {
-    if (!verify) return;
-    CaptureFrame(index, robot, nav, data, command, frame);
+  const auto observe = [&](const record::Frame& frame) {
     if (!recorded.Next(theirs, theirs_map)) {
       ended = true;
       throw StopReplay{};
@@ -553,9 +550,9 @@ void Replay(const std::string& file, bool verify, bool as_json) {
     record::MapToJson(frame, mine_map);
     if (mine != theirs || (!theirs_map.empty() && mine_map != theirs_map)) {
       const bool in_frame = mine != theirs;
-      divergence = "frame " + std::to_string(index) + " at t = " + Fixed(data.time, 2) + " s differs (" +
+      divergence = "frame " + std::to_string(index) + " at t = " + Fixed(frame.time, 2) + " s differs (" +
                    (in_frame ? "/frame" : "/map") + "):\n" + (in_frame ? Differences(theirs, mine) : Differences(theirs_map, mine_map));
-      divergence_json = {{"frame", index}, {"t", data.time}, {"topic", in_frame ? "/frame" : "/map"}};
+      divergence_json = {{"frame", index}, {"t", frame.time}, {"topic", in_frame ? "/frame" : "/map"}};
       throw StopReplay{};
     }
     ++matched;
@@ -563,7 +560,9 @@ void Replay(const std::string& file, bool verify, bool as_json) {
   };
   RunResult result;
   try {
-    result = RunScene(run.world, run.options, observe);
+    std::vector<FrameObserver> observers;
+    if (verify) observers.push_back(observe);
+    result = RunScene(run.world, run.options, observers);
   } catch (const StopReplay&) {
   }
   if (verify && divergence.empty() && !ended) {

@@ -9,7 +9,7 @@
 #include "app/run_scene.h"
 #include "app/scene_args.h"
 #include "core/png.h"
-#include "sim/clock.h"
+#include "run/pacer.h"
 #include "sim/world_svg.h"
 
 namespace mbl::app {
@@ -71,26 +71,23 @@ void AddRunCommand(CLI::App& app) {
     const WorldModel world = LoadScene(*scene);
     o->speed = ParseSpeed(*speed);
     o->progress = !*json;
-    std::string path;  // SVG polyline points of the true path, every 0.1 s
-    double next = 0;
-    ExploreMap::Image grid;  // the explorer's map at the end of the run
+    SceneRun run(world, *o);
     std::unique_ptr<RunRecorder> recorder;
-    if (!record->empty()) recorder = std::make_unique<RunRecorder>(*record, *scene, world, *o);
-    const auto observe = [&](const SimRobot& robot, const NavigationModule& nav, const SensorData& data, const Command& command) {
-      if (recorder) recorder->Observe(robot, nav, data, command);
-      if (*trace) TraceDecision(nav, std::cerr);
-      if (!explore_png->empty() && nav.Status() != ModuleStatus::kRunning) {
-        grid = nav.State().explore.Picture();
-        if (grid.width > 0) WritePngFile(*explore_png, {grid.rgba.data(), grid.width, grid.height, 4, 0});
-      }
-      if (svg->empty() || data.time < next) return;
-      next = data.time + 0.1;
-      const Pose2 p = robot.TruePose();
-      path += std::to_string(p.x) + "," + std::to_string(p.y) + " ";
-    };
-    const RunResult r = RunScene(world, *o, observe);
+    if (!record->empty()) {
+      recorder = std::make_unique<RunRecorder>(*record, *scene, world, *o);
+      run.GetRunner().AddObserver([&recorder](const record::Frame& f) { recorder->Observe(f); });
+    }
+    if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
+    PathTrace path;
+    if (!svg->empty()) run.GetRunner().AddObserver(path.Observer());
+    const RunResult r = run.Run();
     if (recorder) recorder->Close();
-    if (!svg->empty()) WritePathSvg(world, path, *svg, &grid);
+    ExploreMap::Image grid;  // the explorer's map at the end of the run
+    if (!explore_png->empty() && run.Nav()) {
+      grid = run.Nav()->State().explore.Picture();
+      if (grid.width > 0) WritePngFile(*explore_png, {grid.rgba.data(), grid.width, grid.height, 4, 0});
+    }
+    if (!svg->empty()) WritePathSvg(world, path.Points(), *svg, &grid);
     if (*json) {
       std::cout << RunResultJson(r).dump(2) << "\n";
     } else {

@@ -8,12 +8,14 @@
 
 #include "app/console_session.h"
 #include "app/record_run.h"
-#include "core/example_vocabulary.h"
+#include "app/sim_training.h"
 #include "learn/demo.h"
 #include "learn/kinematics.h"
+#include "learn/learning_driver.h"
 #include "learn/qtable.h"
-#include "learn/sim_training.h"
 #include "record/frame.h"
+#include "record/trace.h"
+#include "run/runner.h"
 #include "sim/builtin_files.h"
 
 namespace mbl::app {
@@ -144,11 +146,11 @@ class LiveSession {
         world_(world),
         options_(options),
         settings_(settings),
-        table_(settings.learn ? learn::LearningTable() : LoadNavigationTable(options.rules)),
-        config_(settings.learn ? learn::LearningConfig() : LoadNavigationConfig(options.config)),
+        table_(settings.learn ? LearningTable() : LoadNavigationTable(options.rules)),
+        config_(settings.learn ? LearningConfig() : LoadNavigationConfig(options.config)),
         monitors_(MonitorsToJson(NavigationMonitors().schema())),
         world_json_(WorldJson(world)),
-        actions_(ActionsToJson(DissertationActions())) {
+        actions_(ActionsToJson(NavigationActions())) {
     config_.time_limit = options.time_limit;
     channels_ = console::AddConsoleChannels(server_, false);
     server_.OnClientMessage([this](const console::ClientMessage& m) { mailbox_.Post(m); });
@@ -180,7 +182,7 @@ class LiveSession {
       const bool idle = frozen_ || finished_;
       if (!idle && std::isfinite(options_.speed)) {
         due = wall_ref_ + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>((data_.time - sim_ref_) / options_.speed));
+                              std::chrono::duration<double>((runner_->Data().time - sim_ref_) / options_.speed));
       }
       if (idle || Clock::now() < due) {
         for (const console::ClientMessage& m : mailbox_.Take(idle ? Clock::now() + std::chrono::milliseconds(50) : due, stop)) {
@@ -207,12 +209,13 @@ class LiveSession {
   }
 
   void Restart() {
+    runner_.reset();  // it refers to the robot and module below
     rng_ = std::make_unique<Rng>(options_.seed);
-    robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_));
+    robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_), *rng_);
     std::unique_ptr<Driver> driver;
     learning_driver_ = nullptr;
     if (learner_) {  // the learner (and what it learnt) outlives a reset
-      auto d = std::make_unique<learn::LearningDriver>(*learner_);
+      auto d = std::make_unique<learn::LearningDriver>(*learner_, Id(NavAction::kLearn));
       learning_driver_ = d.get();
       driver = std::move(d);
     } else {
@@ -220,10 +223,10 @@ class LiveSession {
     }
     nav_ = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_, NavGoal{},
                                               *rng_, std::move(driver));
-    data_ = robot_->Sense();
+    runner_ = std::make_unique<Runner>(*robot_, *nav_);
+    runner_->AddObserver([this](const record::Frame& f) { OnFrame(f); });
     index_ = 0;
-    path_.clear();
-    next_path_time_ = 0;
+    path_.Clear();
     finished_ = false;
     camera_pending_ = false;
     decisions_.clear();
@@ -236,7 +239,7 @@ class LiveSession {
 
   void ResetPacing() {
     wall_ref_ = Clock::now();
-    sim_ref_ = data_.time;
+    sim_ref_ = runner_->Data().time;
   }
 
   void Tick() {
@@ -244,15 +247,21 @@ class LiveSession {
     nav_->SetExecute(execute);
     nav_->SetManualCommand(manual_ && manual_drive_ ? std::optional<Command>(Command{manual_v_, manual_omega_, {}})
                                                     : std::nullopt);
-    const bool stepped = step_;
+    stepped_ = step_;
+    executes_ = execute || step_;
     if (step_) nav_->ExecuteNextDecision();
     step_ = false;
-    const Command command = nav_->Tick(data_);
-    robot_->Act(command);
-    CaptureFrame(index_++, *robot_, *nav_, data_, command, frame_);
+    runner_->Step();
+  }
+
+  // The tick's frame: shown, recorded, and noted for the rule in control and the echo.
+  void OnFrame(const record::Frame& f) {
+    frame_ = f;
+    frame_.camera_pixels = frame_.edge_pixels = {};  // valid only during this call: copied below
+    ++index_;
     if (recorder_) {
       try {
-        recorder_->Observe(*robot_, *nav_, data_, command);
+        recorder_->Observe(f);
         ++recorded_frames_;
         state_dirty_ = state_dirty_ || recorded_frames_ % 20 == 0;
       } catch (const std::exception& e) {
@@ -261,12 +270,15 @@ class LiveSession {
         state_dirty_ = true;
       }
     }
-    if (recorder_) Demonstrate(command);
-    if (data_.camera) {
-      camera_ = data_.camera->image;
-      const auto& vision = nav_->GetPerception().Camera();
-      edges_ = vision ? vision->Edges().clone() : cv::Mat();
-      camera_time_ = data_.time;
+    if (recorder_) Demonstrate(f);
+    if (f.camera && !f.camera_pixels.empty()) {
+      const record::PixelView& c = f.camera_pixels;
+      camera_.width = c.width;
+      camera_.height = c.height;
+      camera_.rgb.assign(c.data, c.data + static_cast<size_t>(c.width) * static_cast<size_t>(c.height) * 3);
+      const record::PixelView& e = f.edge_pixels;
+      edges_ = e.empty() ? cv::Mat() : cv::Mat(e.height, e.width, CV_8UC1, const_cast<uint8_t*>(e.data)).clone();
+      camera_time_ = f.time;
       camera_pending_ = true;
     }
     if (learner_ && Clock::now() - last_q_ >= std::chrono::seconds(1)) {
@@ -274,45 +286,36 @@ class LiveSession {
       qtable_json_ = nullptr;  // rebuilt from the learner on the next state
       state_dirty_ = true;
     }
-    if (data_.time >= next_path_time_) {
-      next_path_time_ = data_.time + 0.1;
-      const Pose2 p = robot_->TruePose();
-      path_ += std::to_string(p.x) + "," + std::to_string(p.y) + " ";
-    }
-    const Decision& d = nav_->LastDecision();
-    if (d.chosen >= 0) NoteDecision(d.chosen, nav_->GetSelector().action(d.chosen), execute || stepped);
-    if ((execute || stepped) && d.chosen >= 0 && nav_->GetSelector().action(d.chosen) != "-") {
-      std::ostringstream line;
-      TraceDecision(*nav_, line);
-      std::string text = line.str();
-      if (!text.empty() && text.back() == '\n') text.pop_back();
-      echo_.Add(text);
+    path_.Add(f.time, f.true_pose);
+    const Decision& d = f.decision;
+    if (d.chosen >= 0) NoteDecision(f.time, d.chosen, executes_);
+    if (executes_ && d.chosen >= 0 && f.action != "-") {
+      echo_.Add(record::TraceLine(f));
       state_dirty_ = true;
-    } else if (stepped) {
-      echo_.Add("step: no rule chosen at t=" + Fixed(data_.time));
+    } else if (stepped_) {
+      echo_.Add("step: no rule chosen at t=" + Fixed(f.time));
       state_dirty_ = true;
     }
     if (nav_->Status() != ModuleStatus::kRunning) {
       finished_ = true;
       echo_.Add(std::string("run ") + StatusName(nav_->Status()) +
                 (nav_->Reason() == FailReason::kNone ? "" : std::string(" (") + ReasonName(nav_->Reason()) + ")") +
-                " at t=" + Fixed(data_.time) + " s (reset to run again)");
+                " at t=" + Fixed(f.time) + " s (reset to run again)");
       state_dirty_ = true;
       Display();
     }
-    data_ = robot_->Sense();
   }
 
   /// While recording in manual mode with a point interim goal: one demonstration step per
   /// held command (at most the learner's action duration), as learn::DemoStep.
-  void Demonstrate(const Command& command) {
+  void Demonstrate(const record::Frame& f) {
     const learn::ProblemDef def = qtable_ ? qtable_->Def() : learn::DefaultProblem(robot_->Spec());
     const InterimGoal& g = nav_->State().goal;
     const bool driving = manual_ && manual_drive_ && g.kind == GoalKind::kPoint;
-    const Vec2 goal = driving ? data_.odometry.ToLocal(g.point) : Vec2{};
-    const learn::Action action{command.v, command.omega};
+    const Vec2 goal = driving ? f.odometry.ToLocal(g.point) : Vec2{};
+    const learn::Action action{f.command.v, f.command.omega};
     if (demo_) {
-      const double held = data_.time - demo_->start;
+      const double held = f.time - demo_->start;
       const bool changed = !driving || action.v != demo_->action.v || action.omega != demo_->action.omega;
       if (changed || held >= def.actions.duration - 1e-9) {
         learn::DemoStep step;
@@ -331,23 +334,24 @@ class LiveSession {
         demo_.reset();
       }
     }
-    if (driving && !demo_) demo_ = OpenDemo{goal, action, data_.time};
+    if (driving && !demo_) demo_ = OpenDemo{goal, action, f.time};
   }
 
   /// A decision a tick took: the display shows every one, though it gets at most display_hz
   /// frames a second while a decision lasts one tick.
-  void NoteDecision(int rule, const std::string& action, bool executed) {
+  void NoteDecision(double time, int rule, bool executed) {
     if (decisions_.size() >= kMaxNotedDecisions) {
       decisions_.erase(decisions_.begin());
       ++decisions_dropped_;
     }
-    decisions_.push_back({data_.time, rule, action, executed});
-    if (!executed || action == "-") return;
+    const int action = nav_->GetSelector().ActionId(rule);
+    decisions_.push_back({time, rule, std::string(ActionName(action)), executed});
+    if (!executed || action == Id(NavAction::kContinue)) return;
     last_executed_ = decisions_.back();
     // The rule in control is the one whose action set the interim goal being pursued: a later
     // rule that leaves the goal as it is (a camera action, say) does not take over.
     const InterimGoal& g = nav_->State().goal;
-    if (g.kind != GoalKind::kNone && g.set_time == data_.time && g.action == action) goal_setter_ = decisions_.back();
+    if (g.kind != GoalKind::kNone && g.set_time == time && g.action == action) goal_setter_ = decisions_.back();
   }
 
   /// The display's extra fields (docs/console.md): the rule in control, the decisions since the
@@ -425,7 +429,7 @@ class LiveSession {
                         {"actions", actions_},
                         {"echo", echo_.Json()},
                         {"frame_count", index_},
-                        {"time", data_.time},
+                        {"time", runner_->Data().time},
                         {"speed", std::isfinite(options_.speed) ? nlohmann::json(options_.speed) : nlohmann::json("max")},
                         {"status", StatusName(nav_->Status())},
                         {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
@@ -433,7 +437,7 @@ class LiveSession {
                         {"robot", RobotJson(world_.robot)},
                         {"world", world_json_},
                         {"wall_time_ms", console::WallTimeMs()}};
-    Send(channels_.console, record::LogTime(data_.time), s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    Send(channels_.console, record::LogTime(runner_->Data().time), s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   void Handle(const console::ClientMessage& m) {
@@ -479,8 +483,9 @@ class LiveSession {
     if (cmd == "action") {
       if (!manual_) throw std::invalid_argument("actions are performed in manual mode (manual on first)");
       const std::string name = a.String("name");
-      if (!DissertationActions().Find(name)) throw std::invalid_argument("unknown action '" + name + "' (mbl actions lists them)");
-      const bool effect = nav_->PerformAction(name);
+      const std::optional<int> id = NavigationActions().Find(name);
+      if (!id) throw std::invalid_argument("unknown action '" + name + "' (mbl actions lists them)");
+      const bool effect = nav_->PerformAction(*id);
       manual_drive_ = false;  // the driver pursues the interim goal the action set
       manual_v_ = manual_omega_ = 0;
       return "action " + name + (effect ? ": done" : ": no effect in this situation");
@@ -530,7 +535,7 @@ class LiveSession {
     }
     if (cmd == "write_path") {
       const std::string file = ConfinedPath(settings_.out_dir, a.String("file"));
-      WritePathSvg(world_, path_, file);
+      WritePathSvg(world_, path_.Points(), file);
       return "wrote the path driven so far to " + file;
     }
     if (cmd == "rule_add") {
@@ -616,8 +621,9 @@ class LiveSession {
   std::unique_ptr<Rng> rng_;
   std::unique_ptr<SimRobot> robot_;
   std::unique_ptr<NavigationModule> nav_;
-  SensorData data_;
-  record::Frame frame_;
+  std::unique_ptr<Runner> runner_;
+  record::Frame frame_;  // the last tick's
+  bool executes_ = false, stepped_ = false;  // the tick running executes its decision / was a step
   struct NotedDecision {
     double time = 0;
     int rule = -1;
@@ -635,8 +641,7 @@ class LiveSession {
   cv::Mat edges_;
   double camera_time_ = 0;
   bool camera_pending_ = false;
-  std::string path_;
-  double next_path_time_ = 0;
+  PathTrace path_;
 
   bool manual_ = false, manual_drive_ = false, paused_ = false, frozen_ = false, finished_ = false, step_ = false;
   double manual_v_ = 0, manual_omega_ = 0;

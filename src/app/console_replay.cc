@@ -5,7 +5,7 @@
 
 #include "app/console_session.h"
 #include "app/record_run.h"
-#include "core/example_vocabulary.h"
+#include "nav/nav_actions.h"
 #include "record/frame.h"
 #include "record/ros2_image.h"
 #include "record/mcap.h"
@@ -63,7 +63,7 @@ class ReplaySession {
     } else {
       monitors_ = MonitorsToJson(NavigationMonitors().schema());
     }
-    actions_ = ActionsToJson(DissertationActions());
+    actions_ = ActionsToJson(NavigationActions());
     if (const auto m = reader_.FindMetadata(record::kRunMetadata)) {
       for (const auto& [k, v] : m->metadata) metadata_[k] = v;
     }

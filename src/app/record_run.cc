@@ -17,15 +17,6 @@ namespace mbl::app {
 
 namespace {
 
-const char* GoalKindText(GoalKind kind) {
-  switch (kind) {
-    case GoalKind::kNone: return "none";
-    case GoalKind::kHeading: return "heading";
-    case GoalKind::kPoint: return "point";
-  }
-  return "none";
-}
-
 std::string Exact(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -62,52 +53,6 @@ std::string Required(const std::optional<std::string>& text, const std::string& 
 
 }  // namespace
 
-void CaptureFrame(uint64_t index, const SimRobot& robot, const NavigationModule& nav, const SensorData& data,
-                  const Command& command, record::Frame& f) {
-  f.index = index;
-  f.time = data.time;
-  f.true_pose = robot.TruePose();
-  f.odometry = data.odometry;
-  f.psd = data.psd;
-  f.camera_pan = data.camera_pan;
-  f.ticks_left = data.ticks_left;
-  f.ticks_right = data.ticks_right;
-  if (data.camera) {
-    const CameraFrame& c = *data.camera;
-    f.camera = record::FrameCamera{c.time, c.index, c.pan, c.tilt, c.image.width, c.image.height};
-  } else {
-    f.camera.reset();
-  }
-  const Perception& p = nav.GetPerception();
-  const SpatialMap& map = p.Map();
-  f.map.range_mm = map.RangeMm();
-  for (int i = 0; i < kBins; ++i) {
-    f.map.source[i] = static_cast<uint8_t>(map.Sources()[i]);
-  }
-  f.map.age_mm = map.AgeMm();
-  f.map.accessible_mm = map.AccessibleMm();
-  f.map.interest_mm = map.InterestMm();
-  f.map.unknown = map.UnknownBins();
-  f.interest = map.AnyInterest();
-  f.goal = p.Goal();
-  const MonitorValues& v = nav.Values();
-  f.bools.assign(v.words().begin(), v.words().end());
-  f.bool_count = nav.Schema().bool_count();
-  f.scalars.assign(v.scalars().begin(), v.scalars().end());
-  f.decision = nav.LastDecision();
-  f.action = nav.GetSelector().ChosenAction(f.decision);
-  const InterimGoal& g = nav.State().goal;
-  f.interim.kind = GoalKindText(g.kind);
-  f.interim.heading = g.heading;
-  f.interim.point = g.point;
-  f.interim.action = g.action;
-  f.interim.set_time = g.set_time;
-  f.interim.speed = g.speed;
-  f.command = command;
-  f.status = StatusName(nav.Status());
-  f.reason = ReasonName(nav.Reason());
-}
-
 RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const WorldModel& world,
                          const RunOptions& options)
     : path_(path), recorder_([&]() -> const std::string& {
@@ -138,6 +83,9 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   if (!qtable_name.empty()) {
     recorder_.Attach(kQTableAttachment, "application/octet-stream", Required(ReadRunFile(qtable_name), qtable_name));
   }
+  if (!options.recipe.empty()) {
+    recorder_.Attach(kRecipeAttachment, "application/yaml", Required(ReadRunFile(options.recipe), options.recipe));
+  }
 
   // For `mbl why`: the rules and monitors by index and slot.
   const RuleTable table = LoadNavigationTable(options.rules);
@@ -166,21 +114,17 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                   {"sim_root", scene.sim_root},
                   {"goal", scene.goal},
                   {"rules", rules_name},
-                  {"config", config_name}});
+                  {"config", config_name},
+                  {"recipe", options.recipe}});
 }
 
-void RunRecorder::Observe(const SimRobot& robot, const NavigationModule& nav, const SensorData& data,
-                          const Command& command) {
-  CaptureFrame(index_++, robot, nav, data, command, frame_);
-  const auto& vision = nav.GetPerception().Camera();
-  const bool frame = data.camera.has_value();
-  cv::Mat camera;
-  if (frame) {
-    const Image& image = data.camera->image;
-    // A header over the packet's pixels (no copy); the recorder only reads it.
-    camera = cv::Mat(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
-  }
-  recorder_.Write(frame_, frame ? &camera : nullptr, frame && vision ? &vision->Edges() : nullptr);
+void RunRecorder::Observe(const record::Frame& frame) {
+  // Headers over the tick's pixels (no copy); the recorder copies what it keeps.
+  const auto mat = [](const record::PixelView& v, int type) {
+    return v.empty() ? cv::Mat() : cv::Mat(v.height, v.width, type, const_cast<uint8_t*>(v.data));
+  };
+  const cv::Mat camera = mat(frame.camera_pixels, CV_8UC3), edges = mat(frame.edge_pixels, CV_8UC1);
+  recorder_.Write(frame, camera.empty() ? nullptr : &camera, edges.empty() ? nullptr : &edges);
 }
 
 void RunRecorder::Close() { recorder_.Close(); }
@@ -246,6 +190,7 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   if (m.count("camera_latency_s")) o.camera_latency = ParseExact(m, "camera_latency_s", file);  // (0 before it was kept)
   std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules}, {kConfigAttachment, &o.config}};
   if (m.count("qtable") && !m.at("qtable").empty()) files.emplace_back(kQTableAttachment, &o.qtable);
+  if (m.count("recipe") && !m.at("recipe").empty()) files.emplace_back(kRecipeAttachment, &o.recipe);
   for (const auto& [attachment, target] : files) {
     const auto a = reader.FindAttachment(attachment);
     if (!a) throw InputError({file, 0, 0}, std::string("the recording has no ") + attachment + " attachment");
@@ -255,6 +200,7 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
     if (target == &o.rules) (void)RuleTable::Parse(a->data, name, NavigationVocabulary());
     if (target == &o.config) (void)ParseNavConfig(a->data, name);
     if (target == &o.qtable) (void)learn::ParseQTable(a->data, name);
+    if (target == &o.recipe) (void)ParseRecipe(a->data, name);
     *target = work_dir + "/" + attachment;
     std::ofstream out(*target, std::ios::binary);
     out << a->data;

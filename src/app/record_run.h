@@ -1,8 +1,8 @@
 #pragma once
-// Recording a navigation run (`mbl run --record`) and re-creating a run from a recording
-// (`mbl replay`, `mbl path`): the glue between the navigation module, the simulator and
-// src/record. A recording alone reproduces its run: the scene files, robot, rule table and
-// config are attachments; seed, time limit and scene options are metadata.
+// Recording a run (`mbl run --record`, `mbl plan --record`, the console's record) and re-creating
+// a run from a recording (`mbl replay`, `mbl path`): the glue between a scene's run and
+// src/record. A recording alone reproduces its run: the scene files, robot, rule table, config
+// and plan recipe are attachments; seed, time limit and scene options are metadata.
 #include <memory>
 #include <string>
 
@@ -20,25 +20,20 @@ inline constexpr const char* kConfigAttachment = "navigation.yaml";
 inline constexpr const char* kQTableAttachment = "qtable.q";
 inline constexpr const char* kRulesJsonAttachment = "rules.json";
 inline constexpr const char* kMonitorsJsonAttachment = "monitors.json";
-
-/// Fills `out` with one tick of a run (reusing its storage).
-void CaptureFrame(uint64_t index, const SimRobot& robot, const NavigationModule& nav, const SensorData& data,
-                  const Command& command, record::Frame& out);
+inline constexpr const char* kRecipeAttachment = "recipe.yaml";
 
 class RunRecorder {
  public:
   /// Creates the recording and writes the attachments and metadata (InputError when the file
   /// cannot be created or the run is not recordable).
   RunRecorder(const std::string& path, const SceneArgs& scene, const WorldModel& world, const RunOptions& options);
-  /// The TickObserver: one frame per control tick.
-  void Observe(const SimRobot& robot, const NavigationModule& nav, const SensorData& data, const Command& command);
+  /// The frame observer: one frame per control tick, with its camera and edge images.
+  void Observe(const record::Frame& frame);
   void Close();
 
  private:
   std::string path_;
   record::Recorder recorder_;
-  record::Frame frame_;
-  uint64_t index_ = 0;
 };
 
 /// The world of a recording, from its attached scene files and scene options.

@@ -2,17 +2,21 @@
 
 #include <unistd.h>
 
+#include <utility>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 
 #include "core/file.h"
 #include "core/png.h"
 #include "learn/learned_driver.h"
 #include "nav/baselines.h"
 #include "record/frame.h"
+#include "record/trace.h"
 #include "sim/builtin_files.h"
-#include "sim/clock.h"
+#include "run/pacer.h"
 #include "sim/world_svg.h"
 
 namespace mbl::app {
@@ -51,6 +55,18 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
   return std::make_unique<learn::LearnedDriver>(LoadDriverTable(options.qtable));
 }
 
+FrameObserver TraceTo(std::ostream& out) {
+  return [&out](const record::Frame& f) {
+    if (const std::string line = record::TraceLine(f); !line.empty()) out << line << "\n";
+  };
+}
+
+void PathTrace::Add(double time, Pose2 p) {
+  if (time < next_) return;
+  next_ = time + 0.1;
+  points_ += std::to_string(p.x) + "," + std::to_string(p.y) + " ";
+}
+
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,
                   const ExploreMap::Image* grid) {
   SvgOptions options;
@@ -73,59 +89,98 @@ SimRobotOptions SimOptions(const RunOptions& options) {
   return sim;
 }
 
-RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer) {
-  const RuleTable table = LoadNavigationTable(options.rules);
-  NavConfig config = LoadNavigationConfig(options.config);
-  config.time_limit = options.time_limit;
-  Rng rng(options.seed);
-  SimRobot robot(world, SimOptions(options));
-  std::unique_ptr<GoalModule> module;
-  NavigationModule* nav = nullptr;
-  if (options.controller == "rules") {
-    auto m = std::make_unique<NavigationModule>("find_goal", world.robot, table, config, NavGoal{}, rng, MakeDriver(options));
-    nav = m.get();
-    module = std::move(m);
-  } else {
-    module = MakeBaseline(options.controller, world.robot, config, rng);
-    if (!module) throw InputError({"--controller", 0, 0}, "expected rules, wall-follower or random-walk, got '" + options.controller + "'");
+std::unique_ptr<GoalModule> MakePlanModule(const RecipeStep& step, const PlanMemory& memory, const RobotSpec& robot,
+                                           const RuleTable& table, const NavConfig& config, Rng& rng,
+                                           const RunOptions& options) {
+  NavConfig c = config;
+  if (step.time_limit) c.time_limit = *step.time_limit;
+  NavGoal goal;
+  if (step.module == "return_to_start") {
+    goal.kind = NavGoal::Kind::kPoint;
+    goal.point = memory.start.Position();
+  } else if (step.module != "find_goal") {
+    return nullptr;
   }
+  return std::make_unique<NavigationModule>(step.module, robot, table, c, goal, rng, MakeDriver(options));
+}
 
-  RunResult result;
-  result.seed = options.seed;
-  Pacer pacer(options.speed);
-  const auto wall_start = std::chrono::steady_clock::now();
-  const bool progress = options.progress && isatty(STDERR_FILENO);
-  double next_progress = 0;
-  Pose2 last = robot.TruePose();
-  SensorData data = robot.Sense();
-  while (true) {
-    const Command command = module->Tick(data);
-    robot.Act(command);
-    if (observer && nav) observer(robot, *nav, data, command);
-    if (module->Status() != ModuleStatus::kRunning) break;
-    pacer.WaitUntil(data.time);
-    robot.Recycle(std::move(data));
-    data = robot.Sense();
-    const Pose2 now = robot.TruePose();
-    result.path_length += Norm(now.Position() - last.Position());
-    last = now;
-    if (progress && data.time >= next_progress) {
-      std::fprintf(stderr, "\r  t = %7.1f s  path %6.1f m", data.time, result.path_length);
-      next_progress = data.time + 5;
-    }
+SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
+    : world_(world),
+      options_(options),
+      rng_(options.seed),
+      table_(LoadNavigationTable(options.rules)),
+      config_(LoadNavigationConfig(options.config)) {
+  robot_ = std::make_unique<SimRobot>(world, SimOptions(options), rng_);
+  if (!options.recipe.empty()) {
+    if (options.controller != "rules") throw InputError({"--controller", 0, 0}, "a plan runs the rules controller's goal-modules");
+    MakeDriver(options);  // validates --driver / --qtable before the plan starts
+    auto plan = std::make_unique<Planner>(LoadRecipe(options.recipe), [this](const RecipeStep& step, const PlanMemory& memory) {
+      return MakePlanModule(step, memory, world_.robot, table_, config_, rng_, options_);
+    });
+    plan_ = plan.get();
+    module_ = std::move(plan);
+  } else if (options.controller == "rules") {
+    NavConfig config = config_;
+    config.time_limit = options.time_limit;
+    auto m = std::make_unique<NavigationModule>("find_goal", world.robot, table_, config, NavGoal{}, rng_, MakeDriver(options));
+    nav_ = m.get();
+    module_ = std::move(m);
+  } else {
+    NavConfig config = config_;
+    config.time_limit = options.time_limit;
+    module_ = MakeBaseline(options.controller, world.robot, config, rng_);
+    if (!module_) throw InputError({"--controller", 0, 0}, "expected rules, wall-follower or random-walk, got '" + options.controller + "'");
   }
+  runner_ = std::make_unique<Runner>(*robot_, *module_, options.speed);
+}
+
+const NavigationModule* SceneRun::Nav() const {
+  if (plan_) return dynamic_cast<const NavigationModule*>(plan_->Current());
+  return nav_;
+}
+
+NavigationModule* SceneRun::Nav() { return const_cast<NavigationModule*>(std::as_const(*this).Nav()); }
+
+RunResult SceneRun::Run() {
+  const bool progress = options_.progress && isatty(STDERR_FILENO);
+  if (progress) {
+    double next = 0, path = 0;
+    std::optional<Pose2> last;
+    runner_->AddObserver([&next, &path, &last](const record::Frame& f) {
+      if (last) path += Norm(f.true_pose.Position() - last->Position());
+      last = f.true_pose;
+      if (f.time < next) return;
+      std::fprintf(stderr, "\r  t = %7.1f s  path %6.1f m", f.time, path);
+      next = f.time + 5;
+    });
+  }
+  runner_->Run();
   if (progress) std::fprintf(stderr, "\r%60s\r", "");
-  result.status = module->Status();
-  result.reason = module->Reason();
-  result.sim_time = data.time;
-  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.collisions = robot.Sim().Collisions().Total();
-  result.decisions = nav ? nav->Decisions() : 0;
-  for (const Vec2& goal : world.goals) {
-    const double d = Norm(goal - robot.TruePose().Position());
+  return Result();
+}
+
+RunResult SceneRun::Result() const {
+  const RunSummary s = runner_->Summary();
+  RunResult result;
+  result.status = s.status;
+  result.reason = s.reason;
+  result.sim_time = s.sim_time;
+  result.wall_time = s.wall_time;
+  result.path_length = s.path_length;
+  result.collisions = s.collisions;
+  result.seed = options_.seed;
+  result.decisions = module_->Decisions();
+  for (const Vec2& goal : world_.goals) {
+    const double d = Norm(goal - robot_->TruePose().Position());
     if (result.goal_distance < 0 || d < result.goal_distance) result.goal_distance = d;
   }
   return result;
+}
+
+RunResult RunScene(const WorldModel& world, const RunOptions& options, const std::vector<FrameObserver>& observers) {
+  SceneRun run(world, options);
+  for (const FrameObserver& o : observers) run.GetRunner().AddObserver(o);
+  return run.Run();
 }
 
 }  // namespace mbl::app

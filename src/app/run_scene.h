@@ -1,7 +1,9 @@
 #pragma once
-// Running the navigation goal-module on a simulated robot in a scene: what `mbl run`, `mbl eval`
-// and `mbl plan` share. Ground truth is used only to score the run, never by the robot.
+// A run in a scene: the run's one random generator, the simulated robot, and the navigation
+// goal-module (or a baseline controller, or a plan of goal-modules), ticked by the Runner. What
+// `mbl run`, `eval`, `plan`, `replay` and the console share. Ground truth only scores the run.
 #include <functional>
+#include <iosfwd>
 #include <limits>
 #include <memory>
 #include <string>
@@ -11,6 +13,8 @@
 #include "nav/explore_map.h"
 #include "nav/nav_config.h"
 #include "nav/navigation_module.h"
+#include "plan/planner.h"
+#include "run/runner.h"
 #include "sim/sim_robot.h"
 #include "sim/world.h"
 
@@ -27,6 +31,7 @@ struct RunOptions {
   std::string driver = "learned";    ///< trajectory driver of the rules controller: learned | cautious
   std::string qtable;                ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
   double camera_latency = 0;         ///< s from taking a camera frame to its arrival (SimRobotOptions)
+  std::string recipe;                ///< plan recipe (.yaml) of goal-modules; "" = one find_goal module
 };
 
 /// The simulated robot of a run: its seed and camera latency.
@@ -56,8 +61,24 @@ learn::QTable LoadDriverTable(const std::string& path);
 /// InputError for an unknown driver or a bad Q-table.
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options);
 
-/// Called after every control tick (recorders, displays, tests).
-using TickObserver = std::function<void(const SimRobot&, const NavigationModule&, const SensorData&, const Command&)>;
+
+/// The true path of a run as SVG polyline points ("x,y x,y ...", m), one every 0.1 s.
+class PathTrace {
+ public:
+  FrameObserver Observer() {
+    return [this](const record::Frame& f) { Add(f.time, f.true_pose); };
+  }
+  void Add(double time, Pose2 pose);
+  const std::string& Points() const { return points_; }
+  void Clear() { points_.clear(), next_ = 0; }
+
+ private:
+  std::string points_;
+  double next_ = 0;
+};
+
+/// Writes every decision's trace line (record::TraceLine) to `out`.
+FrameObserver TraceTo(std::ostream& out);
 
 /// Writes the world with a driven path (SVG polyline points "x,y x,y ...", metres) to an SVG
 /// file (`mbl run --svg`, the console's write_path). InputError when it cannot be written.
@@ -66,7 +87,48 @@ using TickObserver = std::function<void(const SimRobot&, const NavigationModule&
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,
                   const ExploreMap::Image* grid = nullptr);
 
-/// Runs the goal-module (or a baseline controller) until it succeeds, fails or the time limit.
-RunResult RunScene(const WorldModel& world, const RunOptions& options, const TickObserver& observer = {});
+/// The goal-modules a plan may name: find_goal (the red goal, by vision) and return_to_start
+/// (the odometry pose where the plan started).
+std::unique_ptr<GoalModule> MakePlanModule(const RecipeStep& step, const PlanMemory& memory, const RobotSpec& robot,
+                                           const RuleTable& table, const NavConfig& config, Rng& rng,
+                                           const RunOptions& options);
+
+/// A run ready to tick. InputError on bad options or files.
+class SceneRun {
+ public:
+  SceneRun(const WorldModel& world, const RunOptions& options);
+  SceneRun(const SceneRun&) = delete;
+  SceneRun& operator=(const SceneRun&) = delete;
+
+  Runner& GetRunner() { return *runner_; }
+  SimRobot& Robot() { return *robot_; }
+  GoalModule& Module() { return *module_; }
+  /// The navigation module in control: the run's, or the plan's current one (nullptr for the
+  /// baselines, and before a plan's first tick).
+  const NavigationModule* Nav() const;
+  NavigationModule* Nav();
+  /// The plan, when the options name a recipe.
+  const Planner* Plan() const { return plan_; }
+
+  /// Ticks to the end (with a progress line on a terminal when asked) and scores the run.
+  RunResult Run();
+  /// The result so far, scored against the world's ground truth.
+  RunResult Result() const;
+
+ private:
+  const WorldModel& world_;
+  RunOptions options_;
+  Rng rng_;
+  RuleTable table_;
+  NavConfig config_;
+  std::unique_ptr<SimRobot> robot_;
+  std::unique_ptr<GoalModule> module_;
+  NavigationModule* nav_ = nullptr;
+  Planner* plan_ = nullptr;
+  std::unique_ptr<Runner> runner_;
+};
+
+/// Runs a scene to the end; `observers` get every tick's frame.
+RunResult RunScene(const WorldModel& world, const RunOptions& options, const std::vector<FrameObserver>& observers = {});
 
 }  // namespace mbl::app

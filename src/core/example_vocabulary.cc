@@ -60,34 +60,25 @@ MonitorRegistry<ExampleSituation> MakeExampleMonitors() {
   return r;
 }
 
-ActionSet MakeDissertationActions() {
+// The example's actions carry the navigation's names (tables/example.mbt reads like a navigation
+// table) but no behaviour: the core only selects them. The real ones are registered in src/nav.
+ActionSet MakeExampleActions() {
   ActionSet a;
   const auto add = [&a](const char* name, const char* description, bool motion = true) {
     a.Add({name, description, motion});
   };
-  add("MG", "Move towards the end goal");
-  add("CL", "Turn the camera to the left", false);
-  add("CC", "Turn the camera directly forward", false);
-  add("CR", "Turn the camera to the right", false);
-  add("RL180", "Turn around, anticlockwise");
-  add("RL90", "Turn 90 degrees to the left");
-  add("RLL", "Large rotation to the left");
-  add("RL", "Small rotation to the left");
-  add("RR", "Small rotation to the right");
-  add("RRR", "Large rotation to the right");
-  add("RR90", "Turn 90 degrees to the right");
-  add("RR180", "Turn around, clockwise");
-  add("FL", "Rotate to face the area of interest on the left");
-  add("MC", "Move to the centremost area of interest");
-  add("FR", "Rotate to face the area of interest on the right");
-  add("SL", "A small step forward and to the left");
-  add("SC", "A small step directly forward");
-  add("SR", "A small step forward and to the right");
-  add("MM", "Pick a random accessible location");
-  add("MX", "Move along the remembered map towards the nearest unexplored place");
-  add("STOP", "Stop motion and other actions");
-  add("SUSPEND", "Suspend motion", false);
-  add("LEARN", "Select a random learning goal; set the highest learning rate");
+  add("MG", "Head for the goal");
+  add("RL180", "Turn round to the left");
+  add("RL90", "Quarter turn left");
+  add("RL", "Turn a little left");
+  add("RR", "Turn a little right");
+  add("RR90", "Quarter turn right");
+  add("RR180", "Turn round to the right");
+  add("SL", "Step ahead-left");
+  add("SC", "Step ahead");
+  add("SR", "Step ahead-right");
+  add("MM", "Wander somewhere free");
+  add("STOP", "Stop");
   add("-", "Continue", false);
   return a;
 }
@@ -99,11 +90,11 @@ const MonitorRegistry<ExampleSituation>& ExampleMonitors() {
   return registry;
 }
 
-const ActionSet& DissertationActions() {
-  static const ActionSet actions = MakeDissertationActions();
+const ActionSet& ExampleActions() {
+  static const ActionSet actions = MakeExampleActions();
   return actions;
 }
 
-Vocabulary ExampleVocabulary() { return {&ExampleMonitors().schema(), &DissertationActions()}; }
+Vocabulary ExampleVocabulary() { return {&ExampleMonitors().schema(), &ExampleActions()}; }
 
 }  // namespace mbl

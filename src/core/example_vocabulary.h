@@ -1,7 +1,7 @@
 #pragma once
 // The example vocabulary: a small documented set of monitors over a hand-set situation
-// (three range readings, a goal bearing, a battery level) and the dissertation's action names
-// (2.4.4). It lets tables be written, checked and unit-tested with `mbl select` before any
+// (three range readings, a goal bearing, a battery level) and a few actions named as the
+// navigation's (without behaviour: src/nav registers the real ones). It lets tables be written, checked and unit-tested with `mbl select` before any
 // robot exists; tables/example.mbt uses it.
 #include "core/action.h"
 #include "core/monitor.h"
@@ -20,9 +20,9 @@ struct ExampleSituation {
 };
 
 const MonitorRegistry<ExampleSituation>& ExampleMonitors();
-/// The dissertation's actions (2.4.4): MG, CL, CC, CR, RL180, ..., LEARN and "-".
-const ActionSet& DissertationActions();
-/// ExampleMonitors' schema with DissertationActions.
+/// The example's actions: MG, RL180, ..., STOP and "-" (continue).
+const ActionSet& ExampleActions();
+/// ExampleMonitors' schema with ExampleActions.
 Vocabulary ExampleVocabulary();
 
 }  // namespace mbl

@@ -24,11 +24,13 @@ const char* ToString(RuleStatus status) {
   return "?";
 }
 
-Selector::Selector(const RuleTable& table, const MonitorSchema& schema) {
+Selector::Selector(const RuleTable& table, const MonitorSchema& schema, const ActionSet* actions) {
   const int n = table.size();
   levels_.reserve(n);
   weights_.reserve(n);
   actions_.reserve(n);
+  action_ids_.reserve(n);
+  if (actions) continue_id_ = actions->Find(continue_).value_or(-1);
   std::vector<std::pair<int, int>> vetoes;  // (2 * slot + value, rule)
   for (int r = 0; r < n; ++r) {
     const Rule& rule = table.rule(r);
@@ -40,6 +42,9 @@ Selector::Selector(const RuleTable& table, const MonitorSchema& schema) {
     }
     levels_.push_back(rule.level);
     actions_.push_back(rule.action);
+    const std::optional<int> action = actions ? actions->Find(rule.action) : std::nullopt;
+    if (actions && !action) throw MonitorGraphError("rule " + std::to_string(r) + " names unknown action " + rule.action);
+    action_ids_.push_back(action.value_or(-1));
     const auto first = static_cast<uint32_t>(points_.size());
     if (rule.weight.is_function()) {
       const auto id = schema.Find(rule.weight.scalar);

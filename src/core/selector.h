@@ -60,8 +60,9 @@ class Decision {
 
 class Selector {
  public:
-  /// Compiles a table against the schema it was validated with.
-  Selector(const RuleTable& table, const MonitorSchema& schema);
+  /// Compiles a table against the schema it was validated with; with the action set too, the
+  /// rules' action ids (ActionId) are that set's.
+  Selector(const RuleTable& table, const MonitorSchema& schema, const ActionSet* actions = nullptr);
 
   /// Makes a decision for this tick; reuses `out`'s storage (no allocation after the first call).
   void Select(const MonitorValues& values, Rng& rng, Decision& out) const;
@@ -75,6 +76,10 @@ class Selector {
   int level(int rule) const { return levels_[rule]; }
   /// The chosen rule's action, "-" when none.
   const std::string& ChosenAction(const Decision& d) const;
+  /// The rule's action id in the action set (-1 without one).
+  int ActionId(int rule) const { return action_ids_[rule]; }
+  /// The chosen rule's action id; when none, the id of "-" (continue).
+  int ChosenActionId(const Decision& d) const { return d.chosen >= 0 ? action_ids_[d.chosen] : continue_id_; }
 
  private:
   // A weight function: its scalar monitor's slot and its points in points_. Constant weights
@@ -96,7 +101,9 @@ class Selector {
   std::vector<uint8_t> is_function_;  // per rule: 1 when the weight is a function
   std::vector<WeightPoint> points_;
   std::vector<std::string> actions_;
+  std::vector<int> action_ids_;
   std::string continue_ = "-";
+  int continue_id_ = -1;
 };
 
 /// The decision as JSON: {draw, chosen, action, level, competing, rules: [{index, action, level,

@@ -88,9 +88,10 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
   return cmd;
 }
 
-Command LearnedDriver::Drive(const NavState& s, const RobotSpec& robot, const SpatialMap* map) {
+Command LearnedDriver::Drive(const DriveInput& s, const RobotSpec& robot) {
+  const SpatialMap* map = s.map;
   Command cmd;
-  if (!s.Pursuing() || s.Suspended()) return cmd;
+  if (!s.Pursuing() || s.suspended) return cmd;
   if (s.goal.kind == GoalKind::kHeading) {
     const double error = WrapAngle(s.goal.heading - s.odometry.theta);
     cmd.omega = TurnToward(error, robot.max_turn);

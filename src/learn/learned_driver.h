@@ -14,14 +14,15 @@
 
 #include "learn/grid.h"
 #include "learn/qtable.h"
-#include "nav/driver.h"
+#include "perception/spatial_map.h"
+#include "robot/driving.h"
 
 namespace mbl::learn {
 
 class LearnedDriver final : public Driver {
  public:
   explicit LearnedDriver(QTable table);
-  Command Drive(const NavState& state, const RobotSpec& robot, const SpatialMap* map) override;
+  Command Drive(const DriveInput& input, const RobotSpec& robot) override;
   /// The command for a point goal at `goal` (robot frame), before speed scaling; with a map,
   /// the best action whose arc is clear on it, braking at `decel` (m/s^2).
   Command ForGoal(Vec2 goal, const SpatialMap* map, double decel) const;

@@ -8,7 +8,7 @@ add_library(mbl_nav
   navigation_module.cc
   progress_watch.cc
 )
-target_link_libraries(mbl_nav PUBLIC mbl_core mbl_robot mbl_perception mbl_plan PRIVATE yaml-cpp)
+target_link_libraries(mbl_nav PUBLIC mbl_core mbl_robot mbl_perception mbl_run PRIVATE yaml-cpp)
 
 mbl_test(mbl_nav_test SOURCES test/navigation_test.cc LIBS mbl_nav nlohmann_json::nlohmann_json)
 add_dependencies(mbl_nav_test mbl)

@@ -9,7 +9,7 @@
 
 #include "core/rng.h"
 #include "nav/nav_config.h"
-#include "plan/goal_module.h"
+#include "run/goal_module.h"
 #include "robot/robot_spec.h"
 
 namespace mbl {

@@ -5,17 +5,8 @@
 
 namespace mbl {
 
-double TurnToward(double error, double max_turn) { return std::clamp(4.0 * error, -max_turn, max_turn); }
-
-Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance) {
-  Command cmd;
-  cmd.omega = TurnToward(error, max_turn);
-  if (std::abs(error) <= face_tolerance) cmd.v = std::min(speed, 2.0 * distance) * std::cos(error);
-  return cmd;
-}
-
-Command CautiousDriver::Drive(const NavState& s, const RobotSpec& robot, const SpatialMap* /*map*/) {
-  if (!s.Pursuing() || s.Suspended()) return Command{};
+Command CautiousDriver::Drive(const DriveInput& s, const RobotSpec& robot) {
+  if (!s.Pursuing() || s.suspended) return Command{};
   const double max_turn = std::min(config_.cautious_turn, robot.max_turn);
   if (s.goal.kind == GoalKind::kHeading) {
     Command cmd;

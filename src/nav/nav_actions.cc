@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
+#include <limits>
+#include <stdexcept>
 #include <optional>
 
 #include "nav/nav_monitors.h"
@@ -18,21 +21,21 @@ void SetGoal(NavState& s, InterimGoal goal, int rotation) {
   s.motion_decision_time = s.time;
 }
 
-bool Turn(NavState& s, double delta, std::string_view action) {
+bool Turn(NavState& s, double delta, NavAction action) {
   InterimGoal g;
   g.kind = GoalKind::kHeading;
   g.heading = WrapAngle(s.odometry.theta + delta);
-  g.action = std::string(action);
+  g.action = Id(action);
   SetGoal(s, g, delta > 0 ? 1 : -1);
   return true;
 }
 
 // A point goal `distance` along robot-frame `bearing`.
-bool MoveTo(NavState& s, double bearing, double distance, std::string_view action, double speed = 1) {
+bool MoveTo(NavState& s, double bearing, double distance, NavAction action, double speed = 1) {
   InterimGoal g;
   g.kind = GoalKind::kPoint;
   g.point = s.odometry.ToWorld({distance * std::cos(bearing), distance * std::sin(bearing)});
-  g.action = std::string(action);
+  g.action = Id(action);
   g.speed = speed;
   SetGoal(s, g, 0);
   return true;
@@ -49,7 +52,7 @@ bool Camera(NavState& s, const Perception& p, double pan) {
   return true;
 }
 
-bool Face(NavState& s, const Perception& p, Side side, std::string_view action) {
+bool Face(NavState& s, const Perception& p, Side side, NavAction action) {
   const auto area = p.Map().Interest(side);
   if (!area) return false;
   return Turn(s, area->bearing, action);
@@ -57,7 +60,7 @@ bool Face(NavState& s, const Perception& p, Side side, std::string_view action) 
 
 // Move along `bearing` as far as is accessible, up to `wanted`; false when not even min_move.
 bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bearing, double wanted,
-               std::string_view action, double speed = 1) {
+               NavAction action, double speed = 1) {
   const double along = AccessibleAlong(p.Map(), bearing);
   const double distance = std::min(wanted, along);
   if (distance < c.min_move) return false;
@@ -90,24 +93,24 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   };
   if (Norm(path.back() - here) < c.min_move) {  // there, and the frontier did not go away
     const double bearing = bearing_to(s.explore.PathFrontier());
-    if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
+    if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, NavAction::kMX);
     s.explore.GiveUp(s.explore.PathFrontier());
     return false;
   }
   const WayStep step = NextWayStep(s, p.Map(), c);
-  if (step.bearing) return MoveTo(s, *step.bearing, step.distance, "MX");
+  if (step.bearing) return MoveTo(s, *step.bearing, step.distance, NavAction::kMX);
   // The way runs a cell off a corridor's middle, too near a wall for the radial map: go the
   // nearest way it allows, if close to the way's (the next plan starts from nearer the middle).
   if (step.straight) {
     if (const auto q = p.Map().NearestAccessiblePoint(step.straight_bearing, c.min_move)) {
       const double bearing = std::atan2(q->y, q->x);
       if (std::abs(WrapAngle(bearing - step.straight_bearing)) <= kMxSideStep) {
-        return MoveTo(s, bearing, std::min(Norm(*q), Norm(*step.straight - here)), "MX");
+        return MoveTo(s, bearing, std::min(Norm(*q), Norm(*step.straight - here)), NavAction::kMX);
       }
     }
   }
   const double bearing = step.straight ? step.straight_bearing : bearing_to(path[1]);
-  if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, "MX");
+  if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, NavAction::kMX);
   if (step.straight) {
     // Blocked here although the grid shows the way open: the way, not the frontier, is at fault
     // (giving up a near frontier here gave up openings the robot had only to drive round a
@@ -119,94 +122,162 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   return false;
 }
 
+// MC: the centremost area of interest that is accessible (as the AOI_* monitors judge it).
+bool MoveToCentre(NavState& s, const Perception& p, const NavConfig& c) {
+  std::optional<AreaOfInterest> best;
+  for (Side side : {Side::kAhead, Side::kLeft, Side::kRight}) {
+    const auto a = p.Map().Interest(side);
+    if (!a || AccessibleAlong(p.Map(), a->bearing) < c.min_move) continue;
+    if (!best || std::abs(a->bearing) < std::abs(best->bearing)) best = a;
+  }
+  if (!best) return false;
+  return MoveAlong(s, p, c, best->bearing, std::min(best->distance, c.max_move), NavAction::kMC);
+}
+
+bool MoveToGoal(NavState& s, const Perception& p, const NavConfig& c) {
+  if (s.time - s.goal_seen_time > c.goal_memory) return false;
+  const double bearing = WrapAngle(s.goal_seen_bearing - s.odometry.theta);
+  if (std::abs(bearing) > c.face_tolerance * 2) return Turn(s, bearing, NavAction::kMG);
+  // Stop short of the goal: reaching it is seeing it close, not touching it.
+  const double wanted = s.goal_seen_distance > 0
+                            ? std::max(s.goal_seen_distance - 0.6 * c.goal_reached_distance, c.min_move)
+                            : c.max_move;
+  return MoveAlong(s, p, c, bearing, std::min(wanted, c.max_move), NavAction::kMG, 0.8);
+}
+
+// MM and LEARN: a random accessible place among the bins that allow at least min_move (LEARN
+// keeps to the camera's field of view, where the learner's states are). MM draws a bin with
+// probability falling with the time already spent where it leads (1 / (1 + seconds)), so the
+// random move of last resort still prefers the unexplored; LEARN draws uniformly.
+bool MoveAtRandom(NavState& s, const Perception& p, const NavConfig& c, Rng& rng, NavAction action) {
+  const bool learn = action == NavAction::kLearn;
+  const double half_fov = p.Spec().camera ? p.Spec().camera->hfov / 2 : kPi;
+  int candidates[kBins];
+  double cumulative[kBins];
+  int n = 0;
+  double total = 0;
+  for (int bin = 0; bin < kBins; ++bin) {
+    if (learn && std::abs(BearingOf(bin)) > half_fov) continue;
+    const int32_t access = p.Map().AccessibleMm()[bin];
+    if (access < c.min_move * 1000 + 50) continue;
+    double weight = 1;
+    if (!learn) {
+      const double d = std::min(access / 1000.0, c.max_move);
+      const double bearing = BearingOf(bin);
+      weight = 1 / (1 + s.visits.Around(s.odometry.ToWorld({d * std::cos(bearing), d * std::sin(bearing)})));
+    }
+    total += weight;
+    candidates[n] = bin;
+    cumulative[n++] = total;
+  }
+  if (n == 0) return false;
+  const double draw = rng.Uniform01() * total;
+  const int pick = static_cast<int>(std::upper_bound(cumulative, cumulative + n, draw) - cumulative);
+  const int bin = candidates[std::min(pick, n - 1)];
+  const double far = std::min(p.Map().AccessibleMm()[bin] / 1000.0, c.max_move);
+  const double distance = c.min_move + rng.Uniform01() * (far - c.min_move);
+  return MoveTo(s, BearingOf(bin), distance, action);
+}
+
+using Execute = bool (*)(const ActionContext&);
+
+struct Registered {
+  NavAction id;
+  const char* name;
+  const char* description;
+  bool motion;  // false for camera / suspend / continue actions (not "pursuing")
+  Execute execute;
+};
+
+// The registry, in NavAction order (checked when the ActionSet is built).
+constexpr std::array<Registered, kNavActionCount> kActions = {{
+    {NavAction::kMG, "MG", "Move towards the end goal", true,
+     [](const ActionContext& x) { return MoveToGoal(x.state, x.perception, x.config); }},
+    {NavAction::kCL, "CL", "Turn the camera to the left", false,
+     [](const ActionContext& x) { return Camera(x.state, x.perception, x.config.camera_side_pan); }},
+    {NavAction::kCC, "CC", "Turn the camera directly forward", false,
+     [](const ActionContext& x) { return Camera(x.state, x.perception, 0); }},
+    {NavAction::kCR, "CR", "Turn the camera to the right", false,
+     [](const ActionContext& x) { return Camera(x.state, x.perception, -x.config.camera_side_pan); }},
+    {NavAction::kRL180, "RL180", "Turn around, anticlockwise", true,
+     [](const ActionContext& x) { return Turn(x.state, kPi - 1e-6, NavAction::kRL180); }},
+    {NavAction::kRL90, "RL90", "Turn 90 degrees to the left", true,
+     [](const ActionContext& x) { return Turn(x.state, kPi / 2, NavAction::kRL90); }},
+    {NavAction::kRLL, "RLL", "Large rotation to the left", true,
+     [](const ActionContext& x) { return Turn(x.state, x.config.large_turn, NavAction::kRLL); }},
+    {NavAction::kRL, "RL", "Small rotation to the left", true,
+     [](const ActionContext& x) { return Turn(x.state, x.config.small_turn, NavAction::kRL); }},
+    {NavAction::kRR, "RR", "Small rotation to the right", true,
+     [](const ActionContext& x) { return Turn(x.state, -x.config.small_turn, NavAction::kRR); }},
+    {NavAction::kRRR, "RRR", "Large rotation to the right", true,
+     [](const ActionContext& x) { return Turn(x.state, -x.config.large_turn, NavAction::kRRR); }},
+    {NavAction::kRR90, "RR90", "Turn 90 degrees to the right", true,
+     [](const ActionContext& x) { return Turn(x.state, -kPi / 2, NavAction::kRR90); }},
+    {NavAction::kRR180, "RR180", "Turn around, clockwise", true,
+     [](const ActionContext& x) { return Turn(x.state, -(kPi - 1e-6), NavAction::kRR180); }},
+    {NavAction::kFL, "FL", "Rotate to face the area of interest on the left", true,
+     [](const ActionContext& x) { return Face(x.state, x.perception, Side::kLeft, NavAction::kFL); }},
+    {NavAction::kMC, "MC", "Move to the centremost area of interest", true,
+     [](const ActionContext& x) { return MoveToCentre(x.state, x.perception, x.config); }},
+    {NavAction::kFR, "FR", "Rotate to face the area of interest on the right", true,
+     [](const ActionContext& x) { return Face(x.state, x.perception, Side::kRight, NavAction::kFR); }},
+    {NavAction::kSL, "SL", "A small step forward and to the left", true,
+     [](const ActionContext& x) {
+       return MoveAlong(x.state, x.perception, x.config, x.config.step_angle, x.config.step_length, NavAction::kSL);
+     }},
+    {NavAction::kSC, "SC", "A small step directly forward", true,
+     [](const ActionContext& x) { return MoveAlong(x.state, x.perception, x.config, 0, x.config.step_length, NavAction::kSC); }},
+    {NavAction::kSR, "SR", "A small step forward and to the right", true,
+     [](const ActionContext& x) {
+       return MoveAlong(x.state, x.perception, x.config, -x.config.step_angle, x.config.step_length, NavAction::kSR);
+     }},
+    {NavAction::kMM, "MM", "Pick a random accessible location", true,
+     [](const ActionContext& x) { return MoveAtRandom(x.state, x.perception, x.config, x.rng, NavAction::kMM); }},
+    {NavAction::kMX, "MX", "Move along the remembered map towards the nearest unexplored place", true,
+     [](const ActionContext& x) { return Explore(x.state, x.perception, x.config); }},
+    {NavAction::kStop, "STOP", "Stop motion and other actions", true,
+     [](const ActionContext& x) {
+       EndMotionGoal(x.state);
+       x.state.suspend_until = -std::numeric_limits<double>::infinity();
+       return true;
+     }},
+    {NavAction::kSuspend, "SUSPEND", "Suspend motion", false,
+     [](const ActionContext& x) {
+       x.state.suspend_until = x.state.time + x.config.suspend_time;
+       return true;
+     }},
+    {NavAction::kLearn, "LEARN", "Select a random learning goal; set the highest learning rate", true,
+     [](const ActionContext& x) { return MoveAtRandom(x.state, x.perception, x.config, x.rng, NavAction::kLearn); }},
+    {NavAction::kContinue, "-", "Continue", false, [](const ActionContext&) { return true; }},
+}};
+
+ActionSet MakeActionSet() {
+  ActionSet set;
+  for (const Registered& a : kActions) {
+    if (set.Add({a.name, a.description, a.motion}) != Id(a.id)) throw std::logic_error("nav actions out of order");
+  }
+  return set;
+}
+
 }  // namespace
+
+const ActionSet& NavigationActions() {
+  static const ActionSet actions = MakeActionSet();
+  return actions;
+}
+
+std::string_view ActionName(int id) {
+  return id >= 0 && id < kNavActionCount ? std::string_view(kActions[static_cast<size_t>(id)].name) : std::string_view();
+}
 
 void EndMotionGoal(NavState& state) {
   state.goal.kind = GoalKind::kNone;
   state.motion_end_time = state.time;
 }
 
-bool ExecuteAction(std::string_view action, const Perception& p, const NavConfig& c, NavState& s, Rng& rng) {
-  if (action == "-") return true;
-  if (action == "CL") return Camera(s, p, c.camera_side_pan);
-  if (action == "CC") return Camera(s, p, 0);
-  if (action == "CR") return Camera(s, p, -c.camera_side_pan);
-  if (action == "RL180") return Turn(s, kPi - 1e-6, action);
-  if (action == "RR180") return Turn(s, -(kPi - 1e-6), action);
-  if (action == "RL90") return Turn(s, kPi / 2, action);
-  if (action == "RR90") return Turn(s, -kPi / 2, action);
-  if (action == "RLL") return Turn(s, c.large_turn, action);
-  if (action == "RRR") return Turn(s, -c.large_turn, action);
-  if (action == "RL") return Turn(s, c.small_turn, action);
-  if (action == "RR") return Turn(s, -c.small_turn, action);
-  if (action == "FL") return Face(s, p, Side::kLeft, action);
-  if (action == "FR") return Face(s, p, Side::kRight, action);
-  if (action == "SL") return MoveAlong(s, p, c, c.step_angle, c.step_length, action);
-  if (action == "SC") return MoveAlong(s, p, c, 0, c.step_length, action);
-  if (action == "SR") return MoveAlong(s, p, c, -c.step_angle, c.step_length, action);
-  if (action == "MC") {
-    std::optional<AreaOfInterest> best;
-    for (Side side : {Side::kAhead, Side::kLeft, Side::kRight}) {
-      const auto a = p.Map().Interest(side);
-      if (!a || AccessibleAlong(p.Map(), a->bearing) < c.min_move) continue;  // as the AOI_* monitors
-      if (!best || std::abs(a->bearing) < std::abs(best->bearing)) best = a;
-    }
-    if (!best) return false;
-    return MoveAlong(s, p, c, best->bearing, std::min(best->distance, c.max_move), action);
-  }
-  if (action == "MG") {
-    if (s.time - s.goal_seen_time > c.goal_memory) return false;
-    const double bearing = WrapAngle(s.goal_seen_bearing - s.odometry.theta);
-    if (std::abs(bearing) > c.face_tolerance * 2) return Turn(s, bearing, action);
-    // Stop short of the goal: reaching it is seeing it close, not touching it.
-    const double wanted = s.goal_seen_distance > 0
-                              ? std::max(s.goal_seen_distance - 0.6 * c.goal_reached_distance, c.min_move)
-                              : c.max_move;
-    return MoveAlong(s, p, c, bearing, std::min(wanted, c.max_move), action, 0.8);
-  }
-  if (action == "MX") return Explore(s, p, c);
-  if (action == "MM" || action == "LEARN") {
-    // A random accessible place among the bins that allow at least min_move (LEARN keeps to the
-    // camera's field of view, where the learner's states are). MM draws a bin with probability
-    // falling with the time already spent where it leads (1 / (1 + seconds)), so the random
-    // move of last resort still prefers the unexplored; LEARN draws uniformly.
-    const double half_fov = p.Spec().camera ? p.Spec().camera->hfov / 2 : kPi;
-    int candidates[kBins];
-    double cumulative[kBins];
-    int n = 0;
-    double total = 0;
-    for (int bin = 0; bin < kBins; ++bin) {
-      if (action == "LEARN" && std::abs(BearingOf(bin)) > half_fov) continue;
-      const int32_t access = p.Map().AccessibleMm()[bin];
-      if (access < c.min_move * 1000 + 50) continue;
-      double weight = 1;
-      if (action == "MM") {
-        const double d = std::min(access / 1000.0, c.max_move);
-        const double bearing = BearingOf(bin);
-        weight = 1 / (1 + s.visits.Around(s.odometry.ToWorld({d * std::cos(bearing), d * std::sin(bearing)})));
-      }
-      total += weight;
-      candidates[n] = bin;
-      cumulative[n++] = total;
-    }
-    if (n == 0) return false;
-    const double draw = rng.Uniform01() * total;
-    const int pick = static_cast<int>(std::upper_bound(cumulative, cumulative + n, draw) - cumulative);
-    const int bin = candidates[std::min(pick, n - 1)];
-    const double far = std::min(p.Map().AccessibleMm()[bin] / 1000.0, c.max_move);
-    const double distance = c.min_move + rng.Uniform01() * (far - c.min_move);
-    return MoveTo(s, BearingOf(bin), distance, action);
-  }
-  if (action == "STOP") {
-    EndMotionGoal(s);
-    s.suspend_until = -std::numeric_limits<double>::infinity();
-    return true;
-  }
-  if (action == "SUSPEND") {
-    s.suspend_until = s.time + c.suspend_time;
-    return true;
-  }
-  return false;
+bool ExecuteAction(int id, const ActionContext& context) {
+  if (id < 0 || id >= kNavActionCount) return false;
+  return kActions[static_cast<size_t>(id)].execute(context);
 }
 
 }  // namespace mbl

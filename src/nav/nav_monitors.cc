@@ -1,5 +1,7 @@
 #include "nav/nav_monitors.h"
 
+#include "nav/nav_actions.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -17,7 +19,7 @@ double AccessibleAlong(const SpatialMap& map, double bearing) {
 }
 
 bool NearingMxGoal(const NavState& state, const NavConfig& config) {
-  return state.goal.kind == GoalKind::kPoint && state.goal.action == "MX" &&
+  return state.goal.kind == GoalKind::kPoint && state.goal.action == Id(NavAction::kMX) &&
          Norm(state.goal.point - state.odometry.Position()) < config.near_interim;
 }
 
@@ -176,14 +178,14 @@ MonitorRegistry<C> MakeNavigationMonitors() {
     return c.state.last_frame_time < std::max(c.state.motion_end_time - c.state.frame_latency, c.state.camera_settle_time);
   });
   add("PREV_FL", "Previous interim goal was: turn to the area of interest on the left",
-      [](const C& c) { return c.state.previous_goal == "FL"; });
+      [](const C& c) { return c.state.previous_goal == Id(NavAction::kFL); });
   add("PREV_MC", "Previous interim goal was: move to the central area of interest",
-      [](const C& c) { return c.state.previous_goal == "MC"; });
+      [](const C& c) { return c.state.previous_goal == Id(NavAction::kMC); });
   add("PREV_FR", "Previous interim goal was: turn to the area of interest on the right",
-      [](const C& c) { return c.state.previous_goal == "FR"; });
+      [](const C& c) { return c.state.previous_goal == Id(NavAction::kFR); });
   add("PREV_MX", "Previous interim goal was: along the remembered map's way to the unexplored",
-      [](const C& c) { return c.state.previous_goal == "MX"; });
-  add("PREV_MG", "Previous interim goal was: proceed to the end goal", [](const C& c) { return c.state.previous_goal == "MG"; });
+      [](const C& c) { return c.state.previous_goal == Id(NavAction::kMX); });
+  add("PREV_MG", "Previous interim goal was: proceed to the end goal", [](const C& c) { return c.state.previous_goal == Id(NavAction::kMG); });
   add("PREV_ROT_LEFT", "Previous movement goal was a left rotation", [](const C& c) { return c.state.previous_rotation > 0; });
   add("PREV_ROT_RIGHT", "Previous movement goal was a right rotation", [](const C& c) { return c.state.previous_rotation < 0; });
   add("NEAR_INTERIM", "We are very close to the interim goal", [](const C& c) {

@@ -8,25 +8,13 @@
 #include <string>
 
 #include "nav/explore_map.h"
+#include "robot/driving.h"
 #include "robot/geometry.h"
 
 namespace mbl {
 
-enum class GoalKind : uint8_t {
-  kNone,     ///< no motion goal
-  kHeading,  ///< turn on the spot to a heading
-  kPoint,    ///< drive to a point
-};
-const char* GoalKindName(GoalKind kind);
-
-struct InterimGoal {
-  GoalKind kind = GoalKind::kNone;
-  double heading = 0;        ///< rad, odometry frame (kHeading)
-  Vec2 point;                ///< m, odometry frame (kPoint)
-  std::string action;        ///< the action that set it ("MC", "RL90", ...)
-  double set_time = 0;       ///< s
-  double speed = 1;          ///< fraction of the driver's speed (MG may ask for less near the goal)
-};
+/// The interim goal the actions set and the drivers pursue; `action` is a NavAction.
+using InterimGoal = DriveGoal;
 
 /// A ring of recent (time, heading) samples for the heading-change monitors.
 class HeadingHistory {
@@ -129,7 +117,7 @@ struct NavState {
   Pose2 odometry;                     ///< the robot's belief of its pose
   InterimGoal goal;                   ///< the current motion goal
   bool cancelled = false;             ///< the last point goal was cancelled (no longer accessible)
-  std::string previous_goal;          ///< action of the previous motion goal ("" = none yet)
+  int previous_goal = -1;             ///< action (NavAction) of the previous motion goal (-1 = none yet)
   int previous_rotation = 0;          ///< +1 / -1: the previous movement goal turned left / right
   double camera_target = 0;           ///< rad, commanded pan
   double camera_command_time = -std::numeric_limits<double>::infinity();  ///< s

@@ -4,12 +4,11 @@
 #include <cstdio>
 #include <ostream>
 
-#include "core/example_vocabulary.h"
 #include "nav/nav_actions.h"
 
 namespace mbl {
 
-Vocabulary NavigationVocabulary() { return {&NavigationMonitors().schema(), &DissertationActions()}; }
+Vocabulary NavigationVocabulary() { return {&NavigationMonitors().schema(), &NavigationActions()}; }
 
 NavigationModule::NavigationModule(std::string name, const RobotSpec& robot, const RuleTable& table,
                                    const NavConfig& config, NavGoal goal, Rng& rng, std::unique_ptr<Driver> driver)
@@ -20,7 +19,7 @@ NavigationModule::NavigationModule(std::string name, const RobotSpec& robot, con
       perception_(robot),
       monitors_(NavigationMonitors().Instantiate()),
       values_(NavigationMonitors().schema()),
-      selector_(table, NavigationMonitors().schema()),
+      selector_(table, NavigationMonitors().schema(), &NavigationActions()),
       driver_(driver ? std::move(driver) : std::make_unique<CautiousDriver>(config)),
       progress_(config) {}
 
@@ -86,7 +85,7 @@ void NavigationModule::UpdateState(const SensorData& data) {
     const double radius = perception_.Map().Config().robot_radius_mm / 1000.0;
     if (Norm(local) <= config_.point_tolerance) {
       EndMotionGoal(s);
-    } else if (s.goal.action != "LEARN" && !perception_.Map().WayClear(local, radius + config_.keep_clearance)) {
+    } else if (s.goal.action != Id(NavAction::kLearn) && !perception_.Map().WayClear(local, radius + config_.keep_clearance)) {
       // (A LEARN goal is the learner's to end: it lies on the learner's grid, which reaches
       // beyond what the camera has seen; the learning driver gives it up when it leaves the grid.)
       EndMotionGoal(s);
@@ -111,10 +110,10 @@ Command NavigationModule::Tick(const SensorData& data) {
   selector_.Select(values_, rng_, decision_);
   if (execute_ || execute_once_) {
     execute_once_ = false;
-    const std::string& action = selector_.ChosenAction(decision_);
-    action_effect_ = ExecuteAction(action, perception_, config_, state_, rng_);
+    const int action = selector_.ChosenActionId(decision_);
+    action_effect_ = ExecuteAction(action, {state_, perception_, config_, rng_});
     state_.no_effect = !action_effect_;
-    if (decision_.chosen >= 0 && action != "-") ++decisions_;
+    if (decision_.chosen >= 0 && action != Id(NavAction::kContinue)) ++decisions_;
   }
 
   if (state_.end_goal_reached) {
@@ -122,7 +121,8 @@ Command NavigationModule::Tick(const SensorData& data) {
     EndMotionGoal(state_);
     return Command{0, 0, state_.camera_target};
   }
-  Command command = driver_->Drive(state_, perception_.Spec(), &perception_.Map());
+  const DriveInput input{state_.time, state_.odometry, state_.goal, state_.Suspended(), &perception_.Map()};
+  Command command = driver_->Drive(input, perception_.Spec());
   if (driver_->GaveUp()) {
     EndMotionGoal(state_);
     state_.cancelled = true;
@@ -139,32 +139,45 @@ Command NavigationModule::Tick(const SensorData& data) {
   return command;
 }
 
+void NavigationModule::Describe(record::Frame& f) const {
+  const SpatialMap& map = perception_.Map();
+  f.map.range_mm = map.RangeMm();
+  for (int i = 0; i < kBins; ++i) f.map.source[i] = static_cast<uint8_t>(map.Sources()[i]);
+  f.map.age_mm = map.AgeMm();
+  f.map.accessible_mm = map.AccessibleMm();
+  f.map.interest_mm = map.InterestMm();
+  f.map.unknown = map.UnknownBins();
+  f.interest = map.AnyInterest();
+  f.goal = perception_.Goal();
+  f.bools.assign(values_.words().begin(), values_.words().end());
+  f.bool_count = Schema().bool_count();
+  f.scalars.assign(values_.scalars().begin(), values_.scalars().end());
+  f.decision = decision_;
+  f.action = selector_.ChosenAction(decision_);
+  f.effect = action_effect_;
+  const InterimGoal& g = state_.goal;
+  f.interim.kind = GoalKindName(g.kind);
+  f.interim.heading = g.heading;
+  f.interim.point = g.point;
+  f.interim.action = ActionName(g.action);
+  f.interim.set_time = g.set_time;
+  f.interim.speed = g.speed;
+  const auto& vision = perception_.Camera();
+  if (f.camera && vision && !vision->Edges().empty() && vision->Edges().isContinuous()) {
+    const cv::Mat& edges = vision->Edges();
+    f.edge_pixels = {edges.cols, edges.rows, 1, edges.data};
+  }
+}
+
 void NavigationModule::SetTable(const RuleTable& table) {
-  selector_ = Selector(table, NavigationMonitors().schema());
+  selector_ = Selector(table, NavigationMonitors().schema(), &NavigationActions());
   decision_ = Decision{};
 }
 
-bool NavigationModule::PerformAction(std::string_view action) {
-  action_effect_ = ExecuteAction(action, perception_, config_, state_, rng_);
+bool NavigationModule::PerformAction(int action) {
+  action_effect_ = ExecuteAction(action, {state_, perception_, config_, rng_});
   state_.no_effect = !action_effect_;
   return action_effect_;
-}
-
-void TraceDecision(const NavigationModule& m, std::ostream& out) {
-  const Decision& d = m.LastDecision();
-  if (d.chosen < 0 || m.GetSelector().action(d.chosen) == "-") return;
-  const NavState& s = m.State();
-  char line[256];
-  int n = std::snprintf(line, sizeof line, "t=%8.2f odo=(%6.2f,%6.2f,%5.0f) rule #%-2d %-5s p=%.2f of %d%s", s.time,
-                        s.odometry.x, s.odometry.y, RadToDeg(s.odometry.theta), d.chosen,
-                        m.GetSelector().action(d.chosen).c_str(), d.Probability(d.chosen), d.competing,
-                        m.ActionTookEffect() ? "" : " (no effect)");
-  if (s.goal.kind == GoalKind::kHeading) {
-    n += std::snprintf(line + n, sizeof line - static_cast<size_t>(n), " -> heading %.0f", RadToDeg(s.goal.heading));
-  } else if (s.goal.kind == GoalKind::kPoint) {
-    n += std::snprintf(line + n, sizeof line - static_cast<size_t>(n), " -> point (%.2f,%.2f)", s.goal.point.x, s.goal.point.y);
-  }
-  out << line << "\n";
 }
 
 }  // namespace mbl

@@ -12,12 +12,13 @@
 #include "core/rule.h"
 #include "core/selector.h"
 #include "nav/driver.h"
+#include "nav/nav_actions.h"
 #include "nav/nav_config.h"
 #include "nav/nav_monitors.h"
 #include "nav/nav_state.h"
 #include "nav/progress_watch.h"
 #include "perception/perception.h"
-#include "plan/goal_module.h"
+#include "run/goal_module.h"
 
 namespace mbl {
 
@@ -32,7 +33,7 @@ struct NavGoal {
   double reach = 0.3;  ///< m, a point goal is reached within this
 };
 
-/// The navigation vocabulary: NavigationMonitors() and DissertationActions().
+/// The navigation vocabulary: NavigationMonitors() and NavigationActions().
 Vocabulary NavigationVocabulary();
 
 /// Updates what the robot knows of its end goal (NavState::goal_seen_*, end_goal_reached) from
@@ -52,6 +53,7 @@ class NavigationModule final : public GoalModule {
   ModuleStatus Status() const override { return status_; }
   FailReason Reason() const override { return reason_; }
   void Abort() override;
+  void Describe(record::Frame& frame) const override;
 
   const Perception& GetPerception() const { return perception_; }
   const NavState& State() const { return state_; }
@@ -61,8 +63,7 @@ class NavigationModule final : public GoalModule {
   const Selector& GetSelector() const { return selector_; }
   /// Whether the chosen action of the last tick did anything (false e.g. for FL without an area).
   bool ActionTookEffect() const { return action_effect_; }
-  /// Ticks on which a rule other than "-" was chosen.
-  int64_t Decisions() const { return decisions_; }
+  int64_t Decisions() const override { return decisions_; }
 
   // Live control (the operator console). None of these is used by a plain run.
   /// Replaces the rule table (validated against NavigationVocabulary()); the next tick selects
@@ -74,9 +75,9 @@ class NavigationModule final : public GoalModule {
   bool Executes() const { return execute_; }
   /// While not executing: the next tick executes its decision once (the console's step).
   void ExecuteNextDecision() { execute_once_ = true; }
-  /// Performs an action now, as a rule that fired would (interim goal / camera command).
-  /// Returns whether it took effect.
-  bool PerformAction(std::string_view action);
+  /// Performs an action (a NavAction id) now, as a rule that fired would (interim goal /
+  /// camera command). Returns whether it took effect.
+  bool PerformAction(int action);
   /// Manual driving: when set, Tick returns this (v, omega) instead of the driver's command and
   /// the progress watch is off; the camera command stays the module's. nullopt: the driver.
   void SetManualCommand(std::optional<Command> command) { manual_ = command; }
@@ -105,9 +106,5 @@ class NavigationModule final : public GoalModule {
   bool execute_once_ = false;
   std::optional<Command> manual_;
 };
-
-/// Writes one line for the last tick's decision when a rule other than "-" was chosen: time,
-/// odometry pose, rule index (0-based, as in the decision JSON), action, probability, interim goal.
-void TraceDecision(const NavigationModule& module, std::ostream& out);
 
 }  // namespace mbl

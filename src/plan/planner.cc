@@ -10,25 +10,6 @@
 
 namespace mbl {
 
-const char* StatusName(ModuleStatus status) {
-  switch (status) {
-    case ModuleStatus::kRunning: return "running";
-    case ModuleStatus::kSucceeded: return "succeeded";
-    case ModuleStatus::kFailed: return "failed";
-  }
-  return "?";
-}
-
-const char* ReasonName(FailReason reason) {
-  switch (reason) {
-    case FailReason::kNone: return "";
-    case FailReason::kStuck: return "stuck";
-    case FailReason::kTimedOut: return "timed_out";
-    case FailReason::kAborted: return "aborted";
-  }
-  return "?";
-}
-
 Recipe ParseRecipe(const std::string& text, const std::string& filename) {
   const auto error = [&](const YAML::Mark& m, const std::string& message) {
     return InputError({filename, m.line + 1, m.column + 1}, message);
@@ -86,41 +67,68 @@ Recipe LoadRecipe(const std::string& path) {
   return ParseRecipe(ReadInputFile(path, "recipe"), path);
 }
 
-PlanResult Planner::Run(Robot& robot) {
+Planner::Planner(Recipe recipe, Factory factory) : recipe_(std::move(recipe)), factory_(std::move(factory)) {
   for (const RecipeStep& step : recipe_.steps) {
-    if (!factory_(step)) throw InputError({recipe_.source, step.line, step.column}, "unknown goal-module '" + step.module + "'");
+    if (!factory_(step, memory_)) throw InputError({recipe_.source, step.line, step.column}, "unknown goal-module '" + step.module + "'");
   }
-  PlanResult result;
-  result.succeeded = true;
-  SensorData data = robot.Sense();
-  for (const RecipeStep& step : recipe_.steps) {
-    const int attempts = step.on_failure == OnFailure::kRetry ? 1 + step.retries : 1;
-    ModuleStatus last = ModuleStatus::kFailed;
-    for (int attempt = 1; attempt <= attempts; ++attempt) {
-      std::unique_ptr<GoalModule> module = factory_(step);
-      StepOutcome outcome{step.module, attempt, ModuleStatus::kRunning, FailReason::kNone, data.time, data.time};
-      while (module->Status() == ModuleStatus::kRunning) {
-        const Command command = module->Tick(data);
-        robot.Act(command);
-        if (observer_) observer_(*module, data, command);
-        if (module->Status() != ModuleStatus::kRunning) break;
-        data = robot.Sense();
-      }
-      robot.Act(Command{});  // hand over at rest
-      outcome.status = module->Status();
-      outcome.reason = module->Reason();
-      outcome.end_time = data.time;
-      result.outcomes.push_back(outcome);
-      last = outcome.status;
-      data = robot.Sense();
-      if (last == ModuleStatus::kSucceeded) break;
-    }
-    if (last != ModuleStatus::kSucceeded && step.on_failure != OnFailure::kSkip) {
-      result.succeeded = false;
-      break;
-    }
+  result_.succeeded = true;
+}
+
+Command Planner::Tick(const SensorData& data) {
+  if (status_ != ModuleStatus::kRunning) return Command{};
+  if (!started_) {
+    started_ = true;
+    memory_ = {data.odometry, data.time};
   }
-  return result;
+  if (!current_) {
+    current_ = factory_(recipe_.steps[step_], memory_);
+    outcome_ = {recipe_.steps[step_].module, attempt_, ModuleStatus::kRunning, FailReason::kNone, data.time, data.time};
+  }
+  last_.reset();
+  Command command = current_->Tick(data);
+  if (current_->Status() != ModuleStatus::kRunning) {
+    EndAttempt(*current_, data.time);
+    last_ = std::move(current_);
+    command.v = command.omega = 0;  // the next module starts from rest
+  }
+  return command;
+}
+
+void Planner::EndAttempt(const GoalModule& module, double time) {
+  outcome_.status = module.Status();
+  outcome_.reason = module.Reason();
+  outcome_.end_time = time;
+  result_.outcomes.push_back(outcome_);
+  decisions_ += module.Decisions();
+  const RecipeStep& step = recipe_.steps[step_];
+  const int attempts = step.on_failure == OnFailure::kRetry ? 1 + step.retries : 1;
+  if (module.Status() != ModuleStatus::kSucceeded && attempt_ < attempts) {
+    ++attempt_;
+    return;
+  }
+  if (module.Status() != ModuleStatus::kSucceeded && step.on_failure != OnFailure::kSkip) {
+    result_.succeeded = false;
+    status_ = ModuleStatus::kFailed;
+    reason_ = module.Reason();
+    return;
+  }
+  attempt_ = 1;
+  if (++step_ == recipe_.steps.size()) status_ = ModuleStatus::kSucceeded;
+}
+
+void Planner::Abort() {
+  if (status_ != ModuleStatus::kRunning) return;
+  if (current_) current_->Abort();
+  status_ = ModuleStatus::kFailed;
+  reason_ = FailReason::kAborted;
+  result_.succeeded = false;
+}
+
+void Planner::Describe(record::Frame& frame) const {
+  if (const GoalModule* module = Current()) {
+    frame.module = module->Name();
+    module->Describe(frame);
+  }
 }
 
 }  // namespace mbl

@@ -9,14 +9,15 @@
 //       time_limit_s: 600      # optional, passed to the factory
 //     - module: return_to_start
 //
-// It depends only on the abstract Robot and GoalModule: modules come from a factory.
+// It depends only on the GoalModule interface: modules come from a factory.
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "plan/goal_module.h"
+#include "robot/geometry.h"
+#include "run/goal_module.h"
 
 namespace mbl {
 
@@ -54,24 +55,53 @@ struct PlanResult {
   std::vector<StepOutcome> outcomes;
 };
 
-class Planner {
+/// What the plan's goal-modules share: where the plan started.
+struct PlanMemory {
+  Pose2 start;                ///< odometry pose at the plan's first tick
+  double start_time = 0;      ///< s
+};
+
+/// The planner is a goal-module: it runs its recipe's modules one after the other, each from
+/// the tick after the previous one ended (handing over at rest), and succeeds when every step
+/// succeeded or was skipped. A Runner runs it like any other goal-module.
+class Planner final : public GoalModule {
  public:
   /// Makes the module for a step; returns nullptr for an unknown module name.
-  using Factory = std::function<std::unique_ptr<GoalModule>(const RecipeStep&)>;
-  /// Called after every tick with the module in control (for recorders, displays, tests).
-  using Observer = std::function<void(const GoalModule&, const SensorData&, const Command&)>;
+  using Factory = std::function<std::unique_ptr<GoalModule>(const RecipeStep&, const PlanMemory&)>;
 
-  Planner(Recipe recipe, Factory factory) : recipe_(std::move(recipe)), factory_(std::move(factory)) {}
-  void SetObserver(Observer observer) { observer_ = std::move(observer); }
+  /// InputError when the factory knows no module of a step (reported before anything runs).
+  Planner(Recipe recipe, Factory factory);
 
-  /// Runs the recipe to the end on `robot`. InputError when the factory knows no module of a
-  /// step (reported before anything runs).
-  PlanResult Run(Robot& robot);
+  const std::string& Name() const override { return name_; }
+  Command Tick(const SensorData& data) override;
+  ModuleStatus Status() const override { return status_; }
+  FailReason Reason() const override { return reason_; }
+  void Abort() override;
+  /// The frame as the module in control describes it.
+  void Describe(record::Frame& frame) const override;
+  /// The decisions of every module the plan ran.
+  int64_t Decisions() const override { return decisions_ + (current_ ? current_->Decisions() : 0); }
+
+  const PlanResult& Result() const { return result_; }
+  /// The module in control (on the tick a module ends: that module); nullptr before the first tick.
+  const GoalModule* Current() const { return current_ ? current_.get() : last_.get(); }
 
  private:
+  void EndAttempt(const GoalModule& module, double time);
+
+  std::string name_ = "plan";
   Recipe recipe_;
   Factory factory_;
-  Observer observer_;
+  PlanMemory memory_;
+  bool started_ = false;
+  size_t step_ = 0;
+  int attempt_ = 1;
+  StepOutcome outcome_;
+  std::unique_ptr<GoalModule> current_, last_;
+  ModuleStatus status_ = ModuleStatus::kRunning;
+  FailReason reason_ = FailReason::kNone;
+  PlanResult result_;
+  int64_t decisions_ = 0;  // of the modules that ended
 };
 
 }  // namespace mbl

@@ -6,6 +6,7 @@ add_library(mbl_record
   mcap_writer.cc
   recorder.cc
   ros2_image.cc
+  trace.cc
 )
 target_include_directories(mbl_record PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(ZLIB REQUIRED)

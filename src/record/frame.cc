@@ -201,6 +201,7 @@ void FrameToJson(const Frame& f, std::string& out) {
   AppendInt(out, d.chosen);
   out += ",\"action\":";
   AppendString(out, f.action);
+  out += f.effect ? ",\"effect\":true" : ",\"effect\":false";
   out += ",\"level\":";
   if (d.chosen >= 0) {
     AppendInt(out, d.level);
@@ -258,6 +259,8 @@ void FrameToJson(const Frame& f, std::string& out) {
   AppendString(out, f.status);
   out += ",\"reason\":";
   AppendString(out, f.reason);
+  out += ",\"module\":";
+  AppendString(out, f.module);
   out += '}';
 }
 
@@ -421,11 +424,14 @@ std::string FrameJsonSchema() {
         {"scalars", {{"type", "array"}, {"description", "monitor scalars by slot"}}},
         {"decision",
          {{"type", "object"},
-          {"description", "status: one letter per rule (n, z, a, c, C); weights: [rule, weight, probability]"}}},
+          {"description",
+           "action chosen and whether it had an effect; status: one letter per rule (n, z, a, c, C); weights: [rule, "
+           "weight, probability]"}}},
         {"interim", {{"type", "object"}, {"description", "interim goal (odometry frame)"}}},
         {"command", {{"type", "object"}, {"description", "v m/s, omega rad/s, camera_pan rad"}}},
         {"status", {{"type", "string"}}},
-        {"reason", {{"type", "string"}}}}},
+        {"reason", {{"type", "string"}}},
+        {"module", {{"type", "string"}, {"description", "the goal-module in control (in a plan: the step's)"}}}}},
       {"required", {"frame", "t", "decision", "command"}}};
   return s.dump();
 }

@@ -51,6 +51,15 @@ struct FrameCamera {
   int height = 0;      ///< px
 };
 
+/// An image's pixels, seen (not owned) by observers during a tick.
+struct PixelView {
+  int width = 0;                  ///< px
+  int height = 0;                 ///< px
+  int channels = 0;               ///< 3: rgb8, 1: mono8
+  const uint8_t* data = nullptr;  ///< width * height * channels bytes, rows top down
+  bool empty() const { return data == nullptr || width <= 0 || height <= 0; }
+};
+
 struct Frame {
   uint64_t index = 0;                ///< control tick number, 0 first
   double time = 0;                   ///< s, simulated
@@ -69,10 +78,17 @@ struct Frame {
   std::vector<float> scalars;        ///< monitor scalars per scalar slot
   Decision decision;                 ///< every rule's status, weight, probability; draw; choice
   std::string action;                ///< the chosen rule's action ("-" when none)
+  bool effect = true;                ///< the action did something (false e.g. FL with no area on the left)
   FrameGoal interim;                 ///< the interim goal after the action
   Command command;                   ///< what the driver sent
   std::string status = "running";    ///< goal-module status
   std::string reason = "none";       ///< goal-module failure reason
+  std::string module;                ///< the goal-module in control (in a plan: the current step's)
+
+  // The tick's images, for observers that write or show them; valid only while the observers
+  // are called, and not serialised (the recorder writes them to /camera and /edges).
+  PixelView camera_pixels;           ///< the new camera frame (rgb8), on ticks with `camera`
+  PixelView edge_pixels;             ///< its edge image (mono8), when the goal-module made one
 };
 
 /// The /frame message text (without the map).

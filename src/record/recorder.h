@@ -60,7 +60,7 @@ class Recorder {
   /// Attachments and metadata go before the first frame.
   void Attach(const std::string& name, const std::string& media_type, std::string_view data);
   void Meta(const std::string& name, const mcap::KeyValues& values);
-  /// One tick. `camera` (CV_8UC3 RGB) and `edges` (CV_8UC1) are written when non-null and
+  /// One tick, numbered in the recording (Frame::index 0 first). `camera` (CV_8UC3 RGB) and `edges` (CV_8UC1) are written when non-null and
   /// non-empty (pass them only on ticks with a new frame). Rethrows a writer thread's error.
   void Write(const Frame& frame, const cv::Mat* camera = nullptr, const cv::Mat* edges = nullptr);
   /// Drains the queue, writes the summary and footer; idempotent.
@@ -79,6 +79,7 @@ class Recorder {
   mcap::McapWriter writer_;
   uint16_t frame_channel_ = 0, map_channel_ = 0, camera_channel_ = 0, edges_channel_ = 0;
   double last_flush_time_ = 0;
+  uint64_t written_ = 0;  // frames handed to Write
   std::string text_;
   std::string png_;
 

@@ -1,8 +1,9 @@
-# mbl_robot: RobotSpec and .robi files, SensorData/Command (see DESIGN.md section 3).
+# mbl_robot: RobotSpec and .robi files, SensorData/Command, the Robot interface, the driving contract (see DESIGN.md section 3).
 add_library(mbl_robot
   robot_file.cc
   text_scan.cc
   camera_model.cc
+  driving.cc
 )
 target_include_directories(mbl_robot PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mbl_robot PUBLIC mbl_core)

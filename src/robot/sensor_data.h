@@ -51,6 +51,13 @@ struct Command {
   friend bool operator==(const Command&, const Command&) = default;
 };
 
+/// What only a simulator (or a motion-capture system) knows: for scoring and display, never
+/// for control.
+struct GroundTruth {
+  Pose2 pose;                ///< m, rad, world frame
+  int64_t collisions = 0;    ///< contacts begun with walls and objects since start
+};
+
 /// The robot interface: the controller only ever senses and acts through this.
 class Robot {
  public:
@@ -62,6 +69,8 @@ class Robot {
   /// Hands back a packet the caller is done with, so that its buffers (the camera image) can be
   /// reused for later ones rather than allocated and zeroed anew.
   virtual void Recycle(SensorData&& /*data*/) {}
+  /// Ground truth where there is any (a simulator); nullopt on a robot without it.
+  virtual std::optional<GroundTruth> Truth() const { return std::nullopt; }
 };
 
 }  // namespace mbl

@@ -47,11 +47,20 @@ struct Simulation::Box2d : b2ContactListener {
 
 Simulation::Simulation(const WorldModel& model, uint64_t seed, const PhysicsOptions& options,
                        std::optional<Pose2> start)
+    : Simulation(model, std::make_unique<mbl::Rng>(seed), options, start) {}
+
+Simulation::Simulation(const WorldModel& model, mbl::Rng& rng, const PhysicsOptions& options,
+                       std::optional<Pose2> start)
+    : Simulation(model, std::unique_ptr<mbl::Rng>(), options, start, &rng) {}
+
+Simulation::Simulation(const WorldModel& model, std::unique_ptr<mbl::Rng> own, const PhysicsOptions& options,
+                       std::optional<Pose2> start, mbl::Rng* rng)
     : model_(model),
       options_(options),
       caster_(model.walls),
       objects_(model.objects),
-      rng_(seed),
+      own_rng_(std::move(own)),
+      rng_(rng ? rng : own_rng_.get()),
       b2_(std::make_unique<Box2d>(*this)) {
   b2World& world = b2_->world;
   // At most a few mm per step against walls of at least 2 mm (and a 93 mm disc): discrete
@@ -199,8 +208,8 @@ void Simulation::Step() {
   double left = ds - turn * half_base, right = ds + turn * half_base;
   if (options_.encoder_noise > 0) {
     std::normal_distribution<double> noise(0.0, options_.encoder_noise);
-    left *= 1 + noise(rng_);
-    right *= 1 + noise(rng_);
+    left *= 1 + noise(rng_->engine());
+    right *= 1 + noise(rng_->engine());
   }
   const double wheel_radius = 0.5 * spec.wheel.diameter;
   wheel_left_ += left / wheel_radius;

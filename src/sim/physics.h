@@ -27,6 +27,8 @@
 #include <memory>
 #include <optional>
 #include <random>
+
+#include "core/rng.h"
 #include <span>
 #include <vector>
 
@@ -53,6 +55,10 @@ struct CollisionCounts {
 class Simulation {
  public:
   /// The world at t = 0 with the robot at `start` (default: model.start). Copies the model.
+  /// `rng` is the run's one random generator (noise draws from it); it must outlive the
+  /// simulation. The seed form owns a generator of its own (tests, open-loop driving).
+  Simulation(const WorldModel& model, Rng& rng, const PhysicsOptions& options = {},
+             std::optional<Pose2> start = std::nullopt);
   Simulation(const WorldModel& model, uint64_t seed, const PhysicsOptions& options = {},
              std::optional<Pose2> start = std::nullopt);
   ~Simulation();
@@ -84,9 +90,11 @@ class Simulation {
   const RayCaster& Caster() const { return caster_; }
   const WorldModel& Model() const { return model_; }
   /// The run's one random generator (sensor noise draws from it too).
-  std::mt19937_64& Rng() { return rng_; }
+  mbl::Rng& Random() { return *rng_; }
 
  private:
+  Simulation(const WorldModel& model, std::unique_ptr<mbl::Rng> own, const PhysicsOptions& options,
+             std::optional<Pose2> start, mbl::Rng* rng = nullptr);
   struct Box2d;
   int64_t FreeFlightSteps() const;  // steps the robot surely cannot touch anything in
 
@@ -94,7 +102,8 @@ class Simulation {
   PhysicsOptions options_;
   RayCaster caster_;
   std::vector<WorldObject> objects_;
-  std::mt19937_64 rng_;
+  std::unique_ptr<mbl::Rng> own_rng_;  // only when constructed from a seed
+  mbl::Rng* rng_;
   std::unique_ptr<Box2d> b2_;
   int64_t steps_ = 0;
   double cmd_v_ = 0, cmd_w_ = 0;   // commanded

@@ -16,6 +16,15 @@ int64_t StepsPer(double period, double step) {
 
 SimRobot::SimRobot(const WorldModel& model, const SimRobotOptions& options)
     : options_(options), sim_(model, options.seed, options.physics, options.start) {
+  Init();
+}
+
+SimRobot::SimRobot(const WorldModel& model, const SimRobotOptions& options, Rng& rng)
+    : options_(options), sim_(model, rng, options.physics, options.start) {
+  Init();
+}
+
+void SimRobot::Init() {
   const RobotSpec& spec = Spec();
   const double dt = sim_.StepSize();
   control_steps_ = StepsPer(options_.control_period, dt);
@@ -101,7 +110,7 @@ void SimRobot::MeasurePsds() {
     const Vec2 dir{c * psd_dirs_[k].x - s * psd_dirs_[k].y, s * psd_dirs_[k].x + c * psd_dirs_[k].y};
     double d = sim_.Caster().Distance(origin, dir, psd.max_range, psd.position.z, sim_.Objects());
     if (options_.psd_noise > 0 && std::isfinite(d)) {
-      d += std::normal_distribution<double>(0.0, options_.psd_noise)(sim_.Rng());
+      d += std::normal_distribution<double>(0.0, options_.psd_noise)(sim_.Random().engine());
       d = d > psd.max_range ? std::numeric_limits<double>::infinity() : std::max(d, psd.min_range);
     }
     psd_[k] = {t, std::max(d, psd.min_range)};

@@ -34,7 +34,7 @@
 namespace mbl {
 
 struct SimRobotOptions {
-  uint64_t seed = 0;              ///< the run's random seed (physics noise, sensor noise)
+  uint64_t seed = 0;              ///< seed of the robot's own generator, when not given the run's
   PhysicsOptions physics;         ///< fixed step, encoder noise, friction
   double control_period = 0.02;   ///< s, how far each Sense() advances
   double psd_rate = 50;           ///< Hz, PSD measurement rate
@@ -49,6 +49,8 @@ struct SimRobotOptions {
 class SimRobot final : public Robot {
  public:
   explicit SimRobot(const WorldModel& model, const SimRobotOptions& options = {});
+  /// Draws its noise from `rng`, the run's one random generator (it must outlive the robot).
+  SimRobot(const WorldModel& model, const SimRobotOptions& options, Rng& rng);
 
   SensorData Sense() override;
   void Act(const Command& command) override;
@@ -56,6 +58,7 @@ class SimRobot final : public Robot {
 
   /// Ground truth, for evaluation and display only: never part of SensorData.
   Pose2 TruePose() const { return sim_.RobotPose(); }
+  std::optional<GroundTruth> Truth() const override { return GroundTruth{TruePose(), sim_.Collisions().Total()}; }
   const Simulation& Sim() const { return sim_; }
   const RobotSpec& Spec() const { return sim_.Model().robot; }
   double Time() const { return sim_.Time(); }         ///< s, simulated
@@ -63,6 +66,7 @@ class SimRobot final : public Robot {
   const SimRobotOptions& Options() const { return options_; }
 
  private:
+  void Init();
   void Advance();       // one physics step, then servo, odometry and the sensors due
   void FireSensors();   // measures the sensors due at the current step
   void MeasurePsds();

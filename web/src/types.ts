@@ -16,6 +16,7 @@ export interface Decision {
   draw: number;
   chosen: number;
   action: string;
+  effect: boolean; // the action did something (false: e.g. FL with no area on the left)
   level: number | null;
   competing: number;
   total_weight: number;
@@ -50,6 +51,7 @@ export interface Frame {
   command: { v: number; omega: number; camera_pan: number | null };
   status: string;
   reason: string;
+  module: string; // the goal-module in control (in a plan: the current step's)
   // Live display frames only (not in recordings):
   wall_time_ms?: number;
   in_control?: InControlMsg | null;

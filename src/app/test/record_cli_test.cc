@@ -101,6 +101,42 @@ TEST(RecordCli, ReplayMatchesBitForBit) {
   EXPECT_NE(r.out.find("match the recording bit for bit"), std::string::npos) << r.out;
 }
 
+// A plan runs through the same loop as a run: recorded, explained and replayed alike, its
+// frames naming the step in control.
+TEST(RecordCli, APlanIsRecordedExplainedAndReplayed) {
+  const std::string p = Temp("plan.mcap");
+  const std::string recipe = Temp("plan.yaml");
+  std::ofstream(recipe) << "steps:\n  - module: find_goal\n    time_limit_s: 4\n    on_failure: skip\n"
+                           "  - module: return_to_start\n    time_limit_s: 4\n";
+  const Result plan = Mbl("plan " + recipe + " --json --record " + p);
+  ASSERT_TRUE(plan.code == 0 || plan.code == 1) << plan.out;
+  const auto outcomes = nlohmann::json::parse(plan.out)["steps"];
+  ASSERT_EQ(outcomes.size(), 2u) << plan.out;
+  const double second = outcomes[1]["start_time_s"].get<double>();
+
+  const Result early = Mbl("why " + p + " --time 1 --json");
+  ASSERT_EQ(early.code, 0) << early.out;
+  const Result late = Mbl("why " + p + " --time " + std::to_string(second + 1) + " --json");
+  ASSERT_EQ(late.code, 0) << late.out;
+  // The frames themselves say which module was in control.
+  auto reader = mbl::mcap::McapReader::Open(p);
+  std::map<std::string, int> modules;
+  reader.AllMessages(
+      [&](const mbl::mcap::Message& m) {
+        ++modules[nlohmann::json::parse(m.data)["module"].get<std::string>()];
+        return true;
+      },
+      reader.FindChannel("/frame")->id);
+  EXPECT_GT(modules["find_goal"], 100);
+  EXPECT_GT(modules["return_to_start"], 100);
+  EXPECT_EQ(modules.size(), 2u);
+
+  const Result replay = Mbl("replay " + p + " --verify --json");
+  ASSERT_EQ(replay.code, 0) << replay.out;
+  EXPECT_EQ(nlohmann::json::parse(replay.out)["verified"], true) << replay.out;
+  EXPECT_EQ(Mbl("path " + p + " -o " + Temp("plan.svg")).code, 0);
+}
+
 TEST(RecordCli, ReplayFindsTheFirstDivergence) {
   // Copy the recording, changing one command in frame 100: replay --verify names that frame.
   using namespace mbl::mcap;

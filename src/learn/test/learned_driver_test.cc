@@ -8,6 +8,11 @@
 namespace mbl::learn {
 namespace {
 
+Command Drive(LearnedDriver& driver, DriveInput input, const RobotSpec& robot, const SpatialMap* map) {
+  input.map = map;
+  return driver.Drive(input, robot);
+}
+
 TEST(LearnedDriver, FollowsTheTableAndTurnsToGoalsBehind) {
   const ProblemDef def = DefaultProblem(RobotSpec{});
   QTable table(def);
@@ -17,21 +22,21 @@ TEST(LearnedDriver, FollowsTheTableAndTurnsToGoalsBehind) {
   const int fast = actions.Index(def.actions.speeds - 1, def.actions.turns / 2);
   table.Q(s, fast) = -1.0;
   LearnedDriver driver(table);
-  NavState nav;
+  DriveInput nav;
   nav.goal.kind = GoalKind::kPoint;
   nav.goal.point = {1.0, 0.0};
-  Command c = driver.Drive(nav, RobotSpec{}, nullptr);
+  Command c = Drive(driver, nav, RobotSpec{}, nullptr);
   EXPECT_NEAR(c.v, def.actions.max_speed, 1e-12);
   EXPECT_NEAR(c.omega, 0, 1e-12);
   nav.goal.speed = 0.5;  // slowed: same curve, half speed
-  c = driver.Drive(nav, RobotSpec{}, nullptr);
+  c = Drive(driver, nav, RobotSpec{}, nullptr);
   EXPECT_NEAR(c.v, 0.5 * def.actions.max_speed, 1e-12);
   nav.goal.point = {-1.0, -0.1};  // behind and to the right
-  c = driver.Drive(nav, RobotSpec{}, nullptr);
+  c = Drive(driver, nav, RobotSpec{}, nullptr);
   EXPECT_EQ(c.v, 0);
   EXPECT_LT(c.omega, 0);
   nav.goal.kind = GoalKind::kNone;
-  EXPECT_EQ(driver.Drive(nav, RobotSpec{}, nullptr), Command{});
+  EXPECT_EQ(Drive(driver, nav, RobotSpec{}, nullptr), Command{});
 }
 
 // A map from a full circle of camera rays: free floor to 1.5 m, except obstacles where
@@ -61,7 +66,7 @@ class LearnedDriverOnMap : public ::testing::Test {
   StateGrid states_;
   ActionGrid actions_;
   QTable table_;
-  NavState nav_;
+  DriveInput nav_;
 };
 
 TEST_F(LearnedDriverOnMap, TakesTheBestActionWhoseArcIsClear) {
@@ -79,11 +84,11 @@ TEST_F(LearnedDriverOnMap, TakesTheBestActionWhoseArcIsClear) {
   EXPECT_TRUE(driver.ArcClear(box, straight, 0.8, 1.2));
   EXPECT_TRUE(driver.ArcClear(open, left, 0.8, 1.2));
 
-  const Command free = driver.Drive(nav_, RobotSpec{}, &open);
+  const Command free = Drive(driver, nav_, RobotSpec{}, &open);
   EXPECT_GT(free.omega, 0);  // nothing in the way: the table's choice
-  const Command unmapped = driver.Drive(nav_, RobotSpec{}, nullptr);
+  const Command unmapped = Drive(driver, nav_, RobotSpec{}, nullptr);
   EXPECT_EQ(unmapped, free);
-  const Command boxed = driver.Drive(nav_, RobotSpec{}, &box);
+  const Command boxed = Drive(driver, nav_, RobotSpec{}, &box);
   EXPECT_NEAR(boxed.v, def_.actions.max_speed, 1e-12);
   EXPECT_NEAR(boxed.omega, 0, 1e-12);
 }
@@ -97,7 +102,7 @@ TEST_F(LearnedDriverOnMap, SlowsDownToStopAtTheGoal) {
     table_.Q(states_.StateOf(goal), Action(Fastest(), def_.actions.turns / 2)) = -0.5;
     driver = LearnedDriver(table_);
     nav_.goal.point = goal;
-    const Command c = driver.Drive(nav_, robot, &open);
+    const Command c = Drive(driver, nav_, robot, &open);
     // Braking at 80 % of the acceleration limit from here ends at the goal's reach.
     const double stoppable = std::sqrt(2 * 0.8 * robot.max_accel * (distance - def_.states.reach));
     EXPECT_NEAR(c.v, std::min(stoppable, def_.actions.max_speed), 1e-9) << distance;
@@ -114,7 +119,7 @@ TEST_F(LearnedDriverOnMap, TurnsToFaceTheGoalWhenNoArcIsClear) {
   table_.Q(states_.StateOf(goal), Action(Fastest(), def_.actions.turns / 2)) = -0.5;
   LearnedDriver driver(table_);
   nav_.goal.point = goal;
-  Command c = driver.Drive(nav_, RobotSpec{}, &walls);
+  Command c = Drive(driver, nav_, RobotSpec{}, &walls);
   EXPECT_EQ(c.v, 0);
   EXPECT_GT(c.omega, 0);
   // Once it faces the opening the table's straight run is clear.
@@ -122,7 +127,7 @@ TEST_F(LearnedDriverOnMap, TurnsToFaceTheGoalWhenNoArcIsClear) {
   driver = LearnedDriver(table_);
   const SpatialMap facing = MapWith([](double deg) { return std::abs(deg) < 85 ? 0.0 : 0.16; });
   nav_.odometry.theta = DegToRad(90);
-  c = driver.Drive(nav_, RobotSpec{}, &facing);
+  c = Drive(driver, nav_, RobotSpec{}, &facing);
   EXPECT_NEAR(c.v, def_.actions.max_speed, 1e-12);
   EXPECT_NEAR(c.omega, 0, 1e-12);
 }

@@ -61,7 +61,7 @@ struct MazeRun {
       const Vec2 p = robot.TruePose().Position();
       if (true_path.empty() || Norm(p - true_path.back()) >= 0.02) true_path.push_back(p);
       const InterimGoal& goal = nav.State().goal;
-      if (goal.action == "MX" && goal.kind != GoalKind::kNone && goal.set_time == nav.State().time) {
+      if (goal.action == Id(NavAction::kMX) && goal.kind != GoalKind::kNone && goal.set_time == nav.State().time) {
         ++mx_goals;
         const size_t n = true_poses.size();
         if (n >= 2 && Norm(true_poses[n - 1].Position() - true_poses[n - 2].Position()) > 0.15 * 0.02) ++mx_goals_driving;

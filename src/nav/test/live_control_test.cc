@@ -62,9 +62,9 @@ TEST(NavLiveControl, PerformActionSetsTheInterimGoal) {
   Fixture f;
   f.Tick();
   f.nav.SetExecute(false);
-  EXPECT_TRUE(f.nav.PerformAction("RL90"));
+  EXPECT_TRUE(f.nav.PerformAction(Id(NavAction::kRL90)));
   EXPECT_EQ(f.nav.State().goal.kind, GoalKind::kHeading);
-  EXPECT_EQ(f.nav.State().goal.action, "RL90");
+  EXPECT_EQ(f.nav.State().goal.action, Id(NavAction::kRL90));
   // The driver pursues it: the robot turns left.
   const Command c = f.Tick();
   EXPECT_GT(c.omega, 0);

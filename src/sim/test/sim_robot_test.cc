@@ -8,7 +8,7 @@
 #include <tuple>
 #include <vector>
 
-#include "sim/clock.h"
+#include "run/pacer.h"
 #include "sim/test/sim_test_util.h"
 
 namespace mbl {
@@ -154,6 +154,27 @@ uint64_t RunHash(uint64_t seed, double speed, double seconds) {
     robot.Act({0.4, s.time < 0.5 ? 0.5 : -0.5, s.time});
   }
   return h;
+}
+
+// The run's one generator: handed to the robot, its noise draws from it, so a run seeded once
+// is one stream of draws (and the robot's own generator, seeded alike, gives the same run).
+TEST(SimRobot, NoiseDrawsFromTheRunsGenerator) {
+  const WorldModel world = test::Room(1);
+  SimRobotOptions opt;
+  opt.seed = 7;
+  opt.psd_noise = 0.01;
+  opt.physics.encoder_noise = 0.02;
+  opt.render_camera = false;
+  Rng rng(7);
+  SimRobot shared(world, opt, rng);
+  SimRobot own(world, opt);
+  Rng untouched(7);
+  for (int i = 0; i < 50; ++i) {
+    shared.Act({0.3, 0.2, {}});
+    own.Act({0.3, 0.2, {}});
+    EXPECT_EQ(shared.Sense(), own.Sense());
+  }
+  EXPECT_NE(rng.Next(), untouched.Next());  // the robot drew from the run's generator
 }
 
 // A recycled packet's image buffer is drawn over for a later frame: every pixel, so frames are

@@ -1,11 +1,12 @@
 // Learning in the simulator: the goal-module with tables/learning.mbt, LEARN goals, Box2D.
-#include "learn/sim_training.h"
+#include "app/sim_training.h"
 
 #include <gtest/gtest.h>
 
 #include "sim/scene_loader.h"
 
-namespace mbl::learn {
+namespace mbl::app {
+using namespace learn;
 namespace {
 
 struct Trained {

@@ -1,4 +1,4 @@
-#include "sim/clock.h"
+#include "run/pacer.h"
 
 #include <cmath>
 #include <limits>

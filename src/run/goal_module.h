@@ -1,8 +1,11 @@
 #pragma once
 // GoalModule: one behaviour table pursuing one goal. Every tick it senses, decides and commands,
-// and reports running / succeeded / failed (with a reason) to whoever runs it: the planner.
+// and reports running / succeeded / failed (with a reason) to whoever runs it: the Runner, or a
+// planner that sequences modules (and is a goal-module itself).
+#include <cstdint>
 #include <string>
 
+#include "record/frame.h"
 #include "robot/sensor_data.h"
 
 namespace mbl {
@@ -26,6 +29,12 @@ class GoalModule {
   virtual ModuleStatus Status() const = 0;
   virtual FailReason Reason() const = 0;
   virtual void Abort() = 0;
+  /// Ticks so far on which a rule other than "-" (continue) was chosen.
+  virtual int64_t Decisions() const { return 0; }
+  /// Writes what the last tick perceived and decided into its frame: spatial map, monitor
+  /// values, decision, interim goal, edge image. Called only when someone observes the run, so
+  /// an unobserved run pays nothing for it. The default writes nothing.
+  virtual void Describe(record::Frame& /*frame*/) const {}
 };
 
 }  // namespace mbl

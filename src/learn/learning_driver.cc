@@ -1,15 +1,6 @@
-#include "learn/sim_training.h"
+#include "learn/learning_driver.h"
 
-#include <memory>
-#include <string>
-
-#include "core/rng.h"
-#include "core/rule.h"
 #include "learn/kinematics.h"
-#include "nav/nav_config.h"
-#include "nav/navigation_module.h"
-#include "sim/builtin_files.h"
-#include "sim/sim_robot.h"
 
 namespace mbl::learn {
 
@@ -21,11 +12,11 @@ void LearningDriver::Finish(const StepResult& r) {
   }
 }
 
-Command LearningDriver::Drive(const NavState& s, const RobotSpec& /*robot*/, const SpatialMap* /*map*/) {
+Command LearningDriver::Drive(const DriveInput& s, const RobotSpec& /*robot*/) {
   gave_up_ = false;
   const StateGrid& states = learner_.States();
   const double reach = states.Def().reach;
-  const bool learn_goal = s.goal.kind == GoalKind::kPoint && s.goal.action == "LEARN";
+  const bool learn_goal = s.goal.kind == GoalKind::kPoint && s.goal.action == learn_action_;
   const bool same = learn_goal && have_goal_ && s.goal.point == goal_point_ && s.goal.set_time == goal_set_time_;
   if (have_goal_ && !same) {
     // The goal-module ended the goal first: arrived (point_tolerance), or cancelled it as no
@@ -87,54 +78,6 @@ Command LearningDriver::Drive(const NavState& s, const RobotSpec& /*robot*/, con
   command.v = act.v;
   command.omega = act.omega;
   return command;
-}
-
-WorldModel LearningWorld(const RobotSpec& robot) {
-  WorldModel world;  // empty: nothing to hit, free floor all round
-  world.name = "empty";
-  world.robot = robot;
-  world.width = world.height = 10;
-  return world;
-}
-
-RuleTable LearningTable() {
-  const std::string path = "tables/learning.mbt";
-  return RuleTable::Parse(*BuiltinFile(path), std::string(kBuiltinPrefix) + path, NavigationVocabulary());
-}
-
-NavConfig LearningConfig() {
-  const std::string path = "tables/learning.yaml";
-  return ParseNavConfig(std::string(*BuiltinFile(path)), std::string(kBuiltinPrefix) + path);
-}
-
-SimTrainingResult TrainInSimulator(QLearner& learner, const RobotSpec& robot, double sim_seconds, uint64_t seed,
-                                   const std::function<void(const QLearner&, double)>& on_tick) {
-  const RuleTable table = LearningTable();
-  NavConfig config = LearningConfig();
-  config.time_limit = sim_seconds;
-  const WorldModel world = LearningWorld(robot);
-  SimRobotOptions options;
-  options.seed = seed;
-  SimRobot sim(world, options);
-  Rng rng(seed);
-  auto owned = std::make_unique<LearningDriver>(learner);
-  LearningDriver* driver = owned.get();
-  NavigationModule nav("learn", robot, table, config, NavGoal{}, rng, std::move(owned));
-
-  const int64_t steps0 = learner.Steps(), episodes0 = learner.Episodes();
-  SensorData data = sim.Sense();
-  while (nav.Status() == ModuleStatus::kRunning && data.time < sim_seconds) {
-    sim.Act(nav.Tick(data));
-    if (on_tick) on_tick(learner, data.time);
-    data = sim.Sense();
-  }
-  SimTrainingResult result;
-  result.steps = learner.Steps() - steps0;
-  result.episodes = learner.Episodes() - episodes0;
-  result.sim_seconds = data.time;
-  result.goals_cancelled = driver->GoalsCancelled();
-  result.collisions = sim.Sim().Collisions().Total();
-  return result;
 }
 
 }  // namespace mbl::learn

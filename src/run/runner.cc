@@ -1,0 +1,99 @@
+#include "run/runner.h"
+
+#include <chrono>
+
+namespace mbl {
+
+const char* StatusName(ModuleStatus status) {
+  switch (status) {
+    case ModuleStatus::kRunning: return "running";
+    case ModuleStatus::kSucceeded: return "succeeded";
+    case ModuleStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+const char* ReasonName(FailReason reason) {
+  switch (reason) {
+    case FailReason::kNone: return "";
+    case FailReason::kStuck: return "stuck";
+    case FailReason::kTimedOut: return "timed_out";
+    case FailReason::kAborted: return "aborted";
+  }
+  return "?";
+}
+
+Runner::Runner(Robot& robot, GoalModule& module, double speed)
+    : robot_(robot), module_(module), pacer_(speed), data_(robot.Sense()), truth_(robot.Truth()) {}
+
+void Runner::Capture(const Command& command) {
+  record::Frame& f = frame_;
+  const SensorData& data = data_;
+  f.index = ticks_;
+  f.time = data.time;
+  if (const auto truth = robot_.Truth()) f.true_pose = truth->pose;
+  f.odometry = data.odometry;
+  f.psd = data.psd;
+  f.camera_pan = data.camera_pan;
+  f.ticks_left = data.ticks_left;
+  f.ticks_right = data.ticks_right;
+  f.camera_pixels = {};
+  if (data.camera) {
+    const CameraFrame& c = *data.camera;
+    f.camera = record::FrameCamera{c.time, c.index, c.pan, c.tilt, c.image.width, c.image.height};
+    f.camera_pixels = {c.image.width, c.image.height, 3, c.image.rgb.data()};
+  } else {
+    f.camera.reset();
+  }
+  f.edge_pixels = {};
+  f.module = module_.Name();
+  module_.Describe(f);
+  f.command = command;
+  f.status = StatusName(module_.Status());
+  f.reason = ReasonName(module_.Reason());
+}
+
+bool Runner::Step() {
+  if (finished_) return false;
+  const auto start = std::chrono::steady_clock::now();
+  const Command command = module_.Tick(data_);
+  robot_.Act(command);
+  if (!observers_.empty()) {
+    Capture(command);
+    for (const FrameObserver& observe : observers_) observe(frame_);
+  }
+  ++ticks_;
+  if (module_.Status() != ModuleStatus::kRunning) {
+    finished_ = true;
+  } else {
+    pacer_.WaitUntil(data_.time);
+    robot_.Recycle(std::move(data_));
+    data_ = robot_.Sense();
+    if (const auto truth = robot_.Truth()) {
+      if (truth_) path_length_ += Norm(truth->pose.Position() - truth_->pose.Position());
+      truth_ = truth;
+    }
+  }
+  wall_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return !finished_;
+}
+
+RunSummary Runner::Run() {
+  while (Step()) {
+  }
+  return Summary();
+}
+
+RunSummary Runner::Summary() const {
+  RunSummary s;
+  s.status = module_.Status();
+  s.reason = module_.Reason();
+  s.sim_time = data_.time;
+  s.wall_time = wall_time_;
+  s.ticks = ticks_;
+  s.path_length = path_length_;
+  if (const auto truth = robot_.Truth()) s.collisions = truth->collisions;
+  return s;
+}
+
+}  // namespace mbl
