@@ -38,6 +38,9 @@ endif()
 target_link_libraries(mbl PRIVATE mbl_console)  # mbl console
 target_compile_definitions(mbl PRIVATE MBL_WEB_DIST="${MBL_WEB_DIST}")
 
+# The live console's run mode.
+mbl_test(mbl_console_mode_test SOURCES test/console_mode_test.cc LIBS mbl_core)
+
 # Learning in the simulator (a whole goal-module driving the learning driver).
 mbl_test(mbl_sim_training_test SOURCES test/sim_training_test.cc LIBS mbl_app)
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "app/console_mode.h"
 #include "app/console_session.h"
 #include "app/record_run.h"
 #include "app/sim_training.h"
@@ -179,7 +180,7 @@ class LiveSession {
     while (!stop()) {
       // The next tick is due when the wall clock catches up with simulated time (--speed).
       Clock::time_point due = Clock::now();
-      const bool idle = frozen_ || finished_;
+      const bool idle = !mode_.Ticks();
       if (!idle && std::isfinite(options_.speed)) {
         due = wall_ref_ + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>((runner_->Data().time - sim_ref_) / options_.speed));
@@ -227,7 +228,7 @@ class LiveSession {
     runner_->AddObserver([this](const record::Frame& f) { OnFrame(f); });
     index_ = 0;
     path_.Clear();
-    finished_ = false;
+    mode_.Reset();
     camera_pending_ = false;
     decisions_.clear();
     decisions_dropped_ = 0;
@@ -243,10 +244,10 @@ class LiveSession {
   }
 
   void Tick() {
-    const bool execute = !paused_ && !manual_;
+    const bool execute = mode_.Executes();
     nav_->SetExecute(execute);
-    nav_->SetManualCommand(manual_ && manual_drive_ ? std::optional<Command>(Command{manual_v_, manual_omega_, {}})
-                                                    : std::nullopt);
+    nav_->SetManualCommand(mode_.Manual() && manual_drive_ ? std::optional<Command>(Command{manual_v_, manual_omega_, {}})
+                                                           : std::nullopt);
     stepped_ = step_;
     executes_ = execute || step_;
     if (step_) nav_->ExecuteNextDecision();
@@ -297,7 +298,7 @@ class LiveSession {
       state_dirty_ = true;
     }
     if (nav_->Status() != ModuleStatus::kRunning) {
-      finished_ = true;
+      mode_.Finish();
       echo_.Add(std::string("run ") + StatusName(nav_->Status()) +
                 (nav_->Reason() == FailReason::kNone ? "" : std::string(" (") + ReasonName(nav_->Reason()) + ")") +
                 " at t=" + Fixed(f.time) + " s (reset to run again)");
@@ -311,7 +312,7 @@ class LiveSession {
   void Demonstrate(const record::Frame& f) {
     const learn::ProblemDef def = qtable_ ? qtable_->Def() : learn::DefaultProblem(robot_->Spec());
     const InterimGoal& g = nav_->State().goal;
-    const bool driving = manual_ && manual_drive_ && g.kind == GoalKind::kPoint;
+    const bool driving = mode_.Manual() && manual_drive_ && g.kind == GoalKind::kPoint;
     const Vec2 goal = driving ? f.odometry.ToLocal(g.point) : Vec2{};
     const learn::Action action{f.command.v, f.command.omega};
     if (demo_) {
@@ -415,10 +416,11 @@ class LiveSession {
   void PublishState() {
     state_dirty_ = false;
     nlohmann::json s = {{"mode", "live"},
-                        {"manual", manual_},
-                        {"paused", paused_},
-                        {"frozen", frozen_},
-                        {"finished", finished_},
+                        {"run_mode", RunModeName(mode_.Mode())},
+                        {"manual", mode_.Manual()},
+                        {"paused", mode_.Paused()},
+                        {"frozen", mode_.Frozen()},
+                        {"finished", mode_.Finished()},
                         {"recording", recorder_ != nullptr},
                         {"recorded_frames", recorded_frames_},
                         {"record_file", record_file_},
@@ -463,129 +465,168 @@ class LiveSession {
 
   std::string Execute(const console::CommandArgs& a) {
     const std::string& cmd = a.Name();
-    if (cmd == "manual") {
-      manual_ = a.Bool("on");
-      manual_v_ = manual_omega_ = 0;
-      manual_drive_ = manual_;
-      return manual_ ? "manual mode: rules are shown, not executed; drive or perform actions" : "manual mode off: rules drive";
-    }
-    if (cmd == "drive") {
-      if (!manual_) throw std::invalid_argument("drive needs manual mode (manual on first)");
-      const double v = a.Number("v"), omega = a.Number("omega");
-      const RobotSpec& spec = robot_->Spec();
-      manual_v_ = std::clamp(v, -spec.max_speed, spec.max_speed);
-      manual_omega_ = std::clamp(omega, -spec.max_turn, spec.max_turn);
-      manual_drive_ = true;
-      std::string out = "drive v=" + Fixed(manual_v_) + " m/s omega=" + Fixed(manual_omega_) + " rad/s";
-      if (manual_v_ != v || manual_omega_ != omega) out += " (clamped to the robot's limits)";
-      return out;
-    }
-    if (cmd == "action") {
-      if (!manual_) throw std::invalid_argument("actions are performed in manual mode (manual on first)");
-      const std::string name = a.String("name");
-      const std::optional<int> id = NavigationActions().Find(name);
-      if (!id) throw std::invalid_argument("unknown action '" + name + "' (mbl actions lists them)");
-      const bool effect = nav_->PerformAction(*id);
-      manual_drive_ = false;  // the driver pursues the interim goal the action set
-      manual_v_ = manual_omega_ = 0;
-      return "action " + name + (effect ? ": done" : ": no effect in this situation");
-    }
-    if (cmd == "pause") {
-      paused_ = a.Bool("on");
-      return paused_ ? "paused: rules are evaluated and shown, not executed (step sends one)" : "resumed";
-    }
-    if (cmd == "step") {
-      if (!paused_) throw std::invalid_argument("step works while paused (pause on first)");
-      step_ = true;
-      if (frozen_) throw std::invalid_argument("frozen: freeze off first");
-      return "step: the next decision is executed";
-    }
-    if (cmd == "freeze") {
-      frozen_ = a.Bool("on");
-      ResetPacing();
-      return frozen_ ? "frozen: the simulation is stopped" : "unfrozen";
-    }
-    if (cmd == "reset") {
-      std::string out = "reset: the run restarts from its first frame (seed " + std::to_string(options_.seed) + ")";
-      if (recorder_) out += "; " + StopRecording();
-      recorded_frames_ = 0;
-      Restart();
-      return out;
-    }
-    if (cmd == "record") {
-      if (!a.Bool("on")) {
-        if (!recorder_) throw std::invalid_argument("not recording");
-        return StopRecording();
-      }
-      if (recorder_) throw std::invalid_argument("already recording to " + record_file_);
-      if (learner_) throw std::invalid_argument("recordings are of navigation runs; learning mode saves the Q-table instead");
-      const std::string file = ConfinedPath(
-          settings_.out_dir, a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap"));
-      RunOptions o = options_;
-      if (unsaved_) {  // the recording attaches the table as it is now
-        o.rules = (std::filesystem::temp_directory_path() / ("mbl-console-" + std::to_string(getpid()) + "-rules.mbt")).string();
-        table_.SaveTo(o.rules);
-      }
-      recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
-      record_file_ = file;
-      recorded_frames_ = 0;
-      demos_.clear();
-      demo_.reset();
-      return "recording every tick to " + file;
-    }
-    if (cmd == "write_path") {
-      const std::string file = ConfinedPath(settings_.out_dir, a.String("file"));
-      WritePathSvg(world_, path_.Points(), file);
-      return "wrote the path driven so far to " + file;
-    }
-    if (cmd == "rule_add") {
-      const Rule rule = RuleTable::ParseCommand(a.String("text"), a.Support(), table_.vocabulary());
-      const int index = table_.Add(rule);
-      TableChanged();
-      return "added rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
-    }
-    if (cmd == "rule_set") {
-      const int index = RuleIndex(a);
-      const int64_t level = a.Int("level");
-      const std::string weight = a.Has("weight") && a.String("weight").size() ? a.String("weight") : FormatWeight(table_.rule(index).weight);
-      const Rule parsed = RuleTable::ParseCommand(table_.rule(index).action + " " + std::to_string(level) + " " + weight, {},
-                                                  table_.vocabulary());
-      table_.SetLevelAndWeight(index, parsed.level, parsed.weight);
-      TableChanged();
-      return "rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
-    }
-    if (cmd == "rule_move") {
-      const int index = RuleIndex(a);
-      const int64_t delta = a.Int("delta");
-      if (delta != -1 && delta != 1) throw std::invalid_argument("delta must be -1 (up) or +1 (down)");
-      const int to = table_.Move(index, static_cast<int>(delta));
-      TableChanged();
-      return "rule #" + std::to_string(index) + " is now #" + std::to_string(to);
-    }
-    if (cmd == "save") {
-      // The table named on the command line is the operator's; any other goes to the output directory.
-      std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.rules;
-      if (file.empty()) {
-        throw std::invalid_argument("the built-in table cannot be overwritten: give a file ({\"cmd\":\"save\",\"file\":\"my.mbt\"})");
-      }
-      table_.SaveTo(file);
-      options_.rules = file;
-      unsaved_ = false;
-      return "saved " + std::to_string(table_.size()) + " rules to " + file;
-    }
-    if (cmd == "qtable_save") {
-      if (!learner_ && !qtable_) throw std::invalid_argument("no Q-table: run with --learn, or --driver learned --qtable FILE");
-      const std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.qtable;
-      if (file.empty()) throw std::invalid_argument("give a file ({\"cmd\":\"qtable_save\",\"file\":\"q.q\"})");
-      const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
-      learn::SaveQTable(table, file);
-      return "saved the Q-table (" + std::to_string(table.trained_steps) + " steps learnt) to " + file;
+    for (const CommandDef& c : kCommands) {
+      if (cmd == c.name) return (this->*c.handler)(a);
     }
     if (cmd == "seek" || cmd == "timeline") throw std::invalid_argument("only in replay mode (mbl console --replay FILE.mcap)");
-    throw std::invalid_argument("unknown command '" + cmd +
-                                "' (manual, drive, action, pause, step, freeze, reset, record, write_path, rule_add, "
-                                "rule_set, rule_move, save, qtable_save)");
+    std::string known;
+    for (const CommandDef& c : kCommands) known += (known.empty() ? "" : ", ") + std::string(c.name);
+    throw std::invalid_argument("unknown command '" + cmd + "' (" + known + ")");
   }
+
+  std::string CmdManual(const console::CommandArgs& a) {
+    mode_.SetManual(a.Bool("on"));
+    manual_v_ = manual_omega_ = 0;
+    manual_drive_ = mode_.Manual();
+    return mode_.Manual() ? "manual mode: rules are shown, not executed; drive or perform actions" : "manual mode off: rules drive";
+  }
+
+  std::string CmdDrive(const console::CommandArgs& a) {
+    if (!mode_.Manual()) throw std::invalid_argument("drive needs manual mode (manual on first)");
+    const double v = a.Number("v"), omega = a.Number("omega");
+    const RobotSpec& spec = robot_->Spec();
+    manual_v_ = std::clamp(v, -spec.max_speed, spec.max_speed);
+    manual_omega_ = std::clamp(omega, -spec.max_turn, spec.max_turn);
+    manual_drive_ = true;
+    std::string out = "drive v=" + Fixed(manual_v_) + " m/s omega=" + Fixed(manual_omega_) + " rad/s";
+    if (manual_v_ != v || manual_omega_ != omega) out += " (clamped to the robot's limits)";
+    return out;
+  }
+
+  std::string CmdAction(const console::CommandArgs& a) {
+    if (!mode_.Manual()) throw std::invalid_argument("actions are performed in manual mode (manual on first)");
+    const std::string name = a.String("name");
+    const std::optional<int> id = NavigationActions().Find(name);
+    if (!id) throw std::invalid_argument("unknown action '" + name + "' (mbl actions lists them)");
+    const bool effect = nav_->PerformAction(*id);
+    manual_drive_ = false;  // the driver pursues the interim goal the action set
+    manual_v_ = manual_omega_ = 0;
+    return "action " + name + (effect ? ": done" : ": no effect in this situation");
+  }
+
+  std::string CmdPause(const console::CommandArgs& a) {
+    mode_.SetPaused(a.Bool("on"));
+    return mode_.Paused() ? "paused: rules are evaluated and shown, not executed (step sends one)" : "resumed";
+  }
+
+  std::string CmdStep(const console::CommandArgs&) {
+    mode_.CheckStep();
+    step_ = true;
+    return "step: the next decision is executed";
+  }
+
+  std::string CmdFreeze(const console::CommandArgs& a) {
+    mode_.SetFrozen(a.Bool("on"));
+    ResetPacing();
+    return mode_.Frozen() ? "frozen: the simulation is stopped" : "unfrozen";
+  }
+
+  std::string CmdReset(const console::CommandArgs&) {
+    std::string out = "reset: the run restarts from its first frame (seed " + std::to_string(options_.seed) + ")";
+    if (recorder_) out += "; " + StopRecording();
+    recorded_frames_ = 0;
+    Restart();
+    return out;
+  }
+
+  std::string CmdRecord(const console::CommandArgs& a) {
+    if (!a.Bool("on")) {
+      if (!recorder_) throw std::invalid_argument("not recording");
+      return StopRecording();
+    }
+    if (recorder_) throw std::invalid_argument("already recording to " + record_file_);
+    if (learner_) throw std::invalid_argument("recordings are of navigation runs; learning mode saves the Q-table instead");
+    const std::string file = ConfinedPath(
+        settings_.out_dir, a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap"));
+    RunOptions o = options_;
+    if (unsaved_) {  // the recording attaches the table as it is now
+      o.rules = (std::filesystem::temp_directory_path() / ("mbl-console-" + std::to_string(getpid()) + "-rules.mbt")).string();
+      table_.SaveTo(o.rules);
+    }
+    recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
+    record_file_ = file;
+    recorded_frames_ = 0;
+    demos_.clear();
+    demo_.reset();
+    return "recording every tick to " + file;
+  }
+
+  std::string CmdWritePath(const console::CommandArgs& a) {
+    const std::string file = ConfinedPath(settings_.out_dir, a.String("file"));
+    WritePathSvg(world_, path_.Points(), file);
+    return "wrote the path driven so far to " + file;
+  }
+
+  std::string CmdRuleAdd(const console::CommandArgs& a) {
+    const Rule rule = RuleTable::ParseCommand(a.String("text"), a.Support(), table_.vocabulary());
+    const int index = table_.Add(rule);
+    TableChanged();
+    return "added rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
+  }
+
+  std::string CmdRuleSet(const console::CommandArgs& a) {
+    const int index = RuleIndex(a);
+    const int64_t level = a.Int("level");
+    const std::string weight = a.Has("weight") && a.String("weight").size() ? a.String("weight") : FormatWeight(table_.rule(index).weight);
+    const Rule parsed = RuleTable::ParseCommand(table_.rule(index).action + " " + std::to_string(level) + " " + weight, {},
+                                                table_.vocabulary());
+    table_.SetLevelAndWeight(index, parsed.level, parsed.weight);
+    TableChanged();
+    return "rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
+  }
+
+  std::string CmdRuleMove(const console::CommandArgs& a) {
+    const int index = RuleIndex(a);
+    const int64_t delta = a.Int("delta");
+    if (delta != -1 && delta != 1) throw std::invalid_argument("delta must be -1 (up) or +1 (down)");
+    const int to = table_.Move(index, static_cast<int>(delta));
+    TableChanged();
+    return "rule #" + std::to_string(index) + " is now #" + std::to_string(to);
+  }
+
+  std::string CmdSave(const console::CommandArgs& a) {
+    // The table named on the command line is the operator's; any other goes to the output directory.
+    std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.rules;
+    if (file.empty()) {
+      throw std::invalid_argument("the built-in table cannot be overwritten: give a file ({\"cmd\":\"save\",\"file\":\"my.mbt\"})");
+    }
+    table_.SaveTo(file);
+    options_.rules = file;
+    unsaved_ = false;
+    return "saved " + std::to_string(table_.size()) + " rules to " + file;
+  }
+
+  std::string CmdQtableSave(const console::CommandArgs& a) {
+    if (!learner_ && !qtable_) throw std::invalid_argument("no Q-table: run with --learn, or --driver learned --qtable FILE");
+    const std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.qtable;
+    if (file.empty()) throw std::invalid_argument("give a file ({\"cmd\":\"qtable_save\",\"file\":\"q.q\"})");
+    const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
+    learn::SaveQTable(table, file);
+    return "saved the Q-table (" + std::to_string(table.trained_steps) + " steps learnt) to " + file;
+  }
+
+  using Handler = std::string (LiveSession::*)(const console::CommandArgs&);
+  struct CommandDef {
+    const char* name;
+    Handler handler;
+  };
+  // The commands (docs/console.md), in the order the "unknown command" message lists them.
+  static constexpr CommandDef kCommands[] = {
+      {"manual", &LiveSession::CmdManual},
+      {"drive", &LiveSession::CmdDrive},
+      {"action", &LiveSession::CmdAction},
+      {"pause", &LiveSession::CmdPause},
+      {"step", &LiveSession::CmdStep},
+      {"freeze", &LiveSession::CmdFreeze},
+      {"reset", &LiveSession::CmdReset},
+      {"record", &LiveSession::CmdRecord},
+      {"write_path", &LiveSession::CmdWritePath},
+      {"rule_add", &LiveSession::CmdRuleAdd},
+      {"rule_set", &LiveSession::CmdRuleSet},
+      {"rule_move", &LiveSession::CmdRuleMove},
+      {"save", &LiveSession::CmdSave},
+      {"qtable_save", &LiveSession::CmdQtableSave},
+  };
 
   std::string StopRecording() {
     recorder_->Close();
@@ -643,7 +684,9 @@ class LiveSession {
   bool camera_pending_ = false;
   PathTrace path_;
 
-  bool manual_ = false, manual_drive_ = false, paused_ = false, frozen_ = false, finished_ = false, step_ = false;
+  ModeMachine mode_;
+  bool manual_drive_ = false;  // manual mode: drive commands, not an action's interim goal, drive
+  bool step_ = false;          // paused: the next tick executes its decision
   double manual_v_ = 0, manual_omega_ = 0;
   bool unsaved_ = false, state_dirty_ = true;
   std::unique_ptr<RunRecorder> recorder_;

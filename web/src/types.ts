@@ -132,6 +132,7 @@ export interface RuleInfo {
 
 export interface ConsoleState {
   mode: "live" | "replay";
+  run_mode?: "live" | "paused" | "manual" | "frozen" | "finished"; // live only
   manual: boolean;
   paused: boolean;
   frozen: boolean;
