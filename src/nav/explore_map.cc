@@ -161,8 +161,8 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
   const auto& ages = map.AgeMm();
   const auto& ranges = map.RangeMm();
   const auto& access = map.AccessibleMm();
-  // Each bin's direction is the heading turned by the bin's (a sin and cos per bin and frame was
-  // 3 % of a run), and so is each obstacle point.
+  // Each bin's direction is the heading turned by the bin's (no sine and cosine per bin and
+  // frame), and so is each obstacle point.
   const double ct = std::cos(odometry.theta), st = std::sin(odometry.theta);
   for (int bin = 0; bin < kBins; ++bin) {
     if (sources[bin] == Source::kNone || ages[bin] > kFreshMm) continue;
@@ -288,8 +288,7 @@ void ExploreMap::GiveUp(Vec2 p) {
 // are seen floor with no wall within kBlockRadius. (Round a wall's end, a frontier is near but
 // out of sight; from there the robot would face it, see nothing new, and give it up. Lines
 // slipped past walls' corners so, diagonally or grazing a wall's end: the robot stands a few
-// centimetres off its cell's centre. On apec2012 the frontiers on the way into the centre were
-// given up and tried again for the whole run.)
+// centimetres off its cell's centre, and frontiers seen so were given up and tried again.)
 int ExploreMap::TargetNear(int index, uint16_t target, const std::vector<int32_t>& blocks) const {
   const int x = index % kN, y = index / kN;
   if (x < kFrontierReach || y < kFrontierReach || x >= kN - kFrontierReach || y >= kN - kFrontierReach) return -1;

@@ -113,8 +113,7 @@ bool Explore(NavState& s, const Perception& p, const NavConfig& c) {
   if (std::abs(bearing) > c.face_tolerance) return Turn(s, bearing, NavAction::kMX);
   if (step.straight) {
     // Blocked here although the grid shows the way open: the way, not the frontier, is at fault
-    // (giving up a near frontier here gave up openings the robot had only to drive round a
-    // corner to see, apec2012's way into its centre among them).
+    // (a near frontier given up here may be an opening just round a corner).
     s.explore.Avoid(here, *step.straight);
     return false;
   }

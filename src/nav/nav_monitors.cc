@@ -221,8 +221,8 @@ MonitorRegistry<C> MakeNavigationMonitors() {
                                           c.config.linger_radius);
   });
 
-  // (Only the rule that chains MX points reads it, and only while nearing one: checking the way's
-  // straight legs on every tick was 2.5 % of a run.)
+  // (Only the rule that chains MX points reads it, and only while nearing one: checking the
+  // way's straight legs is too dear for every tick.)
   add("WAY_ON", "Nearing an MX point, the remembered map's way goes on well past here, open ahead",
       [](const C& c) { return NearingMxGoal(c.state, c.config) && WayGoesOn(c.state, c.perception.Map(), c.config); });
   add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing or nearing an MX point)",

@@ -51,8 +51,8 @@ void UpdateEndGoal(NavState& s, const Perception& perception, const NavGoal& goa
         fresh && ((seen.distance && *seen.distance <= config.goal_reached_distance) || seen.width >= config.goal_reached_width);
     s.goal_close_frames = close ? s.goal_close_frames + 1 : 0;
   }
-  // Two frames in a row: a single frame once put the base of a can 0.61 m away at 0.36 m
-  // (maze1, seed 4, learned driver), a false success.
+  // Two frames in a row: a single frame's estimate of the goal's base can be far too near, a
+  // false success (docs/lab-notes.md).
   s.end_goal_reached = s.goal_close_frames >= 2;
 }
 
@@ -76,8 +76,8 @@ void NavigationModule::UpdateState(const SensorData& data) {
 
   // The interim goal: reached, or cancelled when no longer accessible. Set only where the map
   // shows it accessible (radius plus 3 cm clearance, known floor), it is kept while its way is
-  // clear by a smaller margin: at the edge of what is accessible, boundary noise of a few
-  // millimetres cancelled every second goal (uk2017f seed 1: 384 MX goals in 900 s).
+  // clear by a smaller margin, so that boundary noise of a few millimetres at the edge of what
+  // is accessible does not cancel it (docs/lab-notes.md).
   if (s.goal.kind == GoalKind::kHeading) {
     if (std::abs(WrapAngle(s.goal.heading - s.odometry.theta)) <= config_.heading_tolerance) EndMotionGoal(s);
   } else if (s.goal.kind == GoalKind::kPoint) {
