@@ -12,6 +12,14 @@ option(MBL_TSAN "Build with ThreadSanitizer" OFF)
 option(MBL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(MBL_BENCH "Build Google Benchmark targets" ON)
 
+# ccache (Debian's package) when installed: rebuilding, in another clone too, compiles only what
+# changed. scripts/build.sh sets CCACHE_BASEDIR so that clones at other paths share the cache.
+find_program(MBL_CCACHE ccache)
+if(MBL_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${MBL_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MBL_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
                     -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

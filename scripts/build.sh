@@ -14,6 +14,9 @@ if command -v npm >/dev/null; then
     [[ -d $dir/node_modules ]] || (cd "$dir" && npm ci --no-audit --no-fund --silent)
   done
 fi
+# ccache: paths below the clone are hashed relative to it (another clone shares the objects), and
+# the compiler's working directory (only in debug info) is not hashed.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 cmake --preset "$preset" >/dev/null
 # Two cores and big translation units: two jobs, not more, keeps memory and the machine sane.
 cmake --build --preset "$preset" --parallel "${MBL_JOBS:-2}" ${1:+--target "$@"}

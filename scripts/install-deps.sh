@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
+  ccache                              # rebuilds (and the builds of other clones) compile only what changed
   clang libclang-rt-14-dev            # libFuzzer targets and sanitizer runtimes
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
