@@ -47,6 +47,12 @@ class Decision {
     const RuleStatus s = status[rule];
     return s == RuleStatus::kCompeting || s == RuleStatus::kChosen ? weight_[rule] / total_weight : 0.0;
   }
+  /// Sets an applicable rule's weight (`rule` < status.size()): for a decision read back from a
+  /// recording (record::FrameFromJson); the Selector writes weights itself.
+  void SetWeight(int rule, double weight) {
+    if (weight_.size() < status.size()) weight_.resize(status.size());
+    weight_[rule] = weight;
+  }
 
  private:
   friend class Selector;

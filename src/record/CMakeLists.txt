@@ -2,6 +2,7 @@
 # perception; the glue from a navigation run to frames lives in src/app.
 add_library(mbl_record
   frame.cc
+  frame_reader.cc
   mcap_reader.cc
   mcap_writer.cc
   recorder.cc

@@ -106,6 +106,8 @@ void AppendStamp(std::string& out, double time) {
   out += '}';
 }
 
+}  // namespace
+
 char StatusLetter(RuleStatus s) {
   switch (s) {
     case RuleStatus::kNotApplicable: return 'n';
@@ -116,8 +118,6 @@ char StatusLetter(RuleStatus s) {
   }
   return '?';
 }
-
-}  // namespace
 
 void FrameToJson(const Frame& f, std::string& out) {
   out.clear();

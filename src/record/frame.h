@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -80,6 +81,30 @@ void FrameToJson(const Frame& frame, std::string& out);
 /// The /map message text: a foxglove.LaserScan (ranges in m, intensities = source) with the
 /// other bins as extra fields.
 void MapToJson(const Frame& frame, std::string& out);
+
+/// A /frame or /map message that does not read back as a Frame.
+class FrameReadError : public std::runtime_error {
+ public:
+  FrameReadError(std::string field, const std::string& what) : std::runtime_error(what), field_(std::move(field)) {}
+  /// The field, as a path into the message ("decision.weights[2][1]", "ranges[7]"); "" for the
+  /// message as a whole (not JSON, text after the end).
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// Reads a /frame message and the same tick's /map message ("" when the tick has none; `out.map`
+/// is then a default FrameMap) back into `out`, reusing its storage: the inverse of FrameToJson
+/// and MapToJson, so writing `out` again gives the same bytes. JSON null reads back as +infinity
+/// for a PSD distance, as nullopt for the optional fields and as NaN elsewhere (the writer's
+/// null stands for any non-finite double); probabilities are recomputed from the weights. Other
+/// fields (the live display's extras, foxglove.LaserScan's constants) are skipped. A message that
+/// is not JSON, lacks a field or has one of the wrong type throws FrameReadError naming it.
+void FrameFromJson(std::string_view frame_json, std::string_view map_json, Frame& out);
+
+/// The letter of a rule status in a frame's decision.status (n, z, a, c, C).
+char StatusLetter(RuleStatus status);
 
 /// The JSON schemas of the /frame and /map messages.
 std::string FrameJsonSchema();
