@@ -1,6 +1,7 @@
 // FrameFromJson: /frame and /map messages back into Frames. A small strict JSON reader that
 // fills the Frame as it goes: the queries (record/query.h) read every frame of a recording, so
 // no document tree, and no allocation once `out` has grown to the recording's sizes.
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -29,9 +30,16 @@ class Cursor {
     const std::string at = p_ < end_ ? "'" + std::string(1, *p_) + "'" : std::string("the end");
     Fail("not JSON: byte " + std::to_string(p_ - begin_) + ": expected " + std::string(expected) + ", found " + at);
   }
-  void Push(std::string_view key) { path_.push_back({key, 0}); }
-  void Push(size_t index) { path_.push_back({{}, index}); }
-  void Pop() { path_.pop_back(); }
+  // A frame nests 4 deep; deeper segments (in skipped values) are counted, not kept.
+  void Push(std::string_view key) {
+    if (depth_ < path_.size()) path_[depth_] = {key, 0};
+    ++depth_;
+  }
+  void Push(size_t index) {
+    if (depth_ < path_.size()) path_[depth_] = {{}, index};
+    ++depth_;
+  }
+  void Pop() { --depth_; }
 
   // --- structure ---
 
@@ -147,7 +155,7 @@ class Cursor {
   }
   int64_t Int(int64_t min = std::numeric_limits<int64_t>::min(), int64_t max = std::numeric_limits<int64_t>::max()) {
     bool integral = false;
-    const std::string_view t = Number(&integral);
+    const std::string_view t = Number(&integral, "expected an integer");
     if (!integral) Fail("expected an integer");
     int64_t v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
@@ -156,7 +164,7 @@ class Cursor {
   }
   uint64_t UInt() {
     bool integral = false;
-    const std::string_view t = Number(&integral);
+    const std::string_view t = Number(&integral, "expected an integer >= 0");
     if (!integral || t[0] == '-') Fail("expected an integer >= 0");
     uint64_t v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
@@ -257,7 +265,8 @@ class Cursor {
 
   std::string Path() const {
     std::string out;
-    for (const Segment& s : path_) {
+    for (size_t i = 0; i < std::min(depth_, path_.size()); ++i) {
+      const Segment& s = path_[i];
       if (s.key.empty()) {
         out += '[' + std::to_string(s.index) + ']';
       } else {
@@ -269,7 +278,7 @@ class Cursor {
   }
 
   // A JSON number's text (-?digits(.digits)?([eE][+-]?digits)?).
-  std::string_view Number(bool* integral = nullptr) {
+  std::string_view Number(bool* integral = nullptr, const char* expected = "expected a number") {
     Ws();
     const char* start = p_;
     auto digits = [&] {
@@ -280,7 +289,7 @@ class Cursor {
     if (p_ < end_ && *p_ == '-') ++p_;
     if (!digits()) {
       p_ = start;
-      Fail(p_ < end_ ? "expected a number" : "missing value");
+      Fail(p_ < end_ ? expected : "missing value");
     }
     bool whole = true;
     if (p_ < end_ && *p_ == '.') {
@@ -340,7 +349,8 @@ class Cursor {
   const char* begin_;
   const char* end_;
   const char* topic_;
-  std::vector<Segment> path_;
+  std::array<Segment, 8> path_;
+  size_t depth_ = 0;
   std::string scratch_;
 };
 
