@@ -4,6 +4,7 @@
 //   mbl path FILE -o FILE.svg                       the path diagram (dissertation Fig. 3.1)
 //   mbl replay FILE [--verify]                      re-simulate; --verify compares every frame
 // Exit 2 on a missing or malformed recording; replay --verify exits 1 on a divergence.
+// The answers come from record/query.h; here are the options and the printing.
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -19,6 +20,7 @@
 #include "app/commands.h"
 #include "app/record_run.h"
 #include "core/file.h"
+#include "record/query.h"
 #include "sim/world_svg.h"
 
 namespace mbl::app {
@@ -34,181 +36,16 @@ mcap::McapReader OpenRecording(const std::string& path) {
   return r;
 }
 
-// Fast field reads from a /frame message without a full parse (the text is ours and fixed in
-// shape: see record::FrameToJson).
-double NumberAfter(std::string_view text, std::string_view key, size_t from = 0) {
-  const size_t at = text.find(key, from);
-  if (at == std::string_view::npos) return NAN;
-  const char* p = text.data() + at + key.size();
-  double v = NAN;
-  std::from_chars(p, text.data() + text.size(), v);
-  return v;
-}
-
-int ChosenOf(std::string_view frame) {
-  const double c = NumberAfter(frame, "\"chosen\":");
-  return std::isnan(c) ? -1 : static_cast<int>(c);
-}
-
-/// /frame messages by position, through the chunk and message indexes.
-class FrameIndex {
- public:
-  explicit FrameIndex(const mcap::McapReader& r) : r_(r), channel_(r.FindChannel(kFrameTopic)->id) {}
-
-  struct Ref {
-    size_t chunk = 0;
-    size_t entry = 0;
-  };
-
-  const std::vector<mcap::IndexEntry>& Entries(size_t chunk) {
-    auto it = entries_.find(chunk);
-    if (it == entries_.end()) it = entries_.emplace(chunk, r_.MessageIndex(chunk, channel_)).first;
-    return it->second;
-  }
-  size_t Chunks() const { return r_.Chunks().size(); }
-
-  /// The last frame at or before `log_time` (the first frame when it is earlier than all).
-  std::optional<Ref> AtTime(uint64_t log_time) {
-    const auto& chunks = r_.Chunks();
-    // Chunks are in file order, which is time order for our recordings: binary search.
-    size_t lo = 0, hi = chunks.size();
-    while (lo < hi) {
-      const size_t mid = (lo + hi) / 2;
-      if (chunks[mid].message_start_time <= log_time) {
-        lo = mid + 1;
-      } else {
-        hi = mid;
-      }
-    }
-    for (size_t c = lo; c-- > 0;) {
-      const auto& e = Entries(c);
-      for (size_t i = e.size(); i-- > 0;) {
-        if (e[i].log_time <= log_time) return Ref{c, i};
-      }
-    }
-    return First();
-  }
-  /// Frame number `n` (0 first), counted from the message indexes without decompressing.
-  std::optional<Ref> AtNumber(uint64_t n) {
-    uint64_t before = 0;
-    for (size_t c = 0; c < Chunks(); ++c) {
-      const uint64_t count = r_.MessageCountIn(c, channel_);
-      if (n < before + count) return Ref{c, static_cast<size_t>(n - before)};
-      before += count;
-    }
-    return std::nullopt;
-  }
-  std::optional<Ref> First() {
-    for (size_t c = 0; c < Chunks(); ++c) {
-      if (!Entries(c).empty()) return Ref{c, 0};
-    }
-    return std::nullopt;
-  }
-  std::optional<Ref> Next(Ref ref) {
-    if (ref.entry + 1 < Entries(ref.chunk).size()) return Ref{ref.chunk, ref.entry + 1};
-    for (size_t c = ref.chunk + 1; c < Chunks(); ++c) {
-      if (!Entries(c).empty()) return Ref{c, 0};
-    }
-    return std::nullopt;
-  }
-  std::optional<Ref> Previous(Ref ref) {
-    if (ref.entry > 0) return Ref{ref.chunk, ref.entry - 1};
-    for (size_t c = ref.chunk; c-- > 0;) {
-      if (!Entries(c).empty()) return Ref{c, Entries(c).size() - 1};
-    }
-    return std::nullopt;
-  }
-  std::string Text(Ref ref) { return std::string(r_.MessageAt(ref.chunk, Entries(ref.chunk)[ref.entry].offset).data); }
-
- private:
-  const mcap::McapReader& r_;
-  uint16_t channel_;
-  std::map<size_t, std::vector<mcap::IndexEntry>> entries_;
-};
-
-json AttachedJson(const mcap::McapReader& r, const char* name) {
+/// An attachment read by `parse` (record::RulesFromJson, record::MonitorsFromJson).
+template <typename T>
+std::vector<T> Attached(const mcap::McapReader& r, const char* name, std::vector<T> (*parse)(std::string_view)) {
   const auto a = r.FindAttachment(name);
   if (!a) throw InputError({r.Name(), 0, 0}, std::string("the recording has no ") + name + " attachment");
   try {
-    return json::parse(a->data);
-  } catch (const json::exception& e) {
-    throw InputError({r.Name(), 0, 0}, std::string("attachment ") + name + " is not valid JSON: " + e.what());
+    return parse(a->data);
+  } catch (const std::invalid_argument& e) {
+    throw InputError({r.Name(), 0, 0}, std::string("attachment ") + name + ": " + e.what());
   }
-}
-
-json ParseFrame(const std::string& text, const std::string& file) {
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError({file, 0, 0}, std::string("a /frame message is not valid JSON: ") + e.what());
-  }
-}
-
-// The nearest frame before / after `ref` on which a rule was chosen (searching at most `limit` frames).
-json NeighbourDecision(FrameIndex& index, FrameIndex::Ref ref, bool forward, const json& rules, int limit = 50000) {
-  std::optional<FrameIndex::Ref> at = ref;
-  for (int i = 0; i < limit; ++i) {
-    at = forward ? index.Next(*at) : index.Previous(*at);
-    if (!at) return nullptr;
-    const std::string text = index.Text(*at);
-    const int chosen = ChosenOf(text);
-    // "-" rules continue the running action: not a decision (as RunResult::decisions counts).
-    if (chosen < 0 || (chosen < static_cast<int>(rules.size()) && rules[chosen]["action"] == "-")) continue;
-    json out = {{"frame", static_cast<int64_t>(NumberAfter(text, "\"frame\":"))}, {"t", NumberAfter(text, "\"t\":")},
-                {"rule", chosen}};
-    if (chosen < static_cast<int>(rules.size())) out["action"] = rules[chosen]["action"];
-    return out;
-  }
-  return nullptr;
-}
-
-json Explain(const json& f, const json& rules, const json& monitors) {
-  json held = json::array();
-  json scalars = json::object();
-  const std::string bools = f["bools"].is_string() ? f["bools"].get<std::string>() : std::string();
-  for (const json& m : monitors) {
-    const int slot = m["slot"];
-    if (m["kind"] == "bool") {
-      if (slot >= 0 && static_cast<size_t>(slot) < bools.size() && bools[slot] == '1') held.push_back(m["name"]);
-    } else if (static_cast<size_t>(slot) < f["scalars"].size()) {
-      scalars[m["name"].get<std::string>()] = {{"value", f["scalars"][slot]}, {"unit", m["unit"]}};
-    }
-  }
-  const json& d = f["decision"];
-  const std::string status = d["status"];
-  json applicable = json::array(), competing = json::array(), chosen = nullptr;
-  for (const json& w : d["weights"]) {
-    const int r = w[0];
-    const char s = r < static_cast<int>(status.size()) ? status[r] : '?';
-    json rule = {{"index", r}, {"weight", w[1]}, {"probability", w[2]}};
-    if (r < static_cast<int>(rules.size())) {
-      rule["action"] = rules[r]["action"];
-      rule["level"] = rules[r]["level"];
-      rule["text"] = rules[r]["text"];
-    }
-    rule["status"] = s == 'z' ? "zero weight" : s == 'a' ? "applicable" : s == 'c' ? "competing" : "chosen";
-    applicable.push_back(rule);
-    if (s == 'c' || s == 'C') competing.push_back(rule);
-    if (s == 'C') chosen = rule;
-  }
-  return {{"frame", f["frame"]},
-          {"t", f["t"]},
-          {"true_pose", f["true_pose"]},
-          {"odometry", f["odometry"]},
-          {"monitors_held", held},
-          {"scalars", scalars},
-          {"applicable", applicable},
-          {"competing", competing},
-          {"level", d["level"]},
-          {"draw", d["draw"]},
-          {"total_weight", d["total_weight"]},
-          {"chosen", chosen},
-          {"action", d["action"]},
-          {"interim_goal", f["interim"]},
-          {"command", f["command"]},
-          {"goal_seen", f["goal"]},
-          {"status", f["status"]},
-          {"reason", f["reason"]}};
 }
 
 /// `digits` decimals, or (general) `digits` significant digits.
@@ -218,145 +55,104 @@ std::string Fixed(double v, int digits = 3, bool general = false) {
   return buf;
 }
 
-double Num(const json& j) { return j.is_number() ? j.get<double>() : NAN; }
-
-void PrintExplanation(const json& e, std::ostream& out) {
-  out << "frame " << e["frame"] << " at t = " << Fixed(e["t"], 2) << " s\n";
-  const json& p = e["true_pose"];
-  const json& o = e["odometry"];
-  out << "  pose: true (" << Fixed(p[0]) << ", " << Fixed(p[1]) << ") m, " << Fixed(RadToDeg(Num(p[2])), 1)
-      << " deg; odometry (" << Fixed(o[0]) << ", " << Fixed(o[1]) << ") m, " << Fixed(RadToDeg(Num(o[2])), 1) << " deg\n";
+void PrintExplanation(const record::Explanation& e, std::ostream& out) {
+  const record::Frame& f = e.frame;
+  out << "frame " << f.index << " at t = " << Fixed(f.time, 2) << " s\n";
+  const Pose2& p = f.true_pose;
+  const Pose2& o = f.odometry;
+  out << "  pose: true (" << Fixed(p.x) << ", " << Fixed(p.y) << ") m, " << Fixed(RadToDeg(p.theta), 1)
+      << " deg; odometry (" << Fixed(o.x) << ", " << Fixed(o.y) << ") m, " << Fixed(RadToDeg(o.theta), 1) << " deg\n";
   out << "  monitors held:";
-  for (const json& m : e["monitors_held"]) out << " " << m.get<std::string>();
+  for (const std::string& m : e.monitors_held) out << " " << m;
   out << "\n  scalars:";
-  for (const auto& [name, v] : e["scalars"].items()) {
-    out << " " << name << "=" << (v["value"].is_null() ? std::string("null") : Fixed(v["value"].get<double>(), 4, true))
-        << v["unit"].get<std::string>();
+  for (const auto& [name, s] : e.scalars) {
+    out << " " << name << "=" << (std::isfinite(s.value) ? Fixed(record::FrameDouble(s.value), 4, true) : std::string("null"))
+        << s.unit;
   }
   out << "\n  applicable rules:\n";
-  for (const json& r : e["applicable"]) {
-    out << "    #" << r["index"] << " " << r.value("text", r.value("action", std::string("?"))) << "  [" << r["status"].get<std::string>()
-        << ", weight " << FormatNumber(Num(r["weight"]));
-    if (r["status"] == "competing" || r["status"] == "chosen") out << ", p = " << Fixed(Num(r["probability"]));
+  for (const record::WeighedRule& r : e.applicable) {
+    const bool competing = r.status == RuleStatus::kCompeting || r.status == RuleStatus::kChosen;
+    out << "    #" << r.index << " " << (r.rule ? r.rule->text : std::string("?")) << "  ["
+        << (r.status == RuleStatus::kZeroWeight  ? "zero weight"
+            : r.status == RuleStatus::kApplicable ? "applicable"
+            : r.status == RuleStatus::kCompeting  ? "competing"
+                                                  : "chosen")
+        << ", weight " << FormatNumber(r.weight);
+    if (competing) out << ", p = " << Fixed(r.probability);
     out << "]\n";
   }
-  if (e["chosen"].is_null()) {
-    out << "  chosen: none (no rule competed; the action continues: -)\n";
+  const Decision& d = f.decision;
+  if (const record::WeighedRule* chosen = e.Chosen()) {
+    out << "  chosen: #" << chosen->index << " " << f.action << " on level "
+        << (d.chosen >= 0 ? std::to_string(d.level) : std::string("null")) << " of " << e.Competing().size()
+        << " competing, draw " << Fixed(d.draw, 4) << " x total weight " << FormatNumber(d.total_weight) << "\n";
   } else {
-    out << "  chosen: #" << e["chosen"]["index"] << " " << e["action"].get<std::string>() << " on level " << e["level"]
-        << " of " << e["competing"].size() << " competing, draw " << Fixed(Num(e["draw"]), 4) << " x total weight "
-        << FormatNumber(Num(e["total_weight"])) << "\n";
+    out << "  chosen: none (no rule competed; the action continues: -)\n";
   }
-  const json& g = e["interim_goal"];
-  out << "  interim goal: " << g["kind"].get<std::string>();
-  if (g["kind"] == "point") out << " (" << Fixed(Num(g["point"][0])) << ", " << Fixed(Num(g["point"][1])) << ") m";
-  if (g["kind"] == "heading") out << " " << Fixed(RadToDeg(Num(g["heading"])), 1) << " deg";
-  if (g["kind"] != "none") out << " set by " << g["action"].get<std::string>() << " at t = " << Fixed(Num(g["set_time"]), 2) << " s";
-  const json& c = e["command"];
-  out << "\n  command: v = " << Fixed(Num(c["v"])) << " m/s, omega = " << Fixed(RadToDeg(Num(c["omega"])), 1) << " deg/s";
-  if (!c["camera_pan"].is_null()) out << ", camera pan " << Fixed(RadToDeg(Num(c["camera_pan"])), 1) << " deg";
-  out << "\n  goal-module: " << e["status"].get<std::string>();
-  const std::string reason = e["reason"];
-  if (!reason.empty() && reason != "none") out << " (" << reason << ")";
+  const record::FrameGoal& g = f.interim;
+  out << "  interim goal: " << g.kind;
+  if (g.kind == "point") out << " (" << Fixed(g.point.x) << ", " << Fixed(g.point.y) << ") m";
+  if (g.kind == "heading") out << " " << Fixed(RadToDeg(g.heading), 1) << " deg";
+  if (g.kind != "none") out << " set by " << g.action << " at t = " << Fixed(g.set_time, 2) << " s";
+  const Command& c = f.command;
+  out << "\n  command: v = " << Fixed(c.v) << " m/s, omega = " << Fixed(RadToDeg(c.omega), 1) << " deg/s";
+  if (c.camera_pan) out << ", camera pan " << Fixed(RadToDeg(*c.camera_pan), 1) << " deg";
+  out << "\n  goal-module: " << f.status;
+  if (!f.reason.empty() && f.reason != "none") out << " (" << f.reason << ")";
   out << "\n";
-  for (const char* which : {"previous_decision", "next_decision"}) {
-    const json& n = e[which];
-    out << "  " << (which[0] == 'p' ? "previous" : "next") << " decision: ";
-    if (n.is_null()) {
+  for (const bool previous : {true, false}) {
+    const std::optional<record::DecisionAt>& n = previous ? e.previous_decision : e.next_decision;
+    out << "  " << (previous ? "previous" : "next") << " decision: ";
+    if (!n) {
       out << "none\n";
     } else {
-      out << "frame " << n["frame"] << " at t = " << Fixed(Num(n["t"]), 2) << " s: #" << n["rule"] << " "
-          << n.value("action", std::string("?")) << "\n";
+      out << "frame " << n->frame << " at t = " << Fixed(n->time, 2) << " s: #" << n->rule << " "
+          << n->action.value_or("?") << "\n";
     }
   }
 }
 
-struct RuleSpan {
-  int rule = -1;
-  int64_t first_frame = 0, last_frame = 0;
-  double start = 0, end = 0;  // s
-};
+void WhyRule(const mcap::McapReader& r, const std::vector<record::RecordedRule>& rules, const std::string& rule,
+             bool as_json) {
+  // Which rules: an index, or every rule with that action.
+  std::vector<bool> wanted(rules.size(), false);
+  int index = -1;
+  const auto [p, ec] = std::from_chars(rule.data(), rule.data() + rule.size(), index);
+  if (ec == std::errc() && p == rule.data() + rule.size()) {
+    if (index < 0 || index >= static_cast<int>(rules.size())) {
+      throw InputError({"--rule", 0, 0}, "rule index " + rule + " is out of range (0.." + std::to_string(rules.size() - 1) + ")");
+    }
+    wanted[index] = true;
+  } else {
+    for (size_t i = 0; i < rules.size(); ++i) wanted[i] = rules[i].action == rule;
+    if (std::find(wanted.begin(), wanted.end(), true) == wanted.end()) {
+      throw InputError({"--rule", 0, 0}, "no rule has the action '" + rule + "'");
+    }
+  }
+  const std::vector<record::RuleSpan> spans = record::RuleSpans(r, rules, wanted);
+  if (as_json) {
+    std::cout << record::RuleSpansToJson(spans, rules).dump(2) << "\n";
+    return;
+  }
+  double total = 0;
+  for (const record::RuleSpan& s : spans) {
+    total += s.end - s.start;
+    std::cout << Fixed(s.start, 2) << " - " << Fixed(s.end, 2) << " s  #" << s.rule << " " << rules[s.rule].text
+              << "  (frames " << s.first_frame << "-" << s.last_frame << ")\n";
+  }
+  std::cout << spans.size() << " spans, " << Fixed(total, 2) << " s in control\n";
+}
 
 void Why(const std::string& file, std::optional<double> time, std::optional<int64_t> frame, const std::string& rule,
          bool as_json) {
   const mcap::McapReader r = OpenRecording(file);
-  const json rules = AttachedJson(r, kRulesJsonAttachment);
+  const auto rules = Attached(r, kRulesJsonAttachment, record::RulesFromJson);
   if (!rule.empty()) {
-    // Which rules: an index, or every rule with that action.
-    std::vector<bool> wanted(rules.size(), false);
-    int index = -1;
-    const auto [p, ec] = std::from_chars(rule.data(), rule.data() + rule.size(), index);
-    if (ec == std::errc() && p == rule.data() + rule.size()) {
-      if (index < 0 || index >= static_cast<int>(rules.size())) {
-        throw InputError({"--rule", 0, 0}, "rule index " + rule + " is out of range (0.." + std::to_string(rules.size() - 1) + ")");
-      }
-      wanted[index] = true;
-    } else {
-      for (size_t i = 0; i < rules.size(); ++i) wanted[i] = rules[i]["action"] == rule;
-      if (std::find(wanted.begin(), wanted.end(), true) == wanted.end()) {
-        throw InputError({"--rule", 0, 0}, "no rule has the action '" + rule + "'");
-      }
-    }
-    // A rule is in control from the tick it is chosen until another rule is chosen. "-" rules
-    // (and ticks where no rule competed) continue the running action, so they leave it in
-    // control; asked about a "-" rule, the spans are its runs of consecutive ticks.
-    std::vector<RuleSpan> spans;
-    RuleSpan open, dash;
-    auto is_dash = [&](int rule_index) {
-      return rule_index >= 0 && rule_index < static_cast<int>(rules.size()) && rules[rule_index]["action"] == "-";
-    };
-    auto keep = [&](const RuleSpan& span) {
-      if (span.rule >= 0 && span.rule < static_cast<int>(wanted.size()) && wanted[span.rule]) spans.push_back(span);
-    };
-    r.AllMessages(
-        [&](const mcap::Message& m) {
-          const int chosen = ChosenOf(m.data);
-          const double t_now = NumberAfter(m.data, "\"t\":");
-          const auto frame_now = static_cast<int64_t>(NumberAfter(m.data, "\"frame\":"));
-          if (is_dash(chosen)) {
-            if (chosen != dash.rule) {
-              keep(dash);
-              dash = {chosen, frame_now, frame_now, t_now, t_now};
-            }
-            dash.last_frame = frame_now;
-            dash.end = t_now;
-          } else if (dash.rule >= 0) {
-            keep(dash);
-            dash = {};
-          }
-          if (chosen >= 0 && !is_dash(chosen) && chosen != open.rule) {
-            keep(open);
-            open = {chosen, frame_now, frame_now, t_now, t_now};
-          }
-          open.last_frame = frame_now;
-          open.end = t_now;
-          return true;
-        },
-        r.FindChannel(kFrameTopic)->id);
-    keep(open);
-    keep(dash);
-    std::sort(spans.begin(), spans.end(), [](const RuleSpan& a, const RuleSpan& b) { return a.first_frame < b.first_frame; });
-    double total = 0;
-    json out = json::array();
-    for (const RuleSpan& s : spans) {
-      total += s.end - s.start;
-      out.push_back({{"rule", s.rule}, {"action", rules[s.rule]["action"]}, {"start_s", s.start}, {"end_s", s.end},
-                     {"first_frame", s.first_frame}, {"last_frame", s.last_frame}});
-    }
-    if (as_json) {
-      std::cout << json({{"spans", out}, {"total_s", total}}).dump(2) << "\n";
-      return;
-    }
-    for (const RuleSpan& s : spans) {
-      std::cout << Fixed(s.start, 2) << " - " << Fixed(s.end, 2) << " s  #" << s.rule << " "
-                << rules[s.rule]["text"].get<std::string>() << "  (frames " << s.first_frame << "-" << s.last_frame << ")\n";
-    }
-    std::cout << spans.size() << " spans, " << Fixed(total, 2) << " s in control\n";
+    WhyRule(r, rules, rule, as_json);
     return;
   }
-
-  FrameIndex index(r);
-  std::optional<FrameIndex::Ref> ref;
+  record::FrameIndex index(r);
+  std::optional<record::FrameIndex::Ref> ref;
   if (time) {
     if (!(*time >= 0)) throw InputError({"--time", 0, 0}, "expected a time >= 0 s");
     ref = index.AtTime(record::LogTime(*time));
@@ -364,21 +160,16 @@ void Why(const std::string& file, std::optional<double> time, std::optional<int6
     if (*frame < 0) throw InputError({"--frame", 0, 0}, "expected a frame number >= 0");
     ref = index.AtNumber(static_cast<uint64_t>(*frame));
     if (!ref) {
-      throw InputError({file, 0, 0}, "has no frame " + std::to_string(*frame) + " (it has " +
-                                         std::to_string(r.Stats().channel_message_counts.count(r.FindChannel(kFrameTopic)->id)
-                                                            ? r.Stats().channel_message_counts.at(r.FindChannel(kFrameTopic)->id)
-                                                            : 0) +
-                                         ")");
+      throw InputError({file, 0, 0}, "has no frame " + std::to_string(*frame) + " (it has " + std::to_string(index.Count()) + ")");
     }
   }
   if (!ref) throw InputError({file, 0, 0}, "has no frames");
-  const json f = ParseFrame(index.Text(*ref), file);
-  json e = Explain(f, rules, AttachedJson(r, kMonitorsJsonAttachment));
-  e["previous_decision"] = NeighbourDecision(index, *ref, false, rules);
-  e["next_decision"] = NeighbourDecision(index, *ref, true, rules);
-  if (r.Truncated()) e["truncated_recording"] = r.TruncationNote().empty() ? "no footer" : r.TruncationNote();
+  const record::Explanation e =
+      record::Explain(index, *ref, rules, Attached(r, kMonitorsJsonAttachment, record::MonitorsFromJson));
   if (as_json) {
-    std::cout << e.dump(2) << "\n";
+    json j = record::ExplanationToJson(e);
+    if (r.Truncated()) j["truncated_recording"] = r.TruncationNote().empty() ? "no footer" : r.TruncationNote();
+    std::cout << j.dump(2) << "\n";
   } else {
     PrintExplanation(e, std::cout);
   }
@@ -386,77 +177,25 @@ void Why(const std::string& file, std::optional<double> time, std::optional<int6
 
 // --- mbl path ------------------------------------------------------------------------------------
 
-/// "[x,y,theta]" after `key`.
-bool PoseAfter(std::string_view text, std::string_view key, double (&xyz)[3]) {
-  size_t at = text.find(key);
-  if (at == std::string_view::npos) return false;
-  const char* p = text.data() + at + key.size();
-  const char* end = text.data() + text.size();
-  for (double& v : xyz) {
-    if (p < end && (*p == '[' || *p == ',')) ++p;
-    const auto r = std::from_chars(p, end, v);
-    if (r.ec != std::errc()) return false;
-    p = r.ptr;
-  }
-  return true;
-}
-
 void Path(const std::string& file, const std::string& svg_path) {
   const mcap::McapReader r = OpenRecording(file);
   const WorldModel world = LoadRecordedWorld(r);
+  const record::RecordedPath path = record::ExtractPath(r);
   std::string overlay;
-  std::string points;
-  bool colour_interest = false, have_colour = false;
-  double last_x = NAN, last_y = NAN;
-  auto flush_line = [&] {
-    if (points.empty()) return;
+  for (const record::RecordedPath::Piece& piece : path.pieces) {
     // The thread's colours: light blue where an area of interest was visible, tea where not.
-    overlay += std::string("<polyline fill='none' stroke='") + (colour_interest ? "#5fb7e5" : "#c8a165") +
-               "' stroke-width='0.025' stroke-linejoin='round' points='" + points + "'/>\n";
-    points.clear();
-  };
-  // Rotation on the spot: heading change while the robot stays within 2 cm of where it began.
-  double anchor_x = NAN, anchor_y = NAN, turned = 0, last_theta = NAN;
-  std::string circles;
-  auto flush_turn = [&] {
-    if (std::abs(turned) >= DegToRad(20)) {
-      const double radius = 0.03 + 0.04 * std::abs(turned) / kPi;  // grows with the amount of rotation
-      circles += "<circle cx='" + Fixed(anchor_x) + "' cy='" + Fixed(anchor_y) + "' r='" + Fixed(radius) +
-                 "' fill='none' stroke='" + (turned > 0 ? "#2e8b57" : "#b22222") + "' stroke-width='0.012'/>\n";
-    }
-    turned = 0;
-  };
-  r.AllMessages(
-      [&](const mcap::Message& m) {
-        double pose[3];
-        if (!PoseAfter(m.data, "\"true_pose\":", pose)) return true;
-        const bool interest = m.data.find("\"interest\":true") != std::string_view::npos;
-        if (std::isnan(anchor_x) || std::hypot(pose[0] - anchor_x, pose[1] - anchor_y) > 0.02) {
-          flush_turn();
-          anchor_x = pose[0];
-          anchor_y = pose[1];
-        } else if (!std::isnan(last_theta)) {
-          turned += WrapAngle(pose[2] - last_theta);
-        }
-        last_theta = pose[2];
-        if (!have_colour || interest != colour_interest) {
-          if (!points.empty()) points += Fixed(pose[0]) + "," + Fixed(pose[1]) + " ";  // join the pieces
-          flush_line();
-          colour_interest = interest;
-          have_colour = true;
-        }
-        if (points.empty() || std::hypot(pose[0] - last_x, pose[1] - last_y) >= 0.01) {
-          points += Fixed(pose[0]) + "," + Fixed(pose[1]) + " ";
-          last_x = pose[0];
-          last_y = pose[1];
-        }
-        return true;
-      },
-      r.FindChannel(kFrameTopic)->id);
-  flush_line();
-  flush_turn();
+    overlay += std::string("<polyline fill='none' stroke='") + (piece.interest ? "#5fb7e5" : "#c8a165") +
+               "' stroke-width='0.025' stroke-linejoin='round' points='";
+    for (const Vec2& p : piece.points) overlay += Fixed(p.x) + "," + Fixed(p.y) + " ";
+    overlay += "'/>\n";
+  }
+  for (const record::RecordedPath::Rotation& turn : path.rotations) {
+    const double radius = 0.03 + 0.04 * std::abs(turn.turned) / kPi;  // grows with the amount of rotation
+    overlay += "<circle cx='" + Fixed(turn.at.x) + "' cy='" + Fixed(turn.at.y) + "' r='" + Fixed(radius) +
+               "' fill='none' stroke='" + (turn.turned > 0 ? "#2e8b57" : "#b22222") + "' stroke-width='0.012'/>\n";
+  }
   SvgOptions options;
-  options.overlay = overlay + circles;
+  options.overlay = overlay;
   WriteFileAtomically(svg_path, WorldToSvg(world, options), "SVG");
 }
 
