@@ -18,7 +18,9 @@
 #include <string>
 #include <thread>
 
+#include "record/frame.h"
 #include "record/mcap.h"
+#include "record/recorder.h"
 
 namespace {
 
@@ -93,6 +95,41 @@ TEST(RecordCli, PathDrawsTheRun) {
   EXPECT_NE(text.find("<svg"), std::string::npos);
   EXPECT_NE(text.find("<polyline"), std::string::npos);
   EXPECT_NE(text.find("<line"), std::string::npos) << "walls";
+}
+
+// Every frame of a real run reads back (record::FrameFromJson) and writes again to the same bytes,
+// its map too.
+TEST(RecordCli, EveryRecordedFrameReadsBackBitForBit) {
+  using namespace mbl;
+  const mcap::McapReader r = mcap::McapReader::Open(Recording());
+  const uint16_t frame_channel = r.FindChannel(record::kFrameTopic)->id;
+  const uint16_t map_channel = r.FindChannel(record::kMapTopic)->id;
+  std::map<uint64_t, std::string> frames, maps;  // by log time
+  r.AllMessages([&](const mcap::Message& m) {
+    if (m.channel_id == frame_channel) frames[m.log_time] = m.data;
+    if (m.channel_id == map_channel) maps[m.log_time] = m.data;
+    return true;
+  });
+  ASSERT_GT(frames.size(), 900u);
+  ASSERT_GT(maps.size(), 90u);
+  record::Frame f;
+  std::string text, map;
+  size_t with_map = 0, chosen = 0;
+  for (const auto& [t, recorded] : frames) {
+    const auto m = maps.find(t);
+    const std::string recorded_map = m == maps.end() ? "" : m->second;
+    ASSERT_NO_THROW(record::FrameFromJson(recorded, recorded_map, f)) << recorded;
+    record::FrameToJson(f, text);
+    ASSERT_EQ(text, recorded);
+    if (!recorded_map.empty()) {
+      record::MapToJson(f, map);
+      ASSERT_EQ(map, recorded_map);
+      ++with_map;
+    }
+    chosen += f.decision.chosen >= 0;
+  }
+  EXPECT_EQ(with_map, maps.size());
+  EXPECT_GT(chosen, 10u);
 }
 
 TEST(RecordCli, ReplayMatchesBitForBit) {
