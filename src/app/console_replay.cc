@@ -9,6 +9,7 @@
 #include "record/frame.h"
 #include "record/ros2_image.h"
 #include "record/mcap.h"
+#include "record/query.h"
 #include "record/recorder.h"
 
 namespace mbl::app {
@@ -131,13 +132,14 @@ class ReplaySession {
     if (const auto* c = cameras_.AtOrBefore(ref.log_time)) Send(channels_.camera, c->log_time, ReadImage(*c));
     if (const auto* e = edges_.AtOrBefore(ref.log_time)) Send(channels_.edges, e->log_time, ReadImage(*e));
     server_.BroadcastTime(ref.log_time);
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
     std::ostringstream line;
     line << "frame " << frame << " at t=" << static_cast<double>(ref.log_time) / 1e9 << " s";
-    if (!j.is_discarded() && j.contains("decision")) {
-      const int chosen = j["decision"].value("chosen", -1);
-      line << ": " << (chosen >= 0 ? "rule #" + std::to_string(chosen) + " " + j["decision"].value("action", std::string("-"))
-                                   : std::string("no rule chosen"));
+    try {
+      record::FrameFromJson(text, "", frame_);
+      const int chosen = frame_.decision.chosen;
+      line << ": " << (chosen >= 0 ? "rule #" + std::to_string(chosen) + " " + frame_.action : std::string("no rule chosen"));
+    } catch (const record::FrameReadError& e) {
+      line << " (" << e.what() << ")";
     }
     dirty_ = true;
     return line.str();
@@ -155,12 +157,18 @@ class ReplaySession {
         piece = {{"frames", n}, {"offset", i}, {"t", nlohmann::json::array()}, {"status", nlohmann::json::array()},
                  {"chosen", nlohmann::json::array()}, {"weights", nlohmann::json::array()}};
       }
-      const nlohmann::json f = nlohmann::json::parse(Read(frames_.refs[i]), nullptr, false);
-      const bool ok = !f.is_discarded() && f.contains("decision") && f["decision"].is_object();
-      piece["t"].push_back(ok ? f.value("t", 0.0) : static_cast<double>(frames_.refs[i].log_time) / 1e9);
-      piece["status"].push_back(ok ? f["decision"].value("status", std::string()) : std::string());
-      piece["chosen"].push_back(ok ? f["decision"].value("chosen", -1) : -1);
-      piece["weights"].push_back(ok && f["decision"].contains("weights") ? f["decision"]["weights"] : nlohmann::json::array());
+      const MessageRefs::Ref& ref = frames_.refs[i];
+      bool ok = true;
+      try {
+        record::FrameFromJson(reader_.MessageAt(ref.chunk, ref.offset).data, "", frame_);
+      } catch (const record::FrameReadError&) {
+        ok = false;  // an empty entry: the page shows no decision there
+      }
+      const Decision& d = frame_.decision;
+      piece["t"].push_back(ok ? frame_.time : static_cast<double>(ref.log_time) / 1e9);
+      piece["status"].push_back(ok ? record::StatusLetters(d) : std::string());
+      piece["chosen"].push_back(ok ? d.chosen : -1);
+      piece["weights"].push_back(ok ? record::WeightsJson(d) : nlohmann::json::array());
     }
     if (n) pieces.push_back(piece.dump());
     std::lock_guard lock(timeline_mutex_);
@@ -220,6 +228,7 @@ class ReplaySession {
   std::vector<std::string> timeline_;
   int64_t current_ = 0;
   bool dirty_ = true;
+  record::Frame frame_;  // the frame last read (storage reused)
 };
 
 }  // namespace

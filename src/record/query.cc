@@ -466,4 +466,10 @@ json WeightsJson(const Decision& d) {
   return out;
 }
 
+std::string StatusLetters(const Decision& d) {
+  std::string out;
+  for (const RuleStatus s : d.status) out += StatusLetter(s);
+  return out;
+}
+
 }  // namespace mbl::record

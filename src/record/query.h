@@ -180,5 +180,7 @@ nlohmann::json FrameNumber(float v);
 double FrameDouble(float v);
 /// The decision's [rule, weight, probability] per rule with a weight, as in the /frame message.
 nlohmann::json WeightsJson(const Decision& d);
+/// The decision's status letters, as in the /frame message ("nnzaCc").
+std::string StatusLetters(const Decision& d);
 
 }  // namespace mbl::record

@@ -174,6 +174,7 @@ TEST(Query, ExplanationJsonHasTheFramesNumbers) {
   for (const char* field : {"draw", "total_weight", "level", "action"}) EXPECT_EQ(j[field], parsed["decision"][field]) << field;
   EXPECT_EQ(j["scalars"]["PSD_FRONT"]["value"].dump(), parsed["scalars"][1].dump());
   EXPECT_EQ(WeightsJson(f.decision).dump(), parsed["decision"]["weights"].dump());
+  EXPECT_EQ(StatusLetters(f.decision), parsed["decision"]["status"]);
   EXPECT_EQ(j["chosen"]["text"], "MC 1 2 !CAM_AHEAD");
   EXPECT_EQ(j["previous_decision"]["frame"], 11);
   EXPECT_EQ(j["next_decision"]["frame"], 13);
