@@ -416,6 +416,7 @@ std::string FrameJsonSchema() {
         {"camera_pan", number},
         {"ticks", {{"type", "array"}, {"description", "encoder ticks left, right"}}},
         {"camera", {{"type", {"object", "null"}}, {"description", "a new camera frame this tick"}}},
+        {"interest", {{"type", "boolean"}, {"description", "an area of interest is visible (the path's thread colour)"}}},
         {"goal", {{"type", "object"}, {"description", "the red goal as last seen"}}},
         {"bools", {{"type", "string"}, {"description", "monitor booleans, one '0' or '1' per boolean slot"}}},
         {"scalars", {{"type", "array"}, {"description", "monitor scalars by slot"}}},
