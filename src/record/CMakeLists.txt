@@ -15,7 +15,8 @@ find_package(Threads REQUIRED)
 target_link_libraries(mbl_record PUBLIC mbl_core mbl_robot mbl_perception nlohmann_json::nlohmann_json
                       Threads::Threads mbl::opencv PRIVATE zstd::libzstd_shared ZLIB::ZLIB)
 
-mbl_test(record_test SOURCES test/mcap_test.cc test/frame_test.cc test/query_test.cc test/ros2_image_test.cc LIBS mbl_record)
+mbl_test(record_test SOURCES test/mcap_test.cc test/frame_test.cc test/query_test.cc test/ros2_image_test.cc
+         test/web_types_test.cc LIBS mbl_record)
 
 # Conformance with the reference TypeScript implementation (@mcap/core), when its packages are
 # installed (`npm ci` in tools/mcap-check; scripts/build.sh does it).

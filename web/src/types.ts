@@ -85,6 +85,10 @@ export interface WorldMsg {
 }
 
 export interface MapMsg {
+  // foxglove.LaserScan's own fields (the page draws from the bins below):
+  timestamp: { sec: number; nsec: number }; // the frame's simulated time
+  frame_id: string; // "base_link"
+  pose: { position: { x: number; y: number; z: number }; orientation: { x: number; y: number; z: number; w: number } };
   frame: number;
   start_angle: number;
   end_angle: number;
