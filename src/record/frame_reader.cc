@@ -168,7 +168,8 @@ class Cursor {
     if (!integral || t[0] == '-') Fail("expected an integer >= 0");
     uint64_t v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (r.ec != std::errc()) Fail("integer out of range");
+    // The writer writes these as int64.
+    if (r.ec != std::errc() || v > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) Fail("integer out of range");
     return v;
   }
   int32_t Int32() { return static_cast<int32_t>(Int(std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max())); }
@@ -476,12 +477,13 @@ void ReadDecision(Cursor& c, Frame& f, std::vector<WeightEntry>& weights) {
   for (size_t i = 0; i < weights.size(); ++i) {
     const int64_t r = weights[i].rule;
     while (next < d.status.size() && d.status[next] == RuleStatus::kNotApplicable) ++next;
-    if (r != static_cast<int64_t>(next)) {
+    if (next >= d.status.size() || r != static_cast<int64_t>(next)) {
       c.Push(i);
       if (r >= static_cast<int64_t>(d.status.size()) || d.status[static_cast<size_t>(r)] == RuleStatus::kNotApplicable) {
         c.Fail("rule " + std::to_string(r) + " has no weight (its status is n or it is past the status)");
       }
-      c.Fail("rule " + std::to_string(r) + " out of order (expected rule " + std::to_string(next) + ")");
+      c.Fail("rule " + std::to_string(r) + " out of order (expected " +
+             (next < d.status.size() ? "rule " + std::to_string(next) : std::string("no more rules")) + ")");
     }
     d.SetWeight(static_cast<int>(r), weights[i].weight);
     ++next;
@@ -578,9 +580,9 @@ void ReadMap(std::string_view text, Frame& f) {
       case 0:
         c.Array(kBins, [&](size_t b) {
           // m with at most three decimals (whole mm): the writer's mm / 1000.
-          const double metres = c.Double();
-          if (!(metres >= 0 && metres * 1000 <= static_cast<double>(kMax))) c.Fail("expected a range >= 0 m");
-          m.range_mm[b] = static_cast<int32_t>(std::llround(metres * 1000));
+          const double mm = std::round(c.Double() * 1000);
+          if (!(mm >= 0 && mm <= static_cast<double>(kMax))) c.Fail("expected a range >= 0 m");
+          m.range_mm[b] = static_cast<int32_t>(mm);
         });
         break;
       case 1: ReadBins(c, m.source, 0, 9); break;  // one digit, as written

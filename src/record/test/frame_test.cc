@@ -115,6 +115,7 @@ Frame Varied() {
     f.map.unknown[b] = static_cast<uint8_t>(b % 2);
   }
   f.map.range_mm[1] = 0;  // 0 m from a sensor (source 2) stays 0
+  f.map.range_mm[2] = std::numeric_limits<int32_t>::max();
   f.map.source[1] = 2;
   f.interest = true;
   f.goal = {true, Side::kLeft, 0.3141592653589793, 0.05, 347, 1.25, 2469.1};
@@ -296,6 +297,8 @@ TEST(FrameReader, BadMessagesNameTheField) {
   EXPECT_EQ(ReadError(Replaced(text, "\"pixels\":347,", "")), "goal.pixels | /frame message: goal.pixels: missing");
   EXPECT_EQ(ReadError(Replaced(text, "\"t\":2469.1200000000003", "\"t\":\"soon\"")), "t | /frame message: t: expected a number");
   EXPECT_EQ(ReadError(Replaced(text, "\"frame\":123456", "\"frame\":1.5")), "frame | /frame message: frame: expected an integer >= 0");
+  EXPECT_EQ(ReadError(Replaced(text, "\"frame\":123456", "\"frame\":9223372036854775808")),
+            "frame | /frame message: frame: integer out of range");  // the writer's int64
   EXPECT_EQ(ReadError(Replaced(text, "\"side\":\"left\"", "\"side\":\"up\"")),
             "goal.side | /frame message: goal.side: expected left, ahead or right");
   EXPECT_EQ(ReadError(Replaced(text, "\"interest\":true", "\"interest\":1")), "interest | /frame message: interest: expected true or false");
@@ -304,6 +307,10 @@ TEST(FrameReader, BadMessagesNameTheField) {
             "decision.status | /frame message: decision.status: rule 6: expected a status letter n, z, a, c or C");
   EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCcc\"")),
             "decision.weights[4] | /frame message: decision.weights[4]: rule 6 out of order (expected rule 5)");
+  EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCn\"")),
+            "decision.weights[4] | /frame message: decision.weights[4]: rule 6 has no weight (its status is n or it is past the status)");
+  EXPECT_EQ(ReadError(Replaced(text, "[6,1e-09,", "[6,1e-09,0],[6,1e-09,")),
+            "decision.weights[5] | /frame message: decision.weights[5]: rule 6 out of order (expected no more rules)");
   EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCnca\"")),
             "decision.weights | /frame message: decision.weights: no entry for rule 7 (status a)");
   EXPECT_EQ(ReadError(Replaced(text, "\"level\":2", "\"level\":null")),
