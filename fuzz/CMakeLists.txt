@@ -23,5 +23,8 @@ mbl_fuzz_target(fuzz_qtable fuzz_qtable.cc mbl_learn)
 # The MCAP reader (recordings from crashed or foreign writers).
 mbl_fuzz_target(fuzz_mcap fuzz_mcap.cc mbl_record)
 
+# The frame reader (/frame and /map messages back into Frames: what reads writes the same again).
+mbl_fuzz_target(fuzz_frame fuzz_frame.cc mbl_record)
+
 # The console's operator commands (/command payloads, rule_add text and support).
 mbl_fuzz_target(fuzz_console_command fuzz_console_command.cc mbl_console mbl_core)
