@@ -124,7 +124,9 @@ std::optional<TsMembers> ObjectType(const std::string& type, const TsInterfaces&
 // against an interface's members.
 void Compare(const nlohmann::json& message, const TsMembers& members, const std::string& where, const TsInterfaces& all,
              const std::string& noun, std::vector<std::string>& problems) {
-  for (const auto& [key, value] : message.items()) {
+  for (const auto& item : message.items()) {
+    const std::string& key = item.key();
+    const nlohmann::json& value = item.value();
     const auto m = std::find_if(members.begin(), members.end(), [&](const TsMember& t) { return t.name == key; });
     if (m == members.end()) {
       problems.push_back(where + "." + key + " is in the " + noun + " but not in types.ts");
