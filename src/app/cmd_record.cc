@@ -85,7 +85,8 @@ void PrintExplanation(const record::Explanation& e, std::ostream& out) {
   if (const record::WeighedRule* chosen = e.Chosen()) {
     out << "  chosen: #" << chosen->index << " " << f.action << " on level "
         << (d.chosen >= 0 ? std::to_string(d.level) : std::string("null")) << " of " << e.Competing().size()
-        << " competing, draw " << Fixed(d.draw, 4) << " x total weight " << FormatNumber(d.total_weight) << "\n";
+        << " competing, draw " << Fixed(d.draw, 4) << " x total weight " << FormatNumber(d.total_weight)
+        << (f.effect ? "" : "; the action had no effect") << "\n";
   } else {
     out << "  chosen: none (no rule competed; the action continues: -)\n";
   }
@@ -97,7 +98,7 @@ void PrintExplanation(const record::Explanation& e, std::ostream& out) {
   const Command& c = f.command;
   out << "\n  command: v = " << Fixed(c.v) << " m/s, omega = " << Fixed(RadToDeg(c.omega), 1) << " deg/s";
   if (c.camera_pan) out << ", camera pan " << Fixed(RadToDeg(*c.camera_pan), 1) << " deg";
-  out << "\n  goal-module: " << f.status;
+  out << "\n  goal-module: " << (f.module.empty() ? "" : f.module + ", ") << f.status;
   if (!f.reason.empty() && f.reason != "none") out << " (" << f.reason << ")";
   out << "\n";
   for (const bool previous : {true, false}) {

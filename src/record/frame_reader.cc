@@ -73,7 +73,9 @@ class Cursor {
   /// An object with the fields `names` (all required, any order; others are skipped):
   /// `read(i)` reads the value of names[i].
   template <size_t N, typename Read>
-  void Object(const std::array<std::string_view, N>& names, Read&& read) {
+  /// An object of the fields `names` (others are skipped); each is required unless its bit is
+  /// set in `optional` (fields newer recordings have).
+  void Object(const std::array<std::string_view, N>& names, Read&& read, uint32_t optional = 0) {
     static_assert(N <= 32);
     Ws();
     if (p_ >= end_ || *p_ != '{') Fail(p_ < end_ ? "expected an object" : "missing value");
@@ -97,7 +99,7 @@ class Cursor {
       Expect('}', "',' or '}'");
     }
     for (size_t i = 0; i < N; ++i) {
-      if (!(seen & (1u << i))) {
+      if (!(seen & (1u << i)) && !(optional & (1u << i))) {
         Push(names[i]);
         Fail("missing");
       }
@@ -423,8 +425,9 @@ void ReadDecision(Cursor& c, Frame& f, std::vector<WeightEntry>& weights) {
   Decision& d = f.decision;
   std::optional<int> level;
   weights.clear();
-  static constexpr std::array<std::string_view, 8> kNames = {"draw", "chosen", "action", "level", "competing",
-                                                             "total_weight", "status", "weights"};
+  static constexpr std::array<std::string_view, 9> kNames = {"draw", "chosen", "action", "level", "competing",
+                                                             "total_weight", "status", "weights", "effect"};
+  f.effect = true;  // recordings from before it was kept
   c.Object(kNames, [&](size_t i) {
     switch (i) {
       case 0: d.draw = c.Double(); break;
@@ -464,8 +467,9 @@ void ReadDecision(Cursor& c, Frame& f, std::vector<WeightEntry>& weights) {
           });
         });
         break;
+      case 8: f.effect = c.Bool(); break;
     }
-  });
+  }, 1u << 8);
   // Checks that need more than one field (the path is at "decision").
   if (d.chosen >= 0 && !level) {
     c.Push("level");
@@ -525,9 +529,10 @@ void ReadCommand(Cursor& c, Command& command) {
 void ReadFrame(std::string_view text, Frame& f) {
   Cursor c(text, "/frame");
   thread_local std::vector<WeightEntry> weights;  // kept between frames: no allocation per frame
-  static constexpr std::array<std::string_view, 17> kNames = {
+  static constexpr std::array<std::string_view, 18> kNames = {
       "frame", "t",      "true_pose", "odometry", "psd",      "camera_pan", "ticks",   "camera", "interest",
-      "goal",  "bools",  "scalars",   "decision", "interim",  "command",    "status",  "reason"};
+      "goal",  "bools",  "scalars",   "decision", "interim",  "command",    "status",  "reason", "module"};
+  f.module.clear();  // recordings from before it was kept
   c.Object(kNames, [&](size_t i) {
     switch (i) {
       case 0: f.index = c.UInt(); break;
@@ -557,8 +562,9 @@ void ReadFrame(std::string_view text, Frame& f) {
       case 14: ReadCommand(c, f.command); break;
       case 15: c.String(f.status); break;
       case 16: c.String(f.reason); break;
+      case 17: c.String(f.module); break;
     }
-  });
+  }, 1u << 17);
   c.End();
 }
 

@@ -330,11 +330,13 @@ json ExplanationToJson(const Explanation& e) {
           {"total_weight", FrameNumber(d.total_weight)},
           {"chosen", chosen},
           {"action", f.action},
+          {"effect", f.effect},
           {"interim_goal", interim},
           {"command", command},
           {"goal_seen", goal},
           {"status", f.status},
           {"reason", f.reason},
+          {"module", f.module},
           {"previous_decision", DecisionJson(e.previous_decision)},
           {"next_decision", DecisionJson(e.next_decision)}};
 }

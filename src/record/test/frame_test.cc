@@ -141,6 +141,8 @@ Frame Varied() {
   f.command = {0.4601091424685727, -1.0471975511965976, std::nullopt};
   f.status = "running";
   f.reason = "none";
+  f.effect = false;
+  f.module = "return_to_start";
   return f;
 }
 
@@ -197,6 +199,16 @@ TEST(FrameReader, ReadsBackBitForBit) {
   EXPECT_EQ(back.interim.action, f.interim.action);
   EXPECT_EQ(back.interim.point.y, f.interim.point.y);
   EXPECT_FALSE(back.command.camera_pan);
+  EXPECT_FALSE(back.effect);
+  EXPECT_EQ(back.module, "return_to_start");
+  // A recording from before effect and module were kept reads with their defaults.
+  std::string older = text;
+  older.erase(older.find(",\"effect\":false"), std::string(",\"effect\":false").size());
+  older.erase(older.find(",\"module\":\"return_to_start\""), std::string(",\"module\":\"return_to_start\"").size());
+  Frame old_back;
+  FrameFromJson(older, map, old_back);
+  EXPECT_TRUE(old_back.effect);
+  EXPECT_EQ(old_back.module, "");
   // No map message: the map is a default one, the frame the same.
   FrameFromJson(text, "", back);
   std::string again;
