@@ -43,8 +43,9 @@ std::unique_ptr<Engine> MakeEngine(int monitors, int rules) {
       scalars.push_back(name);
     } else {
       const double threshold = 0.5;
-      e->registry.Add(MonitorInfo{name, MonitorKind::kBool, "", "", {"M" + std::to_string(i - 1)}},
-                      [i, threshold](const Inputs& in, const MonitorValues&) { return in.values[i] > threshold ? 1.0 : 0.0; });
+      e->registry.Add(
+          MonitorInfo{name, MonitorKind::kBool, "", "", {"M" + std::to_string(i - 1)}},
+          [i, threshold](const Inputs& in, const MonitorValues&) { return in.values[i] > threshold ? 1.0 : 0.0; });
       bools.push_back(name);
     }
   }

@@ -27,10 +27,17 @@ void BM_Learn8SimHours(benchmark::State& state) {
     benchmark::DoNotOptimize(learner.Table().Q(0, 0));
   }
   state.counters["steps"] = static_cast<double>(steps);
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 // Args: replayed transitions per step, Dyna updates per step, hindsight goals per step.
-BENCHMARK(BM_Learn8SimHours)->Args({0, 0, 0})->Args({8, 0, 0})->Args({8, 8, 0})->Args({8, 0, 128})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Learn8SimHours)
+    ->Args({0, 0, 0})
+    ->Args({8, 0, 0})
+    ->Args({8, 8, 0})
+    ->Args({8, 0, 128})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace mbl::learn

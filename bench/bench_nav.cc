@@ -45,14 +45,26 @@ void BM_NavigationRun15Min(benchmark::State& state, const char* driver, double c
 }
 // learned: the default driver (tables/driver.q); cautious: rotate, then go. latency_Nms: camera
 // frames arrive N ms after they were taken (--camera-latency), so each renders on a second core.
-BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned, "learned", 0.0)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-BENCHMARK_CAPTURE(BM_NavigationRun15Min, cautious, "cautious", 0.0)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned, "learned", 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, cautious, "cautious", 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_20ms, "learned", 0.02)
-    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_40ms, "learned", 0.04)
-    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_80ms, "learned", 0.08)
-    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // What --record costs: the same run plain and recorded (every tick's frame and map, the camera
 // and edge images), with the other core free or busy (a spinning thread, as when two runs share
@@ -71,7 +83,8 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
       while (!stop.load(std::memory_order_relaxed)) n = n + 1;
     });
   }
-  const std::string path = (std::filesystem::temp_directory_path() / ("mbl-bench-" + std::to_string(getpid()) + ".mcap")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("mbl-bench-" + std::to_string(getpid()) + ".mcap")).string();
   uint64_t bytes = 0;
   for (auto _ : state) {
     std::unique_ptr<app::RunRecorder> recorder;
@@ -90,10 +103,26 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
   std::filesystem::remove(path);
   state.counters["MB"] = static_cast<double>(bytes) / 1e6;
 }
-BENCHMARK_CAPTURE(BM_RecordCost15Min, plain, false, false)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded, true, false)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK_CAPTURE(BM_RecordCost15Min, plain_busy, false, true)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_busy, true, true)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, plain, false, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded, true, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, plain_busy, false, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_busy, true, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace mbl

@@ -54,7 +54,8 @@ void BM_MapUpdate(benchmark::State& state) {
   Vision vision(*spec.camera);
   vision.Process(*data.camera);
   const std::vector<FloorRay> rays(vision.Rays().begin(), vision.Rays().end());
-  const PsdRay psd[] = {{{0.06, 0.02}, 0, 2.0, 2.0}, {{0.056, 0.045}, DegToRad(90), 0.25, 2.0},
+  const PsdRay psd[] = {{{0.06, 0.02}, 0, 2.0, 2.0},
+                        {{0.056, 0.045}, DegToRad(90), 0.25, 2.0},
                         {{0.056, -0.045}, DegToRad(-90), 0.25, 2.0}};
   SpatialMap map;
   int64_t k = 0;

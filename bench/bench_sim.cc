@@ -24,9 +24,9 @@ const WorldModel& Maze() {
 // towards the more open side until the way ahead is clear; when stuck on a corner (odometry says
 // no progress), back off.
 struct Wander {
-  double turning = 0;   // rad/s while turning away from a wall
-  int backing = 0;      // ticks left to back off
-  int stalled = 0;      // ticks without progress
+  double turning = 0;  // rad/s while turning away from a wall
+  int backing = 0;     // ticks left to back off
+  int stalled = 0;     // ticks without progress
   Pose2 last;
   Command operator()(const SensorData& s) {
     auto range = [&](size_t k) { return std::min(s.psd[k].distance, 0.3); };
@@ -99,8 +99,7 @@ void BM_CameraFrame(benchmark::State& state) {
   double a = 0;
   for (auto _ : state) {
     a += 0.37;
-    renderer.Render(caster, w.objects, ViewFromRobot(cam, {w.start.x, w.start.y, a}, 0, cam.tilt),
-                    w.floor_colour, im);
+    renderer.Render(caster, w.objects, ViewFromRobot(cam, {w.start.x, w.start.y, a}, 0, cam.tilt), w.floor_colour, im);
     benchmark::DoNotOptimize(im.rgb.data());
   }
 }

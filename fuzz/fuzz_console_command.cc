@@ -17,12 +17,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const mbl::console::CommandArgs a = mbl::console::CommandArgs::Parse(payload);
     if (a.Name().empty() && !a.Has("cmd")) std::abort();  // Parse guarantees a string "cmd"
     // Every accessor the sessions use, on the fields they read.
-    for (const char* field : {"on", "v", "omega", "name", "file", "text", "index", "level", "weight", "delta", "frame"}) {
+    for (const char* field :
+         {"on", "v", "omega", "name", "file", "text", "index", "level", "weight", "delta", "frame"}) {
       if (!a.Has(field)) continue;
-      try { (void)a.Bool(field); } catch (const std::invalid_argument&) {}
-      try { (void)a.Number(field); } catch (const std::invalid_argument&) {}
-      try { (void)a.Int(field); } catch (const std::invalid_argument&) {}
-      try { (void)a.String(field); } catch (const std::invalid_argument&) {}
+      try {
+        (void)a.Bool(field);
+      } catch (const std::invalid_argument&) {}
+      try {
+        (void)a.Number(field);
+      } catch (const std::invalid_argument&) {}
+      try {
+        (void)a.Int(field);
+      } catch (const std::invalid_argument&) {}
+      try {
+        (void)a.String(field);
+      } catch (const std::invalid_argument&) {}
     }
     (void)a.StringOr("file", "x");
     const std::vector<mbl::SupportTerm> support = a.Support();
@@ -35,7 +44,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (again.size() != 1 || mbl::FormatRule(again.rule(0)) != mbl::FormatRule(table.rule(index))) std::abort();
     }
   } catch (const std::invalid_argument&) {
-  } catch (const mbl::TableError&) {
-  }
+  } catch (const mbl::TableError&) {}
   return 0;
 }

@@ -27,7 +27,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (int i = 0; i < table.size(); ++i) sum += d.Probability(i);
       if (std::fabs(sum - 1.0) > 1e-9) std::abort();
     }
-  } catch (const mbl::TableError&) {
-  }
+  } catch (const mbl::TableError&) {}
   return 0;
 }

@@ -8,7 +8,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     mbl::mcap::ReaderOptions options;
-    options.max_chunk_size = 1 << 24;  // keep declared sizes from exhausting memory
+    options.max_chunk_size = 1 << 24;       // keep declared sizes from exhausting memory
     options.validate_crcs = size % 2 == 0;  // half the inputs get past the CRCs into the parsers
     const auto r = mbl::mcap::McapReader::FromBytes(std::span<const uint8_t>(data, size), options, "fuzz.mcap");
     uint64_t n = 0;
@@ -23,7 +23,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& m : r.AllMetadata()) n += m.metadata.size();
     (void)r.VerifyCrcs();
     (void)n;
-  } catch (const mbl::mcap::McapError&) {
-  }
+  } catch (const mbl::mcap::McapError&) {}
   return 0;
 }

@@ -18,14 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (t.Best(s) < 0 || t.Best(s) >= t.Actions() || !std::isfinite(t.Value(s))) std::abort();
     }
     // Round trip: what we write we read back the same.
-    if (mbl::learn::FormatQTable(mbl::learn::ParseQTable(mbl::learn::FormatQTable(t), "again.q")) != mbl::learn::FormatQTable(t)) std::abort();
-  } catch (const mbl::InputError&) {
-  }
+    if (mbl::learn::FormatQTable(mbl::learn::ParseQTable(mbl::learn::FormatQTable(t), "again.q")) !=
+        mbl::learn::FormatQTable(t))
+      std::abort();
+  } catch (const mbl::InputError&) {}
   try {
     for (const auto& step : mbl::learn::ParseDemos(text, "fuzz.demo")) {
       if (!std::isfinite(step.time) || step.time < 0) std::abort();
     }
-  } catch (const mbl::InputError&) {
-  }
+  } catch (const mbl::InputError&) {}
   return 0;
 }

@@ -3,8 +3,8 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "world_check.h"
 #include "robot/robot_file.h"
+#include "world_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -17,7 +17,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     mbl::WorldModel w = room;
     w.robot = robot;
     mbl::fuzz::CheckSimulates(std::move(w));
-  } catch (const mbl::InputError&) {
-  }
+  } catch (const mbl::InputError&) {}
   return 0;
 }

@@ -6,8 +6,8 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "world_check.h"
 #include "sim/scene_loader.h"
+#include "world_check.h"
 
 namespace {
 
@@ -39,7 +39,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     mbl::fuzz::CheckWorld(w);
     mbl::fuzz::CheckRobot(w.robot);
     mbl::fuzz::CheckSimulates(std::move(w));
-  } catch (const mbl::InputError&) {
-  }
+  } catch (const mbl::InputError&) {}
   return 0;
 }

@@ -3,8 +3,8 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "world_check.h"
 #include "sim/scene_loader.h"
+#include "world_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -13,7 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     mbl::WorldModel w = mbl::ParseWld(text, "fuzz.wld");
     mbl::fuzz::CheckWorld(w);
     mbl::fuzz::CheckSimulates(std::move(w));
-  } catch (const mbl::InputError&) {
-  }
+  } catch (const mbl::InputError&) {}
   return 0;
 }

@@ -7,7 +7,8 @@
 namespace mbl::app {
 
 void AddCheckCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("check", "Validate a behaviour table (.mbt) against the built-in monitors and actions");
+  auto* cmd =
+      app.add_subcommand("check", "Validate a behaviour table (.mbt) against the built-in monitors and actions");
   auto file = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "The .mbt table")->required();
   auto vocabulary = AddVocabularyOption(*cmd);

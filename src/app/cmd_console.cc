@@ -11,8 +11,8 @@
 #include "app/console_session.h"
 #include "app/record_run.h"
 #include "app/sim_training.h"
-#include "sim/scene_loader.h"
 #include "run/pacer.h"
+#include "sim/scene_loader.h"
 
 namespace mbl::app {
 
@@ -24,7 +24,8 @@ extern "C" void OnSignal(int signal) { g_signal = signal; }
 }  // namespace
 
 void AddConsoleCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("console", "Run the simulation and serve the operator console (web page + Foxglove WebSocket)");
+  auto* cmd = app.add_subcommand("console",
+                                 "Run the simulation and serve the operator console (web page + Foxglove WebSocket)");
   auto scene = AddSceneArgs(*cmd);
   auto o = std::make_shared<RunOptions>();
   o->time_limit = 1e9;  // the operator decides when it ends
@@ -34,28 +35,36 @@ void AddConsoleCommand(CLI::App& app) {
   auto exit_after = std::make_shared<double>(0);
   auto display_hz = std::make_shared<double>(10);
   server->web_dir = MBL_WEB_DIST;
-  cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt (save needs a file then)");
+  cmd->add_option("--rules", o->rules,
+                  "Behaviour table (.mbt); default: the shipped tables/navigation.mbt (save needs a file then)");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
-  cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max' (default 1: real time)");
   CLI::Option* driver = AddRunOptions(*cmd, *o);
-  cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")
+      ->check(CLI::Range(0, 65535));
   cmd->add_option("--bind", server->bind,
                   "Address to listen on (default loopback only; any other needs the token the printed URL carries)");
-  cmd->add_option("--allow-origin", server->allow_origins,
-                  "A web origin besides the console's own whose pages may connect, e.g. https://app.foxglove.dev (repeatable)");
+  cmd->add_option(
+      "--allow-origin", server->allow_origins,
+      "A web origin besides the console's own whose pages may connect, e.g. https://app.foxglove.dev (repeatable)");
   auto out_dir = std::make_shared<std::string>(".");
-  cmd->add_option("--out-dir", *out_dir, "Directory that every file an operator command writes goes into (default: the working directory)")
+  cmd->add_option("--out-dir", *out_dir,
+                  "Directory that every file an operator command writes goes into (default: the working directory)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--web-dir", server->web_dir, "Directory of the built web page (default: the source tree's web/dist)");
+  cmd->add_option("--web-dir", server->web_dir,
+                  "Directory of the built web page (default: the source tree's web/dist)");
   cmd->add_option("--display-hz", *display_hz, "Most frames a second sent to the display")->check(CLI::PositiveNumber);
   cmd->add_option("--replay", *replay, "Serve this recording (mbl run --record) instead of running");
   auto learn_mode = std::make_shared<bool>(false);
-  cmd->add_flag("--learn", *learn_mode,
-                "Watch the robot learn to drive (dissertation 3.2): tables/learning.mbt in an empty world, the Q window "
-                "shows the table as it learns, Save Q table writes it (--qtable, default learned.q)");
-  cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag(
+      "--learn", *learn_mode,
+      "Watch the robot learn to drive (dissertation 3.2): tables/learning.mbt in an empty world, the Q window "
+      "shows the table as it learns, Save Q table writes it (--qtable, default learned.q)");
+  cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode, driver, out_dir] {
     o->speed = ParseSpeed(*speed);
     console::CheckBindAddress(server->bind);
@@ -83,12 +92,14 @@ void AddConsoleCommand(CLI::App& app) {
     auto old_term = std::signal(SIGTERM, OnSignal);
     try {
       if (!replay->empty()) {
-        if (!scene->scene.empty()) throw InputError({"<command line>", 0, 0}, "give a SCENE or --replay FILE, not both");
+        if (!scene->scene.empty())
+          throw InputError({"<command line>", 0, 0}, "give a SCENE or --replay FILE, not both");
         RunReplayConsole(web, *replay, settings, stop);
       } else {
         if (settings.learn) {
           if (!scene->scene.empty() || !o->rules.empty() || driver->count() > 0) {
-            throw InputError({"--learn", 0, 0}, "learning runs tables/learning.mbt in an empty world: give no SCENE, --rules or --driver");
+            throw InputError({"--learn", 0, 0},
+                             "learning runs tables/learning.mbt in an empty world: give no SCENE, --rules or --driver");
           }
           if (o->qtable.empty()) o->qtable = "learned.q";
         }

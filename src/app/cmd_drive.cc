@@ -43,7 +43,8 @@ class OpenLoop final : public GoalModule {
  public:
   OpenLoop(const std::vector<Segment>& segments, double control_period) {
     for (const Segment& s : segments) {
-      for (long long k = std::llround(s.seconds / control_period); k > 0; --k) ticks_.push_back({s.v, s.omega, std::nullopt});
+      for (long long k = std::llround(s.seconds / control_period); k > 0; --k)
+        ticks_.push_back({s.v, s.omega, std::nullopt});
     }
   }
   const std::string& Name() const override { return name_; }
@@ -72,9 +73,7 @@ class OpenLoop final : public GoalModule {
   ModuleStatus status_ = ModuleStatus::kRunning;
 };
 
-nlohmann::json PoseJson(Pose2 p) {
-  return {{"x", p.x}, {"y", p.y}, {"heading_deg", RadToDeg(WrapAngle(p.theta))}};
-}
+nlohmann::json PoseJson(Pose2 p) { return {{"x", p.x}, {"y", p.y}, {"heading_deg", RadToDeg(WrapAngle(p.theta))}}; }
 
 }  // namespace
 
@@ -139,8 +138,8 @@ void AddDriveCommand(CLI::App& app) {
     const Pose2 t = robot.TruePose();
     std::cout << "t = " << data.time << " s\n"
               << "true pose     " << t.x << ", " << t.y << ", " << RadToDeg(WrapAngle(t.theta)) << " deg\n"
-              << "odometry pose " << data.odometry.x << ", " << data.odometry.y << ", "
-              << RadToDeg(data.odometry.theta) << " deg\n"
+              << "odometry pose " << data.odometry.x << ", " << data.odometry.y << ", " << RadToDeg(data.odometry.theta)
+              << " deg\n"
               << "collisions    " << hits.Total() << " (walls " << hits.walls << ", objects " << hits.objects << ")\n";
     for (size_t k = 0; k < data.psd.size(); ++k)
       std::cout << robot.Spec().psds[k].name << " " << data.psd[k].distance << " m\n";

@@ -83,7 +83,8 @@ nlohmann::json RunJson(const RunResult& r) {
           {"path_length_m", r.path_length},
           {"collisions", r.collisions},
           {"decisions", r.decisions},
-          {"ground_truth_goal_distance_m", r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
+          {"ground_truth_goal_distance_m",
+           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
 }
 
 nlohmann::json SummaryJson(const Summary& s) {
@@ -119,7 +120,8 @@ void PrintTable(const std::vector<SceneScore>& scenes, const Summary& overall, c
   };
   for (const SceneScore& scene : scenes) row(scene.name, Summarise(scene.runs));
   row("overall", overall);
-  std::printf("overall success rate %.1f%%, %d false successes\n", 100.0 * overall.SuccessRate(), overall.false_successes);
+  std::printf("overall success rate %.1f%%, %d false successes\n", 100.0 * overall.SuccessRate(),
+              overall.false_successes);
 }
 
 }  // namespace
@@ -137,7 +139,8 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before a run times out")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)")->capture_default_str();
+  cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)")
+      ->capture_default_str();
   AddRunOptions(*cmd, *o);
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
@@ -149,7 +152,8 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_flag("--json", *json, "Print the result as JSON");
   cmd->callback([scenes, args, o, seeds, jobs, json] {
     if (o->controller != "rules" && o->controller != "wall-follower" && o->controller != "random-walk") {
-      throw InputError({"--controller", 0, 0}, "expected rules, wall-follower or random-walk, got '" + o->controller + "'");
+      throw InputError({"--controller", 0, 0},
+                       "expected rules, wall-follower or random-walk, got '" + o->controller + "'");
     }
     // Load everything before running anything, so bad input fails fast (exit 2).
     std::vector<WorldModel> worlds;

@@ -18,11 +18,11 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/sim_training.h"
 #include "core/error.h"
 #include "learn/demo.h"
 #include "learn/experiment.h"
 #include "learn/learned_driver.h"
-#include "app/sim_training.h"
 #include "nav/driver.h"
 #include "run/runner.h"
 #include "sim/scene_loader.h"
@@ -41,7 +41,8 @@ class Progress {
     if (!on_) return;
     const int width = 30, filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width);
     std::fprintf(stderr, "\r[%s%s] %3d%% %s", std::string(static_cast<size_t>(filled), '#').c_str(),
-                 std::string(static_cast<size_t>(width - filled), ' ').c_str(), static_cast<int>(100 * fraction), text.c_str());
+                 std::string(static_cast<size_t>(width - filled), ' ').c_str(), static_cast<int>(100 * fraction),
+                 text.c_str());
   }
   ~Progress() {
     if (on_) std::fprintf(stderr, "\r%100s\r", "");
@@ -70,7 +71,8 @@ nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 void WriteCurveCsv(const std::string& path, const std::vector<CurvePoint>& curve) {
   std::ofstream out(path);
   out << "steps,sim_hours,time_ratio,failure_rate\n";
-  for (const CurvePoint& p : curve) out << p.steps << "," << p.sim_hours << "," << p.time_ratio << "," << p.failure_rate << "\n";
+  for (const CurvePoint& p : curve)
+    out << p.steps << "," << p.sim_hours << "," << p.time_ratio << "," << p.failure_rate << "\n";
   if (!out) throw InputError({path, 0, 0}, "cannot write the learning curve");
 }
 
@@ -101,7 +103,8 @@ void RunLearn(const LearnArgs& args) {
   if (args.qtable.empty()) throw InputError({"--qtable", 0, 0}, "expected --qtable FILE (where to save the table)");
   if (args.sim && args.relabel > 0) {
     // The simulator's robot accelerates, so its path is not the action's arc that SameMotion assumes.
-    throw InputError({"--relabel", 0, 0}, "hindsight relabelling needs the kinematic mode's exact arcs; drop --sim or --relabel");
+    throw InputError({"--relabel", 0, 0},
+                     "hindsight relabelling needs the kinematic mode's exact arcs; drop --sim or --relabel");
   }
   const RobotSpec robot = LoadRobot(args.robot);
   learn::ProblemDef def = learn::DefaultProblem(robot);
@@ -140,8 +143,9 @@ void RunLearn(const LearnArgs& args) {
     const auto point = [&](const learn::QLearner& l, double sim_time) {
       const learn::Evaluation e = learn::EvaluateLearner(l, ref);
       curve.push_back({l.Steps(), l.SimSeconds() / 3600, e.time_ratio, e.failure_rate});
-      progress.Show(sim_time / seconds, std::to_string(l.Steps()) + " steps, " + Fixed(sim_time / 3600, 2) + " h, ratio " +
-                                            Fixed(e.time_ratio, 3) + ", failures " + Fixed(100 * e.failure_rate, 1) + "%");
+      progress.Show(sim_time / seconds, std::to_string(l.Steps()) + " steps, " + Fixed(sim_time / 3600, 2) +
+                                            " h, ratio " + Fixed(e.time_ratio, 3) + ", failures " +
+                                            Fixed(100 * e.failure_rate, 1) + "%");
     };
     point(learner, 0);
     int64_t next = every;
@@ -154,8 +158,10 @@ void RunLearn(const LearnArgs& args) {
     if (curve.back().steps != learner.Steps()) point(learner, seconds);
   } else {
     curve = learn::TrainWithCurve(learner, ref, steps, every, [&](const learn::QLearner& l, const CurvePoint& p) {
-      const double f = args.sim_hours > 0 ? l.SimSeconds() / (args.sim_hours * 3600) : static_cast<double>(l.Steps()) / static_cast<double>(steps);
-      progress.Show(f, std::to_string(l.Steps()) + " steps, " + Fixed(p.sim_hours, 2) + " h, ratio " + Fixed(p.time_ratio, 3) + ", failures " + Fixed(100 * p.failure_rate, 1) + "%");
+      const double f = args.sim_hours > 0 ? l.SimSeconds() / (args.sim_hours * 3600)
+                                          : static_cast<double>(l.Steps()) / static_cast<double>(steps);
+      progress.Show(f, std::to_string(l.Steps()) + " steps, " + Fixed(p.sim_hours, 2) + " h, ratio " +
+                           Fixed(p.time_ratio, 3) + ", failures " + Fixed(100 * p.failure_rate, 1) + "%");
     });
   }
   const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - train_start).count();
@@ -194,12 +200,15 @@ void RunLearn(const LearnArgs& args) {
                      .dump(2)
               << "\n";
   } else {
-    std::cout << "learned " << learner.Steps() << " steps (" << Fixed(learner.SimSeconds() / 3600, 2) << " h simulated, "
-              << learner.Episodes() << " goals) in " << Fixed(train_wall, 2) << " s wall (incl. evaluations)\n"
+    std::cout << "learned " << learner.Steps() << " steps (" << Fixed(learner.SimSeconds() / 3600, 2)
+              << " h simulated, " << learner.Episodes() << " goals) in " << Fixed(train_wall, 2)
+              << " s wall (incl. evaluations)\n"
               << "greedy policy over " << ref.optimal.size() << " test goals: mean " << Fixed(e.mean_time, 3)
-              << " s = " << Fixed(e.time_ratio, 3) << " x T*_grid, failures " << Fixed(100 * e.failure_rate, 1) << "%; T* "
-              << Fixed(e.mean_optimal, 3) << " s (value-iteration policy: " << Fixed(ref.grid_policy.time_ratio, 3) << " x T*_grid); turning "
-              << Fixed(RadToDeg(e.mean_rotation), 0) << " deg per goal (value-iteration policy " << Fixed(RadToDeg(ref.grid_policy.mean_rotation), 0) << ")\n"
+              << " s = " << Fixed(e.time_ratio, 3) << " x T*_grid, failures " << Fixed(100 * e.failure_rate, 1)
+              << "%; T* " << Fixed(e.mean_optimal, 3)
+              << " s (value-iteration policy: " << Fixed(ref.grid_policy.time_ratio, 3) << " x T*_grid); turning "
+              << Fixed(RadToDeg(e.mean_rotation), 0) << " deg per goal (value-iteration policy "
+              << Fixed(RadToDeg(ref.grid_policy.mean_rotation), 0) << ")\n"
               << "steps to 1.1 x T*_grid: " << (to11 < 0 ? std::string("not reached") : std::to_string(to11)) << "\n"
               << "saved " << args.qtable << "\n";
   }
@@ -220,7 +229,9 @@ std::string SpeedUp(const nlohmann::json& summary, const std::string& a, const s
   };
   const double sa = steps(a), sb = steps(b);
   if (!std::isfinite(sa)) return a + " did not reach it";
-  if (!std::isfinite(sb)) return "more than " + Fixed(static_cast<double>(summary["steps"].get<int64_t>()) / sa, 1) + "x (" + b + " did not reach it)";
+  if (!std::isfinite(sb))
+    return "more than " + Fixed(static_cast<double>(summary["steps"].get<int64_t>()) / sa, 1) + "x (" + b +
+           " did not reach it)";
   return Fixed(sb / sa, 1) + "x";
 }
 
@@ -234,22 +245,27 @@ std::string Plot(const std::vector<Arm>& arms, int first_column) {
   return out;
 }
 
-void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds, int relabel, const std::string& dir, bool json) {
+void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds, int relabel, const std::string& dir,
+                   bool json) {
   if (dir.empty()) throw InputError({"-o", 0, 0}, "expected -o DIR");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError({dir, 0, 0}, "cannot create the output directory" + (ec ? ": " + ec.message() : std::string(": a file is in the way")));
+    throw InputError({dir, 0, 0}, "cannot create the output directory" +
+                                      (ec ? ": " + ec.message() : std::string(": a file is in the way")));
   }
   const learn::ProblemDef def = learn::DefaultProblem(*BuiltinRobot("S4Y"));
   const learn::Reference ref = learn::ComputeReference(def);
-  const std::vector<Arm> arms = {{"plain", 0, false},      {"replay", 8, false}, {"replay+demos", 8, true},
-                                 {"hindsight", 8, false, relabel}, {"hindsight+demos", 8, true, relabel}};
+  const std::vector<Arm> arms = {{"plain", 0, false},
+                                 {"replay", 8, false},
+                                 {"replay+demos", 8, true},
+                                 {"hindsight", 8, false, relabel},
+                                 {"hindsight+demos", 8, true, relabel}};
   std::ofstream curves(dir + "/curves.csv");
   curves << "arm,seed,steps,sim_hours,time_ratio,failure_rate\n";
-  std::map<std::string, std::vector<double>> reach;         // steps to 1.1 per seed (NaN: never)
+  std::map<std::string, std::vector<double>> reach;  // steps to 1.1 per seed (NaN: never)
   std::map<std::string, std::vector<double>> final_ratio, final_fail;
-  std::map<std::string, std::vector<double>> reach125;      // steps to 1.25 with <= 5 % failures per seed (inf: never)
+  std::map<std::string, std::vector<double>> reach125;  // steps to 1.25 with <= 5 % failures per seed (inf: never)
   std::map<std::string, std::vector<std::vector<CurvePoint>>> all;
   Progress progress(!json);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -268,7 +284,8 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
       }
       const auto curve = learn::TrainWithCurve(learner, ref, steps, every);
       for (const CurvePoint& p : curve) {
-        curves << arm.name << "," << seed << "," << p.steps << "," << p.sim_hours << "," << p.time_ratio << "," << p.failure_rate << "\n";
+        curves << arm.name << "," << seed << "," << p.steps << "," << p.sim_hours << "," << p.time_ratio << ","
+               << p.failure_rate << "\n";
       }
       const int64_t s = learn::StepsToReach(curve, 1.1);
       reach[arm.name].push_back(s < 0 ? std::nan("") : static_cast<double>(s));
@@ -277,7 +294,8 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
       final_ratio[arm.name].push_back(curve.back().time_ratio);
       final_fail[arm.name].push_back(curve.back().failure_rate);
       all[arm.name].push_back(curve);
-      progress.Show(static_cast<double>(++done) / static_cast<double>(arms.size() * seeds), arm.name + " seed " + std::to_string(seed));
+      progress.Show(static_cast<double>(++done) / static_cast<double>(arms.size() * seeds),
+                    arm.name + " seed " + std::to_string(seed));
     }
   }
   curves.close();
@@ -305,7 +323,8 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
   // Table: steps to 1.1 x T*_grid (median, min..max; runs that never got there count as never).
   nlohmann::json summary = nlohmann::json::object();
   std::ostringstream table;
-  table << "| arm | runs reaching 1.1 x T*_grid | steps to 1.1 x T*_grid: median | min .. max | steps to 1.25 x with <= 5 % failures: median | final ratio (median) | final failure rate (median) |\n"
+  table << "| arm | runs reaching 1.1 x T*_grid | steps to 1.1 x T*_grid: median | min .. max | steps to 1.25 x with "
+           "<= 5 % failures: median | final ratio (median) | final failure rate (median) |\n"
         << "|---|---|---|---|---|---|---|\n";
   for (const Arm& arm : arms) {
     std::vector<double> ok;
@@ -319,11 +338,12 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
     }
     const double med = Median(with_never);
     const double lo = ok.empty() ? std::nan("") : *std::min_element(ok.begin(), ok.end());
-    const double hi = ok.size() == with_never.size() ? *std::max_element(ok.begin(), ok.end()) : std::numeric_limits<double>::infinity();
-    table << "| " << arm.name << " | " << ok.size() << "/" << seeds << " | " << (std::isfinite(med) ? Fixed(med, 0) : "> " + std::to_string(steps))
-          << " | " << Fixed(lo, 0) << " .. " << (std::isfinite(hi) ? Fixed(hi, 0) : "never") << " | " << Fixed(Median(reach125[arm.name]), 0)
-          << " | " << Fixed(Median(final_ratio[arm.name]), 3)
-          << " | " << Fixed(Median(final_fail[arm.name]), 3) << " |\n";
+    const double hi = ok.size() == with_never.size() ? *std::max_element(ok.begin(), ok.end())
+                                                     : std::numeric_limits<double>::infinity();
+    table << "| " << arm.name << " | " << ok.size() << "/" << seeds << " | "
+          << (std::isfinite(med) ? Fixed(med, 0) : "> " + std::to_string(steps)) << " | " << Fixed(lo, 0) << " .. "
+          << (std::isfinite(hi) ? Fixed(hi, 0) : "never") << " | " << Fixed(Median(reach125[arm.name]), 0) << " | "
+          << Fixed(Median(final_ratio[arm.name]), 3) << " | " << Fixed(Median(final_fail[arm.name]), 3) << " |\n";
     summary[arm.name] = {{"steps_to_1_1", reach[arm.name]},
                          {"median_steps_to_1_1", Number(med)},
                          {"median_steps_to_1_25", Number(Median(reach125[arm.name]))},
@@ -335,12 +355,14 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
   summary["relabel"] = relabel;
   std::ostringstream md;
   md << "# Trajectory learning experiment\n\n"
-     << seeds << " seeds x " << steps << " environment steps (" << Fixed(static_cast<double>(steps) * def.actions.duration / 3600, 1)
+     << seeds << " seeds x " << steps << " environment steps ("
+     << Fixed(static_cast<double>(steps) * def.actions.duration / 3600, 1)
      << " h simulated at most), greedy policy evaluated every " << every << " steps on " << ref.optimal.size()
      << " test goals (cell centres). Demonstrations: " << demo_seconds << " s of the scripted demonstrator per seed.\n"
      << "A run reaches 1.1 x T*_grid at the first evaluation with time ratio <= 1.1 and no failures; "
      << "the 1.25 column allows up to 5 % of the test goals to fail (a usable, not yet fine-tuned policy). "
-     << "Replay: 8 replayed transitions per step; hindsight: each step is also learnt for " << relabel << " other goals.\n\n"
+     << "Replay: 8 replayed transitions per step; hindsight: each step is also learnt for " << relabel
+     << " other goals.\n\n"
      << table.str() << "\n"
      << "Fewer median steps to 1.1 x T*_grid:\n"
      << "- hindsight+demos than plain: " << SpeedUp(summary, "hindsight+demos", "plain") << "\n"
@@ -357,7 +379,8 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
   std::ofstream gp(dir + "/learning.gp");
   gp << "set terminal pngcairo size 900,700 noenhanced\nset output 'learning.png'\nset datafile separator ','\n"
      << "set multiplot layout 2,1 title 'Q-learning of point-to-point driving (median of " << seeds << " seeds)'\n"
-     << "set logscale x\nset xlabel 'environment steps'\nset ylabel 'greedy time / T*_grid'\nset yrange [0.9:3]\nset grid\n"
+     << "set logscale x\nset xlabel 'environment steps'\nset ylabel 'greedy time / T*_grid'\nset yrange [0.9:3]\nset "
+        "grid\n"
      << "set key top right\n"
      << Plot(arms, 2) << ", 1.1 with lines dt 2 lc 'black' title '1.1'\n"
      << "set ylabel 'failure rate'\nset yrange [0:1]\n"
@@ -366,11 +389,15 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
   gp.close();
   const std::string cmd = "cd '" + dir + "' && gnuplot learning.gp 2>gnuplot.log";
   const bool plotted = std::system(cmd.c_str()) == 0;
-  if (!plotted) std::cerr << "warning: gnuplot failed or is missing (scripts/install-deps.sh installs gnuplot-nox); the data and learning.gp are in " << dir << "\n";
+  if (!plotted)
+    std::cerr << "warning: gnuplot failed or is missing (scripts/install-deps.sh installs gnuplot-nox); the data and "
+                 "learning.gp are in "
+              << dir << "\n";
   if (json) {
     std::cout << summary.dump(2) << "\n";
   } else {
-    std::cout << md.str() << "wrote " << dir << "/{summary.md,summary.json,curves.csv,median.csv,learning.gp" << (plotted ? ",learning.png" : "") << "}\n";
+    std::cout << md.str() << "wrote " << dir << "/{summary.md,summary.json,curves.csv,median.csv,learning.gp"
+              << (plotted ? ",learning.png" : "") << "}\n";
   }
 }
 
@@ -457,17 +484,26 @@ void RunEvaluate(const std::string& qtable, const std::string& robot_name, bool 
   const learn::ProblemDef def = table.Def();
   RobotSpec robot = LoadRobot(robot_name);
   const learn::Reference ref = learn::ComputeReference(def);
-  const learn::Evaluation kinematic = EvaluatePolicy(def, [&](int s) { return table.Best(s); }, ref.grid.value, ref.optimal);
+  const learn::Evaluation kinematic = EvaluatePolicy(
+      def, [&](int s) { return table.Best(s); }, ref.grid.value, ref.optimal);
   learn::LearnedDriver learned(table);
   CautiousDriver cautious{NavConfig{}};
   const learn::Evaluation physics = PhysicsEvaluation(def, robot, learned, ref);
   const learn::Evaluation careful = PhysicsEvaluation(def, robot, cautious, ref);
   const auto row = [](const learn::Evaluation& e) {
-    return nlohmann::json{{"time_ratio", e.time_ratio}, {"failure_rate", e.failure_rate}, {"mean_time_s", e.mean_time},
-                          {"mean_t_star_s", e.mean_optimal}, {"mean_rotation_deg", RadToDeg(e.mean_rotation)}};
+    return nlohmann::json{{"time_ratio", e.time_ratio},
+                          {"failure_rate", e.failure_rate},
+                          {"mean_time_s", e.mean_time},
+                          {"mean_t_star_s", e.mean_optimal},
+                          {"mean_rotation_deg", RadToDeg(e.mean_rotation)}};
   };
   if (json) {
-    std::cout << nlohmann::json{{"qtable", qtable}, {"kinematic", row(kinematic)}, {"physics_learned", row(physics)}, {"physics_cautious", row(careful)}}.dump(2) << "\n";
+    std::cout << nlohmann::json{{"qtable", qtable},
+                                {"kinematic", row(kinematic)},
+                                {"physics_learned", row(physics)},
+                                {"physics_cautious", row(careful)}}
+                     .dump(2)
+              << "\n";
     return;
   }
   std::cout << "test goals: " << ref.optimal.size() << " cell centres; times / T*_grid, failures, turning per goal\n";
@@ -483,32 +519,47 @@ void RunEvaluate(const std::string& qtable, const std::string& robot_name, bool 
 }  // namespace
 
 void AddLearnCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("learn", "Q-learn point-to-point driving in the kinematic mode (scored against T*_grid and T*)");
+  auto* cmd = app.add_subcommand(
+      "learn", "Q-learn point-to-point driving in the kinematic mode (scored against T*_grid and T*)");
   auto a = std::make_shared<LearnArgs>();
   cmd->add_option("--qtable", a->qtable, "Where to save the learned table (qtable.q format)");
   auto* steps = cmd->add_option("--steps", a->steps, "Environment steps (default 200000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--sim-hours", a->sim_hours, "Simulated hours of driving instead of --steps")->check(CLI::PositiveNumber)->excludes(steps);
+  cmd->add_option("--sim-hours", a->sim_hours, "Simulated hours of driving instead of --steps")
+      ->check(CLI::PositiveNumber)
+      ->excludes(steps);
   cmd->add_option("--demos", a->demos, "Demonstration files (mbl demo record)")->check(CLI::ExistingFile);
-  cmd->add_option("--replay", a->replay, "Replayed transitions per environment step (0: plain Q-learning)")->check(CLI::Range(0, 1000));
+  cmd->add_option("--replay", a->replay, "Replayed transitions per environment step (0: plain Q-learning)")
+      ->check(CLI::Range(0, 1000));
   cmd->add_option("--dyna", a->dyna, "Dyna planning updates per step")->check(CLI::Range(0, 1000));
-  cmd->add_option("--relabel", a->relabel, "Hindsight: also learn each step as the step it would have been for this many other goals")
+  cmd->add_option("--relabel", a->relabel,
+                  "Hindsight: also learn each step as the step it would have been for this many other goals")
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--seed", a->seed, "Seed of the learner's random generator");
-  cmd->add_option("--curve", a->curve, "Write the learning curve (steps,sim_hours,time_ratio,failure_rate) to this CSV");
-  cmd->add_option("--eval-every", a->eval_every, "Evaluate the greedy policy every N steps (default steps/100)")->check(CLI::PositiveNumber);
+  cmd->add_option("--curve", a->curve,
+                  "Write the learning curve (steps,sim_hours,time_ratio,failure_rate) to this CSV");
+  cmd->add_option("--eval-every", a->eval_every, "Evaluate the greedy policy every N steps (default steps/100)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--robot", a->robot, "Robot: a .robi file or a built-in name");
   cmd->add_option("--epsilon", a->epsilon, "Exploration probability at the start")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--epsilon-steps", a->epsilon_steps, "epsilon = start / (1 + steps / this), at least 0.1")->check(CLI::PositiveNumber);
+  cmd->add_option("--epsilon-steps", a->epsilon_steps, "epsilon = start / (1 + steps / this), at least 0.1")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-backward-sweep", a->no_backwards, "With replay: do not sweep finished episodes backwards");
-  cmd->add_option("--max-speed", a->max_speed, "Cap the action grid's speed below the robot's (m/s)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--uniform-exploration", a->uniform, "Textbook epsilon-greedy (uniform random actions) instead of 3.2.1's three-way exploration");
+  cmd->add_option("--max-speed", a->max_speed, "Cap the action grid's speed below the robot's (m/s)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--uniform-exploration", a->uniform,
+                "Textbook epsilon-greedy (uniform random actions) instead of 3.2.1's three-way exploration");
   cmd->add_flag("--progressive", a->progressive, "LEARN goals from the inner rings first (dissertation 3.2.1)");
-  cmd->add_option("--progressive-steps", a->progressive_steps, "With --progressive: steps until every ring is in use")->check(CLI::PositiveNumber);
-  cmd->add_flag("--sim", a->sim, "Learn in the simulator (tables/learning.mbt, LEARN goals, Box2D, empty world; --sim-hours, default 0.5) instead of the kinematic mode");
+  cmd->add_option("--progressive-steps", a->progressive_steps, "With --progressive: steps until every ring is in use")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--sim", a->sim,
+                "Learn in the simulator (tables/learning.mbt, LEARN goals, Box2D, empty world; --sim-hours, default "
+                "0.5) instead of the kinematic mode");
   cmd->add_flag("--json", a->json, "Print the result as JSON");
   cmd->require_subcommand(0, 1);
 
-  auto* exp = cmd->add_subcommand("experiment", "Plain Q-learning vs replay vs hindsight replay, each with and without demonstrations, over seeds: table and plot");
+  auto* exp = cmd->add_subcommand("experiment",
+                                  "Plain Q-learning vs replay vs hindsight replay, each with and without "
+                                  "demonstrations, over seeds: table and plot");
   auto seeds = std::make_shared<int>(8);
   auto exp_steps = std::make_shared<int64_t>(300000);
   auto every = std::make_shared<int64_t>(250);
@@ -519,13 +570,16 @@ void AddLearnCommand(CLI::App& app) {
   exp->add_option("--seeds", *seeds, "Seeds per arm (1..N)")->check(CLI::Range(1, 1000));
   exp->add_option("--steps", *exp_steps, "Environment steps per run")->check(CLI::PositiveNumber);
   exp->add_option("--eval-every", *every, "Evaluate every N steps")->check(CLI::PositiveNumber);
-  exp->add_option("--demo-seconds", *demo_seconds, "Seconds of demonstrated driving per seed")->check(CLI::Range(0.0, 3600.0));
+  exp->add_option("--demo-seconds", *demo_seconds, "Seconds of demonstrated driving per seed")
+      ->check(CLI::Range(0.0, 3600.0));
   exp->add_option("--relabel", *relabel, "Hindsight goals per step in the hindsight arms")->check(CLI::Range(1, 10000));
   exp->add_option("-o,--output", *dir, "Output directory")->required();
   exp->add_flag("--json", *exp_json, "Print the summary as JSON");
   exp->callback([=] { RunExperiment(*seeds, *exp_steps, *every, *demo_seconds, *relabel, *dir, *exp_json); });
 
-  auto* eval = cmd->add_subcommand("eval", "Score a Q-table in the kinematic mode and, driving it in an empty Box2D world, against the cautious driver");
+  auto* eval = cmd->add_subcommand(
+      "eval",
+      "Score a Q-table in the kinematic mode and, driving it in an empty Box2D world, against the cautious driver");
   auto eval_table = std::make_shared<std::string>();
   auto eval_json = std::make_shared<bool>(false);
   auto eval_robot = std::make_shared<std::string>("S4Y");
@@ -543,7 +597,8 @@ void AddLearnCommand(CLI::App& app) {
 void AddDemoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("demo", "Demonstrations for the trajectory learner");
   cmd->require_subcommand(1);
-  auto* rec = cmd->add_subcommand("record", "Record the scripted demonstrator (a proportional controller snapped to the action grid)");
+  auto* rec = cmd->add_subcommand(
+      "record", "Record the scripted demonstrator (a proportional controller snapped to the action grid)");
   auto seconds = std::make_shared<double>(60);
   auto out = std::make_shared<std::string>();
   auto seed = std::make_shared<uint64_t>(1);
@@ -553,9 +608,12 @@ void AddDemoCommand(CLI::App& app) {
   rec->add_option("--robot", *robot, "Robot: a .robi file or a built-in name");
   rec->add_option("-o,--output", *out, "Demonstration file to write")->required();
   auto demonstrator = std::make_shared<learn::Demonstrator>();
-  rec->add_option("--gain", demonstrator->gain, "Turn rate per radian of goal bearing (1/s)")->check(CLI::Range(0.0, 100.0));
-  rec->add_option("--facing-power", demonstrator->facing_power, "Speed = max speed * cos(bearing)^this")->check(CLI::Range(0.0, 20.0));
-  rec->add_option("--slow-distance", demonstrator->slow_distance, "Slow down in proportion within this distance of the goal (m)")
+  rec->add_option("--gain", demonstrator->gain, "Turn rate per radian of goal bearing (1/s)")
+      ->check(CLI::Range(0.0, 100.0));
+  rec->add_option("--facing-power", demonstrator->facing_power, "Speed = max speed * cos(bearing)^this")
+      ->check(CLI::Range(0.0, 20.0));
+  rec->add_option("--slow-distance", demonstrator->slow_distance,
+                  "Slow down in proportion within this distance of the goal (m)")
       ->check(CLI::Range(0.001, 10.0));
   rec->callback([=] {
     const learn::ProblemDef def = learn::DefaultProblem(LoadRobot(*robot));
@@ -565,7 +623,8 @@ void AddDemoCommand(CLI::App& app) {
     int reached = 0;
     double time = 0;
     for (const auto& s : steps) reached += s.outcome == learn::Outcome::kReached, time += s.time;
-    std::cout << "recorded " << steps.size() << " actions, " << reached << " goals reached, " << Fixed(time, 1) << " s of driving: " << *out << "\n";
+    std::cout << "recorded " << steps.size() << " actions, " << reached << " goals reached, " << Fixed(time, 1)
+              << " s of driving: " << *out << "\n";
   });
 }
 

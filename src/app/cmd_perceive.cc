@@ -38,8 +38,8 @@ void Tick(SimRobot& robot, Perception& perception, const Command& command) {
 void TurnScan(SimRobot& robot, Perception& perception) {
   const CameraSpec& cam = *robot.Spec().camera;
   const double swing = cam.hfov;
-  constexpr int kLimit = 500;     // ticks per look
-  constexpr int kSettle = 10;     // ticks at each target: at least one new frame (10 Hz, 20 ms ticks)
+  constexpr int kLimit = 500;  // ticks per look
+  constexpr int kSettle = 10;  // ticks at each target: at least one new frame (10 Hz, 20 ms ticks)
   if (cam.pan_servo) {
     for (double target : {cam.pan + swing, cam.pan - swing, cam.pan}) {
       const Command look{0, 0, std::clamp(target, cam.pan_min, cam.pan_max)};
@@ -71,7 +71,9 @@ nlohmann::json MapJson(const Perception& perception) {
   nlohmann::json areas = nlohmann::json::array();
   for (Side side : {Side::kLeft, Side::kAhead, Side::kRight}) {
     if (auto a = map.Interest(side)) {
-      areas.push_back({{"side", SideName(side)}, {"bearing_deg", RadToDeg(a->bearing)}, {"size_deg", a->size},
+      areas.push_back({{"side", SideName(side)},
+                       {"bearing_deg", RadToDeg(a->bearing)},
+                       {"size_deg", a->size},
                        {"distance_m", a->distance}});
     }
   }
@@ -110,7 +112,8 @@ nlohmann::json MapJson(const Perception& perception) {
 }  // namespace
 
 void AddPerceiveCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("perceive", "Sense at a pose and write the spatial map, edge and goal images (and JSON)");
+  auto* cmd =
+      app.add_subcommand("perceive", "Sense at a pose and write the spatial map, edge and goal images (and JSON)");
   auto args = AddSceneArgs(*cmd);
   struct Options {
     std::string pose, out;

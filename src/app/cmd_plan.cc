@@ -8,16 +8,17 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/record_run.h"
 #include "app/run_scene.h"
 #include "app/scene_args.h"
 #include "core/error.h"
-#include "app/record_run.h"
 #include "plan/planner.h"
 
 namespace mbl::app {
 
 void AddPlanCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plan", "Run a recipe of goal-modules (find_goal, return_to_start) and print each outcome");
+  auto* cmd =
+      app.add_subcommand("plan", "Run a recipe of goal-modules (find_goal, return_to_start) and print each outcome");
   auto recipe_file = std::make_shared<std::string>();
   cmd->add_option("RECIPE", *recipe_file, "Recipe (.yaml): steps of module / on_failure / retries / time_limit_s")
       ->required();
@@ -55,11 +56,12 @@ void AddPlanCommand(CLI::App& app) {
     }
     const double start_distance = Norm(world.start.Position() - at);
     if (*json) {
-      nlohmann::json out = {{"succeeded", result.succeeded},
-                            {"seed", o->seed},
-                            {"collisions", robot.Sim().Collisions().Total()},
-                            {"ground_truth_goal_distance_m", goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(goal_distance)},
-                            {"ground_truth_start_distance_m", start_distance}};
+      nlohmann::json out = {
+          {"succeeded", result.succeeded},
+          {"seed", o->seed},
+          {"collisions", robot.Sim().Collisions().Total()},
+          {"ground_truth_goal_distance_m", goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(goal_distance)},
+          {"ground_truth_start_distance_m", start_distance}};
       out["steps"] = nlohmann::json::array();
       for (const StepOutcome& s : result.outcomes) {
         out["steps"].push_back({{"module", s.module},
@@ -76,9 +78,9 @@ void AddPlanCommand(CLI::App& app) {
                     StatusName(s.status), s.reason == FailReason::kNone ? "" : " ", ReasonName(s.reason), s.end_time,
                     s.end_time - s.start_time);
       }
-      std::printf("plan %s; robot truly %.2f m from the start%s\n", result.succeeded ? "succeeded" : "failed",
-                  start_distance,
-                  goal_distance < 0 ? "" : (", " + std::to_string(goal_distance).substr(0, 4) + " m from the goal").c_str());
+      std::printf(
+          "plan %s; robot truly %.2f m from the start%s\n", result.succeeded ? "succeeded" : "failed", start_distance,
+          goal_distance < 0 ? "" : (", " + std::to_string(goal_distance).substr(0, 4) + " m from the goal").c_str());
     }
     ExitCode() = result.succeeded ? 0 : 1;
   });

@@ -9,9 +9,9 @@
 #include <unistd.h>
 
 #include <charconv>
-#include <deque>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -66,14 +66,14 @@ void PrintExplanation(const record::Explanation& e, std::ostream& out) {
   for (const std::string& m : e.monitors_held) out << " " << m;
   out << "\n  scalars:";
   for (const auto& [name, s] : e.scalars) {
-    out << " " << name << "=" << (std::isfinite(s.value) ? Fixed(record::FrameDouble(s.value), 4, true) : std::string("null"))
-        << s.unit;
+    out << " " << name << "="
+        << (std::isfinite(s.value) ? Fixed(record::FrameDouble(s.value), 4, true) : std::string("null")) << s.unit;
   }
   out << "\n  applicable rules:\n";
   for (const record::WeighedRule& r : e.applicable) {
     const bool competing = r.status == RuleStatus::kCompeting || r.status == RuleStatus::kChosen;
     out << "    #" << r.index << " " << (r.rule ? r.rule->text : std::string("?")) << "  ["
-        << (r.status == RuleStatus::kZeroWeight  ? "zero weight"
+        << (r.status == RuleStatus::kZeroWeight   ? "zero weight"
             : r.status == RuleStatus::kApplicable ? "applicable"
             : r.status == RuleStatus::kCompeting  ? "competing"
                                                   : "chosen")
@@ -121,7 +121,8 @@ void WhyRule(const mcap::McapReader& r, const std::vector<record::RecordedRule>&
   const auto [p, ec] = std::from_chars(rule.data(), rule.data() + rule.size(), index);
   if (ec == std::errc() && p == rule.data() + rule.size()) {
     if (index < 0 || index >= static_cast<int>(rules.size())) {
-      throw InputError({"--rule", 0, 0}, "rule index " + rule + " is out of range (0.." + std::to_string(rules.size() - 1) + ")");
+      throw InputError({"--rule", 0, 0},
+                       "rule index " + rule + " is out of range (0.." + std::to_string(rules.size() - 1) + ")");
     }
     wanted[index] = true;
   } else {
@@ -161,7 +162,8 @@ void Why(const std::string& file, std::optional<double> time, std::optional<int6
     if (*frame < 0) throw InputError({"--frame", 0, 0}, "expected a frame number >= 0");
     ref = index.AtNumber(static_cast<uint64_t>(*frame));
     if (!ref) {
-      throw InputError({file, 0, 0}, "has no frame " + std::to_string(*frame) + " (it has " + std::to_string(index.Count()) + ")");
+      throw InputError({file, 0, 0},
+                       "has no frame " + std::to_string(*frame) + " (it has " + std::to_string(index.Count()) + ")");
     }
   }
   if (!ref) throw InputError({file, 0, 0}, "has no frames");
@@ -207,7 +209,9 @@ void Path(const std::string& file, const std::string& svg_path) {
 class RecordedFrames {
  public:
   explicit RecordedFrames(const mcap::McapReader& r)
-      : r_(r), frame_(r.FindChannel(kFrameTopic)->id), map_(r.FindChannel(record::kMapTopic) ? r.FindChannel(record::kMapTopic)->id : -1) {}
+      : r_(r),
+        frame_(r.FindChannel(kFrameTopic)->id),
+        map_(r.FindChannel(record::kMapTopic) ? r.FindChannel(record::kMapTopic)->id : -1) {}
   /// The next recorded frame and its map message ("" when none was recorded at that tick: the
   /// map is written at the camera rate); false at the end.
   bool Next(std::string& frame, std::string& map) {
@@ -253,7 +257,8 @@ std::string Differences(const std::string& recorded, const std::string& replayed
       const std::string path = op["path"];
       out += "    " + path + ": ";
       const json::json_pointer ptr(path);
-      out += (a.contains(ptr) ? a.at(ptr).dump() : "(none)") + " -> " + (b.contains(ptr) ? b.at(ptr).dump() : "(none)") + "\n";
+      out += (a.contains(ptr) ? a.at(ptr).dump() : "(none)") + " -> " +
+             (b.contains(ptr) ? b.at(ptr).dump() : "(none)") + "\n";
     }
     return out;
   } catch (const json::exception&) {
@@ -291,7 +296,8 @@ void Replay(const std::string& file, bool verify, bool as_json) {
     if (mine != theirs || (!theirs_map.empty() && mine_map != theirs_map)) {
       const bool in_frame = mine != theirs;
       divergence = "frame " + std::to_string(index) + " at t = " + Fixed(frame.time, 2) + " s differs (" +
-                   (in_frame ? "/frame" : "/map") + "):\n" + (in_frame ? Differences(theirs, mine) : Differences(theirs_map, mine_map));
+                   (in_frame ? "/frame" : "/map") + "):\n" +
+                   (in_frame ? Differences(theirs, mine) : Differences(theirs_map, mine_map));
       divergence_json = {{"frame", index}, {"t", frame.time}, {"topic", in_frame ? "/frame" : "/map"}};
       throw StopReplay{};
     }
@@ -303,8 +309,7 @@ void Replay(const std::string& file, bool verify, bool as_json) {
     std::vector<FrameObserver> observers;
     if (verify) observers.push_back(observe);
     result = RunScene(run.world, run.options, observers);
-  } catch (const StopReplay&) {
-  }
+  } catch (const StopReplay&) {}
   if (verify && divergence.empty() && !ended) {
     std::string extra, extra_map;
     if (recorded.Next(extra, extra_map)) {
@@ -313,7 +318,9 @@ void Replay(const std::string& file, bool verify, bool as_json) {
     }
   }
   if (as_json) {
-    json j = {{"frames_matched", matched}, {"verified", verify && divergence.empty()}, {"divergence", divergence_json},
+    json j = {{"frames_matched", matched},
+              {"verified", verify && divergence.empty()},
+              {"divergence", divergence_json},
               {"truncated_recording", r.Truncated()}};
     std::cout << j.dump(2) << "\n";
   } else if (!verify) {
@@ -355,7 +362,8 @@ void AddWhyCommand(CLI::App& app) {
 }
 
 void AddPathCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("path", "Draw a recorded run's path: rotations, thread colours, walls, start and goal");
+  auto* cmd =
+      app.add_subcommand("path", "Draw a recorded run's path: rotations, thread colours, walls, start and goal");
   auto file = std::make_shared<std::string>();
   auto svg = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "Recording (.mcap)")->required();
@@ -369,7 +377,8 @@ void AddReplayCommand(CLI::App& app) {
   auto verify = std::make_shared<bool>(false);
   auto as_json = std::make_shared<bool>(false);
   cmd->add_option("FILE", *file, "Recording (.mcap)")->required();
-  cmd->add_flag("--verify", *verify, "Compare every frame with the recording bit for bit (exit 1 at the first divergence)");
+  cmd->add_flag("--verify", *verify,
+                "Compare every frame with the recording bit for bit (exit 1 at the first divergence)");
   cmd->add_flag("--json", *as_json, "Print JSON");
   cmd->callback([=] { Replay(*file, *verify, *as_json); });
 }

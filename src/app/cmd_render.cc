@@ -44,7 +44,8 @@ void AddRenderCommand(CLI::App& app) {
     const double tilt = o->tilt ? DegToRad(*o->tilt) : cam.tilt;
     if (!(std::abs(tilt) < DegToRad(89))) throw InputError(cli, "--tilt must be within -89..89 degrees");
     const std::string ext = std::filesystem::path(o->out).extension().string();
-    if (ext != ".png" && ext != ".PNG") throw InputError(cli, "-o must name a .png file (PNG is the only format written)");
+    if (ext != ".png" && ext != ".PNG")
+      throw InputError(cli, "-o must name a .png file (PNG is the only format written)");
     const Pose2 pose{p[0], p[1], DegToRad(p[2])};
     const RayCaster caster(world.walls);
     CameraRenderer renderer(cam);

@@ -15,10 +15,11 @@
 namespace mbl::app {
 
 CLI::Option* AddRunOptions(CLI::App& cmd, RunOptions& options) {
-  CLI::Option* driver = cmd.add_option("--driver", options.driver,
-                                       "Trajectory driver: learned (follows a Q-table from mbl learn) | cautious (rotates to "
-                                       "face each point, then drives at cautious_speed_m_s)")
-                            ->capture_default_str();
+  CLI::Option* driver =
+      cmd.add_option("--driver", options.driver,
+                     "Trajectory driver: learned (follows a Q-table from mbl learn) | cautious (rotates to "
+                     "face each point, then drives at cautious_speed_m_s)")
+          ->capture_default_str();
   cmd.add_option("--qtable", options.qtable, "Q-table of the learned driver; default: the shipped tables/driver.q");
   cmd.add_option("--camera-latency", options.camera_latency,
                  "Seconds from taking a camera frame to its arrival, below the frame period (0.1 s); the simulator "
@@ -38,7 +39,8 @@ nlohmann::json RunResultJson(const RunResult& r) {
           {"collisions", r.collisions},
           {"decisions", r.decisions},
           {"seed", r.seed},
-          {"ground_truth_goal_distance_m", r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
+          {"ground_truth_goal_distance_m",
+           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
 }
 
 void AddRunCommand(CLI::App& app) {
@@ -49,16 +51,19 @@ void AddRunCommand(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto svg = std::make_shared<std::string>();
   auto record = std::make_shared<std::string>();
-  cmd->add_option("--record", *record, "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
+  cmd->add_option("--record", *record,
+                  "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
   auto trace = std::make_shared<bool>(false);
   auto explore_png = std::make_shared<std::string>();
-  cmd->add_option("--explore-map", *explore_png,
-                  "Write the explorer's remembered map (MX) at the end of the run to this PNG file (and under the path in --svg)");
+  cmd->add_option(
+      "--explore-map", *explore_png,
+      "Write the explorer's remembered map (MX) at the end of the run to this PNG file (and under the path in --svg)");
   cmd->add_option("--svg", *svg, "Write the world with the true path driven to this SVG file");
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
-  cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max'");
   cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)");
   AddRunOptions(*cmd, *o);
@@ -91,9 +96,10 @@ void AddRunCommand(CLI::App& app) {
     if (*json) {
       std::cout << RunResultJson(r).dump(2) << "\n";
     } else {
-      std::cout << StatusName(r.status) << (r.reason == FailReason::kNone ? "" : std::string(" (") + ReasonName(r.reason) + ")")
-                << " after " << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length
-                << " m, " << r.collisions << " collisions, " << r.decisions << " decisions, true distance to goal "
+      std::cout << StatusName(r.status)
+                << (r.reason == FailReason::kNone ? "" : std::string(" (") + ReasonName(r.reason) + ")") << " after "
+                << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length << " m, "
+                << r.collisions << " collisions, " << r.decisions << " decisions, true distance to goal "
                 << r.goal_distance << " m\n";
     }
     ExitCode() = r.status == ModuleStatus::kSucceeded ? 0 : 1;

@@ -35,7 +35,8 @@ void PrintSummary(const WorldModel& w) {
 }  // namespace
 
 void AddSceneCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("scene", "Load a scene and print what was parsed: walls, objects, goals, robot, start");
+  auto* cmd =
+      app.add_subcommand("scene", "Load a scene and print what was parsed: walls, objects, goals, robot, start");
   auto args = AddSceneArgs(*cmd);
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Print JSON (metres, degrees) instead of a summary");

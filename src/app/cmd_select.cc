@@ -5,8 +5,8 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "app/commands.h"
 #include "app/vocabulary.h"
@@ -40,7 +40,8 @@ MonitorValues ParseSituation(const std::string& spec, const MonitorSchema& schem
     if (item.empty()) continue;
     const bool negated = item[0] == '!';
     const size_t eq = item.find('=');
-    const std::string name = item.substr(negated ? 1 : 0, eq == std::string::npos ? std::string::npos : eq - (negated ? 1 : 0));
+    const std::string name =
+        item.substr(negated ? 1 : 0, eq == std::string::npos ? std::string::npos : eq - (negated ? 1 : 0));
     const auto id = schema.Find(name);
     if (!id) throw InputError({where, 0, column}, "unknown monitor '" + name + "' (see `mbl monitors`)");
     const MonitorInfo& info = schema.info(*id);
@@ -94,8 +95,8 @@ void RunSelect(const SelectOptions& o) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::cout << std::left << std::setw(4) << "#" << std::setw(8) << "action" << std::setw(7) << "level"
-            << std::setw(10) << "weight" << std::setw(16) << "status" << std::setw(9) << "prob";
+  std::cout << std::left << std::setw(4) << "#" << std::setw(8) << "action" << std::setw(7) << "level" << std::setw(10)
+            << "weight" << std::setw(16) << "status" << std::setw(9) << "prob";
   if (o.draws > 1) std::cout << std::setw(10) << "count";
   std::cout << "comment\n";
   for (int r = 0; r < selector.size(); ++r) {
@@ -103,16 +104,16 @@ void RunSelect(const SelectOptions& o) {
     prob << std::fixed << std::setprecision(3) << first.Probability(r);
     weight << std::setprecision(5) << first.Weight(r);
     std::cout << std::left << std::setw(4) << r << std::setw(8) << selector.action(r) << std::setw(7)
-              << selector.level(r) << std::setw(10) << weight.str() << std::setw(16)
-              << ToString(first.status[r]) << std::setw(9) << prob.str();
+              << selector.level(r) << std::setw(10) << weight.str() << std::setw(16) << ToString(first.status[r])
+              << std::setw(9) << prob.str();
     if (o.draws > 1) std::cout << std::setw(10) << counts[r];
     std::cout << table.rule(r).comment << "\n";
   }
   if (first.chosen < 0) {
     std::cout << "no rule applies: action '-' (continue)\n";
   } else {
-    std::cout << "chosen: rule " << first.chosen << " (" << selector.ChosenAction(first) << ", level "
-              << first.level << ") with draw " << first.draw << "\n";
+    std::cout << "chosen: rule " << first.chosen << " (" << selector.ChosenAction(first) << ", level " << first.level
+              << ") with draw " << first.draw << "\n";
   }
 }
 
@@ -120,7 +121,8 @@ void RunSelect(const SelectOptions& o) {
 
 void AddSelectCommand(CLI::App& app) {
   auto o = std::make_shared<SelectOptions>();
-  auto* cmd = app.add_subcommand("select", "Evaluate one hand-set situation against a table and draw from the wheel of fortune");
+  auto* cmd = app.add_subcommand("select",
+                                 "Evaluate one hand-set situation against a table and draw from the wheel of fortune");
   cmd->add_option("FILE", o->file, "The .mbt table")->required();
   cmd->add_option("--set", o->set, "Monitor states: 'NAME,!NAME,SCALAR=3.5,...' (unnamed: false / 0)");
   cmd->add_option("--draws", o->draws, "Number of draws to count")->check(CLI::NonNegativeNumber);

@@ -23,7 +23,8 @@ std::shared_ptr<std::string> AddVocabularyOption(CLI::App& cmd) {
 }
 
 void AddMonitorsCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("monitors", "List every registered monitor: name, kind, unit, description, dependencies");
+  auto* cmd =
+      app.add_subcommand("monitors", "List every registered monitor: name, kind, unit, description, dependencies");
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Print JSON");
   auto vocabulary = AddVocabularyOption(*cmd);

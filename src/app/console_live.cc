@@ -1,10 +1,10 @@
 // The live console session: the navigation run on the calling thread, operator commands applied
 // between ticks (docs/console.md).
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
-#include <unistd.h>
 
 #include "app/console_mode.h"
 #include "app/console_session.h"
@@ -66,7 +66,8 @@ std::string ConfinedPath(const std::string& out_dir, const std::string& name) {
     throw std::invalid_argument("'" + name + "': give a name relative to the output directory, not an absolute path");
   }
   for (const fs::path& part : relative) {
-    if (part == "..") throw std::invalid_argument("'" + name + "': '..' is not allowed (files stay in the output directory)");
+    if (part == "..")
+      throw std::invalid_argument("'" + name + "': '..' is not allowed (files stay in the output directory)");
   }
   // A symlink inside the directory could still point out of it.
   std::error_code ec;
@@ -140,8 +141,8 @@ nlohmann::json RobotJson(const RobotSpec& r) {
 
 class LiveSession {
  public:
-  LiveSession(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world, const RunOptions& options,
-              const ConsoleSettings& settings)
+  LiveSession(console::FoxgloveServer& server, const SceneArgs& scene, const WorldModel& world,
+              const RunOptions& options, const ConsoleSettings& settings)
       : server_(server),
         scene_(scene),
         world_(world),
@@ -176,7 +177,8 @@ class LiveSession {
     echo_.Add("live run: " + (world_.files.empty() ? std::string("built-in scene") : world_.files.front()) + ", seed " +
               std::to_string(options_.seed) + ", rules " + RulesName());
     PublishState();
-    const auto display_period = std::chrono::duration<double>(settings_.display_hz > 0 ? 1.0 / settings_.display_hz : 0.1);
+    const auto display_period =
+        std::chrono::duration<double>(settings_.display_hz > 0 ? 1.0 / settings_.display_hz : 0.1);
     while (!stop()) {
       // The next tick is due when the wall clock catches up with simulated time (--speed).
       Clock::time_point due = Clock::now();
@@ -186,7 +188,8 @@ class LiveSession {
                               std::chrono::duration<double>((runner_->Data().time - sim_ref_) / options_.speed));
       }
       if (idle || Clock::now() < due) {
-        for (const console::ClientMessage& m : mailbox_.Take(idle ? Clock::now() + std::chrono::milliseconds(50) : due, stop)) {
+        for (const console::ClientMessage& m :
+             mailbox_.Take(idle ? Clock::now() + std::chrono::milliseconds(50) : due, stop)) {
           Handle(m);
         }
         if (state_dirty_) PublishState();
@@ -222,8 +225,8 @@ class LiveSession {
     } else {
       driver = MakeDriver(options_);
     }
-    nav_ = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_, NavGoal{},
-                                              *rng_, std::move(driver));
+    nav_ = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_,
+                                              NavGoal{}, *rng_, std::move(driver));
     runner_ = std::make_unique<Runner>(*robot_, *nav_);
     runner_->AddObserver([this](const record::Frame& f) { OnFrame(f); });
     index_ = 0;
@@ -246,8 +249,8 @@ class LiveSession {
   void Tick() {
     const bool execute = mode_.Executes();
     nav_->SetExecute(execute);
-    nav_->SetManualCommand(mode_.Manual() && manual_drive_ ? std::optional<Command>(Command{manual_v_, manual_omega_, {}})
-                                                           : std::nullopt);
+    nav_->SetManualCommand(
+        mode_.Manual() && manual_drive_ ? std::optional<Command>(Command{manual_v_, manual_omega_, {}}) : std::nullopt);
     stepped_ = step_;
     executes_ = execute || step_;
     if (step_) nav_->ExecuteNextDecision();
@@ -393,7 +396,8 @@ class LiveSession {
       const uint64_t ct = record::LogTime(camera_time_);
       if (server_.HasSubscribers(channels_.camera) && camera_.width > 0) {
         record::RawImageToJson(camera_time_, "camera", camera_.width, camera_.height, "rgb8",
-                               std::string_view(reinterpret_cast<const char*>(camera_.rgb.data()), camera_.rgb.size()), text_);
+                               std::string_view(reinterpret_cast<const char*>(camera_.rgb.data()), camera_.rgb.size()),
+                               text_);
         Send(channels_.camera, ct, text_);
       }
       if (server_.HasSubscribers(channels_.edges) && !edges_.empty() && edges_.isContinuous()) {
@@ -415,31 +419,35 @@ class LiveSession {
 
   void PublishState() {
     state_dirty_ = false;
-    nlohmann::json s = {{"mode", "live"},
-                        {"run_mode", RunModeName(mode_.Mode())},
-                        {"manual", mode_.Manual()},
-                        {"paused", mode_.Paused()},
-                        {"frozen", mode_.Frozen()},
-                        {"finished", mode_.Finished()},
-                        {"recording", recorder_ != nullptr},
-                        {"recorded_frames", recorded_frames_},
-                        {"record_file", record_file_},
-                        {"unsaved", unsaved_},
-                        {"rules_file", options_.rules.empty() ? std::string(kBuiltinPrefix) + (learner_ ? "tables/learning.mbt" : "tables/navigation.mbt") : options_.rules},
-                        {"monitors", monitors_},
-                        {"rules", console::RulesJson(table_)},
-                        {"actions", actions_},
-                        {"echo", echo_.Json()},
-                        {"frame_count", index_},
-                        {"time", runner_->Data().time},
-                        {"speed", std::isfinite(options_.speed) ? nlohmann::json(options_.speed) : nlohmann::json("max")},
-                        {"status", StatusName(nav_->Status())},
-                        {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
-                        {"qtable", QTableJson()},
-                        {"robot", RobotJson(world_.robot)},
-                        {"world", world_json_},
-                        {"wall_time_ms", console::WallTimeMs()}};
-    Send(channels_.console, record::LogTime(runner_->Data().time), s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    nlohmann::json s = {
+        {"mode", "live"},
+        {"run_mode", RunModeName(mode_.Mode())},
+        {"manual", mode_.Manual()},
+        {"paused", mode_.Paused()},
+        {"frozen", mode_.Frozen()},
+        {"finished", mode_.Finished()},
+        {"recording", recorder_ != nullptr},
+        {"recorded_frames", recorded_frames_},
+        {"record_file", record_file_},
+        {"unsaved", unsaved_},
+        {"rules_file", options_.rules.empty()
+                           ? std::string(kBuiltinPrefix) + (learner_ ? "tables/learning.mbt" : "tables/navigation.mbt")
+                           : options_.rules},
+        {"monitors", monitors_},
+        {"rules", console::RulesJson(table_)},
+        {"actions", actions_},
+        {"echo", echo_.Json()},
+        {"frame_count", index_},
+        {"time", runner_->Data().time},
+        {"speed", std::isfinite(options_.speed) ? nlohmann::json(options_.speed) : nlohmann::json("max")},
+        {"status", StatusName(nav_->Status())},
+        {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
+        {"qtable", QTableJson()},
+        {"robot", RobotJson(world_.robot)},
+        {"world", world_json_},
+        {"wall_time_ms", console::WallTimeMs()}};
+    Send(channels_.console, record::LogTime(runner_->Data().time),
+         s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   void Handle(const console::ClientMessage& m) {
@@ -453,7 +461,8 @@ class LiveSession {
   int RuleIndex(const console::CommandArgs& a) const {
     const int64_t i = a.Int("index");
     if (i < 0 || i >= table_.size()) {
-      throw std::invalid_argument("no rule " + std::to_string(i) + " (the table has " + std::to_string(table_.size()) + ")");
+      throw std::invalid_argument("no rule " + std::to_string(i) + " (the table has " + std::to_string(table_.size()) +
+                                  ")");
     }
     return static_cast<int>(i);
   }
@@ -468,7 +477,8 @@ class LiveSession {
     for (const CommandDef& c : kCommands) {
       if (cmd == c.name) return (this->*c.handler)(a);
     }
-    if (cmd == "seek" || cmd == "timeline") throw std::invalid_argument("only in replay mode (mbl console --replay FILE.mcap)");
+    if (cmd == "seek" || cmd == "timeline")
+      throw std::invalid_argument("only in replay mode (mbl console --replay FILE.mcap)");
     std::string known;
     for (const CommandDef& c : kCommands) known += (known.empty() ? "" : ", ") + std::string(c.name);
     throw std::invalid_argument("unknown command '" + cmd + "' (" + known + ")");
@@ -478,7 +488,8 @@ class LiveSession {
     mode_.SetManual(a.Bool("on"));
     manual_v_ = manual_omega_ = 0;
     manual_drive_ = mode_.Manual();
-    return mode_.Manual() ? "manual mode: rules are shown, not executed; drive or perform actions" : "manual mode off: rules drive";
+    return mode_.Manual() ? "manual mode: rules are shown, not executed; drive or perform actions"
+                          : "manual mode off: rules drive";
   }
 
   std::string CmdDrive(const console::CommandArgs& a) {
@@ -535,12 +546,15 @@ class LiveSession {
       return StopRecording();
     }
     if (recorder_) throw std::invalid_argument("already recording to " + record_file_);
-    if (learner_) throw std::invalid_argument("recordings are of navigation runs; learning mode saves the Q-table instead");
+    if (learner_)
+      throw std::invalid_argument("recordings are of navigation runs; learning mode saves the Q-table instead");
     const std::string file = ConfinedPath(
-        settings_.out_dir, a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap"));
+        settings_.out_dir,
+        a.StringOr("file", "console-" + std::to_string(getpid()) + "-" + std::to_string(++recordings_) + ".mcap"));
     RunOptions o = options_;
     if (unsaved_) {  // the recording attaches the table as it is now
-      o.rules = (std::filesystem::temp_directory_path() / ("mbl-console-" + std::to_string(getpid()) + "-rules.mbt")).string();
+      o.rules = (std::filesystem::temp_directory_path() / ("mbl-console-" + std::to_string(getpid()) + "-rules.mbt"))
+                    .string();
       table_.SaveTo(o.rules);
     }
     recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
@@ -567,9 +581,10 @@ class LiveSession {
   std::string CmdRuleSet(const console::CommandArgs& a) {
     const int index = RuleIndex(a);
     const int64_t level = a.Int("level");
-    const std::string weight = a.Has("weight") && a.String("weight").size() ? a.String("weight") : FormatWeight(table_.rule(index).weight);
-    const Rule parsed = RuleTable::ParseCommand(table_.rule(index).action + " " + std::to_string(level) + " " + weight, {},
-                                                table_.vocabulary());
+    const std::string weight =
+        a.Has("weight") && a.String("weight").size() ? a.String("weight") : FormatWeight(table_.rule(index).weight);
+    const Rule parsed = RuleTable::ParseCommand(table_.rule(index).action + " " + std::to_string(level) + " " + weight,
+                                                {}, table_.vocabulary());
     table_.SetLevelAndWeight(index, parsed.level, parsed.weight);
     TableChanged();
     return "rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
@@ -588,7 +603,8 @@ class LiveSession {
     // The table named on the command line is the operator's; any other goes to the output directory.
     std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.rules;
     if (file.empty()) {
-      throw std::invalid_argument("the built-in table cannot be overwritten: give a file ({\"cmd\":\"save\",\"file\":\"my.mbt\"})");
+      throw std::invalid_argument(
+          "the built-in table cannot be overwritten: give a file ({\"cmd\":\"save\",\"file\":\"my.mbt\"})");
     }
     table_.SaveTo(file);
     options_.rules = file;
@@ -597,7 +613,8 @@ class LiveSession {
   }
 
   std::string CmdQtableSave(const console::CommandArgs& a) {
-    if (!learner_ && !qtable_) throw std::invalid_argument("no Q-table: run with --learn, or --driver learned --qtable FILE");
+    if (!learner_ && !qtable_)
+      throw std::invalid_argument("no Q-table: run with --learn, or --driver learned --qtable FILE");
     const std::string file = a.Has("file") ? ConfinedPath(settings_.out_dir, a.String("file")) : options_.qtable;
     if (file.empty()) throw std::invalid_argument("give a file ({\"cmd\":\"qtable_save\",\"file\":\"q.q\"})");
     const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
@@ -651,7 +668,7 @@ class LiveSession {
   NavConfig config_;
   nlohmann::json monitors_, world_json_, actions_;
   std::optional<learn::QTable> qtable_;
-  std::unique_ptr<learn::QLearner> learner_;           // learning mode
+  std::unique_ptr<learn::QLearner> learner_;          // learning mode
   learn::LearningDriver* learning_driver_ = nullptr;  // owned by nav_
   Clock::time_point last_q_;
   mutable nlohmann::json qtable_json_;  // built once (while learning: about once a second)
@@ -663,7 +680,7 @@ class LiveSession {
   std::unique_ptr<SimRobot> robot_;
   std::unique_ptr<NavigationModule> nav_;
   std::unique_ptr<Runner> runner_;
-  record::Frame frame_;  // the last tick's
+  record::Frame frame_;                      // the last tick's
   bool executes_ = false, stepped_ = false;  // the tick running executes its decision / was a step
   struct NotedDecision {
     double time = 0;
@@ -719,19 +736,20 @@ nlohmann::json LiveSession::QTableJson() const {
     const int best = table.Best(s);
     const learn::Action a = actions.Get(best);
     const learn::StepResult step = learn::Step(grid, def.actions, c, a);
-    states.push_back({{"index", s},
-                      {"ring", grid.Ring(s)},
-                      {"sector", grid.Sector(s)},
-                      {"x", c.x},
-                      {"y", c.y},
-                      {"value", table.Value(s)},
-                      {"best_action", best},
-                      {"v", a.v},
-                      {"omega", a.omega},
-                      {"next", step.next >= 0 && step.next < grid.Count() ? nlohmann::json(step.next) : nlohmann::json(nullptr)},
-                      {"outcome", step.outcome == learn::Outcome::kReached ? "reached"
-                                  : step.outcome == learn::Outcome::kLeft  ? "left"
-                                                                           : "continue"}});
+    states.push_back(
+        {{"index", s},
+         {"ring", grid.Ring(s)},
+         {"sector", grid.Sector(s)},
+         {"x", c.x},
+         {"y", c.y},
+         {"value", table.Value(s)},
+         {"best_action", best},
+         {"v", a.v},
+         {"omega", a.omega},
+         {"next", step.next >= 0 && step.next < grid.Count() ? nlohmann::json(step.next) : nlohmann::json(nullptr)},
+         {"outcome", step.outcome == learn::Outcome::kReached ? "reached"
+                     : step.outcome == learn::Outcome::kLeft  ? "left"
+                                                              : "continue"}});
   }
   // While learning: where the robot is in the table now, the state its action should lead to,
   // and the trajectory the greedy policy expects from here (states, best action each).

@@ -7,10 +7,10 @@
 #include "app/record_run.h"
 #include "nav/nav_actions.h"
 #include "record/frame.h"
-#include "record/ros2_image.h"
 #include "record/mcap.h"
 #include "record/query.h"
 #include "record/recorder.h"
+#include "record/ros2_image.h"
 
 namespace mbl::app {
 
@@ -34,7 +34,8 @@ struct MessageRefs {
   }
   /// The last message at or before `log_time`, or nullptr.
   const Ref* AtOrBefore(uint64_t log_time) const {
-    auto it = std::upper_bound(refs.begin(), refs.end(), log_time, [](uint64_t t, const Ref& ref) { return t < ref.log_time; });
+    auto it = std::upper_bound(refs.begin(), refs.end(), log_time,
+                               [](uint64_t t, const Ref& ref) { return t < ref.log_time; });
     if (it == refs.begin()) return nullptr;
     return &*(it - 1);
   }
@@ -48,9 +49,11 @@ class ReplaySession {
     maps_.Load(reader_, record::kMapTopic);
     cameras_.Load(reader_, record::kCameraTopic);
     edges_.Load(reader_, record::kEdgesTopic);
-    if (!reader_.FindChannel(record::kFrameTopic)) throw InputError({path, 0, 0}, "not an MBL recording (no /frame channel)");
+    if (!reader_.FindChannel(record::kFrameTopic))
+      throw InputError({path, 0, 0}, "not an MBL recording (no /frame channel)");
     if (frames_.refs.empty()) {
-      throw InputError({path, 0, 0}, "the recording has no indexed frames (a recording cut off before its first chunk?)");
+      throw InputError({path, 0, 0},
+                       "the recording has no indexed frames (a recording cut off before its first chunk?)");
     }
     const Vocabulary vocab = NavigationVocabulary();
     if (const auto a = reader_.FindAttachment(kRulesJsonAttachment)) {
@@ -90,7 +93,8 @@ class ReplaySession {
     Seek(0);
     PublishState();
     while (!stop()) {
-      for (const console::ClientMessage& m : mailbox_.Take(Clock::now() + std::chrono::milliseconds(50), stop)) Handle(m);
+      for (const console::ClientMessage& m : mailbox_.Take(Clock::now() + std::chrono::milliseconds(50), stop))
+        Handle(m);
       if (dirty_) PublishState();
     }
     server_.Stop();  // no more callbacks into this session once it returns
@@ -110,7 +114,8 @@ class ReplaySession {
     const auto image = record::Ros2ImageFromCdr(data);
     if (!image) return std::string(data);
     std::string out;
-    record::RawImageToJson(image->time, image->frame_id, image->width, image->height, image->encoding, image->pixels, out);
+    record::RawImageToJson(image->time, image->frame_id, image->width, image->height, image->encoding, image->pixels,
+                           out);
     return out;
   }
 
@@ -122,7 +127,8 @@ class ReplaySession {
   std::string Seek(int64_t frame) {
     const int64_t n = static_cast<int64_t>(frames_.refs.size());
     if (frame < 0 || frame >= n) {
-      throw std::invalid_argument("no frame " + std::to_string(frame) + " (the recording has " + std::to_string(n) + ")");
+      throw std::invalid_argument("no frame " + std::to_string(frame) + " (the recording has " + std::to_string(n) +
+                                  ")");
     }
     current_ = frame;
     const MessageRefs::Ref& ref = frames_.refs[static_cast<size_t>(frame)];
@@ -137,7 +143,8 @@ class ReplaySession {
     try {
       record::FrameFromJson(text, "", frame_);
       const int chosen = frame_.decision.chosen;
-      line << ": " << (chosen >= 0 ? "rule #" + std::to_string(chosen) + " " + frame_.action : std::string("no rule chosen"));
+      line << ": "
+           << (chosen >= 0 ? "rule #" + std::to_string(chosen) + " " + frame_.action : std::string("no rule chosen"));
     } catch (const record::FrameReadError& e) {
       line << " (" << e.what() << ")";
     }
@@ -154,8 +161,12 @@ class ReplaySession {
     for (size_t i = 0; i < n; ++i) {
       if (i % kPiece == 0) {
         if (i) pieces.push_back(piece.dump());
-        piece = {{"frames", n}, {"offset", i}, {"t", nlohmann::json::array()}, {"status", nlohmann::json::array()},
-                 {"chosen", nlohmann::json::array()}, {"weights", nlohmann::json::array()}};
+        piece = {{"frames", n},
+                 {"offset", i},
+                 {"t", nlohmann::json::array()},
+                 {"status", nlohmann::json::array()},
+                 {"chosen", nlohmann::json::array()},
+                 {"weights", nlohmann::json::array()}};
       }
       const MessageRefs::Ref& ref = frames_.refs[i];
       bool ok = true;

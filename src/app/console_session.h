@@ -22,8 +22,8 @@
 namespace mbl::app {
 
 struct ConsoleSettings {
-  double display_hz = 10;          ///< most frames a second sent to the display
-  std::function<void()> started;   ///< called once the server listens (prints the URL)
+  double display_hz = 10;         ///< most frames a second sent to the display
+  std::function<void()> started;  ///< called once the server listens (prints the URL)
   /// Learning mode (dissertation 3.2): tables/learning.mbt in an empty world, the learning
   /// driver Q-learns as it drives; the Q window shows the table as it learns, Save Q table
   /// writes it (to RunOptions::qtable by default).

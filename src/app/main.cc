@@ -20,11 +20,13 @@ namespace {
 // walk over all commands here, so no option can be added without them.
 void RequireMeaningfulValues(CLI::App& app) {
   static const CLI::Validator non_empty(
-      [](std::string& value) { return value.empty() ? std::string("an empty value is not allowed") : std::string(); }, "", "NONEMPTY");
+      [](std::string& value) { return value.empty() ? std::string("an empty value is not allowed") : std::string(); },
+      "", "NONEMPTY");
   static const CLI::Validator finite(
       [](std::string& value) {
         double v = 0;
-        if (CLI::detail::lexical_cast(value, v) && !std::isfinite(v)) return "expected a finite number, got '" + value + "'";
+        if (CLI::detail::lexical_cast(value, v) && !std::isfinite(v))
+          return "expected a finite number, got '" + value + "'";
         return std::string();
       },
       "", "FINITE");

@@ -26,7 +26,8 @@ std::string Exact(double v) {
 double ParseExact(const mcap::KeyValues& meta, const std::string& key, const std::string& file) {
   const auto it = meta.find(key);
   double v = 0;
-  if (it == meta.end() || std::from_chars(it->second.data(), it->second.data() + it->second.size(), v).ec != std::errc()) {
+  if (it == meta.end() ||
+      std::from_chars(it->second.data(), it->second.data() + it->second.size(), v).ec != std::errc()) {
     throw InputError({file, 0, 0}, "recording metadata mbl.run lacks a numeric '" + key + "'");
   }
   return v;
@@ -57,8 +58,8 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                          const RunOptions& options)
     : path_(path), recorder_([&]() -> const std::string& {
         if (options.controller != "rules") {
-          throw InputError({"--record", 0, 0}, "only the rules controller is recorded (got --controller " +
-                                                   options.controller + ")");
+          throw InputError({"--record", 0, 0},
+                           "only the rules controller is recorded (got --controller " + options.controller + ")");
         }
         return path;
       }()) {
@@ -74,7 +75,8 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   if (!robot.empty() && std::find(attached.begin(), attached.end(), robot) == attached.end()) {
     if (const auto text = ReadRunFile(robot)) recorder_.Attach(robot, "text/plain", *text);
   }
-  const std::string rules_name = options.rules.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.mbt" : options.rules;
+  const std::string rules_name =
+      options.rules.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.mbt" : options.rules;
   const std::string config_name =
       options.config.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.yaml" : options.config;
   recorder_.Attach(kRulesAttachment, "text/plain", Required(ReadRunFile(rules_name), rules_name));
@@ -100,22 +102,21 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   recorder_.Attach(kRulesJsonAttachment, "application/json", rules.dump());
   recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(NavigationMonitors().schema()).dump());
 
-  recorder_.Meta(std::string(record::kRunMetadata),
-                 {{"mbl_version", MBL_VERSION},
-                  {"seed", std::to_string(options.seed)},
-                  {"time_limit_s", Exact(options.time_limit)},
-                  {"controller", options.controller},
-                  {"driver", options.driver},
-                  {"qtable", qtable_name},
-                  {"camera_latency_s", Exact(options.camera_latency)},
-                  {"scene", world.files.empty() ? "" : world.files.front()},
-                  {"scene_arg", scene.scene},
-                  {"cell_size_m", Exact(scene.cell_size)},
-                  {"sim_root", scene.sim_root},
-                  {"goal", scene.goal},
-                  {"rules", rules_name},
-                  {"config", config_name},
-                  {"recipe", options.recipe}});
+  recorder_.Meta(std::string(record::kRunMetadata), {{"mbl_version", MBL_VERSION},
+                                                     {"seed", std::to_string(options.seed)},
+                                                     {"time_limit_s", Exact(options.time_limit)},
+                                                     {"controller", options.controller},
+                                                     {"driver", options.driver},
+                                                     {"qtable", qtable_name},
+                                                     {"camera_latency_s", Exact(options.camera_latency)},
+                                                     {"scene", world.files.empty() ? "" : world.files.front()},
+                                                     {"scene_arg", scene.scene},
+                                                     {"cell_size_m", Exact(scene.cell_size)},
+                                                     {"sim_root", scene.sim_root},
+                                                     {"goal", scene.goal},
+                                                     {"rules", rules_name},
+                                                     {"config", config_name},
+                                                     {"recipe", options.recipe}});
 }
 
 void RunRecorder::Observe(const record::Frame& frame) {
@@ -187,8 +188,10 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   o.time_limit = ParseExact(m, "time_limit_s", file);
   o.controller = Get(m, "controller", file);
   o.driver = m.count("driver") ? m.at("driver") : "cautious";
-  if (m.count("camera_latency_s")) o.camera_latency = ParseExact(m, "camera_latency_s", file);  // (0 before it was kept)
-  std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules}, {kConfigAttachment, &o.config}};
+  if (m.count("camera_latency_s"))
+    o.camera_latency = ParseExact(m, "camera_latency_s", file);  // (0 before it was kept)
+  std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules},
+                                                             {kConfigAttachment, &o.config}};
   if (m.count("qtable") && !m.at("qtable").empty()) files.emplace_back(kQTableAttachment, &o.qtable);
   if (m.count("recipe") && !m.at("recipe").empty()) files.emplace_back(kRecipeAttachment, &o.recipe);
   for (const auto& [attachment, target] : files) {

@@ -15,8 +15,8 @@
 #include "nav/baselines.h"
 #include "record/frame.h"
 #include "record/trace.h"
-#include "sim/builtin_files.h"
 #include "run/pacer.h"
+#include "sim/builtin_files.h"
 #include "sim/world_svg.h"
 
 namespace mbl::app {
@@ -43,15 +43,18 @@ std::string DriverTableName(const RunOptions& options) {
 
 learn::QTable LoadDriverTable(const std::string& path) {
   if (!path.empty()) return learn::LoadQTable(path);
-  return learn::ParseQTable(*BuiltinFile(kShippedDriverTable), std::string(kBuiltinPrefix) + std::string(kShippedDriverTable));
+  return learn::ParseQTable(*BuiltinFile(kShippedDriverTable),
+                            std::string(kBuiltinPrefix) + std::string(kShippedDriverTable));
 }
 
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
   if (options.driver == "cautious") {
-    if (!options.qtable.empty()) throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
+    if (!options.qtable.empty())
+      throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
     return nullptr;  // the module's default
   }
-  if (options.driver != "learned") throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + options.driver + "'");
+  if (options.driver != "learned")
+    throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + options.driver + "'");
   return std::make_unique<learn::LearnedDriver>(LoadDriverTable(options.qtable));
 }
 
@@ -73,10 +76,11 @@ void WritePathSvg(const WorldModel& world, const std::string& points, const std:
   if (grid && grid->width > 0) {
     // The group is y-up; the picture's rows run top down, so it is flipped back about its top.
     const std::string png = EncodePng({grid->rgba.data(), grid->width, grid->height, 4, 0});
-    options.overlay = "<image opacity='0.75' image-rendering='pixelated' preserveAspectRatio='none' transform='translate(" +
-                      std::to_string(grid->origin.x) + " " + std::to_string(grid->origin.y + grid->size_y) +
-                      ") scale(1 -1)' width='" + std::to_string(grid->size_x) + "' height='" +
-                      std::to_string(grid->size_y) + "' href='data:image/png;base64," + record::Base64(png) + "'/>";
+    options.overlay =
+        "<image opacity='0.75' image-rendering='pixelated' preserveAspectRatio='none' transform='translate(" +
+        std::to_string(grid->origin.x) + " " + std::to_string(grid->origin.y + grid->size_y) +
+        ") scale(1 -1)' width='" + std::to_string(grid->size_x) + "' height='" + std::to_string(grid->size_y) +
+        "' href='data:image/png;base64," + record::Base64(png) + "'/>";
   }
   options.overlay += "<polyline fill='none' stroke='#1e90ff' stroke-width='0.02' points='" + points + "'/>";
   WriteFileAtomically(file, WorldToSvg(world, options), "SVG");  // the console's reader never sees half
@@ -112,24 +116,29 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       config_(LoadNavigationConfig(options.config)) {
   robot_ = std::make_unique<SimRobot>(world, SimOptions(options), rng_);
   if (!options.recipe.empty()) {
-    if (options.controller != "rules") throw InputError({"--controller", 0, 0}, "a plan runs the rules controller's goal-modules");
+    if (options.controller != "rules")
+      throw InputError({"--controller", 0, 0}, "a plan runs the rules controller's goal-modules");
     MakeDriver(options);  // validates --driver / --qtable before the plan starts
-    auto plan = std::make_unique<Planner>(LoadRecipe(options.recipe), [this](const RecipeStep& step, const PlanMemory& memory) {
-      return MakePlanModule(step, memory, world_.robot, table_, config_, rng_, options_);
-    });
+    auto plan =
+        std::make_unique<Planner>(LoadRecipe(options.recipe), [this](const RecipeStep& step, const PlanMemory& memory) {
+          return MakePlanModule(step, memory, world_.robot, table_, config_, rng_, options_);
+        });
     plan_ = plan.get();
     module_ = std::move(plan);
   } else if (options.controller == "rules") {
     NavConfig config = config_;
     config.time_limit = options.time_limit;
-    auto m = std::make_unique<NavigationModule>("find_goal", world.robot, table_, config, NavGoal{}, rng_, MakeDriver(options));
+    auto m = std::make_unique<NavigationModule>("find_goal", world.robot, table_, config, NavGoal{}, rng_,
+                                                MakeDriver(options));
     nav_ = m.get();
     module_ = std::move(m);
   } else {
     NavConfig config = config_;
     config.time_limit = options.time_limit;
     module_ = MakeBaseline(options.controller, world.robot, config, rng_);
-    if (!module_) throw InputError({"--controller", 0, 0}, "expected rules, wall-follower or random-walk, got '" + options.controller + "'");
+    if (!module_)
+      throw InputError({"--controller", 0, 0},
+                       "expected rules, wall-follower or random-walk, got '" + options.controller + "'");
   }
   runner_ = std::make_unique<Runner>(*robot_, *module_, options.speed);
 }

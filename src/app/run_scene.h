@@ -21,17 +21,17 @@
 namespace mbl::app {
 
 struct RunOptions {
-  std::string rules;          ///< .mbt file; "" = the shipped tables/navigation.mbt
-  std::string config;         ///< navigation .yaml; "" = the shipped tables/navigation.yaml
+  std::string rules;   ///< .mbt file; "" = the shipped tables/navigation.mbt
+  std::string config;  ///< navigation .yaml; "" = the shipped tables/navigation.yaml
   uint64_t seed = 1;
-  double time_limit = 900;    ///< s, simulated
+  double time_limit = 900;                                 ///< s, simulated
   double speed = std::numeric_limits<double>::infinity();  ///< sim seconds per wall second
-  bool progress = false;      ///< a progress line on stderr
-  std::string controller = "rules";  ///< rules | wall-follower | random-walk
-  std::string driver = "learned";    ///< trajectory driver of the rules controller: learned | cautious
-  std::string qtable;                ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
-  double camera_latency = 0;         ///< s from taking a camera frame to its arrival (SimRobotOptions)
-  std::string recipe;                ///< plan recipe (.yaml) of goal-modules; "" = one find_goal module
+  bool progress = false;                                   ///< a progress line on stderr
+  std::string controller = "rules";                        ///< rules | wall-follower | random-walk
+  std::string driver = "learned";  ///< trajectory driver of the rules controller: learned | cautious
+  std::string qtable;              ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
+  double camera_latency = 0;       ///< s from taking a camera frame to its arrival (SimRobotOptions)
+  std::string recipe;              ///< plan recipe (.yaml) of goal-modules; "" = one find_goal module
 };
 
 /// The simulated robot of a run: its seed and camera latency.
@@ -40,11 +40,11 @@ SimRobotOptions SimOptions(const RunOptions& options);
 struct RunResult {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
-  double sim_time = 0;        ///< s
-  double wall_time = 0;       ///< s
-  double path_length = 0;     ///< m, true path
+  double sim_time = 0;     ///< s
+  double wall_time = 0;    ///< s
+  double path_length = 0;  ///< m, true path
   int64_t collisions = 0;
-  int64_t decisions = 0;      ///< ticks on which a rule other than "-" was chosen
+  int64_t decisions = 0;  ///< ticks on which a rule other than "-" was chosen
   uint64_t seed = 0;
   double goal_distance = -1;  ///< m, true distance from the robot to the nearest goal (-1: none)
 };
@@ -60,7 +60,6 @@ learn::QTable LoadDriverTable(const std::string& path);
 /// The trajectory driver `options` ask for (nullptr: the goal-module's own, the cautious one).
 /// InputError for an unknown driver or a bad Q-table.
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options);
-
 
 /// The true path of a run as SVG polyline points ("x,y x,y ...", m), one every 0.1 s.
 class PathTrace {
@@ -129,6 +128,7 @@ class SceneRun {
 };
 
 /// Runs a scene to the end; `observers` get every tick's frame.
-RunResult RunScene(const WorldModel& world, const RunOptions& options, const std::vector<FrameObserver>& observers = {});
+RunResult RunScene(const WorldModel& world, const RunOptions& options,
+                   const std::vector<FrameObserver>& observers = {});
 
 }  // namespace mbl::app

@@ -9,9 +9,11 @@ namespace mbl::app {
 
 std::shared_ptr<SceneArgs> AddSceneArgs(CLI::App& cmd) {
   auto args = std::make_shared<SceneArgs>();
-  cmd.add_option("SCENE", args->scene, "Scene file: .sim, .wld, .maz or micromouse .txt (default: the built-in warehouse)");
+  cmd.add_option("SCENE", args->scene,
+                 "Scene file: .sim, .wld, .maz or micromouse .txt (default: the built-in warehouse)");
   cmd.add_option("--cell-size", args->cell_size, "Micromouse cell size in metres")->capture_default_str();
-  cmd.add_option("--sim-root", args->sim_root, "Directory that %sim% in .sim files stands for (default: the .sim's directory)");
+  cmd.add_option("--sim-root", args->sim_root,
+                 "Directory that %sim% in .sim files stands for (default: the .sim's directory)");
   cmd.add_option("--goal", args->goal, "Extra goal X,Y in metres (a red can stands there)");
   return args;
 }
@@ -21,7 +23,8 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count, const
   size_t start = 0;
   while (true) {
     const size_t comma = text.find(',', start);
-    const std::string_view part = std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string_view part =
+        std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     double v = 0;
     if (!TryParseNumber(part, v)) break;
     values.push_back(v);
@@ -31,7 +34,8 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count, const
     }
     start = comma + 1;
   }
-  throw InputError({option, 0, 0}, "expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  throw InputError({option, 0, 0},
+                   "expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
 }
 
 namespace {

@@ -12,10 +12,10 @@
 namespace mbl::app {
 
 struct SceneArgs {
-  std::string scene;      ///< the SCENE positional ("" = the built-in default scene)
+  std::string scene;                            ///< the SCENE positional ("" = the built-in default scene)
   double cell_size = SceneOptions{}.cell_size;  ///< m
-  std::string sim_root;   ///< `%sim%` in .sim files
-  std::string goal;       ///< "X,Y" in metres, "" = none
+  std::string sim_root;                         ///< `%sim%` in .sim files
+  std::string goal;                             ///< "X,Y" in metres, "" = none
 };
 
 /// Adds the SCENE positional and --cell-size, --sim-root, --goal to `cmd`. Keep the pointer in

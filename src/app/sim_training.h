@@ -18,8 +18,8 @@ namespace mbl::app {
 struct SimTrainingResult {
   int64_t steps = 0;
   int64_t episodes = 0;
-  double sim_seconds = 0;     ///< s simulated (including time between goals)
-  int64_t goals_cancelled = 0;///< goals the goal-module dropped before the learner finished them
+  double sim_seconds = 0;       ///< s simulated (including time between goals)
+  int64_t goals_cancelled = 0;  ///< goals the goal-module dropped before the learner finished them
   int64_t collisions = 0;
 };
 

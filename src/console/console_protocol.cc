@@ -13,14 +13,14 @@ Channels AddConsoleChannels(FoxgloveServer& server, bool replay) {
   c.map = server.AddChannel({"/map", "foxglove.LaserScan", record::LaserScanJsonSchema()});
   c.camera = server.AddChannel({"/camera", "foxglove.RawImage", record::RawImageJsonSchema()});
   c.edges = server.AddChannel({"/edges", "foxglove.RawImage", record::RawImageJsonSchema()});
-  const nlohmann::json console_schema = {{"type", "object"},
-                                         {"title", "mbl.Console"},
-                                         {"description", "The MBL console's state (docs/console.md)"}};
+  const nlohmann::json console_schema = {
+      {"type", "object"}, {"title", "mbl.Console"}, {"description", "The MBL console's state (docs/console.md)"}};
   c.console = server.AddChannel({"/console", "mbl.Console", console_schema.dump(), "json", false});
   if (replay) {
-    const nlohmann::json timeline_schema = {{"type", "object"},
-                                            {"title", "mbl.Timeline"},
-                                            {"description", "Per-frame rule statuses of a recording (docs/console.md)"}};
+    const nlohmann::json timeline_schema = {
+        {"type", "object"},
+        {"title", "mbl.Timeline"},
+        {"description", "Per-frame rule statuses of a recording (docs/console.md)"}};
     c.timeline = server.AddChannel({"/timeline", "mbl.Timeline", timeline_schema.dump(), "json", false});
   }
   return c;
@@ -35,7 +35,8 @@ std::string WithFields(std::string_view json, std::string_view fields) {
   const size_t open = json.find('{');
   const size_t fopen = fields.find('{');
   const size_t fclose = fields.rfind('}');
-  if (open == std::string_view::npos || fopen == std::string_view::npos || fclose == std::string_view::npos) return std::string(json);
+  if (open == std::string_view::npos || fopen == std::string_view::npos || fclose == std::string_view::npos)
+    return std::string(json);
   const std::string_view inner = fields.substr(fopen + 1, fclose - fopen - 1);
   if (inner.find_first_not_of(" \t\r\n") == std::string_view::npos) return std::string(json);
   std::string out(json.substr(0, open + 1));
@@ -87,8 +88,7 @@ nlohmann::json RulesJsonFromRecording(const nlohmann::json& recorded, const Voca
   std::optional<RuleTable> table;
   try {
     table = RuleTable::Parse(text, "rules.json", vocab);
-  } catch (const InputError&) {
-  }
+  } catch (const InputError&) {}
   if (table && table->size() == static_cast<int>(recorded.size())) {
     out = RulesJson(*table);
     for (size_t i = 0; i < out.size(); ++i) {
@@ -124,7 +124,8 @@ CommandArgs CommandArgs::Parse(std::string_view payload) {
   a.json_ = nlohmann::json::parse(payload, nullptr, false);
   if (a.json_.is_discarded()) throw std::invalid_argument("command is not valid JSON");
   if (!a.json_.is_object()) throw std::invalid_argument("command is not a JSON object");
-  if (!a.json_.contains("cmd") || !a.json_["cmd"].is_string()) throw std::invalid_argument("command has no string \"cmd\" field");
+  if (!a.json_.contains("cmd") || !a.json_["cmd"].is_string())
+    throw std::invalid_argument("command has no string \"cmd\" field");
   a.name_ = a.json_["cmd"].get<std::string>();
   return a;
 }
@@ -171,7 +172,12 @@ std::vector<SupportTerm> CommandArgs::Support() const {
     if (!t.is_object() || !t.contains("name") || !t["name"].is_string()) {
       throw std::invalid_argument(name_ + ": each support term needs a string \"name\"");
     }
-    const bool value = t.contains("value") ? (t["value"].is_boolean() ? t["value"].get<bool>() : throw std::invalid_argument(name_ + ": a support term's \"value\" must be true or false")) : true;
+    const bool value =
+        t.contains("value")
+            ? (t["value"].is_boolean()
+                   ? t["value"].get<bool>()
+                   : throw std::invalid_argument(name_ + ": a support term's \"value\" must be true or false"))
+            : true;
     out.push_back({t["name"].get<std::string>(), value});
   }
   return out;

@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <iostream>
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -109,15 +109,18 @@ bool IsLoopback(const std::string& bind) {
 void CheckBindAddress(const std::string& bind) {
   in_addr v4{};
   in6_addr v6{};
-  if (bind == "localhost" || inet_pton(AF_INET, bind.c_str(), &v4) == 1 || inet_pton(AF_INET6, bind.c_str(), &v6) == 1) return;
-  throw InputError({"--bind", 0, 0}, "expected an IPv4 address (four numbers 0..255, e.g. 127.0.0.1), an IPv6 address or "
-                                     "'localhost', got '" + bind + "'");
+  if (bind == "localhost" || inet_pton(AF_INET, bind.c_str(), &v4) == 1 || inet_pton(AF_INET6, bind.c_str(), &v6) == 1)
+    return;
+  throw InputError({"--bind", 0, 0},
+                   "expected an IPv4 address (four numbers 0..255, e.g. 127.0.0.1), an IPv6 address or "
+                   "'localhost', got '" +
+                       bind + "'");
 }
 
 struct FoxgloveServer::Client {
   uint64_t id = 0;
   mg_connection* conn = nullptr;
-  std::map<uint32_t, uint32_t> subscriptions;  // subscription id -> channel id
+  std::map<uint32_t, uint32_t> subscriptions;                               // subscription id -> channel id
   std::map<uint32_t, std::pair<std::string, std::string>> client_channels;  // id -> topic, encoding
   std::deque<Outgoing> queue;
   std::condition_variable wake;  // its writer: work, close or stop
@@ -148,8 +151,9 @@ void FoxgloveServer::Start() {
   const std::string address = HostPort(options_.bind == "localhost" ? "127.0.0.1" : options_.bind, options_.port);
   const bool have_web = !options_.web_dir.empty() && std::filesystem::is_regular_file(options_.web_dir + "/index.html");
   const std::string threads = std::to_string(options_.threads);
-  std::vector<const char*> opts = {"listening_ports", address.c_str(), "num_threads", threads.c_str(),
-                                   "enable_websocket_ping_pong", "yes", "websocket_timeout_ms", "30000"};
+  std::vector<const char*> opts = {
+      "listening_ports",      address.c_str(), "num_threads", threads.c_str(), "enable_websocket_ping_pong", "yes",
+      "websocket_timeout_ms", "30000"};
   if (have_web) {
     opts.push_back("document_root");
     opts.push_back(options_.web_dir.c_str());
@@ -167,7 +171,8 @@ void FoxgloveServer::Start() {
   if (!have_web) mg_set_request_handler(context_, "/", &FoxgloveServer::Page, this);
   static mg_websocket_subprotocols subprotocols{2, kSubprotocols};
   mg_set_websocket_handler_with_subprotocols(context_, "/", &subprotocols, &FoxgloveServer::Connect,
-                                             &FoxgloveServer::Ready, &FoxgloveServer::Data, &FoxgloveServer::Close, this);
+                                             &FoxgloveServer::Ready, &FoxgloveServer::Data, &FoxgloveServer::Close,
+                                             this);
 }
 
 void FoxgloveServer::Stop() {
@@ -248,8 +253,9 @@ std::string FoxgloveServer::Refusal(const mg_connection* conn) const {
       // Beyond loopback the token guards the door; the page is wherever it was loaded from.
       if (const char* host = mg_get_header(conn, "Host")) own.push_back(std::string("http://") + host);
     }
-    const bool allowed = std::find(own.begin(), own.end(), o) != own.end() ||
-                         std::find(options_.allow_origins.begin(), options_.allow_origins.end(), o) != options_.allow_origins.end();
+    const bool allowed =
+        std::find(own.begin(), own.end(), o) != own.end() ||
+        std::find(options_.allow_origins.begin(), options_.allow_origins.end(), o) != options_.allow_origins.end();
     if (!allowed) return "origin '" + o + "' is not the console's own (allow it with --allow-origin " + o + ")";
   }
   if (!options_.token.empty()) {
@@ -315,8 +321,9 @@ int FoxgloveServer::Data(mg_connection* conn, int bits, char* data, size_t size,
   if (!client || (opcode != kText && opcode != kBinary)) return 1;  // ping, pong, continuation
   if (size > kMaxClientMessageBytes) {
     std::lock_guard lock(s->mutex_);
-    s->Status(*client, 2, "message of " + std::to_string(size) + " bytes refused: at most " +
-                              std::to_string(kMaxClientMessageBytes) + " (the connection is closed)");
+    s->Status(*client, 2,
+              "message of " + std::to_string(size) + " bytes refused: at most " +
+                  std::to_string(kMaxClientMessageBytes) + " (the connection is closed)");
     return 0;  // closes the connection
   }
   const std::string_view bytes(data, size);
@@ -378,7 +385,7 @@ void FoxgloveServer::HandleText(Client& client, std::string_view text) {
     } else if (op == "advertise") {
       for (const auto& c : j.at("channels")) {
         client.client_channels[c.at("id").get<uint32_t>()] = {c.at("topic").get<std::string>(),
-                                                               c.value("encoding", std::string("json"))};
+                                                              c.value("encoding", std::string("json"))};
       }
     } else if (op == "unadvertise") {
       for (const auto& id : j.at("channelIds")) client.client_channels.erase(id.get<uint32_t>());

@@ -29,19 +29,19 @@ namespace mbl::console {
 struct ChannelInfo {
   std::string topic;
   std::string schema_name;
-  std::string schema;              ///< JSON schema text ("" for none)
+  std::string schema;  ///< JSON schema text ("" for none)
   std::string encoding = "json";
-  bool droppable = true;           ///< may be dropped for a slow client (false: state messages)
+  bool droppable = true;  ///< may be dropped for a slow client (false: state messages)
 };
 
 struct ServerOptions {
-  std::string bind = "127.0.0.1";  ///< address to listen on: an IPv4 or IPv6 address, or "localhost"
-  int port = 8765;                 ///< 0: any free port (Port() tells which)
-  std::string web_dir;             ///< static files; "" or missing: a page saying how to build them
-  std::string name = "mbl";        ///< serverInfo name
-  std::string metadata_json = "{}";///< serverInfo metadata (a JSON object)
-  size_t queue = 64;               ///< messages a client's queue holds before droppable ones drop
-  int threads = 8;                 ///< civetweb worker threads (one per open connection)
+  std::string bind = "127.0.0.1";    ///< address to listen on: an IPv4 or IPv6 address, or "localhost"
+  int port = 8765;                   ///< 0: any free port (Port() tells which)
+  std::string web_dir;               ///< static files; "" or missing: a page saying how to build them
+  std::string name = "mbl";          ///< serverInfo name
+  std::string metadata_json = "{}";  ///< serverInfo metadata (a JSON object)
+  size_t queue = 64;                 ///< messages a client's queue holds before droppable ones drop
+  int threads = 8;                   ///< civetweb worker threads (one per open connection)
   /// Origins (scheme://host[:port]) whose pages may open a WebSocket besides the server's own,
   /// e.g. "https://app.foxglove.dev". Clients that send no Origin (not browsers) are not checked.
   std::vector<std::string> allow_origins;
@@ -80,7 +80,9 @@ class FoxgloveServer {
   /// Called on a civetweb thread for every client message (keep it short: queue the work).
   void OnClientMessage(std::function<void(const ClientMessage&)> handler) { on_message_ = std::move(handler); }
   /// Called on a civetweb thread after a client subscribed to a channel.
-  void OnSubscribe(std::function<void(uint64_t client, uint32_t channel)> handler) { on_subscribe_ = std::move(handler); }
+  void OnSubscribe(std::function<void(uint64_t client, uint32_t channel)> handler) {
+    on_subscribe_ = std::move(handler);
+  }
 
   /// Listens (InputError naming the address when it cannot).
   void Start();
@@ -120,7 +122,7 @@ class FoxgloveServer {
 
   void HandleText(Client& client, std::string_view text);
   void HandleBinary(Client& client, std::string_view bytes);
-  void Enqueue(Client& client, Outgoing message, bool droppable);  // mutex_ held
+  void Enqueue(Client& client, Outgoing message, bool droppable);      // mutex_ held
   void Status(Client& client, int level, const std::string& message);  // mutex_ held
   void WriterLoop(Client& client);
 

@@ -22,7 +22,8 @@ std::optional<int> ActionSet::Find(std::string_view name) const {
 
 nlohmann::json ActionsToJson(const ActionSet& actions) {
   nlohmann::json out = nlohmann::json::array();
-  for (const ActionInfo& a : actions.all()) out.push_back({{"name", a.name}, {"description", a.description}, {"motion", a.motion}});
+  for (const ActionInfo& a : actions.all())
+    out.push_back({{"name", a.name}, {"description", a.description}, {"motion", a.motion}});
   return out;
 }
 

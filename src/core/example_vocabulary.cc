@@ -13,8 +13,7 @@ MonitorRegistry<ExampleSituation> MakeExampleMonitors() {
   using V = MonitorValues;
   MonitorRegistry<S> r;
   const auto scalar = [&r](const char* name, const char* unit, const char* description, double (*fn)(const S&)) {
-    r.Add(MonitorInfo{name, MonitorKind::kScalar, description, unit, {}},
-          [fn](const S& s, const V&) { return fn(s); });
+    r.Add(MonitorInfo{name, MonitorKind::kScalar, description, unit, {}}, [fn](const S& s, const V&) { return fn(s); });
   };
   scalar("DIST_AHEAD", "m", "Free distance straight ahead", [](const S& s) { return s.front; });
   scalar("DIST_LEFT", "m", "Free distance to the left", [](const S& s) { return s.left; });
@@ -48,15 +47,20 @@ MonitorRegistry<ExampleSituation> MakeExampleMonitors() {
   threshold("BATTERY_LOW", "Battery below 20 %", "BATTERY", true, 0.2);
   r.Add(MonitorInfo{"GOAL_VISIBLE", MonitorKind::kBool, "The goal is in view", "", {}},
         [](const S& s, const V&) { return s.goal_visible ? 1.0 : 0.0; });
-  r.Add(MonitorInfo{"GOAL_AHEAD", MonitorKind::kBool, "The goal is within 10 deg of straight ahead", "",
+  r.Add(MonitorInfo{"GOAL_AHEAD",
+                    MonitorKind::kBool,
+                    "The goal is within 10 deg of straight ahead",
+                    "",
                     {"GOAL_VISIBLE", "GOAL_BEARING"}},
         [](const S& s, const V&) { return s.goal_visible && std::abs(s.goal_bearing) <= 10 ? 1.0 : 0.0; });
-  r.Add(MonitorInfo{"GOAL_LEFT", MonitorKind::kBool, "The goal is visible more than 10 deg to the left", "",
-                    {"GOAL_VISIBLE"}},
-        [](const S& s, const V&) { return s.goal_visible && s.goal_bearing > 10 ? 1.0 : 0.0; });
-  r.Add(MonitorInfo{"GOAL_RIGHT", MonitorKind::kBool, "The goal is visible more than 10 deg to the right", "",
-                    {"GOAL_VISIBLE"}},
-        [](const S& s, const V&) { return s.goal_visible && s.goal_bearing < -10 ? 1.0 : 0.0; });
+  r.Add(
+      MonitorInfo{
+          "GOAL_LEFT", MonitorKind::kBool, "The goal is visible more than 10 deg to the left", "", {"GOAL_VISIBLE"}},
+      [](const S& s, const V&) { return s.goal_visible && s.goal_bearing > 10 ? 1.0 : 0.0; });
+  r.Add(
+      MonitorInfo{
+          "GOAL_RIGHT", MonitorKind::kBool, "The goal is visible more than 10 deg to the right", "", {"GOAL_VISIBLE"}},
+      [](const S& s, const V&) { return s.goal_visible && s.goal_bearing < -10 ? 1.0 : 0.0; });
   return r;
 }
 

@@ -11,12 +11,12 @@ namespace mbl {
 
 /// What the example monitors read. Distances in metres, bearing in degrees (left positive).
 struct ExampleSituation {
-  double front = 2.0;           ///< m, free distance ahead
-  double left = 2.0;            ///< m, free distance to the left
-  double right = 2.0;           ///< m, free distance to the right
+  double front = 2.0;  ///< m, free distance ahead
+  double left = 2.0;   ///< m, free distance to the left
+  double right = 2.0;  ///< m, free distance to the right
   bool goal_visible = false;
-  double goal_bearing = 0.0;    ///< deg, anticlockwise from ahead
-  double battery = 1.0;         ///< fraction of full charge
+  double goal_bearing = 0.0;  ///< deg, anticlockwise from ahead
+  double battery = 1.0;       ///< fraction of full charge
 };
 
 const MonitorRegistry<ExampleSituation>& ExampleMonitors();

@@ -96,12 +96,14 @@ std::string ReadInputFile(const std::string& path, const std::string& what, cons
     in.read(block, sizeof block);
     text.append(block, static_cast<size_t>(in.gcount()));
     if (text.size() > kMaxInputFileBytes) {
-      throw InputError(at, named + " is larger than the " + std::to_string(kMaxInputFileBytes >> 20) + " MiB limit for input files");
+      throw InputError(
+          at, named + " is larger than the " + std::to_string(kMaxInputFileBytes >> 20) + " MiB limit for input files");
     }
   }
   if (in.bad()) throw InputError(at, "cannot read " + named);
   if (const auto bad = FindInvalidUtf8(text)) {
-    throw InputError({path, bad->line, bad->column}, "invalid UTF-8 in " + what + " (the files MBL reads are UTF-8 text)");
+    throw InputError({path, bad->line, bad->column},
+                     "invalid UTF-8 in " + what + " (the files MBL reads are UTF-8 text)");
   }
   return text;
 }

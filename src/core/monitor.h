@@ -25,7 +25,7 @@ namespace mbl {
 enum class MonitorKind : uint8_t { kBool, kScalar };
 
 struct MonitorInfo {
-  std::string name;                ///< e.g. "AOI_LEFT"; upper case by convention
+  std::string name;  ///< e.g. "AOI_LEFT"; upper case by convention
   MonitorKind kind = MonitorKind::kBool;
   std::string description;         ///< one line, shown in the console
   std::string unit;                ///< scalars only, e.g. "mm", "deg"; may be empty
@@ -126,9 +126,8 @@ class MonitorRegistry {
   }
   /// A memoryless monitor given by a function.
   void Add(MonitorInfo info, Fn fn) {
-    Add(std::move(info), [fn = std::move(fn)](const MonitorSchema&) {
-      return std::unique_ptr<Monitor<Input>>(new FnMonitor(fn));
-    });
+    Add(std::move(info),
+        [fn = std::move(fn)](const MonitorSchema&) { return std::unique_ptr<Monitor<Input>>(new FnMonitor(fn)); });
   }
   const MonitorSchema& schema() const { return schema_; }
   /// Instantiates every monitor in dependency order (throws MonitorGraphError).

@@ -28,8 +28,10 @@ bool Encode(const PngPixels& p, int compression, std::string* out) {
   png_set_write_fn(png, out, Append, Flush);
   png_set_compression_level(png, compression);
   png_set_IHDR(png, info, static_cast<png_uint_32>(p.width), static_cast<png_uint_32>(p.height), 8,
-               p.channels == 4 ? PNG_COLOR_TYPE_RGBA : p.channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+               p.channels == 4   ? PNG_COLOR_TYPE_RGBA
+               : p.channels == 3 ? PNG_COLOR_TYPE_RGB
+                                 : PNG_COLOR_TYPE_GRAY,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   const size_t stride = p.stride ? p.stride : static_cast<size_t>(p.width) * static_cast<size_t>(p.channels);
   for (int row = 0; row < p.height; ++row) {
@@ -52,7 +54,8 @@ std::string EncodePng(const PngPixels& pixels, int compression) {
 void EncodePng(const PngPixels& pixels, int compression, std::string& out) {
   if (!pixels.data || pixels.width < 1 || pixels.height < 1 || pixels.width > 65535 || pixels.height > 65535 ||
       (pixels.channels != 1 && pixels.channels != 3 && pixels.channels != 4) ||
-      (pixels.stride != 0 && pixels.stride < static_cast<size_t>(pixels.width) * static_cast<size_t>(pixels.channels))) {
+      (pixels.stride != 0 &&
+       pixels.stride < static_cast<size_t>(pixels.width) * static_cast<size_t>(pixels.channels))) {
     throw std::invalid_argument("PNG: need 1..65535 x 1..65535 pixels of 1, 3 or 4 channels");
   }
   if (compression < 0 || compression > 9) throw std::invalid_argument("PNG: compression must be 0..9");

@@ -39,9 +39,9 @@ struct WeightPoint {
 };
 
 struct Weight {
-  double constant = 1.0;             ///< the weight when `scalar` is empty
-  std::string scalar;                ///< the weight function's scalar monitor; "" for a constant
-  std::vector<WeightPoint> points;   ///< values strictly increasing
+  double constant = 1.0;            ///< the weight when `scalar` is empty
+  std::string scalar;               ///< the weight function's scalar monitor; "" for a constant
+  std::vector<WeightPoint> points;  ///< values strictly increasing
   bool is_function() const { return !scalar.empty(); }
   /// The weight when the scalar monitor reads x (piecewise linear, clamped at the ends).
   /// A NaN reading means "unknown" and gives weight 0.
@@ -137,8 +137,8 @@ class RuleTable {
 
  private:
   struct Line {
-    std::string text;           ///< as loaded, or canonical after an edit
-    std::optional<Rule> rule;   ///< set for rule lines
+    std::string text;          ///< as loaded, or canonical after an edit
+    std::optional<Rule> rule;  ///< set for rule lines
   };
   void Reindex();
   void Validate(const Rule& rule) const;

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/rule.h"
 #include "core/file.h"
+#include "core/rule.h"
 
 namespace mbl {
 namespace {
@@ -63,9 +63,9 @@ class RuleParser {
     }
     const size_t errors_before = out_.size();
     if (tokens.size() < 3) {
-      Error(column0 + static_cast<int>(body.size()),
-            "expected ACTION LEVEL WEIGHT [SUPPORT...] [; comment], got " + std::to_string(tokens.size()) +
-                (tokens.size() == 1 ? " field" : " fields"));
+      Error(column0 + static_cast<int>(body.size()), "expected ACTION LEVEL WEIGHT [SUPPORT...] [; comment], got " +
+                                                         std::to_string(tokens.size()) +
+                                                         (tokens.size() == 1 ? " field" : " fields"));
       return std::nullopt;
     }
     rule.action = std::string(tokens[0].text);
@@ -91,8 +91,8 @@ class RuleParser {
     if (t[0] != '=') {
       const auto w = ParseDouble(t);
       if (!w || *w < 0 || *w > kMaxWeight) {
-        Error(token.column, "expected a weight (a number 0.." + std::to_string(static_cast<long long>(kMaxWeight)) + ", or =SCALAR:w@v,...), got '" +
-                                std::string(t) + "'");
+        Error(token.column, "expected a weight (a number 0.." + std::to_string(static_cast<long long>(kMaxWeight)) +
+                                ", or =SCALAR:w@v,...), got '" + std::string(t) + "'");
       } else {
         weight.constant = *w;
       }
@@ -128,7 +128,8 @@ class RuleParser {
       if (!w || !v) {
         Error(column, "expected a point w@v (two numbers), got '" + std::string(point) + "'");
       } else if (*w < 0 || *w > kMaxWeight) {
-        Error(column, "expected a weight 0.." + std::to_string(static_cast<long long>(kMaxWeight)) + " in point '" + std::string(point) + "'");
+        Error(column, "expected a weight 0.." + std::to_string(static_cast<long long>(kMaxWeight)) + " in point '" +
+                          std::string(point) + "'");
       } else if (!weight.points.empty() && *v <= weight.points.back().value) {
         Error(column, "expected values strictly increasing: " + FormatNumber(*v) + " after " +
                           FormatNumber(weight.points.back().value));
@@ -273,7 +274,8 @@ Rule RuleTable::ParseCommand(std::string_view command, std::vector<SupportTerm> 
   const std::string where = "<command>";
   auto rule = RuleParser(vocab, where, 1, errors).Parse(command, column);
   if (rule && rule->support.size() > 0) {
-    errors.push_back({{where, 1, column}, "expected ~ACTION LEVEL WEIGHT; comment (the support comes from the selected monitors)"});
+    errors.push_back(
+        {{where, 1, column}, "expected ~ACTION LEVEL WEIGHT; comment (the support comes from the selected monitors)"});
   }
   if (!errors.empty()) throw TableError(std::move(errors));
   rule->support = std::move(support);

@@ -43,7 +43,8 @@ Selector::Selector(const RuleTable& table, const MonitorSchema& schema, const Ac
     levels_.push_back(rule.level);
     actions_.push_back(rule.action);
     const std::optional<int> action = actions ? actions->Find(rule.action) : std::nullopt;
-    if (actions && !action) throw MonitorGraphError("rule " + std::to_string(r) + " names unknown action " + rule.action);
+    if (actions && !action)
+      throw MonitorGraphError("rule " + std::to_string(r) + " names unknown action " + rule.action);
     action_ids_.push_back(action.value_or(-1));
     const auto first = static_cast<uint32_t>(points_.size());
     if (rule.weight.is_function()) {

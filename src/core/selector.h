@@ -30,18 +30,16 @@ const char* ToString(RuleStatus status);
 
 class Decision {
  public:
-  std::vector<RuleStatus> status;   ///< per rule
-  std::vector<int> candidates;      ///< the competing rules' indices, in rule order
-  double total_weight = 0;          ///< sum of the competing rules' weights
-  double draw = -1;                 ///< the uniform number in [0, 1) drawn; -1 when none competed
-  int chosen = -1;                  ///< rule index, -1 when no rule competed
-  int level = 0;                    ///< the competing level (meaningless when chosen == -1)
-  int competing = 0;                ///< number of competing rules
+  std::vector<RuleStatus> status;  ///< per rule
+  std::vector<int> candidates;     ///< the competing rules' indices, in rule order
+  double total_weight = 0;         ///< sum of the competing rules' weights
+  double draw = -1;                ///< the uniform number in [0, 1) drawn; -1 when none competed
+  int chosen = -1;                 ///< rule index, -1 when no rule competed
+  int level = 0;                   ///< the competing level (meaningless when chosen == -1)
+  int competing = 0;               ///< number of competing rules
 
   /// The rule's weight this tick; 0 when it is not applicable.
-  double Weight(int rule) const {
-    return status[rule] == RuleStatus::kNotApplicable ? 0.0 : weight_[rule];
-  }
+  double Weight(int rule) const { return status[rule] == RuleStatus::kNotApplicable ? 0.0 : weight_[rule]; }
   /// The rule's probability of being drawn; non-zero only for competing and chosen rules.
   double Probability(int rule) const {
     const RuleStatus s = status[rule];

@@ -15,8 +15,8 @@ int DemonstratorAction(const ActionGrid& actions, Vec2 goal, const Demonstrator&
   const double bearing = std::atan2(goal.y, goal.x), distance = Norm(goal);
   const double omega = std::clamp(demonstrator.gain * bearing, -d.max_turn, d.max_turn);
   const double facing = std::max(0.0, std::cos(bearing));
-  const double v = d.max_speed * std::pow(facing, demonstrator.facing_power) *
-                   std::min(1.0, distance / demonstrator.slow_distance);
+  const double v =
+      d.max_speed * std::pow(facing, demonstrator.facing_power) * std::min(1.0, distance / demonstrator.slow_distance);
   return actions.Nearest(v, omega);
 }
 
@@ -50,10 +50,13 @@ std::string FormatDemos(const std::vector<DemoStep>& steps) {
       "mbl-demos 1\n"
       "# goal_x goal_y (m, robot frame) v (m/s) omega (rad/s) time (s) next_x next_y (m) outcome\n";
   for (const DemoStep& s : steps) {
-    const char* outcome = s.outcome == Outcome::kReached ? "reached" : s.outcome == Outcome::kLeft ? "left" : s.end ? "end" : "go";
+    const char* outcome = s.outcome == Outcome::kReached ? "reached"
+                          : s.outcome == Outcome::kLeft  ? "left"
+                          : s.end                        ? "end"
+                                                         : "go";
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f %.6f %.6f %.6f %.6f %s\n", s.goal.x, s.goal.y, s.action.v, s.action.omega,
-                  s.time, s.next.x, s.next.y, outcome);
+    std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f %.6f %.6f %.6f %.6f %s\n", s.goal.x, s.goal.y, s.action.v,
+                  s.action.omega, s.time, s.next.x, s.next.y, outcome);
     out += buf;
   }
   return out;
@@ -66,22 +69,26 @@ std::vector<DemoStep> ParseDemos(std::string_view text, const std::string& file)
     const std::vector<Token> t = SplitTokens(line.text, "#");
     if (t.empty()) continue;
     if (!magic) {
-      if (t[0].text != "mbl-demos") throw InputError({file, line.number, t[0].column}, "expected 'mbl-demos 1' (not a demonstration file?)");
+      if (t[0].text != "mbl-demos")
+        throw InputError({file, line.number, t[0].column}, "expected 'mbl-demos 1' (not a demonstration file?)");
       if (t.size() != 2 || t[1].text != "1") {
-        throw InputError({file, line.number, t.size() > 1 ? t[1].column : t[0].column}, "expected version 1 after 'mbl-demos'");
+        throw InputError({file, line.number, t.size() > 1 ? t[1].column : t[0].column},
+                         "expected version 1 after 'mbl-demos'");
       }
       magic = true;
       continue;
     }
     if (t.size() != 8) {
       const int column = t.size() > 8 ? t[8].column : static_cast<int>(line.text.size()) + 1;
-      throw InputError({file, line.number, column}, "expected 8 fields 'GX GY V OMEGA T NX NY OUTCOME', got " + std::to_string(t.size()));
+      throw InputError({file, line.number, column},
+                       "expected 8 fields 'GX GY V OMEGA T NX NY OUTCOME', got " + std::to_string(t.size()));
     }
     DemoStep s;
     s.goal = {ParseNumber(file, line.number, t[0], "GX (m)"), ParseNumber(file, line.number, t[1], "GY (m)")};
     s.action = {ParseNumber(file, line.number, t[2], "V (m/s)"), ParseNumber(file, line.number, t[3], "OMEGA (rad/s)")};
     s.time = ParseNumber(file, line.number, t[4], "T (s)");
-    if (s.time < 0 || s.time > 1e4) throw InputError({file, line.number, t[4].column}, "expected a time T in [0, 10000] s");
+    if (s.time < 0 || s.time > 1e4)
+      throw InputError({file, line.number, t[4].column}, "expected a time T in [0, 10000] s");
     s.next = {ParseNumber(file, line.number, t[5], "NX (m)"), ParseNumber(file, line.number, t[6], "NY (m)")};
     const std::string_view o = t[7].text;
     if (o == "go") {
@@ -94,7 +101,8 @@ std::vector<DemoStep> ParseDemos(std::string_view text, const std::string& file)
     } else if (o == "left") {
       s.outcome = Outcome::kLeft;
     } else {
-      throw InputError({file, line.number, t[7].column}, "expected OUTCOME go, reached, left or end, got '" + std::string(o) + "'");
+      throw InputError({file, line.number, t[7].column},
+                       "expected OUTCOME go, reached, left or end, got '" + std::string(o) + "'");
     }
     out.push_back(s);
   }

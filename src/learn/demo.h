@@ -21,12 +21,12 @@
 namespace mbl::learn {
 
 struct DemoStep {
-  Vec2 goal;                           ///< m, robot frame, before the action
-  Action action;                       ///< the command held
-  double time = 0;                     ///< s
-  Vec2 next;                           ///< m, robot frame, after the action
+  Vec2 goal;        ///< m, robot frame, before the action
+  Action action;    ///< the command held
+  double time = 0;  ///< s
+  Vec2 next;        ///< m, robot frame, after the action
   Outcome outcome = Outcome::kContinue;
-  bool end = false;                    ///< the demonstration stopped after this step (not terminal)
+  bool end = false;  ///< the demonstration stopped after this step (not terminal)
 };
 
 /// The scripted demonstrator: a proportional controller snapped to the action grid. It turns at
@@ -35,7 +35,7 @@ struct DemoStep {
 /// the defaults drive the test goals at 1.55 x T*_grid; tuned (gain 5, facing power 0.5, slow
 /// distance 0.05 m) it reaches 1.02 x, as good as the value-iteration policy.
 struct Demonstrator {
-  double gain = 3;             ///< 1/s
+  double gain = 3;  ///< 1/s
   double facing_power = 2;
   double slow_distance = 0.4;  ///< m
 };

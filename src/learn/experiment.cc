@@ -6,15 +6,18 @@ Reference ComputeReference(const ProblemDef& def) {
   Reference ref;
   ref.grid = ValueIteration(def);
   for (Vec2 g : TestGoals(StateGrid(def.states))) {
-    ref.optimal.push_back(TimeOptimalToDisc(g, def.states.reach, def.actions.max_speed, def.actions.max_turn, def.actions.reverse));
+    ref.optimal.push_back(
+        TimeOptimalToDisc(g, def.states.reach, def.actions.max_speed, def.actions.max_turn, def.actions.reverse));
   }
-  ref.grid_policy = EvaluatePolicy(def, [&](int s) { return ref.grid.policy[s]; }, ref.grid.value, ref.optimal);
+  ref.grid_policy = EvaluatePolicy(
+      def, [&](int s) { return ref.grid.policy[s]; }, ref.grid.value, ref.optimal);
   return ref;
 }
 
 Evaluation EvaluateLearner(const QLearner& learner, const Reference& ref) {
   const QTable& t = learner.Table();
-  return EvaluatePolicy(t.Def(), [&](int s) { return t.Best(s); }, ref.grid.value, ref.optimal);
+  return EvaluatePolicy(
+      t.Def(), [&](int s) { return t.Best(s); }, ref.grid.value, ref.optimal);
 }
 
 std::vector<CurvePoint> TrainWithCurve(QLearner& learner, const Reference& ref, int64_t steps, int64_t every,

@@ -18,10 +18,10 @@ struct Reference {
 Reference ComputeReference(const ProblemDef& def);
 
 struct CurvePoint {
-  int64_t steps = 0;         ///< environment steps
-  double sim_hours = 0;      ///< h of simulated driving
-  double time_ratio = 0;     ///< greedy time / T*_grid over the reached test goals
-  double failure_rate = 0;   ///< fraction of test goals not reached
+  int64_t steps = 0;        ///< environment steps
+  double sim_hours = 0;     ///< h of simulated driving
+  double time_ratio = 0;    ///< greedy time / T*_grid over the reached test goals
+  double failure_rate = 0;  ///< fraction of test goals not reached
 };
 
 /// Evaluates the learner's greedy policy.

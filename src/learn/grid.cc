@@ -29,7 +29,8 @@ void ValidateProblem(const ProblemDef& d, const std::string& where) {
   if (!(s.span > 0) || s.span > 2 * kPi + 1e-9) fail("span must be in (0, 360] degrees");
   if (!(s.growth > 0) || s.growth > 1000) fail("growth must be in (0, 1000]");
   if (a.speeds < 1 || a.speeds > 101 || a.turns < 1 || a.turns > 101) fail("speeds and turns must be 1..101");
-  if (!(a.max_speed > 0) || a.max_speed > 100 || !(a.max_turn > 0) || a.max_turn > 100) fail("max_speed and max_turn must be positive");
+  if (!(a.max_speed > 0) || a.max_speed > 100 || !(a.max_turn > 0) || a.max_turn > 100)
+    fail("max_speed and max_turn must be positive");
   if (!(a.duration > 0) || a.duration > 100) fail("duration must be in (0, 100] s");
   if (!(d.leave_penalty >= 0) || d.leave_penalty > 1e6) fail("leave_penalty must be >= 0");
   if (!std::isfinite(d.q_init)) fail("init must be finite");

@@ -13,22 +13,22 @@
 namespace mbl::learn {
 
 struct StateGridDef {
-  int rings = 12;                ///< radial tiers
-  int sectors = 15;              ///< angular sectors (odd: one is centred on straight ahead)
-  double reach = 0.06;           ///< m, the goal is reached (terminal) within this distance
-  double horizon = 1.5;          ///< m, outer edge of the last ring (awareness horizon)
-  double span = DegToRad(240);   ///< rad, total bearing range covered, centred on forward
-  double growth = 4.0;           ///< width of the outermost ring / width of the innermost ring
+  int rings = 12;               ///< radial tiers
+  int sectors = 15;             ///< angular sectors (odd: one is centred on straight ahead)
+  double reach = 0.06;          ///< m, the goal is reached (terminal) within this distance
+  double horizon = 1.5;         ///< m, outer edge of the last ring (awareness horizon)
+  double span = DegToRad(240);  ///< rad, total bearing range covered, centred on forward
+  double growth = 4.0;          ///< width of the outermost ring / width of the innermost ring
   friend bool operator==(const StateGridDef&, const StateGridDef&) = default;
 };
 
 struct ActionGridDef {
-  int speeds = 7;                ///< v values, evenly from 0 (or -max_speed with reverse) to max_speed
-  int turns = 11;                ///< omega values, evenly from -max_turn to max_turn (odd: includes 0)
-  double max_speed = 0.6;        ///< m/s
+  int speeds = 7;                   ///< v values, evenly from 0 (or -max_speed with reverse) to max_speed
+  int turns = 11;                   ///< omega values, evenly from -max_turn to max_turn (odd: includes 0)
+  double max_speed = 0.6;           ///< m/s
   double max_turn = DegToRad(300);  ///< rad/s
-  double duration = 0.25;        ///< s, each action is held this long
-  bool reverse = false;          ///< speeds span [-max_speed, max_speed] instead of [0, max_speed]
+  double duration = 0.25;           ///< s, each action is held this long
+  bool reverse = false;             ///< speeds span [-max_speed, max_speed] instead of [0, max_speed]
   friend bool operator==(const ActionGridDef&, const ActionGridDef&) = default;
 };
 
@@ -36,8 +36,8 @@ struct ActionGridDef {
 struct ProblemDef {
   StateGridDef states;
   ActionGridDef actions;
-  double leave_penalty = 10;     ///< s, extra cost of an action that leaves the grid
-  double q_init = -30;           ///< s (negated), initial Q: pessimistic, below any real time-to-go
+  double leave_penalty = 10;  ///< s, extra cost of an action that leaves the grid
+  double q_init = -30;        ///< s (negated), initial Q: pessimistic, below any real time-to-go
   friend bool operator==(const ProblemDef&, const ProblemDef&) = default;
 };
 

@@ -20,8 +20,8 @@ enum class Outcome : uint8_t {
 
 struct StepResult {
   Outcome outcome = Outcome::kContinue;
-  Vec2 goal;          ///< m, the goal relative to the robot after the action (kContinue, kLeft)
-  double time = 0;    ///< s driven: the action's duration, or the time at which the goal was reached
+  Vec2 goal;                       ///< m, the goal relative to the robot after the action (kContinue, kLeft)
+  double time = 0;                 ///< s driven: the action's duration, or the time at which the goal was reached
   int next = StateGrid::kOutside;  ///< the next state (Terminal() when reached, kOutside when left)
   /// The robot's pose after the step in its frame before it, when it drove the action's exact arc
   /// for the whole duration (the kinematic mode; not reached): such a step can be relabelled.

@@ -9,15 +9,16 @@
 namespace mbl::learn {
 
 LearnedDriver::LearnedDriver(QTable table)
-    : table_(std::move(table)), states_(table_.Def().states), actions_(table_.Def().actions),
+    : table_(std::move(table)),
+      states_(table_.Def().states),
+      actions_(table_.Def().actions),
       arcs_(static_cast<size_t>(actions_.Count())) {}
 
 bool LearnedDriver::ArcClear(const SpatialMap& map, int index, double goal_distance, double decel) const {
   const Action a = actions_.Get(index);
   const double speed = std::abs(a.v);
   if (speed <= 0) return true;
-  const double length =
-      std::min(speed * actions_.Def().duration + speed * speed / (2 * decel), goal_distance);
+  const double length = std::min(speed * actions_.Def().duration + speed * speed / (2 * decel), goal_distance);
   constexpr double kSpacing = 0.02;  // m between checked points
   const double footprint = map.Config().robot_radius_mm / 1000.0;
   const int n = std::max(1, static_cast<int>(std::ceil(length / kSpacing)));
@@ -76,9 +77,8 @@ Command LearnedDriver::ForGoal(Vec2 goal, const SpatialMap* map, double decel) c
       if (a != greedy && actions_.Get(a).v != 0 && learnt(a)) order.emplace_back(-table_.Q(s, a), a);
     }
     std::sort(order.begin(), order.end());
-    const auto clear = std::find_if(order.begin(), order.end(), [&](const auto& c) {
-      return ArcClear(*map, c.second, distance, decel);
-    });
+    const auto clear = std::find_if(order.begin(), order.end(),
+                                    [&](const auto& c) { return ArcClear(*map, c.second, distance, decel); });
     if (clear == order.end()) return Cautious(goal);
     best = clear->second;
   }

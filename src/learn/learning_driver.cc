@@ -55,7 +55,7 @@ Command LearningDriver::Drive(const DriveInput& s, const RobotSpec& /*robot*/) {
       r.time = held;
       r.goal = local;
       r.next = arrived ? states.Terminal() : states.StateOf(local);
-      r.outcome = r.next == states.Terminal()    ? Outcome::kReached
+      r.outcome = r.next == states.Terminal()     ? Outcome::kReached
                   : r.next == StateGrid::kOutside ? Outcome::kLeft
                                                   : Outcome::kContinue;
       Finish(r);

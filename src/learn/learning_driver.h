@@ -38,10 +38,10 @@ class LearningDriver final : public Driver {
 
   QLearner& learner_;
   int learn_action_;
-  bool have_goal_ = false;   // an episode is open for this goal
-  Vec2 goal_point_;          // m, odometry frame
+  bool have_goal_ = false;  // an episode is open for this goal
+  Vec2 goal_point_;         // m, odometry frame
   double goal_set_time_ = 0;
-  bool acting_ = false;      // an action is being held
+  bool acting_ = false;  // an action is being held
   int s_ = 0, a_ = 0;
   double action_start_ = 0;  // s
   Vec2 last_local_;          // the goal relative to the robot on the last tick, m

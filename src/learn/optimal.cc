@@ -74,7 +74,8 @@ double TimeOptimalToDisc(Vec2 goal, double radius, double max_speed, double max_
   double best = kInf;
   for (int i = 0; i < kPoints; ++i) {
     const double a = 2 * kPi * i / kPoints;
-    best = std::min(best, TimeOptimal({goal.x + radius * std::cos(a), goal.y + radius * std::sin(a)}, max_speed, max_turn, reverse));
+    best = std::min(best, TimeOptimal({goal.x + radius * std::cos(a), goal.y + radius * std::sin(a)}, max_speed,
+                                      max_turn, reverse));
   }
   return best;
 }

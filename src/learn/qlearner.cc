@@ -66,14 +66,20 @@ Evaluation EvaluatePolicy(const ProblemDef& def, const std::function<int(int)>& 
 }
 
 QLearner::QLearner(const ProblemDef& def, const LearnParams& params, uint64_t seed)
-    : def_(def), params_(params), states_(def.states), actions_(def.actions), table_(def),
-      visits_(static_cast<size_t>(table_.States()) * table_.Actions(), 0), rng_(seed) {
+    : def_(def),
+      params_(params),
+      states_(def.states),
+      actions_(def.actions),
+      table_(def),
+      visits_(static_cast<size_t>(table_.States()) * table_.Actions(), 0),
+      rng_(seed) {
   table_.seed = seed;
   if (params_.dyna > 0) model_.resize(visits_.size(), Transition{0, 0, -2, 0, false});
 }
 
 double QLearner::Epsilon() const {
-  return std::max(params_.epsilon_min, params_.epsilon_start / (1.0 + static_cast<double>(steps_) / params_.epsilon_steps));
+  return std::max(params_.epsilon_min,
+                  params_.epsilon_start / (1.0 + static_cast<double>(steps_) / params_.epsilon_steps));
 }
 
 Transition QLearner::ToTransition(int s, int a, const StepResult& r) const {
@@ -159,8 +165,9 @@ void QLearner::StartEpisode() {
 int QLearner::Select(int s) {
   const int na = actions_.Count();
   const size_t row = static_cast<size_t>(s) * na;
-  const bool untried = std::all_of(visits_.begin() + static_cast<std::ptrdiff_t>(row),
-                                   visits_.begin() + static_cast<std::ptrdiff_t>(row + na), [](uint32_t n) { return n == 0; });
+  const bool untried =
+      std::all_of(visits_.begin() + static_cast<std::ptrdiff_t>(row),
+                  visits_.begin() + static_cast<std::ptrdiff_t>(row + na), [](uint32_t n) { return n == 0; });
   if (untried || rng_.Uniform01() < Epsilon()) {
     if (params_.intensive && !untried) {
       const double u = rng_.Uniform01() * 3;
@@ -235,7 +242,8 @@ bool QLearner::Experience(int s, int a, const StepResult& r) {
     if (model_[key].next == -2) observed_.push_back(static_cast<int32_t>(key));
     model_[key] = t;
     for (int i = 0; i < params_.dyna; ++i) {
-      Update(model_[static_cast<size_t>(observed_[static_cast<size_t>(Draw(rng_, static_cast<int>(observed_.size())))])]);
+      Update(
+          model_[static_cast<size_t>(observed_[static_cast<size_t>(Draw(rng_, static_cast<int>(observed_.size())))])]);
     }
   }
   table_.trained_steps = steps_;

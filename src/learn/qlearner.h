@@ -22,36 +22,36 @@
 namespace mbl::learn {
 
 struct LearnParams {
-  double alpha_min = 0.1;           ///< learning rate floor; alpha = max(alpha_min, 1 / visits)
-  double epsilon_start = 1.0;       ///< exploration probability at step 0 (LEARN: maximal)
-  double epsilon_min = 0.1;         ///< ... decaying as epsilon_start / (1 + steps / epsilon_steps)
-  double epsilon_steps = 20000;     ///< steps
-  bool intensive = true;            ///< 3.2.1 three-way exploration (false: uniform random only)
-  bool progressive = false;         ///< LEARN goals from the inner rings first, all by progressive_steps
+  double alpha_min = 0.1;              ///< learning rate floor; alpha = max(alpha_min, 1 / visits)
+  double epsilon_start = 1.0;          ///< exploration probability at step 0 (LEARN: maximal)
+  double epsilon_min = 0.1;            ///< ... decaying as epsilon_start / (1 + steps / epsilon_steps)
+  double epsilon_steps = 20000;        ///< steps
+  bool intensive = true;               ///< 3.2.1 three-way exploration (false: uniform random only)
+  bool progressive = false;            ///< LEARN goals from the inner rings first, all by progressive_steps
   int64_t progressive_steps = 100000;  ///< steps
-  int max_episode_steps = 60;       ///< steps per goal before LEARN picks a new one
-  int replay = 0;                   ///< replayed transitions per environment step
-  int replay_capacity = 200000;     ///< transitions
-  double demo_fraction = 0.25;      ///< share of replayed transitions drawn from demonstrations
-  int demo_passes = 20;             ///< backward sweeps over the demonstrations before learning
-  int dyna = 0;                     ///< Dyna planning updates per step (last observed outcome)
-  bool replay_backwards = true;     ///< with replay: also sweep each finished episode once, last step first
-  int relabel = 0;                  ///< hindsight goals per full-length step, own and demonstrated (0: none)
+  int max_episode_steps = 60;          ///< steps per goal before LEARN picks a new one
+  int replay = 0;                      ///< replayed transitions per environment step
+  int replay_capacity = 200000;        ///< transitions
+  double demo_fraction = 0.25;         ///< share of replayed transitions drawn from demonstrations
+  int demo_passes = 20;                ///< backward sweeps over the demonstrations before learning
+  int dyna = 0;                        ///< Dyna planning updates per step (last observed outcome)
+  bool replay_backwards = true;        ///< with replay: also sweep each finished episode once, last step first
+  int relabel = 0;                     ///< hindsight goals per full-length step, own and demonstrated (0: none)
 };
 
 /// One transition in grid terms.
 struct Transition {
-  int32_t s = 0, a = 0, next = 0;   ///< next: a state, terminal, or -1 when the goal left
-  float cost = 0;                   ///< s, time (+ leave penalty)
-  bool done = false;                ///< terminal or left: no bootstrap
+  int32_t s = 0, a = 0, next = 0;  ///< next: a state, terminal, or -1 when the goal left
+  float cost = 0;                  ///< s, time (+ leave penalty)
+  bool done = false;               ///< terminal or left: no bootstrap
 };
 
 struct Evaluation {
-  double time_ratio = 0;    ///< sum of greedy times / sum of T*_grid over the reached test goals
-  double failure_rate = 0;  ///< test goals not reached (left, or no arrival within the step cap)
-  double mean_time = 0;     ///< s, over the reached test goals
-  double mean_optimal = 0;  ///< s, continuous T* (to the reach disc) over the same goals
-  double mean_rotation = 0; ///< rad, total |heading change| per reached goal (unwanted turning)
+  double time_ratio = 0;     ///< sum of greedy times / sum of T*_grid over the reached test goals
+  double failure_rate = 0;   ///< test goals not reached (left, or no arrival within the step cap)
+  double mean_time = 0;      ///< s, over the reached test goals
+  double mean_optimal = 0;   ///< s, continuous T* (to the reach disc) over the same goals
+  double mean_rotation = 0;  ///< rad, total |heading change| per reached goal (unwanted turning)
 };
 
 /// The fixed test goals: the centre of every cell.
@@ -113,7 +113,7 @@ class QLearner {
   std::vector<Transition> replay_;
   size_t replay_head_ = 0;
   std::vector<Transition> demos_;
-  std::vector<Transition> episode_;  // the episode in progress (backward sweep at its end)
+  std::vector<Transition> episode_;    // the episode in progress (backward sweep at its end)
   std::vector<Transition> hindsight_;  // scratch: the latest step's relabelled copies
   // Dyna model: the last observed outcome per (s, a), and which pairs were observed.
   std::vector<Transition> model_;

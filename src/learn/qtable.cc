@@ -13,7 +13,9 @@
 namespace mbl::learn {
 
 QTable::QTable(const ProblemDef& def)
-    : def_(def), states_(def.states.rings * def.states.sectors), actions_(def.actions.speeds * def.actions.turns),
+    : def_(def),
+      states_(def.states.rings * def.states.sectors),
+      actions_(def.actions.speeds * def.actions.turns),
       q_(static_cast<size_t>(states_) * actions_, def.q_init) {}
 
 double QTable::Value(int s) const {
@@ -46,10 +48,12 @@ std::vector<double> Keys(const std::string& file, const TextLine& line, const st
     const size_t k = 1 + 2 * i;
     if (k >= t.size()) {
       const int column = static_cast<int>(line.text.size()) + 1;
-      throw InputError({file, line.number, column}, "expected '" + std::string(keys[i]) + " VALUE' after '" + std::string(t[0].text) + "'");
+      throw InputError({file, line.number, column},
+                       "expected '" + std::string(keys[i]) + " VALUE' after '" + std::string(t[0].text) + "'");
     }
     if (t[k].text != keys[i]) {
-      throw InputError({file, line.number, t[k].column}, "expected '" + std::string(keys[i]) + "', got '" + std::string(t[k].text) + "'");
+      throw InputError({file, line.number, t[k].column},
+                       "expected '" + std::string(keys[i]) + "', got '" + std::string(t[k].text) + "'");
     }
     if (k + 1 >= t.size()) {
       throw InputError({file, line.number, t[k].column}, "expected a number after '" + std::string(keys[i]) + "'");
@@ -58,15 +62,18 @@ std::vector<double> Keys(const std::string& file, const TextLine& line, const st
   }
   if (t.size() > 1 + 2 * keys.size()) {
     const Token& extra = t[1 + 2 * keys.size()];
-    throw InputError({file, line.number, extra.column}, "unexpected '" + std::string(extra.text) + "' at the end of the line");
+    throw InputError({file, line.number, extra.column},
+                     "unexpected '" + std::string(extra.text) + "' at the end of the line");
   }
   return values;
 }
 
-int Whole(const std::string& file, const TextLine& line, const Token& token, double x, int lo, int hi, std::string_view what) {
+int Whole(const std::string& file, const TextLine& line, const Token& token, double x, int lo, int hi,
+          std::string_view what) {
   if (x != std::floor(x) || x < lo || x > hi) {
-    throw InputError({file, line.number, token.column},
-                     "expected " + std::string(what) + " (an integer " + std::to_string(lo) + ".." + std::to_string(hi) + "), got '" + std::string(token.text) + "'");
+    throw InputError({file, line.number, token.column}, "expected " + std::string(what) + " (an integer " +
+                                                            std::to_string(lo) + ".." + std::to_string(hi) +
+                                                            "), got '" + std::string(token.text) + "'");
   }
   return static_cast<int>(x);
 }
@@ -77,9 +84,9 @@ std::string FormatQTable(const QTable& table) {
   const ProblemDef& d = table.Def();
   std::string out = "mbl-qtable 1\n";
   out += "# Q-values of the trajectory learner: minus the expected time (s) to reach the goal.\n";
-  out += "states rings " + std::to_string(d.states.rings) + " sectors " + std::to_string(d.states.sectors) +
-         " reach " + Num(d.states.reach) + " horizon " + Num(d.states.horizon) + " span_deg " +
-         Num(RadToDeg(d.states.span)) + " growth " + Num(d.states.growth) + "\n";
+  out += "states rings " + std::to_string(d.states.rings) + " sectors " + std::to_string(d.states.sectors) + " reach " +
+         Num(d.states.reach) + " horizon " + Num(d.states.horizon) + " span_deg " + Num(RadToDeg(d.states.span)) +
+         " growth " + Num(d.states.growth) + "\n";
   out += "actions speeds " + std::to_string(d.actions.speeds) + " turns " + std::to_string(d.actions.turns) +
          " max_speed " + Num(d.actions.max_speed) + " max_turn_deg " + Num(RadToDeg(d.actions.max_turn)) +
          " duration " + Num(d.actions.duration) + " reverse " + (d.actions.reverse ? "1" : "0") + "\n";
@@ -119,7 +126,9 @@ QTable ParseQTable(std::string_view text, const std::string& file) {
       case kMagic:
         if (key != "mbl-qtable") expect(line, t[0], "'mbl-qtable 1' (not a Q-table file?)");
         if (t.size() != 2) throw InputError({file, line.number, t[0].column}, "expected 'mbl-qtable VERSION'");
-        if (t[1].text != "1") throw InputError({file, line.number, t[1].column}, "unsupported Q-table version '" + std::string(t[1].text) + "' (this build reads version 1)");
+        if (t[1].text != "1")
+          throw InputError({file, line.number, t[1].column},
+                           "unsupported Q-table version '" + std::string(t[1].text) + "' (this build reads version 1)");
         stage = kStates;
         break;
       case kStates: {
@@ -135,7 +144,8 @@ QTable ParseQTable(std::string_view text, const std::string& file) {
         break;
       }
       case kActions: {
-        if (key != "actions") expect(line, t[0], "'actions speeds N turns N max_speed V max_turn_deg W duration T reverse 0|1'");
+        if (key != "actions")
+          expect(line, t[0], "'actions speeds N turns N max_speed V max_turn_deg W duration T reverse 0|1'");
         const auto v = Keys(file, line, t, {"speeds", "turns", "max_speed", "max_turn_deg", "duration", "reverse"});
         def.actions.speeds = Whole(file, line, t[2], v[0], 1, 101, "speeds");
         def.actions.turns = Whole(file, line, t[4], v[1], 1, 101, "turns");
@@ -162,7 +172,8 @@ QTable ParseQTable(std::string_view text, const std::string& file) {
       }
       case kRows:
         if (key == "trained") {
-          if (next_row != 0) expect(line, t[0], "'q " + std::to_string(next_row) + " ...' ('trained' goes before the rows)");
+          if (next_row != 0)
+            expect(line, t[0], "'q " + std::to_string(next_row) + " ...' ('trained' goes before the rows)");
           const auto v = Keys(file, line, t, {"steps", "sim_hours", "seed"});
           if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] > 9e18 || v[2] > 1.8e19) {
             throw InputError({file, line.number, 1}, "expected non-negative steps, sim_hours and seed");
@@ -171,31 +182,43 @@ QTable ParseQTable(std::string_view text, const std::string& file) {
           table->sim_hours = v[1];
           table->seed = static_cast<uint64_t>(v[2]);
         } else if (key == "q") {
-          if (next_row >= table->States()) expect(line, t[0], "'end' after " + std::to_string(table->States()) + " rows");
+          if (next_row >= table->States())
+            expect(line, t[0], "'end' after " + std::to_string(table->States()) + " rows");
           if (t.size() < 2) throw InputError({file, line.number, t[0].column}, "expected a state index after 'q'");
           const int s = ParseInt(file, line.number, t[1], "a state index");
-          if (s != next_row) throw InputError({file, line.number, t[1].column}, "expected state " + std::to_string(next_row) + " (rows in order), got " + std::to_string(s));
+          if (s != next_row)
+            throw InputError({file, line.number, t[1].column}, "expected state " + std::to_string(next_row) +
+                                                                   " (rows in order), got " + std::to_string(s));
           const int want = table->Actions();
           if (static_cast<int>(t.size()) - 2 != want) {
-            const int column = static_cast<int>(t.size()) - 2 > want ? t[static_cast<size_t>(want) + 2].column : static_cast<int>(line.text.size()) + 1;
-            throw InputError({file, line.number, column}, "expected " + std::to_string(want) + " Q-values (one per action), got " + std::to_string(t.size() - 2));
+            const int column = static_cast<int>(t.size()) - 2 > want ? t[static_cast<size_t>(want) + 2].column
+                                                                     : static_cast<int>(line.text.size()) + 1;
+            throw InputError(
+                {file, line.number, column},
+                "expected " + std::to_string(want) + " Q-values (one per action), got " + std::to_string(t.size() - 2));
           }
-          for (int a = 0; a < want; ++a) table->Q(s, a) = ParseNumber(file, line.number, t[static_cast<size_t>(a) + 2], "a Q-value");
+          for (int a = 0; a < want; ++a)
+            table->Q(s, a) = ParseNumber(file, line.number, t[static_cast<size_t>(a) + 2], "a Q-value");
           ++next_row;
         } else if (key == "end") {
-          if (next_row != table->States()) expect(line, t[0], "'q " + std::to_string(next_row) + " ...' (" + std::to_string(table->States()) + " rows, one per state)");
-          if (t.size() != 1) throw InputError({file, line.number, t[1].column}, "unexpected '" + std::string(t[1].text) + "' after 'end'");
+          if (next_row != table->States())
+            expect(line, t[0],
+                   "'q " + std::to_string(next_row) + " ...' (" + std::to_string(table->States()) +
+                       " rows, one per state)");
+          if (t.size() != 1)
+            throw InputError({file, line.number, t[1].column},
+                             "unexpected '" + std::string(t[1].text) + "' after 'end'");
           stage = kDone;
         } else {
           expect(line, t[0], "'q STATE VALUES...', 'trained ...' or 'end'");
         }
         break;
-      case kDone:
-        expect(line, t[0], "nothing after 'end'");
+      case kDone: expect(line, t[0], "nothing after 'end'");
     }
   }
   if (stage != kDone) {
-    static const char* what[] = {"'mbl-qtable 1'", "'states ...'", "'actions ...'", "'problem ...'", "more 'q' rows and 'end'"};
+    static const char* what[] = {"'mbl-qtable 1'", "'states ...'", "'actions ...'", "'problem ...'",
+                                 "more 'q' rows and 'end'"};
     throw InputError({file, last_line + 1, 1}, std::string("unexpected end of file: expected ") + what[stage]);
   }
   return std::move(*table);
@@ -203,6 +226,8 @@ QTable ParseQTable(std::string_view text, const std::string& file) {
 
 QTable LoadQTable(const std::string& path) { return ParseQTable(ReadTextFile(path, {path, 0, 0}), path); }
 
-void SaveQTable(const QTable& table, const std::string& path) { WriteFileAtomically(path, FormatQTable(table), "the Q-table"); }
+void SaveQTable(const QTable& table, const std::string& path) {
+  WriteFileAtomically(path, FormatQTable(table), "the Q-table");
+}
 
 }  // namespace mbl::learn

@@ -90,7 +90,7 @@ class WallFollower final : public Baseline {
     if (front < 0.22) {
       cmd.omega = TurnRate();  // blocked: turn left on the spot
     } else if (right > 0.45) {
-      cmd.v = 0.6 * Speed();   // lost the wall: curve right to find it again
+      cmd.v = 0.6 * Speed();  // lost the wall: curve right to find it again
       cmd.omega = -0.6 * TurnRate();
     } else {
       cmd.v = Speed();
@@ -116,7 +116,8 @@ class RandomWalk final : public Baseline {
         return cmd;
       }
     }
-    const double clearance = std::min({Psd(data, "PSD_FRONT"), Psd(data, "PSD_LEFT") + 0.1, Psd(data, "PSD_RIGHT") + 0.1});
+    const double clearance =
+        std::min({Psd(data, "PSD_FRONT"), Psd(data, "PSD_LEFT") + 0.1, Psd(data, "PSD_RIGHT") + 0.1});
     if (clearance < 0.22 || data.time >= next_turn_) {
       const double sign = rng_.Uniform01() < 0.5 ? -1.0 : 1.0;
       target_ = WrapAngle(data.odometry.theta + sign * DegToRad(45 + 135 * rng_.Uniform01()));

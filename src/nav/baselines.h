@@ -9,8 +9,8 @@
 
 #include "core/rng.h"
 #include "nav/nav_config.h"
-#include "run/goal_module.h"
 #include "robot/robot_spec.h"
+#include "run/goal_module.h"
 
 namespace mbl {
 

@@ -7,8 +7,8 @@ namespace mbl {
 namespace {
 
 constexpr int kN = ExploreMap::kSize;
-constexpr int32_t kFreshMm = 60;       // a bin counts as just sensed within this much motion
-constexpr double kStep = 0.04;         // m between samples along a ray (under a cell)
+constexpr int32_t kFreshMm = 60;  // a bin counts as just sensed within this much motion
+constexpr double kStep = 0.04;    // m between samples along a ray (under a cell)
 // A wall cell's centre is up to half a cell from the wall's face, so distances to walls are known
 // to +-0.025 m. A 0.36 m corridor leaves the robot (radius 0.093) a band of 0.17 m; blocking its
 // radius plus half a cell left one cell of it, or none. So the grid blocks only what the robot
@@ -24,7 +24,7 @@ constexpr int kFloorEvidence = 1;      // floor seen through the cell
 constexpr int kMaxEvidence = 12;
 constexpr double kVisitRadius = 0.12;  // m around the robot: visited
 constexpr double kGiveUpRadius = 0.2;  // m around a frontier given up: no frontiers
-constexpr int kSweepReach = 4;          // cells: a sweep goes where no visited cell is this near (square)
+constexpr int kSweepReach = 4;         // cells: a sweep goes where no visited cell is this near (square)
 
 double SquaredDistance(Vec2 a, Vec2 b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
 
@@ -126,7 +126,8 @@ void ExploreMap::Refresh(int index) {
 // stand near (as for frontiers).
 bool ExploreMap::ComputeUnlooked(int index) const {
   const uint16_t c = cells_[static_cast<size_t>(index)];
-  return (c & (kSeen | kWall | kVisited | kChecked | kCameraSeen)) == kSeen && blocked_[static_cast<size_t>(index)] == 0;
+  return (c & (kSeen | kWall | kVisited | kChecked | kCameraSeen)) == kSeen &&
+         blocked_[static_cast<size_t>(index)] == 0;
 }
 
 bool ExploreMap::ComputeFrontier(int index) const {
@@ -152,7 +153,8 @@ void ExploreMap::Update(const Pose2& odometry, double camera_pan, const SpatialM
   // The world holds still: from the same pose with the camera the same way, nothing new shows
   // (the robot spends much of its time standing, waiting for a frame or turning the camera).
   if (last_view_ && std::abs(odometry.x - last_view_->x) < 1e-3 && std::abs(odometry.y - last_view_->y) < 1e-3 &&
-      std::abs(WrapAngle(odometry.theta - last_view_->theta)) < DegToRad(0.5) && std::abs(camera_pan - last_pan_) < DegToRad(0.5)) {
+      std::abs(WrapAngle(odometry.theta - last_view_->theta)) < DegToRad(0.5) &&
+      std::abs(camera_pan - last_pan_) < DegToRad(0.5)) {
     return;
   }
   last_view_ = odometry;
@@ -216,7 +218,7 @@ void ExploreMap::AddEvidence(int index, int delta) {
     count(blocked);
     if (was != (blocked > 0)) {
       if (was) Loosen(i, kAllAims);  // (no longer blocked)
-      Refresh(i);  // (a frontier must not be blocked)
+      Refresh(i);                    // (a frontier must not be blocked)
     }
   });
 }

@@ -31,8 +31,8 @@ namespace mbl {
 
 class ExploreMap {
  public:
-  static constexpr int kSize = 512;      ///< cells per side (25.6 m, centred on the start)
-  static constexpr double kCell = 0.05;  ///< m
+  static constexpr int kSize = 512;         ///< cells per side (25.6 m, centred on the start)
+  static constexpr double kCell = 0.05;     ///< m
   static constexpr int kFrontierReach = 6;  ///< cells: a frontier this near a cell is "there"
 
   ExploreMap();
@@ -81,8 +81,8 @@ class ExploreMap {
     std::vector<uint8_t> rgba;
     int width = 0;
     int height = 0;
-    Vec2 origin;          ///< odometry-frame point at the picture's bottom-left corner
-    double size_x = 0;    ///< m the picture spans
+    Vec2 origin;        ///< odometry-frame point at the picture's bottom-left corner
+    double size_x = 0;  ///< m the picture spans
     double size_y = 0;
   };
   Image Picture(int scale = 4) const;
@@ -94,8 +94,15 @@ class ExploreMap {
   // kCameraSeen: the camera saw the cell (floor, or an obstacle's base in it); kUnlooked
   // (derived, like kFrontier): seen floor only a PSD saw, where a can would go unrecognised.
   enum : uint16_t {
-    kSeen = 1, kWall = 2, kVisited = 4, kGivenUp = 8, kFrontier = 16, kAvoid = 32, kChecked = 64,
-    kCameraSeen = 128, kUnlooked = 256
+    kSeen = 1,
+    kWall = 2,
+    kVisited = 4,
+    kGivenUp = 8,
+    kFrontier = 16,
+    kAvoid = 32,
+    kChecked = 64,
+    kCameraSeen = 128,
+    kUnlooked = 256
   };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
@@ -113,9 +120,9 @@ class ExploreMap {
   // A cell flagged `target` (kFrontier or kUnlooked, counted per block in `blocks`) in sight
   // within kFrontierReach of `index`, or -1.
   int TargetNear(int index, uint16_t target, const std::vector<int32_t>& blocks) const;
-  bool SightClear(int index) const;  // a sight line may pass the cell: seen floor, no wall within kBlockRadius
-  int Search(int start);  // Plan's search for aim_: the cell it ends at, or -1 (see failed_)
-  int SearchFrom(int start);  // the search itself
+  bool SightClear(int index) const;    // a sight line may pass the cell: seen floor, no wall within kBlockRadius
+  int Search(int start);               // Plan's search for aim_: the cell it ends at, or -1 (see failed_)
+  int SearchFrom(int start);           // the search itself
   bool FarFromTrail(int index) const;  // traversable, no visited or checked cell within kSweepReach
   void ClearAvoided();
   void Set(int index, uint16_t flag);
@@ -124,10 +131,10 @@ class ExploreMap {
   bool Traversable(int index) const;
 
   std::vector<uint16_t> cells_;
-  std::vector<int8_t> evidence_;  // > 0: a wall (see AddEvidence)
-  std::vector<uint8_t> blocked_;  // walls within kBlockRadius
-  std::vector<uint8_t> near_;     // walls within kNearRadius
-  std::vector<uint8_t> give_ups_; // how often the cell was within a given-up frontier's radius
+  std::vector<int8_t> evidence_;     // > 0: a wall (see AddEvidence)
+  std::vector<uint8_t> blocked_;     // walls within kBlockRadius
+  std::vector<uint8_t> near_;        // walls within kNearRadius
+  std::vector<uint8_t> give_ups_;    // how often the cell was within a given-up frontier's radius
   std::vector<uint8_t> trail_near_;  // visited or checked cells within kSweepReach (a square)
   // Frontier cells per block of kBlock x kBlock cells (kBlock > 2 kFrontierReach, so the reach
   // around a cell overlaps at most four blocks).
@@ -136,14 +143,14 @@ class ExploreMap {
   static_assert(kBlock > 2 * kFrontierReach && kSize % kBlock == 0);
   static int BlockOf(int index) { return (index / kSize / kBlock) * kBlocks + (index % kSize) / kBlock; }
   std::vector<int32_t> block_frontiers_;
-  int32_t frontiers_ = 0;  // frontier cells in all
+  int32_t frontiers_ = 0;                // frontier cells in all
   std::vector<int32_t> block_unlooked_;  // the same for kUnlooked
   int32_t unlooked_ = 0;
   bool changed_ = true;
   std::optional<Pose2> last_view_;  // pose and pan of the last update
   double last_pan_ = 0;
   int planned_from_ = -1;
-  int visited_from_ = -1;  // the cell Visit last marked around
+  int visited_from_ = -1;          // the cell Visit last marked around
   std::vector<int32_t> given_up_;  // cells marked kGivenUp
   std::vector<int32_t> avoided_;   // cells marked kAvoid (some may have been cleared since)
   std::vector<Vec2> path_;

@@ -1,11 +1,11 @@
 #include "nav/nav_actions.h"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 
 #include "nav/nav_monitors.h"
 
@@ -59,8 +59,8 @@ bool Face(NavState& s, const Perception& p, Side side, NavAction action) {
 }
 
 // Move along `bearing` as far as is accessible, up to `wanted`; false when not even min_move.
-bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bearing, double wanted,
-               NavAction action, double speed = 1) {
+bool MoveAlong(NavState& s, const Perception& p, const NavConfig& c, double bearing, double wanted, NavAction action,
+               double speed = 1) {
   const double along = AccessibleAlong(p.Map(), bearing);
   const double distance = std::min(wanted, along);
   if (distance < c.min_move) return false;
@@ -225,7 +225,9 @@ constexpr std::array<Registered, kNavActionCount> kActions = {{
        return MoveAlong(x.state, x.perception, x.config, x.config.step_angle, x.config.step_length, NavAction::kSL);
      }},
     {NavAction::kSC, "SC", "A small step directly forward", true,
-     [](const ActionContext& x) { return MoveAlong(x.state, x.perception, x.config, 0, x.config.step_length, NavAction::kSC); }},
+     [](const ActionContext& x) {
+       return MoveAlong(x.state, x.perception, x.config, 0, x.config.step_length, NavAction::kSC);
+     }},
     {NavAction::kSR, "SR", "A small step forward and to the right", true,
      [](const ActionContext& x) {
        return MoveAlong(x.state, x.perception, x.config, -x.config.step_angle, x.config.step_length, NavAction::kSR);
@@ -266,7 +268,8 @@ const ActionSet& NavigationActions() {
 }
 
 std::string_view ActionName(int id) {
-  return id >= 0 && id < kNavActionCount ? std::string_view(kActions[static_cast<size_t>(id)].name) : std::string_view();
+  return id >= 0 && id < kNavActionCount ? std::string_view(kActions[static_cast<size_t>(id)].name)
+                                         : std::string_view();
 }
 
 void EndMotionGoal(NavState& state) {

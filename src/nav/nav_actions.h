@@ -16,8 +16,30 @@ namespace mbl {
 
 /// An action's id: its index in NavigationActions().
 enum class NavAction : uint8_t {
-  kMG, kCL, kCC, kCR, kRL180, kRL90, kRLL, kRL, kRR, kRRR, kRR90, kRR180, kFL, kMC, kFR,
-  kSL, kSC, kSR, kMM, kMX, kStop, kSuspend, kLearn, kContinue,
+  kMG,
+  kCL,
+  kCC,
+  kCR,
+  kRL180,
+  kRL90,
+  kRLL,
+  kRL,
+  kRR,
+  kRRR,
+  kRR90,
+  kRR180,
+  kFL,
+  kMC,
+  kFR,
+  kSL,
+  kSC,
+  kSR,
+  kMM,
+  kMX,
+  kStop,
+  kSuspend,
+  kLearn,
+  kContinue,
 };
 inline constexpr int kNavActionCount = static_cast<int>(NavAction::kContinue) + 1;
 constexpr int Id(NavAction a) { return static_cast<int>(a); }

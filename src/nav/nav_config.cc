@@ -68,7 +68,8 @@ NavConfig ParseNavConfig(const std::string& text, const std::string& filename) {
     throw InputError({filename, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
   }
   if (root.IsNull()) return config;
-  if (!root.IsMap()) throw InputError({filename, root.Mark().line + 1, root.Mark().column + 1}, "expected a map of key: number");
+  if (!root.IsMap())
+    throw InputError({filename, root.Mark().line + 1, root.Mark().column + 1}, "expected a map of key: number");
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
     const YAML::Mark mark = item.first.Mark();

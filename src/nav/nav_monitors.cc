@@ -29,7 +29,8 @@ WayStep NextWayStep(const NavState& state, const SpatialMap& map, const NavConfi
   const Vec2 here = state.odometry.Position();
   for (size_t k = way.size(); k-- > 1;) {
     const double want = Norm(way[k] - here);
-    if (want > config.max_move || want < 2 * config.point_tolerance || !state.explore.StraightTraversable(here, way[k])) {
+    if (want > config.max_move || want < 2 * config.point_tolerance ||
+        !state.explore.StraightTraversable(here, way[k])) {
       continue;
     }
     const Vec2 local = state.odometry.ToLocal(way[k]);
@@ -152,31 +153,35 @@ MonitorRegistry<C> MakeNavigationMonitors() {
   add("AOI_LEFT", "There is an area of interest to the left", [](const C& c) { return Interest(c, Side::kLeft); });
   add("AOI_AHEAD", "There is an area of interest directly ahead", [](const C& c) { return Interest(c, Side::kAhead); });
   add("AOI_RIGHT", "There is an area of interest to the right", [](const C& c) { return Interest(c, Side::kRight); });
-  add("UNKNOWN_LEFT", "There is not enough data from the left", [](const C& c) {
-    return c.perception.Map().UnknownFraction(LeftSector()) >= c.config.unknown_fraction;
-  });
-  add("UNKNOWN_AHEAD", "There is not enough data in the forward direction", [](const C& c) {
-    return c.perception.Map().UnknownFraction(AheadSector()) >= c.config.unknown_fraction;
-  });
-  add("UNKNOWN_RIGHT", "There is not enough data from the right", [](const C& c) {
-    return c.perception.Map().UnknownFraction(RightSector()) >= c.config.unknown_fraction;
-  });
-  add("STEP_LEFT", "A short step forward and left is possible", [](const C& c) { return StepPossible(c, c.config.step_angle); });
+  add("UNKNOWN_LEFT", "There is not enough data from the left",
+      [](const C& c) { return c.perception.Map().UnknownFraction(LeftSector()) >= c.config.unknown_fraction; });
+  add("UNKNOWN_AHEAD", "There is not enough data in the forward direction",
+      [](const C& c) { return c.perception.Map().UnknownFraction(AheadSector()) >= c.config.unknown_fraction; });
+  add("UNKNOWN_RIGHT", "There is not enough data from the right",
+      [](const C& c) { return c.perception.Map().UnknownFraction(RightSector()) >= c.config.unknown_fraction; });
+  add("STEP_LEFT", "A short step forward and left is possible",
+      [](const C& c) { return StepPossible(c, c.config.step_angle); });
   add("STEP_AHEAD", "A short step forward is possible", [](const C& c) { return StepPossible(c, 0); });
-  add("STEP_RIGHT", "A short step forward and right is possible", [](const C& c) { return StepPossible(c, -c.config.step_angle); });
-  add("CANCELLED", "The point interim goal was cancelled (no longer accessible)", [](const C& c) { return c.state.cancelled; });
-  add("CAM_LEFT", "The camera is pointing to the left", [](const C& c) { return c.data.camera_pan >= c.config.camera_side_min; });
-  add("CAM_AHEAD", "The camera is aimed forward", [](const C& c) { return std::abs(c.data.camera_pan) < c.config.camera_side_min; });
-  add("CAM_RIGHT", "The camera is aimed to the right", [](const C& c) { return c.data.camera_pan <= -c.config.camera_side_min; });
-  add("CAM_RECENT", "The camera has been turned very recently", [](const C& c) {
-    return c.state.time - c.state.camera_command_time < c.config.camera_recent;
-  });
+  add("STEP_RIGHT", "A short step forward and right is possible",
+      [](const C& c) { return StepPossible(c, -c.config.step_angle); });
+  add("CANCELLED", "The point interim goal was cancelled (no longer accessible)",
+      [](const C& c) { return c.state.cancelled; });
+  add("CAM_LEFT", "The camera is pointing to the left",
+      [](const C& c) { return c.data.camera_pan >= c.config.camera_side_min; });
+  add("CAM_AHEAD", "The camera is aimed forward",
+      [](const C& c) { return std::abs(c.data.camera_pan) < c.config.camera_side_min; });
+  add("CAM_RIGHT", "The camera is aimed to the right",
+      [](const C& c) { return c.data.camera_pan <= -c.config.camera_side_min; });
+  add("CAM_RECENT", "The camera has been turned very recently",
+      [](const C& c) { return c.state.time - c.state.camera_command_time < c.config.camera_recent; });
   // A late frame taken in the last moment of a motion is as good as one after it (perception
   // moves what it saw to the pose of now), so a motion's end waits as long as it would with
   // frames that arrive at once; a new pan still needs a frame taken after it settled.
-  add("STALE_VIEW", "No camera frame has been processed since the robot last moved or turned the camera", [](const C& c) {
-    return c.state.last_frame_time < std::max(c.state.motion_end_time - c.state.frame_latency, c.state.camera_settle_time);
-  });
+  add("STALE_VIEW", "No camera frame has been processed since the robot last moved or turned the camera",
+      [](const C& c) {
+        return c.state.last_frame_time <
+               std::max(c.state.motion_end_time - c.state.frame_latency, c.state.camera_settle_time);
+      });
   add("PREV_FL", "Previous interim goal was: turn to the area of interest on the left",
       [](const C& c) { return c.state.previous_goal == Id(NavAction::kFL); });
   add("PREV_MC", "Previous interim goal was: move to the central area of interest",
@@ -185,28 +190,27 @@ MonitorRegistry<C> MakeNavigationMonitors() {
       [](const C& c) { return c.state.previous_goal == Id(NavAction::kFR); });
   add("PREV_MX", "Previous interim goal was: along the remembered map's way to the unexplored",
       [](const C& c) { return c.state.previous_goal == Id(NavAction::kMX); });
-  add("PREV_MG", "Previous interim goal was: proceed to the end goal", [](const C& c) { return c.state.previous_goal == Id(NavAction::kMG); });
-  add("PREV_ROT_LEFT", "Previous movement goal was a left rotation", [](const C& c) { return c.state.previous_rotation > 0; });
-  add("PREV_ROT_RIGHT", "Previous movement goal was a right rotation", [](const C& c) { return c.state.previous_rotation < 0; });
+  add("PREV_MG", "Previous interim goal was: proceed to the end goal",
+      [](const C& c) { return c.state.previous_goal == Id(NavAction::kMG); });
+  add("PREV_ROT_LEFT", "Previous movement goal was a left rotation",
+      [](const C& c) { return c.state.previous_rotation > 0; });
+  add("PREV_ROT_RIGHT", "Previous movement goal was a right rotation",
+      [](const C& c) { return c.state.previous_rotation < 0; });
   add("NEAR_INTERIM", "We are very close to the interim goal", [](const C& c) {
-    return c.state.goal.kind == GoalKind::kPoint && Norm(c.state.goal.point - c.state.odometry.Position()) < c.config.near_interim;
+    return c.state.goal.kind == GoalKind::kPoint &&
+           Norm(c.state.goal.point - c.state.odometry.Position()) < c.config.near_interim;
   });
   add("DEAD_END", "We are facing a trail which is a probable dead end", DeadEnd);
-  add("ACCESS_LEFT", "There is some accessibility directly to the left", [](const C& c) {
-    return AccessibleAlong(c.perception.Map(), kPi / 2) >= c.config.side_access;
-  });
-  add("ACCESS_RIGHT", "There is some accessibility directly to the right", [](const C& c) {
-    return AccessibleAlong(c.perception.Map(), -kPi / 2) >= c.config.side_access;
-  });
-  add("TURNED_LEFT", "In the recent past our heading changed to the left", [](const C& c) {
-    return c.state.heading_change >= c.config.heading_change;
-  });
-  add("STRAIGHT", "In the recent past our heading did not change", [](const C& c) {
-    return std::abs(c.state.heading_change) < c.config.heading_change;
-  });
-  add("TURNED_RIGHT", "In the recent past our heading changed to the right", [](const C& c) {
-    return c.state.heading_change <= -c.config.heading_change;
-  });
+  add("ACCESS_LEFT", "There is some accessibility directly to the left",
+      [](const C& c) { return AccessibleAlong(c.perception.Map(), kPi / 2) >= c.config.side_access; });
+  add("ACCESS_RIGHT", "There is some accessibility directly to the right",
+      [](const C& c) { return AccessibleAlong(c.perception.Map(), -kPi / 2) >= c.config.side_access; });
+  add("TURNED_LEFT", "In the recent past our heading changed to the left",
+      [](const C& c) { return c.state.heading_change >= c.config.heading_change; });
+  add("STRAIGHT", "In the recent past our heading did not change",
+      [](const C& c) { return std::abs(c.state.heading_change) < c.config.heading_change; });
+  add("TURNED_RIGHT", "In the recent past our heading changed to the right",
+      [](const C& c) { return c.state.heading_change <= -c.config.heading_change; });
   add("GOAL_KNOWN", "The goal was seen recently", GoalKnown);
   add("NOVEL_LEFT", "The area of interest on the left leads where we have hardly been",
       [](const C& c) { return InterestVisits(c, Side::kLeft) < c.config.novel_visit; });
@@ -225,7 +229,9 @@ MonitorRegistry<C> MakeNavigationMonitors() {
   // way's straight legs is too dear for every tick.)
   add("WAY_ON", "Nearing an MX point, the remembered map's way goes on well past here, open ahead",
       [](const C& c) { return NearingMxGoal(c.state, c.config) && WayGoesOn(c.state, c.perception.Map(), c.config); });
-  add("FRONTIER_KNOWN", "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been (planned while not pursuing or nearing an MX point)",
+  add("FRONTIER_KNOWN",
+      "The remembered map shows a way to an unexplored place, or with none left to where the robot has not been "
+      "(planned while not pursuing or nearing an MX point)",
       [](const C& c) { return !c.state.explore.Path().empty(); });
 
   scalar("FRONTIER_DISTANCE", "mm", "Length of the way FRONTIER_KNOWN found on the remembered map (0: none)",
@@ -234,12 +240,14 @@ MonitorRegistry<C> MakeNavigationMonitors() {
          [](const C& c) { return GoalKnown(c) ? RadToDeg(GoalBearing(c)) : 0.0; });
   scalar("GOAL_DISTANCE", "mm", "Distance to the goal's base (0 when unknown)",
          [](const C& c) { return GoalKnown(c) ? c.state.goal_seen_distance * 1000.0 : 0.0; });
-  scalar("PSD_FRONT", "mm", "Front PSD distance (its range when nothing is seen)", [](const C& c) { return Psd(c, "PSD_FRONT"); });
+  scalar("PSD_FRONT", "mm", "Front PSD distance (its range when nothing is seen)",
+         [](const C& c) { return Psd(c, "PSD_FRONT"); });
   scalar("PSD_LEFT", "mm", "Left PSD distance", [](const C& c) { return Psd(c, "PSD_LEFT"); });
   scalar("PSD_RIGHT", "mm", "Right PSD distance", [](const C& c) { return Psd(c, "PSD_RIGHT"); });
   scalar("AOI_LEFT_SIZE", "deg", "Angular size of the largest area of interest on the left",
          [](const C& c) { return InterestSize(c, Side::kLeft); });
-  scalar("AOI_AHEAD_SIZE", "deg", "Angular size of the area of interest ahead", [](const C& c) { return InterestSize(c, Side::kAhead); });
+  scalar("AOI_AHEAD_SIZE", "deg", "Angular size of the area of interest ahead",
+         [](const C& c) { return InterestSize(c, Side::kAhead); });
   scalar("AOI_RIGHT_SIZE", "deg", "Angular size of the largest area of interest on the right",
          [](const C& c) { return InterestSize(c, Side::kRight); });
   scalar("AOI_LEFT_VISITS", "s", "Time spent near where the area of interest on the left leads (1000: none)",
@@ -250,13 +258,15 @@ MonitorRegistry<C> MakeNavigationMonitors() {
          [](const C& c) { return InterestVisits(c, Side::kRight); });
   scalar("ACCESS_AHEAD", "mm", "Accessible distance straight ahead",
          [](const C& c) { return AccessibleAlong(c.perception.Map(), 0) * 1000.0; });
-  scalar("FRAME_AGE", "s", "Time since the newest processed camera frame was taken",
-         [](const C& c) { return std::isfinite(c.state.last_frame_time) ? c.state.time - c.state.last_frame_time : 1e3; });
+  scalar("FRAME_AGE", "s", "Time since the newest processed camera frame was taken", [](const C& c) {
+    return std::isfinite(c.state.last_frame_time) ? c.state.time - c.state.last_frame_time : 1e3;
+  });
   scalar("PURSUIT_TIME", "s", "Time since the current interim goal was set (0 when none)",
          [](const C& c) { return c.state.Pursuing() ? c.state.time - c.state.goal.set_time : 0.0; });
   scalar("TRAIL_NO_AOI", "m", "Length of the recent path along which no area of interest was visible",
          [](const C& c) { return c.perception.Trail().LengthWithoutInterest(); });
-  scalar("CAM_PAN", "deg", "Camera pan angle, anticlockwise positive", [](const C& c) { return RadToDeg(c.data.camera_pan); });
+  scalar("CAM_PAN", "deg", "Camera pan angle, anticlockwise positive",
+         [](const C& c) { return RadToDeg(c.data.camera_pan); });
   return r;
 }
 

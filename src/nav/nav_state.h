@@ -113,31 +113,31 @@ class PositionHistory {
 };
 
 struct NavState {
-  double time = 0;                    ///< s, of the current tick
-  Pose2 odometry;                     ///< the robot's belief of its pose
-  InterimGoal goal;                   ///< the current motion goal
-  bool cancelled = false;             ///< the last point goal was cancelled (no longer accessible)
-  int previous_goal = -1;             ///< action (NavAction) of the previous motion goal (-1 = none yet)
-  int previous_rotation = 0;          ///< +1 / -1: the previous movement goal turned left / right
-  double camera_target = 0;           ///< rad, commanded pan
-  double camera_command_time = -std::numeric_limits<double>::infinity();  ///< s
-  double suspend_until = -std::numeric_limits<double>::infinity();        ///< s
-  double motion_decision_time = -std::numeric_limits<double>::infinity(); ///< s, last motion goal set
-  double motion_end_time = 0;         ///< s, when the last motion goal ended (reached, cancelled, stopped)
-  double camera_settle_time = 0;      ///< s, when the commanded pan was (or will be) reached
-  double last_frame_time = -std::numeric_limits<double>::infinity();      ///< s, newest processed frame (taken)
-  double frame_latency = 0;           ///< s from taking the newest frame to its arrival
-  double goal_seen_time = -std::numeric_limits<double>::infinity();       ///< s, goal last visible
-  double goal_seen_bearing = 0;       ///< rad, odometry frame, where the goal was last seen
-  double goal_seen_distance = 0;      ///< m, 0 when its base was not in view
-  bool no_effect = false;             ///< the previous tick's chosen action could do nothing
-  int goal_close_frames = 0;          ///< camera frames in a row that saw the goal within reach
-  bool end_goal_reached = false;      ///< the goal-module's goal is reached (from perception / odometry)
+  double time = 0;            ///< s, of the current tick
+  Pose2 odometry;             ///< the robot's belief of its pose
+  InterimGoal goal;           ///< the current motion goal
+  bool cancelled = false;     ///< the last point goal was cancelled (no longer accessible)
+  int previous_goal = -1;     ///< action (NavAction) of the previous motion goal (-1 = none yet)
+  int previous_rotation = 0;  ///< +1 / -1: the previous movement goal turned left / right
+  double camera_target = 0;   ///< rad, commanded pan
+  double camera_command_time = -std::numeric_limits<double>::infinity();   ///< s
+  double suspend_until = -std::numeric_limits<double>::infinity();         ///< s
+  double motion_decision_time = -std::numeric_limits<double>::infinity();  ///< s, last motion goal set
+  double motion_end_time = 0;     ///< s, when the last motion goal ended (reached, cancelled, stopped)
+  double camera_settle_time = 0;  ///< s, when the commanded pan was (or will be) reached
+  double last_frame_time = -std::numeric_limits<double>::infinity();  ///< s, newest processed frame (taken)
+  double frame_latency = 0;                                           ///< s from taking the newest frame to its arrival
+  double goal_seen_time = -std::numeric_limits<double>::infinity();   ///< s, goal last visible
+  double goal_seen_bearing = 0;   ///< rad, odometry frame, where the goal was last seen
+  double goal_seen_distance = 0;  ///< m, 0 when its base was not in view
+  bool no_effect = false;         ///< the previous tick's chosen action could do nothing
+  int goal_close_frames = 0;      ///< camera frames in a row that saw the goal within reach
+  bool end_goal_reached = false;  ///< the goal-module's goal is reached (from perception / odometry)
   HeadingHistory headings;
-  double heading_change = 0;          ///< rad, headings.Change over the config's heading_window (three monitors ask)
+  double heading_change = 0;  ///< rad, headings.Change over the config's heading_window (three monitors ask)
   PositionHistory positions;
   VisitMap visits;
-  ExploreMap explore;                 ///< the long memory of the maze (MX, FRONTIER_*)
+  ExploreMap explore;  ///< the long memory of the maze (MX, FRONTIER_*)
 
   bool Pursuing() const { return goal.kind != GoalKind::kNone; }
   bool Suspended() const { return time < suspend_until; }

@@ -47,8 +47,8 @@ void UpdateEndGoal(NavState& s, const Perception& perception, const NavGoal& goa
     s.goal_seen_distance = seen.distance.value_or(0.0);
   }
   if (new_frame) {
-    const bool close =
-        fresh && ((seen.distance && *seen.distance <= config.goal_reached_distance) || seen.width >= config.goal_reached_width);
+    const bool close = fresh && ((seen.distance && *seen.distance <= config.goal_reached_distance) ||
+                                 seen.width >= config.goal_reached_width);
     s.goal_close_frames = close ? s.goal_close_frames + 1 : 0;
   }
   // Two frames in a row: a single frame's estimate of the goal's base can be far too near, a
@@ -85,7 +85,8 @@ void NavigationModule::UpdateState(const SensorData& data) {
     const double radius = perception_.Map().Config().robot_radius_mm / 1000.0;
     if (Norm(local) <= config_.point_tolerance) {
       EndMotionGoal(s);
-    } else if (s.goal.action != Id(NavAction::kLearn) && !perception_.Map().WayClear(local, radius + config_.keep_clearance)) {
+    } else if (s.goal.action != Id(NavAction::kLearn) &&
+               !perception_.Map().WayClear(local, radius + config_.keep_clearance)) {
       // (A LEARN goal is the learner's to end: it lies on the learner's grid, which reaches
       // beyond what the camera has seen; the learning driver gives it up when it leaves the grid.)
       EndMotionGoal(s);

@@ -2,8 +2,8 @@
 // ProgressWatch: the goal-module failure rules shared by every controller: stuck (no progress
 // beyond a radius for stuck_time seconds of commanded motion) and timed out.
 #include "nav/nav_config.h"
-#include "run/goal_module.h"
 #include "robot/sensor_data.h"
+#include "run/goal_module.h"
 
 namespace mbl {
 

@@ -23,9 +23,9 @@ class CannyEdges {
   // for the map): gradients, L1 magnitudes, and the map 0 = candidate, 1 = no edge, 2 = edge.
   std::vector<int16_t> dx_, dy_, mag_;
   std::vector<uint8_t> map_;
-  std::vector<uint8_t> over_;  // 1 where the magnitude is above `low` (0 on the border)
+  std::vector<uint8_t> over_;        // 1 where the magnitude is above `low` (0 on the border)
   std::vector<int16_t> sum_, diff_;  // one row's vertical Sobel halves, a column of padding each side
-  std::vector<int32_t> stack_;  // map indices of edges whose neighbours are still to visit
+  std::vector<int32_t> stack_;       // map indices of edges whose neighbours are still to visit
 };
 
 }  // namespace mbl

@@ -8,9 +8,8 @@ namespace mbl {
 namespace {
 
 // BGR.
-const cv::Scalar kWhite(255, 255, 255), kOrange(0, 140, 255), kGrey(110, 110, 110),
-    kYellow(0, 220, 255), kRed(0, 0, 230), kLightBlue(230, 216, 173), kTea(80, 150, 200),
-    kDim(70, 70, 70);
+const cv::Scalar kWhite(255, 255, 255), kOrange(0, 140, 255), kGrey(110, 110, 110), kYellow(0, 220, 255),
+    kRed(0, 0, 230), kLightBlue(230, 216, 173), kTea(80, 150, 200), kDim(70, 70, 70);
 
 }  // namespace
 
@@ -26,15 +25,15 @@ std::vector<Vec2> FloorFootprint(const CameraModel& camera, double awareness) {
     }
   };
   constexpr int kSteps = 16;
-  for (int i = 0; i <= kSteps; ++i) add(w * i / kSteps, h);                         // bottom
-  for (int i = 1; i <= kSteps; ++i) add(w, h + (far_row - h) * i / kSteps);         // right
-  for (int i = 1; i <= kSteps; ++i) add(w - w * i / kSteps, far_row);               // far
-  for (int i = 1; i < kSteps; ++i) add(0, far_row + (h - far_row) * i / kSteps);    // left
+  for (int i = 0; i <= kSteps; ++i) add(w * i / kSteps, h);                       // bottom
+  for (int i = 1; i <= kSteps; ++i) add(w, h + (far_row - h) * i / kSteps);       // right
+  for (int i = 1; i <= kSteps; ++i) add(w - w * i / kSteps, far_row);             // far
+  for (int i = 1; i < kSteps; ++i) add(0, far_row + (h - far_row) * i / kSteps);  // left
   return outline;
 }
 
-cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odometry,
-                std::span<const Vec2> footprint, const MapImageOptions& options) {
+cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odometry, std::span<const Vec2> footprint,
+                const MapImageOptions& options) {
   cv::Mat image(options.size, options.size, CV_8UC3, cv::Scalar(0, 0, 0));
   const double c = options.size / 2.0;
   const auto px = [&](Vec2 p) {
@@ -45,8 +44,8 @@ cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odomet
     return Vec2{r * std::cos(DegToRad(deg)), r * std::sin(DegToRad(deg))};
   };
   // Awareness horizon, faint.
-  cv::circle(image, px({0, 0}), static_cast<int>(map.Config().awareness_mm / 1000.0 * options.scale),
-             kDim, 1, cv::LINE_AA);
+  cv::circle(image, px({0, 0}), static_cast<int>(map.Config().awareness_mm / 1000.0 * options.scale), kDim, 1,
+             cv::LINE_AA);
   // Accessible area (grey) and areas of interest (yellow), one sector per bin.
   for (int b = 0; b < kBins; ++b) {
     const auto ub = static_cast<size_t>(b);
@@ -82,8 +81,7 @@ cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odomet
     const Source s = map.Sources()[static_cast<size_t>(b)];
     if (!IsObstacle(s)) continue;
     const cv::Point p = px(map.Point(b));
-    cv::rectangle(image, p - cv::Point(1, 1), p + cv::Point(1, 1), s == Source::kPsd ? kOrange : kWhite,
-                  cv::FILLED);
+    cv::rectangle(image, p - cv::Point(1, 1), p + cv::Point(1, 1), s == Source::kPsd ? kOrange : kWhite, cv::FILLED);
   }
   // Thread, newest to oldest.
   for (size_t age = 0; age + 1 < thread.Size(); ++age) {

@@ -14,8 +14,8 @@
 namespace mbl {
 
 struct MapImageOptions {
-  int size = 640;         ///< px, the image is size x size
-  double scale = 150;     ///< px per metre
+  int size = 640;               ///< px, the image is size x size
+  double scale = 150;           ///< px per metre
   double robot_radius = 0.093;  ///< m
 };
 
@@ -23,7 +23,7 @@ struct MapImageOptions {
 std::vector<Vec2> FloorFootprint(const CameraModel& camera, double awareness);
 
 /// Draws the map (BGR, CV_8UC3). `odometry` places the thread (odometry frame) around the robot.
-cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odometry,
-                std::span<const Vec2> footprint, const MapImageOptions& options = {});
+cv::Mat DrawMap(const SpatialMap& map, const Thread& thread, const Pose2& odometry, std::span<const Vec2> footprint,
+                const MapImageOptions& options = {});
 
 }  // namespace mbl

@@ -24,7 +24,7 @@ Perception::Perception(const RobotSpec& spec, PerceptionConfig config)
 Pose2 Perception::OdometryAt(double time) const {
   for (const Past& p : past_)
     if (p.time == time) return p.odometry;  // (frames are taken on control ticks)
-  return odometry_;  // older than the ring, or not on a tick: the best there is
+  return odometry_;                         // older than the ring, or not on a tick: the best there is
 }
 
 void Perception::Update(const SensorData& data) {

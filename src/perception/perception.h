@@ -18,8 +18,8 @@ namespace mbl {
 
 struct PerceptionConfig {
   VisionConfig vision;
-  MapConfig map;                 ///< robot_radius_mm is taken from the RobotSpec
-  int thread_spacing_mm = 50;    ///< mm between thread points
+  MapConfig map;               ///< robot_radius_mm is taken from the RobotSpec
+  int thread_spacing_mm = 50;  ///< mm between thread points
 };
 
 class Perception {

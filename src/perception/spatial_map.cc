@@ -93,7 +93,9 @@ SpatialMap::SpatialMap(MapConfig config) : config_(config) {
   const Trig& deg = Deg();
   for (int s = 0; s < steps; ++s) {
     const double d = s * kLimitStepMm;
-    if (d > reach) limit_width_[static_cast<size_t>(s)] = static_cast<int16_t>(std::min(90, static_cast<int>(std::ceil(RadToDeg(std::asin(reach / d))))));
+    if (d > reach)
+      limit_width_[static_cast<size_t>(s)] =
+          static_cast<int16_t>(std::min(90, static_cast<int>(std::ceil(RadToDeg(std::asin(reach / d))))));
     for (size_t a = 0; a <= 90; ++a) {
       const double lateral = d * deg.sin[a];
       const double inside = reach * reach - lateral * lateral;
@@ -116,8 +118,7 @@ void SpatialMap::Clear() {
   Derive();
 }
 
-void SpatialMap::Update(const Pose2& odometry, std::span<const FloorRay> camera,
-                        std::span<const PsdRay> psd) {
+void SpatialMap::Update(const Pose2& odometry, std::span<const FloorRay> camera, std::span<const PsdRay> psd) {
   changed_ = false;
   Move(odometry);
   fresh_.fill(0);
@@ -171,7 +172,7 @@ void SpatialMap::Move(const Pose2& odometry) {
   const Trig& deg = Deg();
   const double c = std::cos(dtheta), s = std::sin(dtheta);
   const double tx = 1000.0 * t.x, ty = 1000.0 * t.y;
-  std::array<Vec2, kBins> p{};  // new positions, mm
+  std::array<Vec2, kBins> p{};          // new positions, mm
   std::array<double, kBins> bearing{};  // new bearings, deg
   for (size_t i = 0; i < kBins; ++i) {
     if (source_[i] == Source::kNone) continue;
@@ -188,8 +189,8 @@ void SpatialMap::Move(const Pose2& odometry) {
     double range = Len(q);
     if (age > config_.expiry_age_mm || range < 1.0) return;
     if (range >= config_.awareness_mm + 0.5) {  // (in whole mm)
-      if (IsObstacle(source)) return;              // beyond the horizon
-      q = (config_.awareness_mm / range) * q;      // known free up to the horizon
+      if (IsObstacle(source)) return;           // beyond the horizon
+      q = (config_.awareness_mm / range) * q;   // known free up to the horizon
       range = config_.awareness_mm;
     }
     const auto r = Round(range);
@@ -311,8 +312,8 @@ void SpatialMap::Derive() {
   int32_t* known = known_.data();
   for (size_t b = 0; b < kBins; ++b) known[b + uk] = range_mm_[b] * (1 - unknown_[b]);  // 0 if unknown
   for (size_t n = 0; n < uk; ++n) {
-    known[n] = known[n + kBins];               // bins k before 0: 360 - k ..
-    known[uk + kBins + n] = known[uk + n];     // bins past 359: 0 ..
+    known[n] = known[n + kBins];            // bins k before 0: 360 - k ..
+    known[uk + kBins + n] = known[uk + n];  // bins past 359: 0 ..
   }
   KnownFreeLimit(known, 2 * uk + 1, static_cast<int32_t>(reach), accessible_mm_.data());
   // Obstacles: the robot's disc (radius + clearance) moving along bin b stops where it would
@@ -332,7 +333,7 @@ void SpatialMap::Derive() {
   }
   for (size_t b = 0; b < kBins; ++b) {
     int16_t acc = reach_[b + 90];
-    if (b < 90) acc = std::min(acc, reach_[b + 90 + kBins]);   // from bins past 359
+    if (b < 90) acc = std::min(acc, reach_[b + 90 + kBins]);           // from bins past 359
     if (b >= kBins - 90) acc = std::min(acc, reach_[b + 90 - kBins]);  // from bins before 0
     accessible_mm_[b] = acc;
   }

@@ -42,26 +42,26 @@ const char* SourceName(Source source);
 inline bool IsObstacle(Source s) { return s == Source::kCamera || s == Source::kPsd; }
 
 struct MapConfig {
-  int awareness_mm = 2000;          ///< mm, nothing beyond this is kept (the awareness horizon)
-  int expiry_age_mm = 1500;         ///< mm of motion after which a remembered point is dropped
-  int stale_age_mm = 700;           ///< mm of motion after which a bin counts as unknown again
-  int turn_age_mm_per_deg = 4;      ///< mm of age one degree of turning adds
-  int robot_radius_mm = 93;         ///< mm
-  int clearance_mm = 30;            ///< mm kept between the robot's edge and any obstacle
-  int jump_mm = 300;                ///< mm, a boundary discontinuity is at least this ...
-  int jump_percent = 30;            ///< ... and this percentage of the nearer range
-  int interest_width_mm = 200;      ///< mm, how far beside a discontinuity an area of interest spans
-  int min_interest_mm = 200;        ///< mm, accessible distance an area of interest needs
-  int known_half_width_deg = 2;     ///< bins either side that must be known to go along a bin
+  int awareness_mm = 2000;                 ///< mm, nothing beyond this is kept (the awareness horizon)
+  int expiry_age_mm = 1500;                ///< mm of motion after which a remembered point is dropped
+  int stale_age_mm = 700;                  ///< mm of motion after which a bin counts as unknown again
+  int turn_age_mm_per_deg = 4;             ///< mm of age one degree of turning adds
+  int robot_radius_mm = 93;                ///< mm
+  int clearance_mm = 30;                   ///< mm kept between the robot's edge and any obstacle
+  int jump_mm = 300;                       ///< mm, a boundary discontinuity is at least this ...
+  int jump_percent = 30;                   ///< ... and this percentage of the nearer range
+  int interest_width_mm = 200;             ///< mm, how far beside a discontinuity an area of interest spans
+  int min_interest_mm = 200;               ///< mm, accessible distance an area of interest needs
+  int known_half_width_deg = 2;            ///< bins either side that must be known to go along a bin
   double ahead_half_width = DegToRad(10);  ///< rad, "ahead" sector half width
 };
 
 /// A PSD measurement, in the robot frame.
 struct PsdRay {
-  Vec2 origin;                 ///< m, sensor position
-  double angle = 0;            ///< rad, beam direction, anticlockwise from the heading
-  double distance = 0;         ///< m, +infinity (or above max_range) when nothing was in range
-  double max_range = 2.0;      ///< m
+  Vec2 origin;             ///< m, sensor position
+  double angle = 0;        ///< rad, beam direction, anticlockwise from the heading
+  double distance = 0;     ///< m, +infinity (or above max_range) when nothing was in range
+  double max_range = 2.0;  ///< m
 };
 
 /// Directions from `from` anticlockwise to `to` (rad, robot frame), e.g. {-0.26, 0.26} ahead.
@@ -79,11 +79,11 @@ struct SectorAccess {
 
 /// A contiguous run of area-of-interest bins.
 struct AreaOfInterest {
-  double bearing = 0;    ///< rad, centre of the run, anticlockwise from the heading
-  double size = 0;       ///< deg, angular width of the run (number of bins)
-  double distance = 0;   ///< m, accessible distance at the centre of the run
+  double bearing = 0;   ///< rad, centre of the run, anticlockwise from the heading
+  double size = 0;      ///< deg, angular width of the run (number of bins)
+  double distance = 0;  ///< m, accessible distance at the centre of the run
   Side side = Side::kAhead;
-  int first_bin = 0;     ///< bins first_bin .. first_bin + size - 1 (mod 360)
+  int first_bin = 0;  ///< bins first_bin .. first_bin + size - 1 (mod 360)
 };
 
 /// Bin of a bearing (rad): round to the nearest degree, 0..359.
@@ -108,12 +108,12 @@ class SpatialMap {
   const MapConfig& Config() const { return config_; }
 
   // Per-bin arrays (index = bin).
-  const Bins<int32_t>& RangeMm() const { return range_mm_; }        ///< mm to the point, or kNothingMm
+  const Bins<int32_t>& RangeMm() const { return range_mm_; }  ///< mm to the point, or kNothingMm
   const Bins<Source>& Sources() const { return source_; }
-  const Bins<int32_t>& AgeMm() const { return age_mm_; }            ///< mm of motion since sensed
-  const Bins<int32_t>& AccessibleMm() const { return accessible_mm_; }///< mm the centre can go (0 = none)
-  const Bins<int32_t>& InterestMm() const { return interest_mm_; }  ///< mm to the area of interest, 0 = none
-  const Bins<uint8_t>& UnknownBins() const { return unknown_; }     ///< 1 = must be sensed first
+  const Bins<int32_t>& AgeMm() const { return age_mm_; }                ///< mm of motion since sensed
+  const Bins<int32_t>& AccessibleMm() const { return accessible_mm_; }  ///< mm the centre can go (0 = none)
+  const Bins<int32_t>& InterestMm() const { return interest_mm_; }      ///< mm to the area of interest, 0 = none
+  const Bins<uint8_t>& UnknownBins() const { return unknown_; }         ///< 1 = must be sensed first
 
   /// mm to the obstacle boundary in a bin, or kNothingMm when no obstacle is known there.
   int32_t BoundaryMm(int bin) const;

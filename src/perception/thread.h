@@ -12,9 +12,9 @@
 namespace mbl {
 
 struct ThreadPoint {
-  int32_t x_mm = 0;       ///< mm, odometry frame
-  int32_t y_mm = 0;       ///< mm, odometry frame
-  bool interest = false;  ///< an area of interest was visible from here
+  int32_t x_mm = 0;                                                 ///< mm, odometry frame
+  int32_t y_mm = 0;                                                 ///< mm, odometry frame
+  bool interest = false;                                            ///< an area of interest was visible from here
   Vec2 Position() const { return {x_mm / 1000.0, y_mm / 1000.0}; }  ///< m
 };
 

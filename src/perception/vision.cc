@@ -109,8 +109,8 @@ void Vision::FindBoundary() {
   const int first = std::clamp(static_cast<int>(std::floor(far_row)) - 2, 0, height);
   const int top = std::max(first - 2, 0);
   search_top_ = first;
-  std::memset(edges_.data, 0, static_cast<size_t>(top) * edges_.step);  // (setTo allocates)
-  if (height - first < 3) return;  // no floor within awareness in view
+  std::memset(edges_.data, 0, static_cast<size_t>(top) * edges_.step);        // (setTo allocates)
+  if (height - first < 3) return;                                             // no floor within awareness in view
   canny_.Detect(value_, top, config_.canny_low, config_.canny_high, edges_);  // = cv::Canny on the rows
 
   const double free_row = std::max(far_row, 0.5);

@@ -24,18 +24,18 @@ const char* SideName(Side side);
 Side SideOf(double bearing, double ahead_half_width);
 
 struct GoalThresholds {
-  int hue_low_max = 10;     ///< OpenCV hue (0..180): red is [0, hue_low_max] ...
-  int hue_high_min = 170;   ///< ... or [hue_high_min, 180) (red wraps around hue 0)
-  int saturation_min = 120; ///< 0..255
-  int value_min = 60;       ///< 0..255
-  int min_pixels = 4;       ///< px, smaller blobs are noise
+  int hue_low_max = 10;      ///< OpenCV hue (0..180): red is [0, hue_low_max] ...
+  int hue_high_min = 170;    ///< ... or [hue_high_min, 180) (red wraps around hue 0)
+  int saturation_min = 120;  ///< 0..255
+  int value_min = 60;        ///< 0..255
+  int min_pixels = 4;        ///< px, smaller blobs are noise
 };
 
 struct VisionConfig {
-  double canny_low = 30;                    ///< Canny hysteresis thresholds (gradient units)
-  double canny_high = 60;                   ///< (a wall facing the camera can be only 18 grey levels off the floor: a Sobel step of 72)
-  double awareness = 2.0;                   ///< m, the floor beyond this is not searched
-  double ahead_half_width = DegToRad(10);   ///< rad, "ahead" is within this of the heading
+  double canny_low = 30;   ///< Canny hysteresis thresholds (gradient units)
+  double canny_high = 60;  ///< (a wall facing the camera can be only 18 grey levels off the floor: a Sobel step of 72)
+  double awareness = 2.0;  ///< m, the floor beyond this is not searched
+  double ahead_half_width = DegToRad(10);  ///< rad, "ahead" is within this of the heading
   GoalThresholds goal;
 };
 
@@ -50,11 +50,11 @@ struct FloorRay {
 struct GoalObservation {
   bool visible = false;
   Side side = Side::kAhead;
-  double bearing = 0;            ///< rad, robot frame, anticlockwise from the heading
-  double width = 0;              ///< rad, apparent angular width
-  int pixels = 0;                ///< px, area of the red mask
-  std::optional<double> distance;///< m, robot centre to the goal's base, when the base is in view
-  double time = 0;               ///< s, time of the frame it was seen in
+  double bearing = 0;              ///< rad, robot frame, anticlockwise from the heading
+  double width = 0;                ///< rad, apparent angular width
+  int pixels = 0;                  ///< px, area of the red mask
+  std::optional<double> distance;  ///< m, robot centre to the goal's base, when the base is in view
+  double time = 0;                 ///< s, time of the frame it was seen in
 };
 
 class Vision {
@@ -71,10 +71,10 @@ class Vision {
   const CameraModel& Camera() const { return camera_; }
   const VisionConfig& Config() const { return config_; }
 
-  const cv::Mat& Raw() const { return raw_; }          ///< CV_8UC3, RGB: the last frame
-  const cv::Mat& Edges() const { return edges_; }       ///< CV_8UC1, 255 on edges (lower part)
-  const cv::Mat& Value() const { return value_; }       ///< CV_8UC1, max(R, G, B): what edges run on
-  const cv::Mat& GoalMask() const { return goal_mask_; }///< CV_8UC1, 255 on red
+  const cv::Mat& Raw() const { return raw_; }             ///< CV_8UC3, RGB: the last frame
+  const cv::Mat& Edges() const { return edges_; }         ///< CV_8UC1, 255 on edges (lower part)
+  const cv::Mat& Value() const { return value_; }         ///< CV_8UC1, max(R, G, B): what edges run on
+  const cv::Mat& GoalMask() const { return goal_mask_; }  ///< CV_8UC1, 255 on red
   /// First image row that was searched for edges in the last frame.
   int SearchTop() const { return search_top_; }
 
@@ -91,7 +91,7 @@ class Vision {
   cv::Mat raw_;  // a copy of the last frame: the frame's own buffer goes back to the robot
   cv::Mat hsv_, value_, edges_, goal_mask_;
   CannyEdges canny_;
-  cv::Mat low_;  // min(R, G, B) (scratch)
+  cv::Mat low_;                     // min(R, G, B) (scratch)
   std::vector<uint8_t> goal_rows_;  // per row: 1 = holds a goal candidate pixel
   std::vector<FloorRay> rays_;
   size_t ray_count_ = 0;

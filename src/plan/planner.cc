@@ -39,10 +39,14 @@ Recipe ParseRecipe(const std::string& text, const std::string& filename) {
           step.column = value.Mark().column + 1;
         } else if (key == "on_failure") {
           const std::string v = value.as<std::string>();
-          if (v == "abort") step.on_failure = OnFailure::kAbort;
-          else if (v == "skip") step.on_failure = OnFailure::kSkip;
-          else if (v == "retry") step.on_failure = OnFailure::kRetry;
-          else throw error(value.Mark(), "expected on_failure: retry, skip or abort, got '" + v + "'");
+          if (v == "abort")
+            step.on_failure = OnFailure::kAbort;
+          else if (v == "skip")
+            step.on_failure = OnFailure::kSkip;
+          else if (v == "retry")
+            step.on_failure = OnFailure::kRetry;
+          else
+            throw error(value.Mark(), "expected on_failure: retry, skip or abort, got '" + v + "'");
         } else if (key == "retries") {
           step.retries = value.as<int>();
           if (step.retries < 0) throw error(value.Mark(), "expected retries >= 0");
@@ -63,13 +67,12 @@ Recipe ParseRecipe(const std::string& text, const std::string& filename) {
   return recipe;
 }
 
-Recipe LoadRecipe(const std::string& path) {
-  return ParseRecipe(ReadInputFile(path, "recipe"), path);
-}
+Recipe LoadRecipe(const std::string& path) { return ParseRecipe(ReadInputFile(path, "recipe"), path); }
 
 Planner::Planner(Recipe recipe, Factory factory) : recipe_(std::move(recipe)), factory_(std::move(factory)) {
   for (const RecipeStep& step : recipe_.steps) {
-    if (!factory_(step, memory_)) throw InputError({recipe_.source, step.line, step.column}, "unknown goal-module '" + step.module + "'");
+    if (!factory_(step, memory_))
+      throw InputError({recipe_.source, step.line, step.column}, "unknown goal-module '" + step.module + "'");
   }
   result_.succeeded = true;
 }

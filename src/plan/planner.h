@@ -24,11 +24,11 @@ namespace mbl {
 enum class OnFailure : uint8_t { kAbort, kSkip, kRetry };
 
 struct RecipeStep {
-  std::string module;              ///< name the factory resolves
+  std::string module;  ///< name the factory resolves
   OnFailure on_failure = OnFailure::kAbort;
-  int retries = 1;                 ///< extra attempts for kRetry
-  std::optional<double> time_limit;///< s
-  int line = 0;                    ///< of `module:`'s value in the recipe file, for messages
+  int retries = 1;                   ///< extra attempts for kRetry
+  std::optional<double> time_limit;  ///< s
+  int line = 0;                      ///< of `module:`'s value in the recipe file, for messages
   int column = 0;
 };
 
@@ -43,22 +43,22 @@ Recipe LoadRecipe(const std::string& path);
 
 struct StepOutcome {
   std::string module;
-  int attempt = 1;            ///< 1-based
+  int attempt = 1;  ///< 1-based
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
-  double start_time = 0;      ///< s, simulated
-  double end_time = 0;        ///< s
+  double start_time = 0;  ///< s, simulated
+  double end_time = 0;    ///< s
 };
 
 struct PlanResult {
-  bool succeeded = false;     ///< every step succeeded or was skipped after failing
+  bool succeeded = false;  ///< every step succeeded or was skipped after failing
   std::vector<StepOutcome> outcomes;
 };
 
 /// What the plan's goal-modules share: where the plan started.
 struct PlanMemory {
-  Pose2 start;                ///< odometry pose at the plan's first tick
-  double start_time = 0;      ///< s
+  Pose2 start;            ///< odometry pose at the plan's first tick
+  double start_time = 0;  ///< s
 };
 
 /// The planner is a goal-module: it runs its recipe's modules one after the other, each from

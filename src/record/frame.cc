@@ -268,8 +268,9 @@ void MapToJson(const Frame& f, std::string& out) {
   out.clear();
   out += "{\"timestamp\":";
   AppendStamp(out, f.time);
-  out += ",\"frame_id\":\"base_link\",\"pose\":{\"position\":{\"x\":0,\"y\":0,\"z\":0},"
-         "\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}},\"start_angle\":0,\"end_angle\":";
+  out +=
+      ",\"frame_id\":\"base_link\",\"pose\":{\"position\":{\"x\":0,\"y\":0,\"z\":0},"
+      "\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}},\"start_angle\":0,\"end_angle\":";
   AppendDouble(out, DegToRad(kBins - 1));
   out += ",\"ranges\":[";
   for (int i = 0; i < kBins; ++i) {
@@ -385,11 +386,16 @@ std::string Base64Decode(std::string_view text) {
   int bits = 0;
   for (const char c : text) {
     int v = -1;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+') v = 62;
-    else if (c == '/') v = 63;
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+')
+      v = 62;
+    else if (c == '/')
+      v = 63;
     if (v < 0) continue;  // padding, whitespace
     acc = (acc << 6) | static_cast<uint32_t>(v);
     bits += 6;
@@ -403,7 +409,10 @@ std::string Base64Decode(std::string_view text) {
 
 std::string FrameJsonSchema() {
   const nlohmann::json number = {{"type", {"number", "null"}}};
-  const nlohmann::json pose = {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3},
+  const nlohmann::json pose = {{"type", "array"},
+                               {"items", {{"type", "number"}}},
+                               {"minItems", 3},
+                               {"maxItems", 3},
                                {"description", "x m, y m, theta rad"}};
   nlohmann::json s = {
       {"$schema", "https://json-schema.org/draft/2020-12/schema"},
@@ -419,7 +428,8 @@ std::string FrameJsonSchema() {
         {"camera_pan", number},
         {"ticks", {{"type", "array"}, {"description", "encoder ticks left, right"}}},
         {"camera", {{"type", {"object", "null"}}, {"description", "a new camera frame this tick"}}},
-        {"interest", {{"type", "boolean"}, {"description", "an area of interest is visible (the path's thread colour)"}}},
+        {"interest",
+         {{"type", "boolean"}, {"description", "an area of interest is visible (the path's thread colour)"}}},
         {"goal", {{"type", "object"}, {"description", "the red goal as last seen"}}},
         {"bools", {{"type", "string"}, {"description", "monitor booleans, one '0' or '1' per boolean slot"}}},
         {"scalars", {{"type", "array"}, {"description", "monitor scalars by slot"}}},
@@ -440,28 +450,28 @@ std::string FrameJsonSchema() {
 std::string LaserScanJsonSchema() {
   const nlohmann::json time = {{"type", "object"},
                                {"properties", {{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}}}}}};
-  const nlohmann::json xyz = {{"type", "object"},
-                              {"properties", {{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}}}}};
+  const nlohmann::json xyz = {
+      {"type", "object"},
+      {"properties", {{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}}}}};
   nlohmann::json quat = xyz;
   quat["properties"]["w"] = {{"type", "number"}};
   const nlohmann::json numbers = {{"type", "array"}, {"items", {{"type", "number"}}}};
-  nlohmann::json s = {
-      {"title", "foxglove.LaserScan"},
-      {"description", "MBL's radial spatial map: 360 one-degree bins anticlockwise from the heading"},
-      {"type", "object"},
-      {"properties",
-       {{"timestamp", time},
-        {"frame_id", {{"type", "string"}}},
-        {"pose", {{"type", "object"}, {"properties", {{"position", xyz}, {"orientation", quat}}}}},
-        {"start_angle", {{"type", "number"}}},
-        {"end_angle", {{"type", "number"}}},
-        {"ranges", numbers},
-        {"intensities", numbers},
-        {"frame", {{"type", "integer"}}},
-        {"age_mm", numbers},
-        {"accessible_mm", numbers},
-        {"interest_mm", numbers},
-        {"unknown", {{"type", "string"}}}}}};
+  nlohmann::json s = {{"title", "foxglove.LaserScan"},
+                      {"description", "MBL's radial spatial map: 360 one-degree bins anticlockwise from the heading"},
+                      {"type", "object"},
+                      {"properties",
+                       {{"timestamp", time},
+                        {"frame_id", {{"type", "string"}}},
+                        {"pose", {{"type", "object"}, {"properties", {{"position", xyz}, {"orientation", quat}}}}},
+                        {"start_angle", {{"type", "number"}}},
+                        {"end_angle", {{"type", "number"}}},
+                        {"ranges", numbers},
+                        {"intensities", numbers},
+                        {"frame", {{"type", "integer"}}},
+                        {"age_mm", numbers},
+                        {"accessible_mm", numbers},
+                        {"interest_mm", numbers},
+                        {"unknown", {{"type", "string"}}}}}};
   return s.dump();
 }
 

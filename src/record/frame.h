@@ -62,34 +62,34 @@ struct PixelView {
 };
 
 struct Frame {
-  uint64_t index = 0;                ///< control tick number, 0 first
-  double time = 0;                   ///< s, simulated
-  Pose2 true_pose;                   ///< m, rad: ground truth after the tick's command
-  Pose2 odometry;                    ///< m, rad: the robot's belief (SensorData::odometry)
-  std::vector<PsdReading> psd;       ///< as sensed
-  double camera_pan = 0;             ///< rad, servo angle
-  int64_t ticks_left = 0;            ///< encoder ticks
-  int64_t ticks_right = 0;           ///< encoder ticks
-  std::optional<FrameCamera> camera; ///< set on ticks where a new frame arrived
+  uint64_t index = 0;                 ///< control tick number, 0 first
+  double time = 0;                    ///< s, simulated
+  Pose2 true_pose;                    ///< m, rad: ground truth after the tick's command
+  Pose2 odometry;                     ///< m, rad: the robot's belief (SensorData::odometry)
+  std::vector<PsdReading> psd;        ///< as sensed
+  double camera_pan = 0;              ///< rad, servo angle
+  int64_t ticks_left = 0;             ///< encoder ticks
+  int64_t ticks_right = 0;            ///< encoder ticks
+  std::optional<FrameCamera> camera;  ///< set on ticks where a new frame arrived
   FrameMap map;
-  bool interest = false;             ///< an area of interest is visible (the thread's colour)
-  GoalObservation goal;              ///< the red goal as last seen
-  std::vector<uint64_t> bools;       ///< monitor booleans, bit k of word w = boolean slot 64 w + k
-  int bool_count = 0;                ///< boolean slots (0: every bit of `bools`)
-  std::vector<float> scalars;        ///< monitor scalars per scalar slot
-  Decision decision;                 ///< every rule's status, weight, probability; draw; choice
-  std::string action;                ///< the chosen rule's action ("-" when none)
-  bool effect = true;                ///< the action did something (false e.g. FL with no area on the left)
-  FrameGoal interim;                 ///< the interim goal after the action
-  Command command;                   ///< what the driver sent
-  std::string status = "running";    ///< goal-module status
-  std::string reason = "none";       ///< goal-module failure reason
-  std::string module;                ///< the goal-module in control (in a plan: the current step's)
+  bool interest = false;           ///< an area of interest is visible (the thread's colour)
+  GoalObservation goal;            ///< the red goal as last seen
+  std::vector<uint64_t> bools;     ///< monitor booleans, bit k of word w = boolean slot 64 w + k
+  int bool_count = 0;              ///< boolean slots (0: every bit of `bools`)
+  std::vector<float> scalars;      ///< monitor scalars per scalar slot
+  Decision decision;               ///< every rule's status, weight, probability; draw; choice
+  std::string action;              ///< the chosen rule's action ("-" when none)
+  bool effect = true;              ///< the action did something (false e.g. FL with no area on the left)
+  FrameGoal interim;               ///< the interim goal after the action
+  Command command;                 ///< what the driver sent
+  std::string status = "running";  ///< goal-module status
+  std::string reason = "none";     ///< goal-module failure reason
+  std::string module;              ///< the goal-module in control (in a plan: the current step's)
 
   // The tick's images, for observers that write or show them; valid only while the observers
   // are called, and not serialised (the recorder writes them to /camera and /edges).
-  PixelView camera_pixels;           ///< the new camera frame (rgb8), on ticks with `camera`
-  PixelView edge_pixels;             ///< its edge image (mono8), when the goal-module made one
+  PixelView camera_pixels;  ///< the new camera frame (rgb8), on ticks with `camera`
+  PixelView edge_pixels;    ///< its edge image (mono8), when the goal-module made one
 };
 
 /// The /frame message text (without the map).

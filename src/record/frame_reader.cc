@@ -18,13 +18,15 @@ constexpr int kMaxDepth = 64;  // of skipped values: deeper is no frame of ours 
 
 class Cursor {
  public:
-  Cursor(std::string_view text, const char* topic) : p_(text.data()), begin_(text.data()), end_(text.data() + text.size()), topic_(topic) {}
+  Cursor(std::string_view text, const char* topic)
+      : p_(text.data()), begin_(text.data()), end_(text.data() + text.size()), topic_(topic) {}
 
   // --- errors: the path of the value being read, then the problem ---
 
   [[noreturn]] void Fail(std::string_view problem) const {
     const std::string field = Path();
-    throw FrameReadError(field, std::string(topic_) + " message: " + (field.empty() ? "" : field + ": ") + std::string(problem));
+    throw FrameReadError(
+        field, std::string(topic_) + " message: " + (field.empty() ? "" : field + ": ") + std::string(problem));
   }
   [[noreturn]] void Syntax(std::string_view expected) const {
     const std::string at = p_ < end_ ? "'" + std::string(1, *p_) + "'" : std::string("the end");
@@ -171,10 +173,13 @@ class Cursor {
     uint64_t v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
     // The writer writes these as int64.
-    if (r.ec != std::errc() || v > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) Fail("integer out of range");
+    if (r.ec != std::errc() || v > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))
+      Fail("integer out of range");
     return v;
   }
-  int32_t Int32() { return static_cast<int32_t>(Int(std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max())); }
+  int32_t Int32() {
+    return static_cast<int32_t>(Int(std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max()));
+  }
   bool Bool() {
     Ws();
     if (end_ - p_ >= 4 && std::memcmp(p_, "true", 4) == 0) {
@@ -208,7 +213,9 @@ class Cursor {
       }
       if (p_ >= end_) break;
       switch (const char e = *p_++) {
-        case '"': case '\\': case '/': scratch_ += e; break;
+        case '"':
+        case '\\':
+        case '/': scratch_ += e; break;
         case 'b': scratch_ += '\b'; break;
         case 'f': scratch_ += '\f'; break;
         case 'n': scratch_ += '\n'; break;
@@ -249,7 +256,8 @@ class Cursor {
         Expect(']', "',' or ']'");
         return;
       case '"': String(); return;
-      case 't': case 'f': Bool(); return;
+      case 't':
+      case 'f': Bool(); return;
       case 'n':
         if (!Null()) Syntax("a value");
         return;
@@ -381,7 +389,8 @@ void ReadCamera(Cursor& c, std::optional<FrameCamera>& camera) {
 }
 
 void ReadGoal(Cursor& c, GoalObservation& g) {
-  static constexpr std::array<std::string_view, 7> kNames = {"visible", "side", "bearing", "width", "pixels", "distance", "time"};
+  static constexpr std::array<std::string_view, 7> kNames = {"visible", "side",     "bearing", "width",
+                                                             "pixels",  "distance", "time"};
   c.Object(kNames, [&](size_t i) {
     switch (i) {
       case 0: g.visible = c.Bool(); break;
@@ -425,51 +434,54 @@ void ReadDecision(Cursor& c, Frame& f, std::vector<WeightEntry>& weights) {
   Decision& d = f.decision;
   std::optional<int> level;
   weights.clear();
-  static constexpr std::array<std::string_view, 9> kNames = {"draw", "chosen", "action", "level", "competing",
+  static constexpr std::array<std::string_view, 9> kNames = {"draw",         "chosen", "action",  "level", "competing",
                                                              "total_weight", "status", "weights", "effect"};
   f.effect = true;  // recordings from before it was kept
-  c.Object(kNames, [&](size_t i) {
-    switch (i) {
-      case 0: d.draw = c.Double(); break;
-      case 1: d.chosen = static_cast<int>(c.Int(-1, std::numeric_limits<int>::max())); break;
-      case 2: c.String(f.action); break;
-      case 3:
-        if (c.Null()) {
-          level.reset();
-        } else {
-          level = c.Int32();
-        }
-        break;
-      case 4: d.competing = c.Int32(); break;
-      case 5: d.total_weight = c.Double(); break;
-      case 6: {
-        const std::string_view letters = c.String();
-        d.status.resize(letters.size());
-        for (size_t r = 0; r < letters.size(); ++r) {
-          switch (letters[r]) {
-            case 'n': d.status[r] = RuleStatus::kNotApplicable; break;
-            case 'z': d.status[r] = RuleStatus::kZeroWeight; break;
-            case 'a': d.status[r] = RuleStatus::kApplicable; break;
-            case 'c': d.status[r] = RuleStatus::kCompeting; break;
-            case 'C': d.status[r] = RuleStatus::kChosen; break;
-            default: c.Fail("rule " + std::to_string(r) + ": expected a status letter n, z, a, c or C");
+  c.Object(
+      kNames,
+      [&](size_t i) {
+        switch (i) {
+          case 0: d.draw = c.Double(); break;
+          case 1: d.chosen = static_cast<int>(c.Int(-1, std::numeric_limits<int>::max())); break;
+          case 2: c.String(f.action); break;
+          case 3:
+            if (c.Null()) {
+              level.reset();
+            } else {
+              level = c.Int32();
+            }
+            break;
+          case 4: d.competing = c.Int32(); break;
+          case 5: d.total_weight = c.Double(); break;
+          case 6: {
+            const std::string_view letters = c.String();
+            d.status.resize(letters.size());
+            for (size_t r = 0; r < letters.size(); ++r) {
+              switch (letters[r]) {
+                case 'n': d.status[r] = RuleStatus::kNotApplicable; break;
+                case 'z': d.status[r] = RuleStatus::kZeroWeight; break;
+                case 'a': d.status[r] = RuleStatus::kApplicable; break;
+                case 'c': d.status[r] = RuleStatus::kCompeting; break;
+                case 'C': d.status[r] = RuleStatus::kChosen; break;
+                default: c.Fail("rule " + std::to_string(r) + ": expected a status letter n, z, a, c or C");
+              }
+            }
+            break;
           }
+          case 7:
+            c.Array([&](size_t) {
+              WeightEntry& w = weights.emplace_back();
+              c.Array(3, [&](size_t k) {
+                if (k == 0) w.rule = c.Int(0, std::numeric_limits<int>::max());
+                if (k == 1) w.weight = c.Double();
+                if (k == 2) (void)c.Double();  // the probability: weight / total_weight again
+              });
+            });
+            break;
+          case 8: f.effect = c.Bool(); break;
         }
-        break;
-      }
-      case 7:
-        c.Array([&](size_t) {
-          WeightEntry& w = weights.emplace_back();
-          c.Array(3, [&](size_t k) {
-            if (k == 0) w.rule = c.Int(0, std::numeric_limits<int>::max());
-            if (k == 1) w.weight = c.Double();
-            if (k == 2) (void)c.Double();  // the probability: weight / total_weight again
-          });
-        });
-        break;
-      case 8: f.effect = c.Bool(); break;
-    }
-  }, 1u << 8);
+      },
+      1u << 8);
   // Checks that need more than one field (the path is at "decision").
   if (d.chosen >= 0 && !level) {
     c.Push("level");
@@ -483,7 +495,8 @@ void ReadDecision(Cursor& c, Frame& f, std::vector<WeightEntry>& weights) {
     while (next < d.status.size() && d.status[next] == RuleStatus::kNotApplicable) ++next;
     if (next >= d.status.size() || r != static_cast<int64_t>(next)) {
       c.Push(i);
-      if (r >= static_cast<int64_t>(d.status.size()) || d.status[static_cast<size_t>(r)] == RuleStatus::kNotApplicable) {
+      if (r >= static_cast<int64_t>(d.status.size()) ||
+          d.status[static_cast<size_t>(r)] == RuleStatus::kNotApplicable) {
         c.Fail("rule " + std::to_string(r) + " has no weight (its status is n or it is past the status)");
       }
       c.Fail("rule " + std::to_string(r) + " out of order (expected " +
@@ -493,11 +506,13 @@ void ReadDecision(Cursor& c, Frame& f, std::vector<WeightEntry>& weights) {
     ++next;
   }
   while (next < d.status.size() && d.status[next] == RuleStatus::kNotApplicable) ++next;
-  if (next < d.status.size()) c.Fail("no entry for rule " + std::to_string(next) + " (status " + StatusLetter(d.status[next]) + ")");
+  if (next < d.status.size())
+    c.Fail("no entry for rule " + std::to_string(next) + " (status " + StatusLetter(d.status[next]) + ")");
   c.Pop();
   d.candidates.clear();
   for (size_t r = 0; r < d.status.size(); ++r) {
-    if (d.status[r] == RuleStatus::kCompeting || d.status[r] == RuleStatus::kChosen) d.candidates.push_back(static_cast<int>(r));
+    if (d.status[r] == RuleStatus::kCompeting || d.status[r] == RuleStatus::kChosen)
+      d.candidates.push_back(static_cast<int>(r));
   }
 }
 
@@ -530,41 +545,44 @@ void ReadFrame(std::string_view text, Frame& f) {
   Cursor c(text, "/frame");
   thread_local std::vector<WeightEntry> weights;  // kept between frames: no allocation per frame
   static constexpr std::array<std::string_view, 18> kNames = {
-      "frame", "t",      "true_pose", "odometry", "psd",      "camera_pan", "ticks",   "camera", "interest",
-      "goal",  "bools",  "scalars",   "decision", "interim",  "command",    "status",  "reason", "module"};
+      "frame", "t",     "true_pose", "odometry", "psd",     "camera_pan", "ticks",  "camera", "interest",
+      "goal",  "bools", "scalars",   "decision", "interim", "command",    "status", "reason", "module"};
   f.module.clear();  // recordings from before it was kept
-  c.Object(kNames, [&](size_t i) {
-    switch (i) {
-      case 0: f.index = c.UInt(); break;
-      case 1: f.time = c.Double(); break;
-      case 2: ReadPose(c, f.true_pose); break;
-      case 3: ReadPose(c, f.odometry); break;
-      case 4:
-        f.psd.clear();
-        c.Array([&](size_t) {
-          PsdReading& p = f.psd.emplace_back();
-          // The writer's null for a distance is +infinity: nothing within range.
-          c.Array(2, [&](size_t k) { (k == 0 ? p.time : p.distance) = c.Double(k == 0 ? NAN : INFINITY); });
-        });
-        break;
-      case 5: f.camera_pan = c.Double(); break;
-      case 6: c.Array(2, [&](size_t k) { (k == 0 ? f.ticks_left : f.ticks_right) = c.Int(); }); break;
-      case 7: ReadCamera(c, f.camera); break;
-      case 8: f.interest = c.Bool(); break;
-      case 9: ReadGoal(c, f.goal); break;
-      case 10: ReadBools(c, f); break;
-      case 11:
-        f.scalars.clear();
-        c.Array([&](size_t) { f.scalars.push_back(c.Float()); });
-        break;
-      case 12: ReadDecision(c, f, weights); break;
-      case 13: ReadInterim(c, f.interim); break;
-      case 14: ReadCommand(c, f.command); break;
-      case 15: c.String(f.status); break;
-      case 16: c.String(f.reason); break;
-      case 17: c.String(f.module); break;
-    }
-  }, 1u << 17);
+  c.Object(
+      kNames,
+      [&](size_t i) {
+        switch (i) {
+          case 0: f.index = c.UInt(); break;
+          case 1: f.time = c.Double(); break;
+          case 2: ReadPose(c, f.true_pose); break;
+          case 3: ReadPose(c, f.odometry); break;
+          case 4:
+            f.psd.clear();
+            c.Array([&](size_t) {
+              PsdReading& p = f.psd.emplace_back();
+              // The writer's null for a distance is +infinity: nothing within range.
+              c.Array(2, [&](size_t k) { (k == 0 ? p.time : p.distance) = c.Double(k == 0 ? NAN : INFINITY); });
+            });
+            break;
+          case 5: f.camera_pan = c.Double(); break;
+          case 6: c.Array(2, [&](size_t k) { (k == 0 ? f.ticks_left : f.ticks_right) = c.Int(); }); break;
+          case 7: ReadCamera(c, f.camera); break;
+          case 8: f.interest = c.Bool(); break;
+          case 9: ReadGoal(c, f.goal); break;
+          case 10: ReadBools(c, f); break;
+          case 11:
+            f.scalars.clear();
+            c.Array([&](size_t) { f.scalars.push_back(c.Float()); });
+            break;
+          case 12: ReadDecision(c, f, weights); break;
+          case 13: ReadInterim(c, f.interim); break;
+          case 14: ReadCommand(c, f.command); break;
+          case 15: c.String(f.status); break;
+          case 16: c.String(f.reason); break;
+          case 17: c.String(f.module); break;
+        }
+      },
+      1u << 17);
   c.End();
 }
 
@@ -579,7 +597,7 @@ void ReadMap(std::string_view text, Frame& f) {
   uint64_t frame = 0;
   constexpr int64_t kMin = std::numeric_limits<int32_t>::min(), kMax = std::numeric_limits<int32_t>::max();
   // timestamp, frame_id, pose and the angles are foxglove.LaserScan's: the frame's time and constants.
-  static constexpr std::array<std::string_view, 7> kNames = {"ranges", "intensities", "frame", "age_mm",
+  static constexpr std::array<std::string_view, 7> kNames = {"ranges",        "intensities", "frame",  "age_mm",
                                                              "accessible_mm", "interest_mm", "unknown"};
   c.Object(kNames, [&](size_t i) {
     switch (i) {

@@ -13,6 +13,7 @@
 //
 // Malformed input never crashes the reader: every length and offset is checked and bad files
 // throw McapError with the byte offset.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -22,7 +23,6 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <cstddef>
 #include <vector>
 
 namespace mbl::mcap {
@@ -63,8 +63,8 @@ struct Schema {
 
 struct Channel {
   uint16_t id = 0;
-  uint16_t schema_id = 0;     ///< 0: no schema
-  std::string topic;          ///< e.g. "/frame"
+  uint16_t schema_id = 0;        ///< 0: no schema
+  std::string topic;             ///< e.g. "/frame"
   std::string message_encoding;  ///< e.g. "json"
   KeyValues metadata;
 };
@@ -79,8 +79,8 @@ struct Message {
 };
 
 struct Attachment {
-  uint64_t log_time = 0;      ///< ns
-  uint64_t create_time = 0;   ///< ns
+  uint64_t log_time = 0;     ///< ns
+  uint64_t create_time = 0;  ///< ns
   std::string name;
   std::string media_type;
   std::string data;
@@ -105,10 +105,10 @@ struct Statistics {
 
 /// A Chunk Index record: where a chunk and its message indexes are.
 struct ChunkIndex {
-  uint64_t message_start_time = 0;  ///< ns
-  uint64_t message_end_time = 0;    ///< ns
-  uint64_t chunk_start_offset = 0;  ///< bytes from the file start to the chunk record
-  uint64_t chunk_length = 0;        ///< bytes, with opcode and length
+  uint64_t message_start_time = 0;                     ///< ns
+  uint64_t message_end_time = 0;                       ///< ns
+  uint64_t chunk_start_offset = 0;                     ///< bytes from the file start to the chunk record
+  uint64_t chunk_length = 0;                           ///< bytes, with opcode and length
   std::map<uint16_t, uint64_t> message_index_offsets;  ///< channel -> file offset
   uint64_t message_index_length = 0;
   std::string compression;
@@ -125,12 +125,12 @@ struct IndexEntry {
 // ---------------------------------------------------------------------------------------------
 
 struct WriterOptions {
-  std::string profile;                ///< Header profile ("" = none)
-  std::string library = "mbl";        ///< Header library
-  std::string compression = "zstd";   ///< "zstd" or "" (uncompressed chunks)
+  std::string profile;               ///< Header profile ("" = none)
+  std::string library = "mbl";       ///< Header library
+  std::string compression = "zstd";  ///< "zstd" or "" (uncompressed chunks)
   int zstd_level = 3;
-  uint64_t chunk_size = 4 << 20;      ///< bytes of uncompressed records before a chunk is written
-  double flush_interval = 2.0;        ///< s of wall time after which a non-empty chunk is written
+  uint64_t chunk_size = 4 << 20;  ///< bytes of uncompressed records before a chunk is written
+  double flush_interval = 2.0;    ///< s of wall time after which a non-empty chunk is written
 };
 
 class McapWriter {
@@ -148,7 +148,9 @@ class McapWriter {
                       const KeyValues& metadata = {});
   /// Appends a message to the open chunk (sequence = the channel's message count so far).
   void Write(uint16_t channel_id, uint64_t log_time, std::string_view data, uint64_t publish_time);
-  void Write(uint16_t channel_id, uint64_t log_time, std::string_view data) { Write(channel_id, log_time, data, log_time); }
+  void Write(uint16_t channel_id, uint64_t log_time, std::string_view data) {
+    Write(channel_id, log_time, data, log_time);
+  }
   /// Attachments and metadata close the open chunk first (they may not be inside one).
   void AddAttachment(const std::string& name, const std::string& media_type, std::string_view data,
                      uint64_t log_time = 0, uint64_t create_time = 0);
@@ -179,8 +181,8 @@ class McapWriter {
 // ---------------------------------------------------------------------------------------------
 
 struct ReaderOptions {
-  bool validate_crcs = true;              ///< chunk, attachment and summary CRCs
-  uint64_t max_chunk_size = 1ull << 30;   ///< bytes; larger declared uncompressed chunks are errors
+  bool validate_crcs = true;             ///< chunk, attachment and summary CRCs
+  uint64_t max_chunk_size = 1ull << 30;  ///< bytes; larger declared uncompressed chunks are errors
 };
 
 class McapReader {
@@ -230,7 +232,8 @@ class McapReader {
   void ChunkMessages(size_t chunk, const std::function<bool(const Message&)>& visit,
                      std::optional<uint16_t> channel = std::nullopt) const;
   /// Every message in file order; `visit` returns false to stop.
-  void AllMessages(const std::function<bool(const Message&)>& visit, std::optional<uint16_t> channel = std::nullopt) const;
+  void AllMessages(const std::function<bool(const Message&)>& visit,
+                   std::optional<uint16_t> channel = std::nullopt) const;
 
   /// Checks every CRC in the file: data section, every chunk and every attachment (the
   /// summary's was checked on opening). Returns the problems found (empty: all good).
@@ -239,7 +242,7 @@ class McapReader {
  private:
   struct Record {
     uint8_t op = 0;
-    uint64_t at = 0;    // offset of the opcode
+    uint64_t at = 0;  // offset of the opcode
     std::string_view body;
     uint64_t next = 0;  // offset after the record
   };
@@ -269,7 +272,7 @@ class McapReader {
   std::map<uint16_t, Schema> schemas_;
   std::map<uint16_t, Channel> channels_;
   std::vector<ChunkIndex> chunks_;
-  std::vector<Message> loose_;        // messages outside chunks (unchunked writers)
+  std::vector<Message> loose_;  // messages outside chunks (unchunked writers)
   std::vector<uint64_t> loose_at_;
   std::vector<Span> attachments_, metadata_;
   Statistics stats_;

@@ -142,7 +142,8 @@ void McapReader::ReadSummary(uint64_t summary_start, uint64_t summary_offset_sta
     throw Error(footer_at, "Footer summary_start " + std::to_string(summary_start) + " is outside the file");
   }
   if (summary_offset_start != 0 && (summary_offset_start < summary_start || summary_offset_start > footer_at)) {
-    throw Error(footer_at, "Footer summary_offset_start " + std::to_string(summary_offset_start) + " is outside the summary");
+    throw Error(footer_at,
+                "Footer summary_offset_start " + std::to_string(summary_offset_start) + " is outside the summary");
   }
   if (options_.validate_crcs && summary_crc != 0) {
     const uint32_t crc = Crc32(file_.substr(summary_start, footer_at + kRecordPrefix + 16 - summary_start));
@@ -272,7 +273,8 @@ McapReader::Record McapReader::ChunkRecordAt(std::string_view records, uint64_t 
 }
 
 Message McapReader::ParseMessage(const Record& r, uint64_t base) const {
-  if (r.op != kMessage) throw Error(base, "expected a Message record at byte " + std::to_string(r.at) + " of the chunk");
+  if (r.op != kMessage)
+    throw Error(base, "expected a Message record at byte " + std::to_string(r.at) + " of the chunk");
   In in(r.body, base, "Message");
   Message m;
   try {
@@ -384,10 +386,8 @@ void McapReader::ParseRecord(const Record& r, bool in_summary) {
         stats_.channel_message_counts = in.U16U64Map();
         break;
       }
-      case kHeader:
-        throw Error(r.at, "a second Header record");
-      default:
-        break;  // Message Index, Summary Offset, Data End, and unknown (future) opcodes
+      case kHeader: throw Error(r.at, "a second Header record");
+      default: break;  // Message Index, Summary Offset, Data End, and unknown (future) opcodes
     }
   } catch (const McapError& e) {
     const std::string what = e.what();
@@ -436,8 +436,9 @@ std::string_view McapReader::ChunkRecords(size_t chunk) const {
     cache_.resize(uncompressed_size);
     const size_t n = ZSTD_decompress(cache_.data(), cache_.size(), payload.data(), payload.size());
     if (ZSTD_isError(n)) throw Error(r.at, std::string("zstd: ") + ZSTD_getErrorName(n));
-    if (n != uncompressed_size) throw Error(r.at, "chunk decompressed to " + std::to_string(n) + " bytes, declared " +
-                                                      std::to_string(uncompressed_size));
+    if (n != uncompressed_size)
+      throw Error(
+          r.at, "chunk decompressed to " + std::to_string(n) + " bytes, declared " + std::to_string(uncompressed_size));
   } else {
     throw Error(r.at, "unsupported chunk compression '" + compression + "' (zstd or none)");
   }
@@ -484,7 +485,8 @@ std::vector<IndexEntry> McapReader::MessageIndex(size_t chunk, uint16_t channel)
       p = r.next;
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const IndexEntry& a, const IndexEntry& b) { return a.log_time < b.log_time; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const IndexEntry& a, const IndexEntry& b) { return a.log_time < b.log_time; });
   return out;
 }
 
@@ -530,7 +532,8 @@ void McapReader::AllMessages(const std::function<bool(const Message&)>& visit, s
     if (!visit(m)) return;
   }
   for (size_t i = 0; i < chunks_.size() && go; ++i) {
-    ChunkMessages(i, [&](const Message& m) { return go = visit(m); }, channel);
+    ChunkMessages(
+        i, [&](const Message& m) { return go = visit(m); }, channel);
   }
 }
 

@@ -150,7 +150,8 @@ void McapWriter::FinishChunk() {
   std::string_view payload = m.records;
   if (m.zstd) {
     m.compressed.resize(ZSTD_compressBound(m.records.size()));
-    const size_t n = ZSTD_compress2(m.zstd, m.compressed.data(), m.compressed.size(), m.records.data(), m.records.size());
+    const size_t n =
+        ZSTD_compress2(m.zstd, m.compressed.data(), m.compressed.size(), m.records.data(), m.records.size());
     if (ZSTD_isError(n)) throw McapError(path_ + ": zstd: " + ZSTD_getErrorName(n));
     payload = std::string_view(m.compressed.data(), n);
   }

@@ -70,7 +70,9 @@ const char* StatusText(RuleStatus s) {
 }
 
 json RuleJson(const WeighedRule& w) {
-  json rule = {{"index", w.index}, {"weight", FrameNumber(w.weight)}, {"probability", FrameNumber(w.probability)},
+  json rule = {{"index", w.index},
+               {"weight", FrameNumber(w.weight)},
+               {"probability", FrameNumber(w.probability)},
                {"status", StatusText(w.status)}};
   if (w.rule) {
     rule["action"] = w.rule->action;
@@ -347,7 +349,9 @@ std::vector<RuleSpan> RuleSpans(const mcap::McapReader& reader, const std::vecto
                                 const std::vector<bool>& wanted) {
   std::vector<RuleSpan> spans;
   RuleSpan open, dash;
-  auto is_dash = [&](int rule) { return rule >= 0 && rule < static_cast<int>(rules.size()) && rules[rule].action == "-"; };
+  auto is_dash = [&](int rule) {
+    return rule >= 0 && rule < static_cast<int>(rules.size()) && rules[rule].action == "-";
+  };
   auto keep = [&](const RuleSpan& span) {
     if (span.rule >= 0 && span.rule < static_cast<int>(wanted.size()) && wanted[span.rule]) spans.push_back(span);
   };
@@ -374,7 +378,8 @@ std::vector<RuleSpan> RuleSpans(const mcap::McapReader& reader, const std::vecto
   });
   keep(open);
   keep(dash);
-  std::sort(spans.begin(), spans.end(), [](const RuleSpan& a, const RuleSpan& b) { return a.first_frame < b.first_frame; });
+  std::sort(spans.begin(), spans.end(),
+            [](const RuleSpan& a, const RuleSpan& b) { return a.first_frame < b.first_frame; });
   return spans;
 }
 
@@ -383,8 +388,12 @@ json RuleSpansToJson(const std::vector<RuleSpan>& spans, const std::vector<Recor
   json out = json::array();
   for (const RuleSpan& s : spans) {
     total += s.end - s.start;
-    out.push_back({{"rule", s.rule}, {"action", rules.at(s.rule).action}, {"start_s", s.start}, {"end_s", s.end},
-                   {"first_frame", s.first_frame}, {"last_frame", s.last_frame}});
+    out.push_back({{"rule", s.rule},
+                   {"action", rules.at(s.rule).action},
+                   {"start_s", s.start},
+                   {"end_s", s.end},
+                   {"first_frame", s.first_frame},
+                   {"last_frame", s.last_frame}});
   }
   return {{"spans", out}, {"total_s", total}};
 }

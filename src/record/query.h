@@ -162,7 +162,7 @@ struct RecordedPath {
   };
   /// A rotation on the spot: at least 20 degrees of heading change while within 2 cm.
   struct Rotation {
-    Vec2 at;      ///< m, where it began
+    Vec2 at;            ///< m, where it began
     double turned = 0;  ///< rad, anticlockwise positive
   };
   std::vector<Piece> pieces;

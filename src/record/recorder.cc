@@ -107,7 +107,7 @@ void CopyImage(const cv::Mat* from, cv::Mat& to) {
 void Recorder::Write(const Frame& frame, const cv::Mat* camera, const cv::Mat* edges) {
   if (closed_) throw mcap::McapError("recorder: write after close");
   auto fill = [&](Job& job) {
-    job.frame = frame;  // copy assignment reuses the slot's storage
+    job.frame = frame;             // copy assignment reuses the slot's storage
     job.frame.index = written_++;  // a recording's frames count from 0, wherever in a run it began
     job.frame.camera_pixels = job.frame.edge_pixels = {};  // valid only now: the copies below last
     CopyImage(camera, job.camera);

@@ -35,7 +35,7 @@ inline constexpr std::string_view kEdgesTopic = "/edges";
 inline constexpr std::string_view kRunMetadata = "mbl.run";
 
 struct RecorderOptions {
-  bool images = true;             ///< write /camera and /edges
+  bool images = true;  ///< write /camera and /edges
   /// false: /map on ticks with a new camera frame (10 Hz) and the first; true: every tick. The
   /// map is six arrays of 360 bins, most of a recording's bytes and its writer's time.
   bool map_every_tick = false;
@@ -45,8 +45,8 @@ struct RecorderOptions {
   double flush_wall_seconds = 2;  ///< s of wall time after which the open chunk is written
   uint64_t chunk_size = 2 << 20;  ///< bytes of uncompressed records per chunk
   int zstd_level = 1;
-  bool thread = true;             ///< serialise and write on a writer thread
-  size_t queue = 256;             ///< ticks the queue holds before Write() waits for the writer
+  bool thread = true;  ///< serialise and write on a writer thread
+  size_t queue = 256;  ///< ticks the queue holds before Write() waits for the writer
 };
 
 class Recorder {

@@ -142,7 +142,8 @@ std::optional<Ros2Image> Ros2ImageFromCdr(std::string_view cdr) {
   image.step = in.U32();
   const uint32_t n = in.U32();
   image.pixels = in.Bytes(n);
-  if (!in.ok() || image.height < 0 || image.width < 0 || static_cast<uint64_t>(image.step) * static_cast<uint64_t>(image.height) != n) {
+  if (!in.ok() || image.height < 0 || image.width < 0 ||
+      static_cast<uint64_t>(image.step) * static_cast<uint64_t>(image.height) != n) {
     return std::nullopt;
   }
   return image;

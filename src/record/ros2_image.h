@@ -16,7 +16,7 @@ inline constexpr std::string_view kRos2ImageSchemaName = "sensor_msgs/msg/Image"
 std::string_view Ros2ImageSchema();
 
 struct Ros2Image {
-  double time = 0;            ///< s (header.stamp)
+  double time = 0;  ///< s (header.stamp)
   std::string frame_id;
   int width = 0, height = 0;  ///< px
   std::string encoding;       ///< "rgb8" or "mono8"

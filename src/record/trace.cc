@@ -17,7 +17,8 @@ std::string TraceLine(const Frame& f) {
   } else if (g.kind == "point") {
     n += std::snprintf(line + n, sizeof line - static_cast<size_t>(n), " -> point (%.2f,%.2f)", g.point.x, g.point.y);
   }
-  return std::string(line, static_cast<size_t>(std::max(n, 0)) < sizeof line ? static_cast<size_t>(n) : sizeof line - 1);
+  return std::string(line,
+                     static_cast<size_t>(std::max(n, 0)) < sizeof line ? static_cast<size_t>(n) : sizeof line - 1);
 }
 
 }  // namespace mbl::record

@@ -17,9 +17,7 @@ CameraModel::CameraModel(const CameraSpec& spec, double pan, double tilt)
       cos_tilt_(std::cos(tilt)),
       sin_tilt_(std::sin(tilt)) {}
 
-double CameraModel::FocalLength(const CameraSpec& spec) {
-  return 0.5 * spec.width / std::tan(0.5 * spec.hfov);
-}
+double CameraModel::FocalLength(const CameraSpec& spec) { return 0.5 * spec.width / std::tan(0.5 * spec.hfov); }
 
 Vec3 CameraModel::Ray(double u, double v) const {
   const Vec3 d = Direction(u, v);

@@ -33,11 +33,11 @@ struct DriveGoal {
 
 /// One tick's input to a driver.
 struct DriveInput {
-  double time = 0;                 ///< s, of the tick
-  Pose2 odometry;                  ///< m, rad: the robot's belief of its pose
-  DriveGoal goal;                  ///< the goal to pursue
-  bool suspended = false;          ///< motion is suspended: stand still
-  const SpatialMap* map = nullptr; ///< the robot's spatial map; nullptr when there is none
+  double time = 0;                  ///< s, of the tick
+  Pose2 odometry;                   ///< m, rad: the robot's belief of its pose
+  DriveGoal goal;                   ///< the goal to pursue
+  bool suspended = false;           ///< motion is suspended: stand still
+  const SpatialMap* map = nullptr;  ///< the robot's spatial map; nullptr when there is none
   bool Pursuing() const { return goal.kind != GoalKind::kNone; }
 };
 

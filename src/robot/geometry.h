@@ -83,9 +83,9 @@ struct Vec3 {
 
 /// A pose in the plane: position and heading.
 struct Pose2 {
-  double x = 0;        ///< m
-  double y = 0;        ///< m
-  double theta = 0;    ///< rad, anticlockwise from +x
+  double x = 0;      ///< m
+  double y = 0;      ///< m
+  double theta = 0;  ///< rad, anticlockwise from +x
   Vec2 Position() const { return {x, y}; }
   /// Maps a point given in this pose's frame into the parent frame.
   Vec2 ToWorld(Vec2 local) const {

@@ -11,51 +11,51 @@ namespace mbl {
 
 /// An 8-bit RGB image, row-major, row 0 at the top.
 struct Image {
-  int width = 0;               ///< px
-  int height = 0;              ///< px
-  std::vector<uint8_t> rgb;    ///< width * height * 3 bytes
+  int width = 0;             ///< px
+  int height = 0;            ///< px
+  std::vector<uint8_t> rgb;  ///< width * height * 3 bytes
   friend bool operator==(const Image&, const Image&) = default;
 };
 
 struct PsdReading {
-  double time = 0;       ///< s, simulated time of the measurement
-  double distance = 0;   ///< m; +infinity when nothing is within range
+  double time = 0;      ///< s, simulated time of the measurement
+  double distance = 0;  ///< m; +infinity when nothing is within range
   friend bool operator==(const PsdReading&, const PsdReading&) = default;
 };
 
 struct CameraFrame {
-  double time = 0;       ///< s, simulated time the frame was taken
-  uint64_t index = 0;    ///< frame counter since start
-  double pan = 0;        ///< rad, actual servo pan angle when taken
-  double tilt = 0;       ///< rad
+  double time = 0;     ///< s, simulated time the frame was taken
+  uint64_t index = 0;  ///< frame counter since start
+  double pan = 0;      ///< rad, actual servo pan angle when taken
+  double tilt = 0;     ///< rad
   Image image;
   friend bool operator==(const CameraFrame&, const CameraFrame&) = default;
 };
 
 struct SensorData {
-  double time = 0;                  ///< s, simulated time of this packet
-  std::vector<PsdReading> psd;      ///< in RobotSpec::psds order
-  std::optional<CameraFrame> camera;///< set only when a new frame arrived since the last sense
-  double camera_pan = 0;            ///< rad, current pan servo angle
-  Pose2 odometry;                   ///< m, rad: integrated wheel-encoder pose (the robot's belief)
-  int64_t ticks_left = 0;           ///< encoder ticks since start
-  int64_t ticks_right = 0;          ///< encoder ticks since start
+  double time = 0;                    ///< s, simulated time of this packet
+  std::vector<PsdReading> psd;        ///< in RobotSpec::psds order
+  std::optional<CameraFrame> camera;  ///< set only when a new frame arrived since the last sense
+  double camera_pan = 0;              ///< rad, current pan servo angle
+  Pose2 odometry;                     ///< m, rad: integrated wheel-encoder pose (the robot's belief)
+  int64_t ticks_left = 0;             ///< encoder ticks since start
+  int64_t ticks_right = 0;            ///< encoder ticks since start
   friend bool operator==(const SensorData&, const SensorData&) = default;
 };
 
 /// A motion and camera command.
 struct Command {
-  double v = 0;                     ///< m/s forward speed
-  double omega = 0;                 ///< rad/s, anticlockwise positive
-  std::optional<double> camera_pan; ///< rad, target pan angle (unchanged when unset)
+  double v = 0;                      ///< m/s forward speed
+  double omega = 0;                  ///< rad/s, anticlockwise positive
+  std::optional<double> camera_pan;  ///< rad, target pan angle (unchanged when unset)
   friend bool operator==(const Command&, const Command&) = default;
 };
 
 /// What only a simulator (or a motion-capture system) knows: for scoring and display, never
 /// for control.
 struct GroundTruth {
-  Pose2 pose;                ///< m, rad, world frame
-  int64_t collisions = 0;    ///< contacts begun with walls and objects since start
+  Pose2 pose;              ///< m, rad, world frame
+  int64_t collisions = 0;  ///< contacts begun with walls and objects since start
 };
 
 /// The robot interface: the controller only ever senses and acts through this.

@@ -1,7 +1,7 @@
 #include "robot/text_scan.h"
 
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -73,6 +73,8 @@ int ParseInt(const std::string& file, int line, const Token& token, std::string_
   return static_cast<int>(value);
 }
 
-std::string ReadTextFile(const std::string& path, const SourceLocation& where) { return ReadInputFile(path, "file", where); }
+std::string ReadTextFile(const std::string& path, const SourceLocation& where) {
+  return ReadInputFile(path, "file", where);
+}
 
 }  // namespace mbl

@@ -79,8 +79,7 @@ bool Runner::Step() {
 }
 
 RunSummary Runner::Run() {
-  while (Step()) {
-  }
+  while (Step()) {}
   return Summary();
 }
 

@@ -26,11 +26,11 @@ using FrameObserver = std::function<void(const record::Frame&)>;
 struct RunSummary {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
-  double sim_time = 0;      ///< s, of the last tick
-  double wall_time = 0;     ///< s, spent in Step()
-  uint64_t ticks = 0;       ///< control ticks run
-  double path_length = 0;   ///< m, true path (0 without ground truth)
-  int64_t collisions = 0;   ///< from ground truth (0 without)
+  double sim_time = 0;     ///< s, of the last tick
+  double wall_time = 0;    ///< s, spent in Step()
+  uint64_t ticks = 0;      ///< control ticks run
+  double path_length = 0;  ///< m, true path (0 without ground truth)
+  int64_t collisions = 0;  ///< from ground truth (0 without)
 };
 
 class Runner {

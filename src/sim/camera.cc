@@ -24,8 +24,7 @@ double FaceLight(Vec2 normal) {
 }  // namespace
 
 CameraView ViewFromRobot(const CameraSpec& camera, Pose2 robot, double pan, double tilt) {
-  return {robot.ToWorld({camera.position.x, camera.position.y}), camera.position.z, robot.theta + pan,
-          tilt};
+  return {robot.ToWorld({camera.position.x, camera.position.y}), camera.position.z, robot.theta + pan, tilt};
 }
 
 CameraRenderer::CameraRenderer(const CameraSpec& spec)
@@ -72,8 +71,7 @@ void CameraRenderer::Prepare(double tilt) {
     const double a = cx_ - (u + 0.5);
     for (int r = 0; r < height_; ++r) {
       const double s = f_ * a / X(b_[r]);
-      const auto bin = static_cast<uint16_t>(
-          std::clamp(static_cast<int>(std::floor(s - s_lo_)), 0, bins_ - 1));
+      const auto bin = static_cast<uint16_t>(std::clamp(static_cast<int>(std::floor(s - s_lo_)), 0, bins_ - 1));
       if (!runs_.empty() && runs_.back().bin == bin && static_cast<int>(runs_.size()) > column_runs_[u])
         ++runs_.back().r1;
       else
@@ -86,8 +84,8 @@ void CameraRenderer::Prepare(double tilt) {
   same_as_previous_.resize(static_cast<size_t>(bins_));
 }
 
-void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject> objects,
-                            const CameraView& view, Rgb floor, Image& out) {
+void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject> objects, const CameraView& view,
+                            Rgb floor, Image& out) {
   Prepare(view.tilt);
   const double h = view.height;
   const double cyaw = std::cos(view.yaw), syaw = std::sin(view.yaw);
@@ -193,8 +191,7 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
         take(where(dz * w_in - fc.d * fs, -dz * fc.mx * sin_tilt_ - fc.d * cos_tilt_, lo, hi), fc.face);
         // Comes down onto its top (only a camera above it can).
         if (dz < 0)
-          take(where(dz * (fc.ox * fcos + fc.oy * a) - fc.od * fs, -dz * fc.ox * sin_tilt_ - fc.od * cos_tilt_,
-                     lo, hi),
+          take(where(dz * (fc.ox * fcos + fc.oy * a) - fc.od * fs, -dz * fc.ox * sin_tilt_ - fc.od * cos_tilt_, lo, hi),
                fc.top);
         // The rest pass over it.
       }

@@ -50,17 +50,17 @@ class CameraRenderer {
 
   /// Renders the scene: `caster` holds the walls, `objects` the movable objects at their current
   /// poses. `out` is resized to width x height.
-  void Render(const RayCaster& caster, std::span<const WorldObject> objects, const CameraView& view,
-              Rgb floor, Image& out);
+  void Render(const RayCaster& caster, std::span<const WorldObject> objects, const CameraView& view, Rgb floor,
+              Image& out);
 
  private:
   struct Run {  // rows [r0, r1) of one column that fall into one azimuth bin
     uint16_t r0, r1, bin;
   };
-  struct Face {  // one obstacle crossed by a bin's ray, in the camera's horizontal frame
-    double mx, my, d;     // entry plane: {q : (mx, my) . q = d}, d >= 0 m
-    double ox, oy, od;    // exit plane, likewise
-    double height;        // m
+  struct Face {         // one obstacle crossed by a bin's ray, in the camera's horizontal frame
+    double mx, my, d;   // entry plane: {q : (mx, my) . q = d}, d >= 0 m
+    double ox, oy, od;  // exit plane, likewise
+    double height;      // m
     Rgb face, top;
   };
   static constexpr int kHits = 6;
@@ -72,15 +72,15 @@ class CameraRenderer {
   double tilt_ = 0;
   bool prepared_ = false;
   double cos_tilt_ = 1, sin_tilt_ = 0;
-  double s_lo_ = 0;                 // untilted image coordinate of bin 0's left edge
+  double s_lo_ = 0;  // untilted image coordinate of bin 0's left edge
   int bins_ = 0;
-  double max_slope_ = 0;            // steepest pixel ray's rise per metre
-  std::vector<double> b_;           // per row: cy - (row + 0.5)
-  std::vector<Vec2> bin_rays_;      // per bin: unit ray in the camera's horizontal frame
-  std::vector<int> column_runs_;    // per column: first run (CSR, width + 1 entries)
+  double max_slope_ = 0;          // steepest pixel ray's rise per metre
+  std::vector<double> b_;         // per row: cy - (row + 0.5)
+  std::vector<Vec2> bin_rays_;    // per bin: unit ray in the camera's horizontal frame
+  std::vector<int> column_runs_;  // per column: first run (CSR, width + 1 entries)
   std::vector<Run> runs_;
-  std::vector<Face> faces_;         // bins_ * kHits
-  std::vector<uint8_t> face_count_; // per bin
+  std::vector<Face> faces_;                // bins_ * kHits
+  std::vector<uint8_t> face_count_;        // per bin
   std::vector<uint8_t> same_as_previous_;  // per bin: crosses the same flat faces as bin - 1
   std::array<RayHit, kMaxRayHits> previous_;
 };

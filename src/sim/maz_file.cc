@@ -80,7 +80,8 @@ WorldModel ParseMaz(std::string_view text, const std::string& filename) {
       }
       double heading = 0;
       switch (std::toupper(static_cast<unsigned char>(c))) {
-        case 'S': case 'U': heading = kPi / 2; break;
+        case 'S':
+        case 'U': heading = kPi / 2; break;
         case 'D': heading = -kPi / 2; break;
         case 'L': heading = kPi; break;
         case 'R': heading = 0; break;

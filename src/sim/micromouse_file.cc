@@ -28,17 +28,20 @@ WorldModel ParseMicromouse(std::string_view text, const std::string& filename, d
   std::vector<TextLine> lines = SplitLines(text);
   while (!lines.empty() && IsBlank(lines.back().text)) lines.pop_back();
   if (lines.size() < 3) {
-    throw InputError({filename, lines.empty() ? 1 : lines.back().number + 1, 1},
-                     "a micromouse maze needs at least one row of cells: a post line (o---o), a cell line and a post line");
+    throw InputError(
+        {filename, lines.empty() ? 1 : lines.back().number + 1, 1},
+        "a micromouse maze needs at least one row of cells: a post line (o---o), a cell line and a post line");
   }
   if (lines.size() % 2 == 0) {
     throw InputError({filename, lines.back().number + 1, 1}, "expected a closing post line (o---o)");
   }
   // 10000 x 10000 cells at most: the grid stays in memory.
-  if (lines.size() > 20001) throw InputError({filename, lines[20001].number, 1}, "maze of more than 10000 rows of cells");
+  if (lines.size() > 20001)
+    throw InputError({filename, lines[20001].number, 1}, "maze of more than 10000 rows of cells");
   size_t longest = 0;
   for (const TextLine& l : lines) {
-    if (l.text.size() > 40001) throw InputError({filename, l.number, 40002}, "maze of more than 10000 columns of cells");
+    if (l.text.size() > 40001)
+      throw InputError({filename, l.number, 40002}, "maze of more than 10000 columns of cells");
     longest = std::max(longest, l.text.size());
   }
   const int rows = static_cast<int>(lines.size() / 2);

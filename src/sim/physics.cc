@@ -8,12 +8,10 @@
 namespace mbl {
 namespace {
 
-constexpr double kScale = 10;  // Box2D length units per metre
+constexpr double kScale = 10;      // Box2D length units per metre
 constexpr double kGravity = 9.81;  // m/s^2, for ground and wheel friction
 
-b2Vec2 ToB2(Vec2 p) {
-  return {static_cast<float>(p.x * kScale), static_cast<float>(p.y * kScale)};
-}
+b2Vec2 ToB2(Vec2 p) { return {static_cast<float>(p.x * kScale), static_cast<float>(p.y * kScale)}; }
 float ToB2(double length) { return static_cast<float>(length * kScale); }
 
 // Fixture user data: which body a fixture belongs to.
@@ -175,16 +173,14 @@ void Simulation::Step() {
   Vec2 impulse = m * ((set_v_ - Dot(vel, fwd)) * fwd + (-Dot(vel, side)) * side);
   const double traction = options_.wheel_grip * m * kGravity * dt;
   if (const double n = std::sqrt(Dot(impulse, impulse)); n > traction) impulse = (traction / n) * impulse;
-  const double turn_impulse = std::clamp(inertia * (set_w_ - turn_rate), -traction * half_base,
-                                         traction * half_base);
+  const double turn_impulse = std::clamp(inertia * (set_w_ - turn_rate), -traction * half_base, traction * half_base);
 
   if (free_steps_ == 0) free_steps_ = FreeFlightSteps();
   if (free_steps_ > 0) {  // nothing within reach: the free disc's motion, as Box2D integrates it
     --free_steps_;
     free_velocity_ = vel + (1 / m) * impulse;
     free_turn_ = turn_rate + turn_impulse / inertia;
-    free_pose_ = {before.x + dt * free_velocity_.x, before.y + dt * free_velocity_.y,
-                  before.theta + dt * free_turn_};
+    free_pose_ = {before.x + dt * free_velocity_.x, before.y + dt * free_velocity_.y, before.theta + dt * free_turn_};
     free_ = true;
   } else {
     if (free_) {  // hand the state back to Box2D
@@ -230,14 +226,14 @@ int64_t Simulation::FreeFlightSteps() const {
   // Each step moves the disc at most v_max dt; Box2D starts touching within its 1 mm skin.
   constexpr int64_t kMaxSteps = 100;
   constexpr double kMargin = 0.003;  // m
-  const double speed = std::max(model_.robot.max_speed, free_ ? std::sqrt(Dot(free_velocity_, free_velocity_)) : [&] {
-    const b2Vec2 v = b2_->robot->GetLinearVelocity();
-    return std::sqrt(v.x * v.x + v.y * v.y) / kScale;
-  }());
+  const double speed = std::max(
+      model_.robot.max_speed, free_ ? std::sqrt(Dot(free_velocity_, free_velocity_)) : [&] {
+        const b2Vec2 v = b2_->robot->GetLinearVelocity();
+        return std::sqrt(v.x * v.x + v.y * v.y) / kScale;
+      }());
   const double reach = speed * options_.step;
   const double radius = 0.5 * model_.robot.diameter + kMargin;
-  const double clearance =
-      caster_.Clearance(RobotPose().Position(), radius + kMaxSteps * reach, objects_) - radius;
+  const double clearance = caster_.Clearance(RobotPose().Position(), radius + kMaxSteps * reach, objects_) - radius;
   if (clearance <= 0) return 0;
   return reach <= 0 ? kMaxSteps : std::min(kMaxSteps, static_cast<int64_t>(clearance / reach));
 }

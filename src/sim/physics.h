@@ -28,9 +28,9 @@
 #include <optional>
 #include <random>
 
-#include "core/rng.h"
 #include <span>
 #include <vector>
+#include "core/rng.h"
 
 #include "sim/raycast.h"
 #include "sim/world.h"
@@ -70,17 +70,17 @@ class Simulation {
   /// Advances time by one fixed step.
   void Step();
 
-  int64_t Steps() const { return steps_; }                     ///< steps taken since t = 0
-  double StepSize() const { return options_.step; }            ///< s
+  int64_t Steps() const { return steps_; }                                     ///< steps taken since t = 0
+  double StepSize() const { return options_.step; }                            ///< s
   double Time() const { return static_cast<double>(steps_) * options_.step; }  ///< s
 
-  Pose2 RobotPose() const;        ///< ground truth (m, rad; theta unwrapped) — evaluation only
-  double RobotSpeed() const;      ///< m/s, actual forward speed
-  double RobotTurnRate() const;   ///< rad/s, actual turn rate
-  double SetPointSpeed() const { return set_v_; }      ///< m/s, the motor set-point
-  double SetPointTurnRate() const { return set_w_; }   ///< rad/s
-  int64_t TicksLeft() const;      ///< encoder ticks since t = 0
-  int64_t TicksRight() const;     ///< encoder ticks since t = 0
+  Pose2 RobotPose() const;                            ///< ground truth (m, rad; theta unwrapped) — evaluation only
+  double RobotSpeed() const;                          ///< m/s, actual forward speed
+  double RobotTurnRate() const;                       ///< rad/s, actual turn rate
+  double SetPointSpeed() const { return set_v_; }     ///< m/s, the motor set-point
+  double SetPointTurnRate() const { return set_w_; }  ///< rad/s
+  int64_t TicksLeft() const;                          ///< encoder ticks since t = 0
+  int64_t TicksRight() const;                         ///< encoder ticks since t = 0
   const CollisionCounts& Collisions() const { return collisions_; }
   int64_t Box2dSteps() const { return box2d_steps_; }  ///< steps that ran Box2D (the rest flew free)
 
@@ -106,8 +106,8 @@ class Simulation {
   mbl::Rng* rng_;
   std::unique_ptr<Box2d> b2_;
   int64_t steps_ = 0;
-  double cmd_v_ = 0, cmd_w_ = 0;   // commanded
-  double set_v_ = 0, set_w_ = 0;   // motor set-point
+  double cmd_v_ = 0, cmd_w_ = 0;             // commanded
+  double set_v_ = 0, set_w_ = 0;             // motor set-point
   double wheel_left_ = 0, wheel_right_ = 0;  // rad, wheel rotation since t = 0
   CollisionCounts collisions_;
   // Free flight: the robot's state lives here while Box2D is not told (see above).
@@ -115,8 +115,8 @@ class Simulation {
   int64_t box2d_steps_ = 0;
   bool free_ = false;
   Pose2 free_pose_;
-  Vec2 free_velocity_;      // m/s
-  double free_turn_ = 0;    // rad/s
+  Vec2 free_velocity_;    // m/s
+  double free_turn_ = 0;  // rad/s
 };
 
 }  // namespace mbl

@@ -13,8 +13,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 Vec2 Perp(Vec2 a) { return {-a.y, a.x}; }
 
 // One slab of the slab test: narrows [t_in, t_out] to where the ray is within |coordinate| <= h.
-bool Slab(double o, double d, double h, Vec2 axis, double& t_in, double& t_out, Vec2& n_in,
-          Vec2& n_out) {
+bool Slab(double o, double d, double h, Vec2 axis, double& t_in, double& t_out, Vec2& n_in, Vec2& n_out) {
   if (std::abs(d) < 1e-12) return std::abs(o) <= h;
   const double inv = 1.0 / d;
   const double ta = (-h - o) * inv, tb = (h - o) * inv;
@@ -35,10 +34,8 @@ bool HitRect(const Rect& r, Vec2 o, Vec2 d, RayHit& hit) {
   const Vec2 across = Perp(r.axis);
   const Vec2 rel = o - r.centre;
   double t_in = -kInf, t_out = kInf;
-  if (!Slab(Dot(rel, r.axis), Dot(d, r.axis), r.half_length, r.axis, t_in, t_out, hit.n_in, hit.n_out))
-    return false;
-  if (!Slab(Dot(rel, across), Dot(d, across), r.half_width, across, t_in, t_out, hit.n_in, hit.n_out))
-    return false;
+  if (!Slab(Dot(rel, r.axis), Dot(d, r.axis), r.half_length, r.axis, t_in, t_out, hit.n_in, hit.n_out)) return false;
+  if (!Slab(Dot(rel, across), Dot(d, across), r.half_width, across, t_in, t_out, hit.n_in, hit.n_out)) return false;
   if (t_out < 0 || t_in > t_out) return false;
   if (t_in < 0) {  // starts inside
     t_in = 0;
@@ -104,8 +101,7 @@ class HitList {
       const RayHit& h = hits_[k];
       const double rise = h.height - lim.eye_height;  // over its near face, or down onto its top
       pass = std::max(pass, rise / std::max(rise > 0 ? h.t_in : h.t_out, 1e-12));
-      if (k + 1 >= lim.max_hits || pass >= lim.max_slope ||
-          (pass >= 0 && lim.eye_height + pass * h.t_out >= top))
+      if (k + 1 >= lim.max_hits || pass >= lim.max_slope || (pass >= 0 && lim.eye_height + pass * h.t_out >= top))
         return k + 1;
     }
     return -1;
@@ -130,7 +126,7 @@ double RectDistance(const Rect& r, Vec2 p) {
   const Vec2 rel = p - r.centre;
   const double qx = std::abs(Dot(rel, r.axis)) - r.half_length;
   const double qy = std::abs(Dot(rel, Perp(r.axis))) - r.half_width;
-    const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0);
+  const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0);
   return std::sqrt(ox * ox + oy * oy) + std::min(std::max(qx, qy), 0.0);
 }
 
@@ -149,8 +145,7 @@ Rect WallRect(const Wall& wall) {
 }
 
 Rect BoxRect(const WorldObject& box) {
-  return Rect{box.pose.Position(), {std::cos(box.pose.theta), std::sin(box.pose.theta)}, box.radius,
-              box.radius};
+  return Rect{box.pose.Position(), {std::cos(box.pose.theta), std::sin(box.pose.theta)}, box.radius, box.radius};
 }
 
 RayCaster::RayCaster(const std::vector<Wall>& walls, double cell_size) {
@@ -282,8 +277,8 @@ int RayCaster::Cast(Vec2 o, Vec2 d, const CastLimits& lim, std::span<const World
 double RayCaster::Clearance(Vec2 p, double max_radius, std::span<const WorldObject> objects) const {
   double best = max_radius;
   for (const WorldObject& o : objects)
-    best = std::min(best, o.kind == ObjectKind::kCan ? Norm(p - o.pose.Position()) - o.radius
-                                                     : RectDistance(BoxRect(o), p));
+    best = std::min(best,
+                    o.kind == ObjectKind::kCan ? Norm(p - o.pose.Position()) - o.radius : RectDistance(BoxRect(o), p));
   if (nx_ == 0) return best;
   auto cell = [&](double v, double origin, int n) {
     return std::clamp(static_cast<int>(std::floor((v - origin) * inv_cell_)), 0, n - 1);

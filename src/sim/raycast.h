@@ -16,10 +16,10 @@ namespace mbl {
 
 /// An oriented rectangle: the footprint of a wall or a box.
 struct Rect {
-  Vec2 centre;              ///< m
-  Vec2 axis{1, 0};          ///< unit vector along the length
-  double half_length = 0;   ///< m, along axis
-  double half_width = 0;    ///< m, across axis
+  Vec2 centre;             ///< m
+  Vec2 axis{1, 0};         ///< unit vector along the length
+  double half_length = 0;  ///< m, along axis
+  double half_width = 0;   ///< m, across axis
 };
 
 /// A wall's footprint: the segment a-b thickened by thickness/2 on every side, so that walls
@@ -32,11 +32,11 @@ Rect BoxRect(const WorldObject& box);
 
 /// Where a ray crosses one obstacle's footprint.
 struct RayHit {
-  double t_in = 0;      ///< m along the ray where it enters (0 when it starts inside)
-  double t_out = 0;     ///< m where it leaves
-  Vec2 n_in;            ///< unit outward normal of the entered face (for a can: at the entry point)
-  Vec2 n_out;           ///< unit outward normal of the face it leaves by
-  double height = 0;    ///< m, top of the obstacle above the floor
+  double t_in = 0;    ///< m along the ray where it enters (0 when it starts inside)
+  double t_out = 0;   ///< m where it leaves
+  Vec2 n_in;          ///< unit outward normal of the entered face (for a can: at the entry point)
+  Vec2 n_out;         ///< unit outward normal of the face it leaves by
+  double height = 0;  ///< m, top of the obstacle above the floor
   Rgb colour{};
   int index = 0;        ///< index into the walls, or into the objects when `object`
   bool object = false;  ///< a movable object rather than a wall
@@ -85,12 +85,12 @@ class RayCaster {
     Rgb colour;
   };
   std::vector<WallPrism> walls_;
-  double max_wall_height_ = 0;    // m
-  Vec2 min_;                      // grid origin (m)
-  double cell_ = 1;               // m
-  double inv_cell_ = 1;           // 1/m
+  double max_wall_height_ = 0;  // m
+  Vec2 min_;                    // grid origin (m)
+  double cell_ = 1;             // m
+  double inv_cell_ = 1;         // 1/m
   int nx_ = 0, ny_ = 0;
-  std::vector<int> cell_start_;   // CSR: walls of cell c are cell_walls_[cell_start_[c] .. cell_start_[c+1])
+  std::vector<int> cell_start_;  // CSR: walls of cell c are cell_walls_[cell_start_[c] .. cell_start_[c+1])
   std::vector<int> cell_walls_;
 };
 

@@ -155,7 +155,8 @@ std::string Mm(Vec2 p) {
 
 void FinishScene(WorldModel& world, const std::string& file) {
   if (const size_t merged = MergeOverlappingWalls(world.walls)) {
-    Warn(world, file, 0, 0, std::to_string(merged) + " walls overlapped others on the same line and were merged into them");
+    Warn(world, file, 0, 0,
+         std::to_string(merged) + " walls overlapped others on the same line and were merged into them");
   }
   std::vector<WorldObject> kept;
   size_t left_out = 0;
@@ -166,15 +167,18 @@ void FinishScene(WorldModel& world, const std::string& file) {
       kept.push_back(o);
       continue;
     }
-    if (left_out++ == 0) first = "the object at " + Mm(o.pose.Position()) + " overlaps the one at " + Mm(other->pose.Position());
+    if (left_out++ == 0)
+      first = "the object at " + Mm(o.pose.Position()) + " overlaps the one at " + Mm(other->pose.Position());
     if (o.kind == ObjectKind::kCan) {
       const auto goal = std::find(world.goals.begin(), world.goals.end(), o.pose.Position());
       if (goal != world.goals.end()) world.goals.erase(goal);
     }
   }
   if (left_out > 0) {
-    Warn(world, file, 0, 0, first + (left_out == 1 ? " and is left out" : "; it and " + std::to_string(left_out - 1) +
-                                                                        " more objects that overlap others are left out"));
+    Warn(world, file, 0, 0,
+         first + (left_out == 1
+                      ? " and is left out"
+                      : "; it and " + std::to_string(left_out - 1) + " more objects that overlap others are left out"));
   }
   world.objects = std::move(kept);
   if (world.walls.size() > kMaxWalls) {

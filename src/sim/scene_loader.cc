@@ -58,7 +58,8 @@ std::optional<RobotSpec> BuiltinRobot(const std::string& name) {
 RobotSpec LoadRobot(const std::string& name_or_path) {
   if (name_or_path.find('/') == std::string::npos && !Lower(name_or_path).ends_with(".robi")) {
     if (auto robot = BuiltinRobot(name_or_path)) return *robot;
-    throw InputError({"<command line>", 0, 0}, "unknown robot '" + name_or_path + "' (built-in: S4Y); give a .robi file");
+    throw InputError({"<command line>", 0, 0},
+                     "unknown robot '" + name_or_path + "' (built-in: S4Y); give a .robi file");
   }
   return LoadRobi(name_or_path);
 }

@@ -8,9 +8,7 @@
 namespace mbl {
 namespace {
 
-int64_t StepsPer(double period, double step) {
-  return std::max<int64_t>(1, std::llround(period / step));
-}
+int64_t StepsPer(double period, double step) { return std::max<int64_t>(1, std::llround(period / step)); }
 
 }  // namespace
 

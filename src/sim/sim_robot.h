@@ -34,16 +34,16 @@
 namespace mbl {
 
 struct SimRobotOptions {
-  uint64_t seed = 0;              ///< seed of the robot's own generator, when not given the run's
-  PhysicsOptions physics;         ///< fixed step, encoder noise, friction
-  double control_period = 0.02;   ///< s, how far each Sense() advances
-  double psd_rate = 50;           ///< Hz, PSD measurement rate
-  double psd_noise = 0;           ///< m, standard deviation of the PSD distance noise
-  bool render_camera = true;      ///< false: no camera images at all (fast runs)
+  uint64_t seed = 0;             ///< seed of the robot's own generator, when not given the run's
+  PhysicsOptions physics;        ///< fixed step, encoder noise, friction
+  double control_period = 0.02;  ///< s, how far each Sense() advances
+  double psd_rate = 50;          ///< Hz, PSD measurement rate
+  double psd_noise = 0;          ///< m, standard deviation of the PSD distance noise
+  bool render_camera = true;     ///< false: no camera images at all (fast runs)
   /// s from taking a frame to its arrival (exposure, read-out, transfer), below one frame period.
   double camera_latency = 0;
   bool render_in_background = true;  ///< false: render a late frame on the calling thread at arrival
-  std::optional<Pose2> start;     ///< overrides the model's start pose
+  std::optional<Pose2> start;        ///< overrides the model's start pose
 };
 
 class SimRobot final : public Robot {
@@ -61,14 +61,14 @@ class SimRobot final : public Robot {
   std::optional<GroundTruth> Truth() const override { return GroundTruth{TruePose(), sim_.Collisions().Total()}; }
   const Simulation& Sim() const { return sim_; }
   const RobotSpec& Spec() const { return sim_.Model().robot; }
-  double Time() const { return sim_.Time(); }         ///< s, simulated
-  double CameraPan() const { return pan_; }           ///< rad, current servo angle
+  double Time() const { return sim_.Time(); }  ///< s, simulated
+  double CameraPan() const { return pan_; }    ///< rad, current servo angle
   const SimRobotOptions& Options() const { return options_; }
 
  private:
   void Init();
-  void Advance();       // one physics step, then servo, odometry and the sensors due
-  void FireSensors();   // measures the sensors due at the current step
+  void Advance();      // one physics step, then servo, odometry and the sensors due
+  void FireSensors();  // measures the sensors due at the current step
   void MeasurePsds();
   void TakeFrame();
   void RenderInFlight();

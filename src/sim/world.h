@@ -19,10 +19,10 @@ using Rgb = std::array<uint8_t, 3>;
 inline constexpr double kMaxCoordinate = 1e4;
 
 struct Wall {
-  Vec2 a;                    ///< m
-  Vec2 b;                    ///< m
-  double thickness = 0.01;   ///< m
-  double height = 0.1;       ///< m
+  Vec2 a;                   ///< m
+  Vec2 b;                   ///< m
+  double thickness = 0.01;  ///< m
+  double height = 0.1;      ///< m
   Rgb colour{200, 200, 200};
 };
 
@@ -30,13 +30,13 @@ enum class ObjectKind { kCan, kBox };
 
 struct WorldObject {
   ObjectKind kind = ObjectKind::kBox;
-  Pose2 pose;                ///< m, rad
-  double radius = 0.033;     ///< m (cans: cylinder radius; boxes: half side)
-  double height = 0.12;      ///< m
-  double mass = 0.1;         ///< kg
-  double friction = 0.5;     ///< ground friction coefficient
+  Pose2 pose;             ///< m, rad
+  double radius = 0.033;  ///< m (cans: cylinder radius; boxes: half side)
+  double height = 0.12;   ///< m
+  double mass = 0.1;      ///< kg
+  double friction = 0.5;  ///< ground friction coefficient
   Rgb colour{220, 20, 20};
-  std::string model;         ///< the model named in the scene file
+  std::string model;  ///< the model named in the scene file
 };
 
 /// A warning about input that was accepted but not fully understood.
@@ -51,11 +51,11 @@ struct WorldModel {
   std::string name;
   std::vector<Wall> walls;
   std::vector<WorldObject> objects;
-  std::vector<Vec2> goals;   ///< m; red cans also appear here
+  std::vector<Vec2> goals;  ///< m; red cans also appear here
   RobotSpec robot;
-  Pose2 start;               ///< m, rad
-  double width = 0;          ///< m, declared or derived extent (0 = unknown)
-  double height = 0;         ///< m
+  Pose2 start;        ///< m, rad
+  double width = 0;   ///< m, declared or derived extent (0 = unknown)
+  double height = 0;  ///< m
   Rgb floor_colour{90, 90, 90};
   std::vector<LoadWarning> warnings;
   std::vector<std::string> files;  ///< every file read to build this world

@@ -25,7 +25,8 @@ Bounds WorldBounds(const WorldModel& world) {
     grow(w.a, w.thickness / 2);
     grow(w.b, w.thickness / 2);
   }
-  for (const WorldObject& o : world.objects) grow(o.pose.Position(), o.radius * (o.kind == ObjectKind::kBox ? std::sqrt(2.0) : 1.0));
+  for (const WorldObject& o : world.objects)
+    grow(o.pose.Position(), o.radius * (o.kind == ObjectKind::kBox ? std::sqrt(2.0) : 1.0));
   for (const Vec2& g : world.goals) grow(g, 0);
   return b;
 }
@@ -109,20 +110,22 @@ nlohmann::json WorldToJson(const WorldModel& world) {
     warnings.push_back({{"file", w.file}, {"line", w.line}, {"column", w.column}, {"message", w.message}});
   }
   const Bounds b = WorldBounds(world);
-  return {{"name", world.name},
-          {"files", world.files},
-          {"width_m", Round(world.width)},
-          {"height_m", Round(world.height)},
-          {"floor_colour", Colour(world.floor_colour)},
-          {"bounding_box", {{"min_x", Round(b.min.x)}, {"min_y", Round(b.min.y)}, {"max_x", Round(b.max.x)}, {"max_y", Round(b.max.y)}}},
-          {"wall_count", world.walls.size()},
-          {"total_wall_length_m", Round(TotalWallLength(world))},
-          {"walls", walls},
-          {"objects", objects},
-          {"goals", goals},
-          {"start", {{"x", Round(world.start.x)}, {"y", Round(world.start.y)}, {"heading_deg", Deg(world.start.theta)}}},
-          {"robot", RobotToJson(world.robot)},
-          {"warnings", warnings}};
+  return {
+      {"name", world.name},
+      {"files", world.files},
+      {"width_m", Round(world.width)},
+      {"height_m", Round(world.height)},
+      {"floor_colour", Colour(world.floor_colour)},
+      {"bounding_box",
+       {{"min_x", Round(b.min.x)}, {"min_y", Round(b.min.y)}, {"max_x", Round(b.max.x)}, {"max_y", Round(b.max.y)}}},
+      {"wall_count", world.walls.size()},
+      {"total_wall_length_m", Round(TotalWallLength(world))},
+      {"walls", walls},
+      {"objects", objects},
+      {"goals", goals},
+      {"start", {{"x", Round(world.start.x)}, {"y", Round(world.start.y)}, {"heading_deg", Deg(world.start.theta)}}},
+      {"robot", RobotToJson(world.robot)},
+      {"warnings", warnings}};
 }
 
 }  // namespace mbl

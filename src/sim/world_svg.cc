@@ -62,8 +62,9 @@ std::string WorldToSvg(const WorldModel& world, const SvgOptions& options) {
     }
   }
   for (const Vec2& g : world.goals) {  // a dashed ring around each goal
-    svg += "<circle cx=" + Q(g.x) + " cy=" + Q(g.y) +
-           " r=\"0.08\" fill=\"none\" stroke=\"rgb(255,90,90)\" stroke-width=\"0.01\" stroke-dasharray=\"0.03 0.02\"/>\n";
+    svg +=
+        "<circle cx=" + Q(g.x) + " cy=" + Q(g.y) +
+        " r=\"0.08\" fill=\"none\" stroke=\"rgb(255,90,90)\" stroke-width=\"0.01\" stroke-dasharray=\"0.03 0.02\"/>\n";
   }
   // The robot at its start: a disc and an arrow along its heading.
   const Pose2& p = world.start;

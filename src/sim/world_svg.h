@@ -9,8 +9,8 @@
 namespace mbl {
 
 struct SvgOptions {
-  double px_per_m = 200;       ///< drawing scale
-  double margin = 0.1;         ///< m around the world's bounds
+  double px_per_m = 200;  ///< drawing scale
+  double margin = 0.1;    ///< m around the world's bounds
   /// Extra SVG elements drawn on top, in world coordinates (metres, y up), e.g. a driven path.
   std::string overlay;
 };

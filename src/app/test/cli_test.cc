@@ -1,9 +1,9 @@
 // The `mbl` command line as users drive it: exit codes, error messages, JSON fields.
 #include <gtest/gtest.h>
 
-#include "run_mbl.h"  // (same folder: these tests link no mbl library)
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
+#include "run_mbl.h"  // (same folder: these tests link no mbl library)
 
 #include <array>
 #include <cstdio>
@@ -70,8 +70,12 @@ TEST(Cli, SelectPrintsEveryRuleAndCountsDraws) {
   EXPECT_NEAR(j["rules"][4]["count"].get<double>(), 10000, 500);
   EXPECT_EQ(j["rules"][13]["status"], "applicable");  // MM at level 0 is out-levelled
   // Same seed, same draws.
-  EXPECT_EQ(Mbl("select --vocabulary example " + kExample + " --set BLOCKED_AHEAD,OPEN_LEFT,OPEN_RIGHT --draws 50 --seed 9 --json").out,
-            Mbl("select --vocabulary example " + kExample + " --set BLOCKED_AHEAD,OPEN_LEFT,OPEN_RIGHT --draws 50 --seed 9 --json").out);
+  EXPECT_EQ(Mbl("select --vocabulary example " + kExample +
+                " --set BLOCKED_AHEAD,OPEN_LEFT,OPEN_RIGHT --draws 50 --seed 9 --json")
+                .out,
+            Mbl("select --vocabulary example " + kExample +
+                " --set BLOCKED_AHEAD,OPEN_LEFT,OPEN_RIGHT --draws 50 --seed 9 --json")
+                .out);
 }
 
 TEST(Cli, SelectRejectsBadSituations) {
@@ -192,8 +196,10 @@ TEST(Cli, EveryNumberOptionRefusesNanAndInfinityAndEveryOptionAnEmptyValue) {
       for (const char* bad : {"nan", "inf", "-inf", "NaN"}) {
         const Result r = Mbl(command + " " + option + " " + bad);
         EXPECT_EQ(r.code, 2) << command << " " << option << " " << bad << ": " << r.out;
-        EXPECT_NE(r.out.find(option + ": "), std::string::npos) << command << " " << option << " " << bad << ": " << r.out;
-        EXPECT_EQ(r.out.find("error: "), std::string::npos) << "parsed, then failed later: " << command << " " << option;
+        EXPECT_NE(r.out.find(option + ": "), std::string::npos)
+            << command << " " << option << " " << bad << ": " << r.out;
+        EXPECT_EQ(r.out.find("error: "), std::string::npos)
+            << "parsed, then failed later: " << command << " " << option;
       }
     }
   }
@@ -206,7 +212,8 @@ TEST(Cli, EveryNumberOptionRefusesNanAndInfinityAndEveryOptionAnEmptyValue) {
 
 TEST(Cli, PosesAndAnglesAreValidatedOnInput) {
   // These aborted inside Box2D (exit 134) or overflowed an int in the spatial map.
-  for (const char* args : {"run --goal 1e38,0", "drive --goal 1e308,0 --cmd 0.1,0,1", "plan " MBL_SOURCE_DIR "/tables/find-and-return.yaml --goal 1e308,0"}) {
+  for (const char* args : {"run --goal 1e38,0", "drive --goal 1e308,0 --cmd 0.1,0,1",
+                           "plan " MBL_SOURCE_DIR "/tables/find-and-return.yaml --goal 1e308,0"}) {
     const Result r = Mbl(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
     EXPECT_NE(r.out.find("--goal: coordinates beyond 10 km"), std::string::npos) << args << ": " << r.out;
@@ -221,7 +228,8 @@ TEST(Cli, PosesAndAnglesAreValidatedOnInput) {
   std::filesystem::remove_all(out);
   const std::string sim = TempFile("huge-angle.sim", "maze warehouse.maz\ncan 900 900 1e308\nrobi S4Y\n");
   std::filesystem::copy_file(std::string(MBL_SOURCE_DIR) + "/worlds/warehouse.maz",
-                             std::filesystem::path(sim).parent_path() / "warehouse.maz", std::filesystem::copy_options::overwrite_existing);
+                             std::filesystem::path(sim).parent_path() / "warehouse.maz",
+                             std::filesystem::copy_options::overwrite_existing);
   const Result run = Mbl("run " + sim + " --time-limit 3");
   EXPECT_TRUE(run.code == 0 || run.code == 1) << run.out;  // ran: succeeded or timed out
 }
@@ -279,4 +287,3 @@ TEST(Cli, ConsoleBindAddressesAreParsedStrictly) {
 }
 
 }  // namespace
-

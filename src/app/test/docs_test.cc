@@ -3,6 +3,7 @@
 // was shown for months while the flag was --turn-scan).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -10,7 +11,6 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "run_mbl.h"
 
@@ -61,7 +61,8 @@ const Help& HelpOf(const std::string& command) {
 
 TEST(Docs, EveryMblCommandShownExistsWithTheOptionsShown) {
   // `mbl WORD [WORD] ...` up to the end of the inline code, table cell or line.
-  const std::regex command(R"((?:^|[`\s(])(?:build/release/src/app/)?mbl ([a-z][a-z-]*)((?: [a-z][a-z-]*)?)([^`|\n&;#]*))");
+  const std::regex command(
+      R"((?:^|[`\s(])(?:build/release/src/app/)?mbl ([a-z][a-z-]*)((?: [a-z][a-z-]*)?)([^`|\n&;#]*))");
   int checked = 0;
   for (const auto& file : Docs()) {
     const std::string text = ReadAll(file);
@@ -81,8 +82,8 @@ TEST(Docs, EveryMblCommandShownExistsWithTheOptionsShown) {
       const Help& help = HelpOf(name);
       static const std::regex option(R"((?:^|[\s\[(|])(--[a-z][a-z0-9-]*))");
       for (std::sregex_iterator o(rest.begin(), rest.end(), option), oend; o != oend; ++o) {
-        EXPECT_TRUE(help.options.count((*o)[1])) << file.filename() << ": `mbl " << name << "` has no option " << (*o)[1]
-                                                 << " (in: mbl " << name << rest << ")";
+        EXPECT_TRUE(help.options.count((*o)[1])) << file.filename() << ": `mbl " << name << "` has no option "
+                                                 << (*o)[1] << " (in: mbl " << name << rest << ")";
       }
       ++checked;
     }
@@ -120,4 +121,3 @@ TEST(Docs, TheReadmeTourRuns) {
 }
 
 }  // namespace
-

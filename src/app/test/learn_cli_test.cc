@@ -1,9 +1,9 @@
 // `mbl learn`, `mbl demo record` and `mbl run --driver learned` end to end.
 #include <gtest/gtest.h>
 
-#include "run_mbl.h"  // (same folder: these tests link no mbl library)
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
+#include "run_mbl.h"  // (same folder: these tests link no mbl library)
 
 #include <array>
 #include <cstdio>
@@ -55,7 +55,8 @@ TEST(LearnCli, LearnedDriverFindsTheCanFasterWithoutCollisions) {
   const std::string table = Temp("nav.q");
   ASSERT_EQ(Mbl("learn --qtable " + table + " --steps 100000 --seed 1").code, 0);
   const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square1.sim --seed 1 --json";
-  const Result cautious = Mbl("run " + scene + " --driver cautious"), learned = Mbl("run " + scene + " --driver learned --qtable " + table);
+  const Result cautious = Mbl("run " + scene + " --driver cautious"),
+               learned = Mbl("run " + scene + " --driver learned --qtable " + table);
   ASSERT_EQ(cautious.code, 0) << cautious.out;
   ASSERT_EQ(learned.code, 0) << learned.out;
   const auto c = nlohmann::json::parse(cautious.out), l = nlohmann::json::parse(learned.out);
@@ -77,7 +78,8 @@ TEST(LearnCli, RunsDriveWithTheShippedTableWhichItsCommandReproduces) {
   ASSERT_EQ(by_default.code, 0) << by_default.out;
   ASSERT_EQ(given.code, 0) << given.out;
   ASSERT_EQ(cautious.code, 0) << cautious.out;
-  auto a = nlohmann::json::parse(by_default.out), b = nlohmann::json::parse(given.out), c = nlohmann::json::parse(cautious.out);
+  auto a = nlohmann::json::parse(by_default.out), b = nlohmann::json::parse(given.out),
+       c = nlohmann::json::parse(cautious.out);
   for (auto* j : {&a, &b, &c}) j->erase("wall_time_s"), j->erase("real_time_factor");
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);

@@ -1,12 +1,12 @@
 // `mbl run --record`, `mbl why`, `mbl path`, `mbl replay` end to end (the mbl binary).
 #include <gtest/gtest.h>
 
-#include "run_mbl.h"  // (same folder: these tests link no mbl library)
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
-#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "run_mbl.h"  // (same folder: these tests link no mbl library)
 
 #include <array>
 #include <chrono>
@@ -184,7 +184,8 @@ TEST(RecordCli, ReplayFindsTheFirstDivergence) {
     std::map<uint16_t, uint16_t> schema_ids, channel_ids;
     for (const auto& [id, s] : in.Schemas()) schema_ids[id] = out.AddSchema(s.name, s.encoding, s.data);
     for (const auto& [id, c] : in.Channels()) {
-      channel_ids[id] = out.AddChannel(c.topic, c.message_encoding, c.schema_id ? schema_ids[c.schema_id] : 0, c.metadata);
+      channel_ids[id] =
+          out.AddChannel(c.topic, c.message_encoding, c.schema_id ? schema_ids[c.schema_id] : 0, c.metadata);
     }
     for (const Attachment& a : in.Attachments()) out.AddAttachment(a.name, a.media_type, a.data);
     for (const Metadata& m : in.AllMetadata()) out.AddMetadata(m.name, m.metadata);
@@ -243,12 +244,15 @@ TEST(RecordCli, ABadAttachmentIsNamedInTheRecording) {
   {
     mcap::McapWriter w(bad);
     std::map<uint16_t, uint16_t> schemas, channels;
-    for (const auto& [id, schema] : good.Schemas()) schemas[id] = w.AddSchema(schema.name, schema.encoding, schema.data);
+    for (const auto& [id, schema] : good.Schemas())
+      schemas[id] = w.AddSchema(schema.name, schema.encoding, schema.data);
     for (const auto& [id, channel] : good.Channels()) {
-      channels[id] = w.AddChannel(channel.topic, channel.message_encoding, channel.schema_id ? schemas[channel.schema_id] : 0, channel.metadata);
+      channels[id] = w.AddChannel(channel.topic, channel.message_encoding,
+                                  channel.schema_id ? schemas[channel.schema_id] : 0, channel.metadata);
     }
     for (const mcap::Attachment& a : good.Attachments()) {
-      w.AddAttachment(a.name, a.media_type, a.name == "rules.mbt" ? std::string("- 10 1 ; wait\nGO 1 x ; a bad weight\n") : a.data);
+      w.AddAttachment(a.name, a.media_type,
+                      a.name == "rules.mbt" ? std::string("- 10 1 ; wait\nGO 1 x ; a bad weight\n") : a.data);
     }
     for (const mcap::Metadata& m : good.AllMetadata()) w.AddMetadata(m.name, m.metadata);
     good.AllMessages([&](const mcap::Message& m) {

@@ -67,4 +67,4 @@ TEST(SimTraining, SameSeedSameTable) {
 }
 
 }  // namespace
-}  // namespace mbl::learn
+}  // namespace mbl::app

@@ -1,8 +1,8 @@
 // `mbl console` end to end: the binary runs (live or replay) on a free loopback port and a
 // civetweb WebSocket client speaks the Foxglove protocol v1 to it (docs/console.md).
+#include <arpa/inet.h>
 #include <civetweb.h>
 #include <gtest/gtest.h>
-#include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -28,8 +28,8 @@
 
 namespace {
 
-using nlohmann::json;
 using mbl::test::Client;
+using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 std::string Temp(const std::string& name) { return mbl::test::TempPath(name); }
@@ -53,8 +53,10 @@ class Console {
       dup2(fds[1], STDOUT_FILENO);
       close(fds[0]);
       close(fds[1]);
-      const std::string out_dir = args.find("--out-dir") == std::string::npos ? " --out-dir " + ::testing::TempDir() : "";
-      const std::string command = "exec " + mbl::test::MblPath() + " console " + args + out_dir + " --port 0 --exit-after 120";
+      const std::string out_dir =
+          args.find("--out-dir") == std::string::npos ? " --out-dir " + ::testing::TempDir() : "";
+      const std::string command =
+          "exec " + mbl::test::MblPath() + " console " + args + out_dir + " --port 0 --exit-after 120";
       execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -453,7 +455,9 @@ TEST(Console, PauseStepFreezeRecordPathAndReset) {
   const auto frozen = c.WaitForMessage(2, [](const json& st) { return st["frozen"] == true; });
   ASSERT_TRUE(frozen.has_value());
   const int64_t at = (*frozen)["frame_count"].get<int64_t>();
-  EXPECT_FALSE(c.WaitForMessage(1, [&](const json& f) { return f["frame"].get<int64_t>() > at; }, 1.0).has_value());
+  EXPECT_FALSE(c.WaitForMessage(
+                    1, [&](const json& f) { return f["frame"].get<int64_t>() > at; }, 1.0)
+                   .has_value());
   c.Command({{"cmd", "freeze"}, {"on", false}});
   ASSERT_TRUE(c.WaitForMessage(1, [&](const json& f) { return f["frame"].get<int64_t>() > at; }));
 

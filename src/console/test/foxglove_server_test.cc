@@ -85,19 +85,22 @@ TEST(FoxgloveServer, AdvertisesAndPublishesToSubscribersOnly) {
   EXPECT_EQ((*m)["n"], 1);
   EXPECT_EQ(t, 1234567890123ull);
   s.server.PublishTo(1, s.b, 5, R"({"n":2})");
-  ASSERT_TRUE(c.WaitForMessage(11, [](const json& j) { return j["n"] == 2; }, 5));
+  ASSERT_TRUE(c.WaitForMessage(
+      11, [](const json& j) { return j["n"] == 2; }, 5));
 
   // Unsubscribed: no more messages on /a; /b still works.
   c.SendText(json{{"op", "unsubscribe"}, {"subscriptionIds", {10}}}.dump());
   ASSERT_TRUE(Eventually([&] { return !s.server.HasSubscribers(s.a); }));
   s.server.Publish(s.a, 1, R"({"n":3})");
   s.server.Publish(s.b, 1, R"({"n":4})");
-  ASSERT_TRUE(c.WaitForMessage(11, [](const json& j) { return j["n"] == 4; }, 5));
+  ASSERT_TRUE(c.WaitForMessage(
+      11, [](const json& j) { return j["n"] == 4; }, 5));
   EXPECT_FALSE(c.WaitForMessage(10, {}, 0.3).has_value());
 
   s.server.BroadcastTime(777);
   const auto time = c.WaitFor(
-      [](const Received& r) { return r.opcode == MG_WEBSOCKET_OPCODE_BINARY && !r.data.empty() && r.data[0] == 0x02; }, 5);
+      [](const Received& r) { return r.opcode == MG_WEBSOCKET_OPCODE_BINARY && !r.data.empty() && r.data[0] == 0x02; },
+      5);
   ASSERT_TRUE(time.has_value());
   ASSERT_EQ(time->data.size(), 9u);
   uint64_t ns = 0;
@@ -177,7 +180,8 @@ TEST(FoxgloveServer, RefusesWebSocketsFromOtherOrigins) {
   EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("http://evil.example:" + port)).Connected());
   EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("http://127.0.0.1:1")).Connected());
   EXPECT_FALSE(Client(s.server.Port(), test::WithOrigin("null")).Connected());
-  for (const std::string& origin : std::vector<std::string>{"http://127.0.0.1:" + port, "http://localhost:" + port, "https://app.foxglove.dev"}) {
+  for (const std::string& origin :
+       std::vector<std::string>{"http://127.0.0.1:" + port, "http://localhost:" + port, "https://app.foxglove.dev"}) {
     Client c(s.server.Port(), test::WithOrigin(origin));
     EXPECT_TRUE(c.Connected()) << origin << ": " << c.Error();
     EXPECT_TRUE(c.WaitForOp("serverInfo", 5).has_value()) << origin;

@@ -23,7 +23,7 @@ struct Received {
 /// The handshake a Foxglove client sends; tests of the server's checks change a part of it.
 struct Handshake {
   std::string path = "/";
-  std::string origin;  ///< "" = no Origin header (not a browser)
+  std::string origin;                                 ///< "" = no Origin header (not a browser)
   std::string subprotocol = "foxglove.websocket.v1";  ///< "" = none offered
 };
 inline Handshake WithPath(std::string path) {
@@ -49,7 +49,8 @@ class Client {
     mg_init_library(0);
     char error[256] = "";
     // civetweb 1.15's client has no subprotocol argument; its extensions header line carries one.
-    const std::string extensions = "x-none" + (h.subprotocol.empty() ? "" : "\r\nSec-WebSocket-Protocol: " + h.subprotocol);
+    const std::string extensions =
+        "x-none" + (h.subprotocol.empty() ? "" : "\r\nSec-WebSocket-Protocol: " + h.subprotocol);
     conn_ = mg_connect_websocket_client_extensions("127.0.0.1", port, 0, error, sizeof error, h.path.c_str(),
                                                    h.origin.empty() ? nullptr : h.origin.c_str(), extensions.c_str(),
                                                    &Client::OnData, &Client::OnClose, this);
@@ -61,7 +62,9 @@ class Client {
   bool Connected() const { return conn_ != nullptr; }
   const std::string& Error() const { return error_; }
 
-  void SendText(const std::string& text) { mg_websocket_client_write(conn_, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size()); }
+  void SendText(const std::string& text) {
+    mg_websocket_client_write(conn_, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size());
+  }
   void SendBinary(const std::string& bytes) {
     mg_websocket_client_write(conn_, MG_WEBSOCKET_OPCODE_BINARY, bytes.data(), bytes.size());
   }
@@ -73,18 +76,22 @@ class Client {
     SendBinary(bytes);
   }
   void Advertise() {
-    SendText(nlohmann::json{{"op", "advertise"},
-                  {"channels", {{{"id", 1}, {"topic", "/command"}, {"encoding", "json"}, {"schemaName", "mbl.Command"}}}}}
+    SendText(nlohmann::json{
+        {"op", "advertise"},
+        {"channels", {{{"id", 1}, {"topic", "/command"}, {"encoding", "json"}, {"schemaName", "mbl.Command"}}}}}
                  .dump());
   }
   void Subscribe(uint32_t subscription, uint32_t channel) {
-    SendText(nlohmann::json{{"op", "subscribe"}, {"subscriptions", {{{"id", subscription}, {"channelId", channel}}}}}.dump());
+    SendText(nlohmann::json{{"op", "subscribe"}, {"subscriptions", {{{"id", subscription}, {"channelId", channel}}}}}
+                 .dump());
   }
 
   /// Waits (up to `seconds`) for a message `accept` takes; it and the messages before it are consumed.
   std::optional<Received> WaitFor(const std::function<bool(const Received&)>& accept, double seconds = 20) {
     std::unique_lock lock(mutex_);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+    const auto deadline =
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
     while (true) {
       while (!queue_.empty()) {
         Received r = std::move(queue_.front());
@@ -110,8 +117,9 @@ class Client {
     return out;
   }
   /// The next message data of a subscription whose JSON payload `accept` takes.
-  std::optional<nlohmann::json> WaitForMessage(uint32_t subscription, const std::function<bool(const nlohmann::json&)>& accept = {},
-                                     double seconds = 20, uint64_t* time_ns = nullptr) {
+  std::optional<nlohmann::json> WaitForMessage(uint32_t subscription,
+                                               const std::function<bool(const nlohmann::json&)>& accept = {},
+                                               double seconds = 20, uint64_t* time_ns = nullptr) {
     nlohmann::json out;
     const auto r = WaitFor(
         [&](const Received& m) {

@@ -32,7 +32,8 @@ TEST(FindInvalidUtf8, AcceptsUtf8AndNamesTheFirstBadByte) {
   EXPECT_EQ(at->line, 2);
   EXPECT_EQ(at->column, 3);
   // Latin-1 text (a lone continuation byte), overlong forms, surrogates, beyond U+10FFFF, cut off.
-  for (const char* bad : {"Br\xe4unl", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x86", "\x80"}) {
+  for (const char* bad :
+       {"Br\xe4unl", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x86", "\x80"}) {
     EXPECT_TRUE(FindInvalidUtf8(bad)) << bad;
   }
   // A multi-byte character counts as one column.
@@ -46,7 +47,10 @@ TEST(EscapeInvalidUtf8, KeepsUtf8AndEscapesTheRest) {
   EXPECT_EQ(EscapeInvalidUtf8("unexpected character '\xda' ignored"), "unexpected character '\\xda' ignored");
   EXPECT_EQ(EscapeInvalidUtf8("\xff\xfe"), "\\xff\\xfe");
   EXPECT_EQ(EscapeInvalidUtf8("cut \xe2\x86"), "cut \\xe2\\x86");
-  EXPECT_FALSE(FindInvalidUtf8(EscapeInvalidUtf8("a\x80" "b\xc0\xaf" "c\xed\xa0\x80")));
+  EXPECT_FALSE(
+      FindInvalidUtf8(EscapeInvalidUtf8("a\x80"
+                                        "b\xc0\xaf"
+                                        "c\xed\xa0\x80")));
 }
 
 TEST(ReadInputFile, ReadsARegularFile) {
@@ -57,7 +61,8 @@ TEST(ReadInputFile, ReadsARegularFile) {
 }
 
 TEST(ReadInputFile, RefusesWhatIsNotARegularUtf8FileOfBoundedSize) {
-  EXPECT_EQ(ErrorOf([] { ReadInputFile("/nonexistent/x.mbt", "rule table"); }), "/nonexistent/x.mbt: cannot open rule table");
+  EXPECT_EQ(ErrorOf([] { ReadInputFile("/nonexistent/x.mbt", "rule table"); }),
+            "/nonexistent/x.mbt: cannot open rule table");
   const std::string dir = ::testing::TempDir();
   EXPECT_EQ(ErrorOf([&] { ReadInputFile(dir, "rule table"); }), dir + ": cannot read rule table: it is a directory");
   // A device would be read until memory runs out.
@@ -74,13 +79,16 @@ TEST(ReadInputFile, RefusesWhatIsNotARegularUtf8FileOfBoundedSize) {
     const std::string block(1 << 20, '0');
     for (size_t i = 0; i <= (kMaxInputFileBytes >> 20); ++i) out << block;
   }
-  EXPECT_EQ(ErrorOf([&] { ReadInputFile(big, "Q-table"); }), big + ": Q-table is larger than the 64 MiB limit for input files");
+  EXPECT_EQ(ErrorOf([&] { ReadInputFile(big, "Q-table"); }),
+            big + ": Q-table is larger than the 64 MiB limit for input files");
   std::filesystem::remove(big);
   // The name itself goes into JSON output.
   EXPECT_EQ(ErrorOf([] { ReadInputFile("/tmp/bad\xff.mbt", "rule table"); }),
             "/tmp/bad\xff.mbt: the name of the rule table is not valid UTF-8");
   // Included from another file: the including place, naming the file.
-  EXPECT_EQ(ErrorOf([] { ReadInputFile("/nonexistent/m.maz", "file", {"w.sim", 3, 6}); }),
+  EXPECT_EQ(ErrorOf([] {
+              ReadInputFile("/nonexistent/m.maz", "file", {"w.sim", 3, 6});
+            }),
             "w.sim:3:6: cannot open file '/nonexistent/m.maz'");
 }
 

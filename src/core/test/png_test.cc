@@ -25,8 +25,8 @@ std::vector<uint8_t> Decode(const std::string& file, png_uint_32 format, int* wi
 
 TEST(Png, RgbRoundTripsWithAStride) {
   // 3 x 2 RGB pixels in rows of 12 bytes (3 bytes of padding each).
-  const std::vector<uint8_t> rows = {255, 0, 0, 0, 255, 0, 0, 0, 255, 9, 9, 9,
-                                     10, 20, 30, 40, 50, 60, 70, 80, 90, 9, 9, 9};
+  const std::vector<uint8_t> rows = {255, 0,  0,  0,  255, 0,  0,  0,  255, 9, 9, 9,
+                                     10,  20, 30, 40, 50,  60, 70, 80, 90,  9, 9, 9};
   const std::string file = EncodePng({rows.data(), 3, 2, 3, 12});
   ASSERT_GE(file.size(), 8u);
   EXPECT_EQ(file.substr(1, 3), "PNG");

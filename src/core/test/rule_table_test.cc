@@ -79,8 +79,7 @@ TEST(RuleTable, ErrorMessagesNameFileLineColumnAndExpectation) {
   EXPECT_EQ(ErrorOf("GO 1 =X\n"), "t.mbt:1:6: expected ':' after the scalar monitor in weight function '=X'");
   EXPECT_EQ(ErrorOf("GO 1 =:1@2\n"), "t.mbt:1:7: expected a scalar monitor name after '='");
   EXPECT_EQ(ErrorOf("GO 1 =Q:1@2\n"), "t.mbt:1:7: unknown monitor 'Q' (see `mbl monitors`)");
-  EXPECT_EQ(ErrorOf("GO 1 =A:1@2\n"),
-            "t.mbt:1:7: 'A' is a boolean monitor; a weight function needs a scalar monitor");
+  EXPECT_EQ(ErrorOf("GO 1 =A:1@2\n"), "t.mbt:1:7: 'A' is a boolean monitor; a weight function needs a scalar monitor");
   EXPECT_EQ(ErrorOf("GO 1 =X:\n"), "t.mbt:1:9: expected w@v points after ':'");
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,3\n"), "t.mbt:1:13: expected a point w@v (two numbers), got '3'");
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,\n"), "t.mbt:1:13: expected a point w@v (two numbers), got ''");
@@ -88,8 +87,10 @@ TEST(RuleTable, ErrorMessagesNameFileLineColumnAndExpectation) {
   EXPECT_EQ(ErrorOf("GO 1 =X:-1@2\n"), "t.mbt:1:9: expected a weight 0..1000000 in point '-1@2'");
   // Weights are bounded, so a table's total weight cannot overflow to infinity (where every
   // rule would show probability 0 and the first would win every draw).
-  EXPECT_EQ(ErrorOf("GO 1 1e308\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '1e308'");
-  EXPECT_EQ(ErrorOf("GO 1 1000000.5\n"), "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '1000000.5'");
+  EXPECT_EQ(ErrorOf("GO 1 1e308\n"),
+            "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '1e308'");
+  EXPECT_EQ(ErrorOf("GO 1 1000000.5\n"),
+            "t.mbt:1:6: expected a weight (a number 0..1000000, or =SCALAR:w@v,...), got '1000000.5'");
   EXPECT_EQ(ErrorOf("GO 1 =X:1e7@2\n"), "t.mbt:1:9: expected a weight 0..1000000 in point '1e7@2'");
   EXPECT_EQ(ErrorOf("GO 1 1000000\n"), "no error");
   EXPECT_EQ(ErrorOf("GO 1 =X:1@2,2@2\n"), "t.mbt:1:13: expected values strictly increasing: 2 after 2");
@@ -99,7 +100,8 @@ TEST(RuleTable, ErrorMessagesNameFileLineColumnAndExpectation) {
   EXPECT_EQ(ErrorOf("GO 1 1 X\n"), "t.mbt:1:8: 'X' is a scalar monitor; a support needs boolean monitors");
   EXPECT_EQ(ErrorOf("GO 1 1 !\n"), "t.mbt:1:9: expected a monitor name after '!'");
   EXPECT_EQ(ErrorOf("GO 1 1 A !A\n"), "t.mbt:1:11: monitor 'A' appears twice in the support");
-  EXPECT_EQ(ErrorOf(std::string_view("GO 1 1 A\nGO 1 1 B\0\n", 19)), "t.mbt:2:9: unexpected NUL byte; a table is a text file");
+  EXPECT_EQ(ErrorOf(std::string_view("GO 1 1 A\nGO 1 1 B\0\n", 19)),
+            "t.mbt:2:9: unexpected NUL byte; a table is a text file");
 }
 
 TEST(RuleTable, AllErrorsAreReported) {
@@ -120,12 +122,12 @@ TEST(RuleTable, WeightFunctionInterpolatesAndClamps) {
   const Weight w = Parse("GO 1 =X:130@10,50@30,20@60,10@100\n").rule(0).weight;
   EXPECT_DOUBLE_EQ(w.At(-100), 130);  // constant before the first point
   EXPECT_DOUBLE_EQ(w.At(10), 130);
-  EXPECT_DOUBLE_EQ(w.At(20), 90);     // halfway between 130@10 and 50@30
+  EXPECT_DOUBLE_EQ(w.At(20), 90);  // halfway between 130@10 and 50@30
   EXPECT_DOUBLE_EQ(w.At(30), 50);
   EXPECT_DOUBLE_EQ(w.At(45), 35);
   EXPECT_DOUBLE_EQ(w.At(80), 15);
   EXPECT_DOUBLE_EQ(w.At(100), 10);
-  EXPECT_DOUBLE_EQ(w.At(1e9), 10);    // constant after the last point
+  EXPECT_DOUBLE_EQ(w.At(1e9), 10);  // constant after the last point
   EXPECT_DOUBLE_EQ(w.At(std::nan("")), 0);
   const Weight single = Parse("GO 1 =X:7@3\n").rule(0).weight;
   EXPECT_DOUBLE_EQ(single.At(-1), 7);
@@ -143,8 +145,8 @@ TEST(RuleTable, FormatNumberRoundTrips) {
 TEST(RuleTable, LiveEditsSurviveSave) {
   RuleTable t = Parse("# header\nGO 1 1 A ; first\n# between\nLEFT 2 3 !B  ;  second\n");
   // Console syntax: ~ACTION LEVEL WEIGHT; comment, support from the selected monitors.
-  const Rule added = RuleTable::ParseCommand("~RIGHT 5 =X:1@0,4@10; new rule", {{"C", true}, {"D", false}},
-                                             TestVocabulary());
+  const Rule added =
+      RuleTable::ParseCommand("~RIGHT 5 =X:1@0,4@10; new rule", {{"C", true}, {"D", false}}, TestVocabulary());
   EXPECT_EQ(t.Add(added), 2);
   t.SetLevelAndWeight(0, 9, Weight{0.5, "", {}});
   EXPECT_EQ(t.Move(1, -1), 1);  // LEFT moves above the "# between" comment: still rule 1

@@ -101,7 +101,8 @@ TEST(Selector, NoRuleLeftMeansContinue) {
 
 TEST(Selector, WeightFunctionsInterpolateAndExtrapolate) {
   Fixture f("GO 1 =X:130@10,50@30,20@60,10@100\n");
-  for (auto [x, w] : std::vector<std::pair<double, double>>{{-5, 130}, {10, 130}, {20, 90}, {45, 35}, {100, 10}, {500, 10}}) {
+  for (auto [x, w] :
+       std::vector<std::pair<double, double>>{{-5, 130}, {10, 130}, {20, 90}, {45, 35}, {100, 10}, {500, 10}}) {
     f.Set("X", x);
     EXPECT_DOUBLE_EQ(f.Select().Weight(0), w) << "X = " << x;
   }

@@ -34,7 +34,8 @@ TEST(QLearner, ConvergesOnASmallGrid) {
   params.replay = 4;
   QLearner learner(def, params, 7);
   learner.Train(40000);
-  const Evaluation e = EvaluatePolicy(def, [&](int s) { return learner.Table().Best(s); }, vi.value, Optimal(def));
+  const Evaluation e = EvaluatePolicy(
+      def, [&](int s) { return learner.Table().Best(s); }, vi.value, Optimal(def));
   EXPECT_EQ(e.failure_rate, 0);
   EXPECT_LT(e.time_ratio, 1.1);
   // Q approximates minus T*_grid on well-visited states.
@@ -53,9 +54,8 @@ TEST(Demonstrator, ReachesEveryTestGoal) {
   const ProblemDef def = DefaultProblem(RobotSpec{});
   const std::vector<double> values(StateGrid(def.states).Count() + 1, 1.0);
   const ActionGrid actions(def.actions);
-  const Evaluation e = EvaluatePolicy(def, [&](int s) {
-    return DemonstratorAction(actions, StateGrid(def.states).Centre(s));
-  }, values, {});
+  const Evaluation e = EvaluatePolicy(
+      def, [&](int s) { return DemonstratorAction(actions, StateGrid(def.states).Centre(s)); }, values, {});
   // The policy above acts on cell centres (a grid policy); most goals are reached.
   EXPECT_LT(e.failure_rate, 0.1);
   Rng rng(1);
@@ -77,7 +77,8 @@ TEST(Demonstrator, TunedGainsDriveNearTheGridOptimum) {
   const StateGrid states(def.states);
   const ActionGrid actions(def.actions);
   const auto ratio = [&](const Demonstrator& d) {
-    const Evaluation e = EvaluatePolicy(def, [&](int s) { return DemonstratorAction(actions, states.Centre(s), d); }, vi.value, {});
+    const Evaluation e =
+        EvaluatePolicy(def, [&](int s) { return DemonstratorAction(actions, states.Centre(s), d); }, vi.value, {});
     EXPECT_EQ(e.failure_rate, 0.0);
     return e.time_ratio;
   };

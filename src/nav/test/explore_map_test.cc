@@ -45,9 +45,9 @@ struct MazeRun {
                  }()};
   NavigationModule nav{"find_goal", world.robot, table, config, NavGoal{}, rng};
   int mx_goals = 0;
-  int mx_goals_driving = 0;  // set while the robot truly drove faster than 0.15 m/s
-  std::vector<Vec2> true_path;  // the robot's true positions, one every 2 cm
-  std::vector<Pose2> true_poses;  // every tick's
+  int mx_goals_driving = 0;            // set while the robot truly drove faster than 0.15 m/s
+  std::vector<Vec2> true_path;         // the robot's true positions, one every 2 cm
+  std::vector<Pose2> true_poses;       // every tick's
   std::optional<ExploreMap> planning;  // the map at the first decision after 60 s with a way
 
   explicit MazeRun(double seconds, uint64_t run_seed = 1, const std::string& maze = "50.txt")
@@ -64,7 +64,8 @@ struct MazeRun {
       if (goal.action == Id(NavAction::kMX) && goal.kind != GoalKind::kNone && goal.set_time == nav.State().time) {
         ++mx_goals;
         const size_t n = true_poses.size();
-        if (n >= 2 && Norm(true_poses[n - 1].Position() - true_poses[n - 2].Position()) > 0.15 * 0.02) ++mx_goals_driving;
+        if (n >= 2 && Norm(true_poses[n - 1].Position() - true_poses[n - 2].Position()) > 0.15 * 0.02)
+          ++mx_goals_driving;
       }
       if (!planning && data.time > 60 && !nav.State().Pursuing() && !nav.State().explore.Path().empty()) {
         planning = nav.State().explore;
@@ -104,7 +105,8 @@ TEST_F(ExploreMapInAMaze, TraversableCellsAreClearOfTheTrueWalls) {
     too_close += DistanceToWalls(run_->world, p) < 0.04;
   });
   EXPECT_GT(traversable, 400) << "the robot explored hardly anything";
-  EXPECT_LE(too_close, traversable * 3 / 100) << too_close << " of " << traversable << " traversable cells hug a true wall";
+  EXPECT_LE(too_close, traversable * 3 / 100)
+      << too_close << " of " << traversable << " traversable cells hug a true wall";
 }
 
 TEST_F(ExploreMapInAMaze, WallCellsAreTrueWalls) {
@@ -227,7 +229,8 @@ TEST(ExploreMap, ADiagonalSightLineMustNotPassBetweenUnknownCells) {
   ASSERT_FALSE(map.Traversable({0.125, 0.025})) << "the cells beside the line are unknown";
   ASSERT_FALSE(map.Plan({0.075, 0.025}).empty()) << "beside the line's first cell";
   EXPECT_LT(Norm(map.PathFrontier() - Vec2{0.025, 0.025}), 1e-9);
-  EXPECT_TRUE(map.Plan({0.125, 0.025}).empty()) << "seen only between the unknown cells (0.075, 0.025) and (0.125, 0.075)";
+  EXPECT_TRUE(map.Plan({0.125, 0.025}).empty())
+      << "seen only between the unknown cells (0.075, 0.025) and (0.125, 0.075)";
 }
 
 // A plan that found nothing is kept for the cells its search reached, until something near them
@@ -256,7 +259,8 @@ TEST(ExploreMap, AFailedPlanIsSearchedAgainOnceNewFloorIsSeenNearIt) {
 TEST(ExploreMap, ASightLineMustNotGrazeAWall) {
   SpatialMap radial;
   const Pose2 pose{0.025, 0.025, 0};
-  const std::vector<PsdRay> echoes = {{{0, 0}, 0, 0.5, 2.0}, {{0, 0}, std::atan2(0.05, 0.15), std::hypot(0.05, 0.15), 2.0}};
+  const std::vector<PsdRay> echoes = {{{0, 0}, 0, 0.5, 2.0},
+                                      {{0, 0}, std::atan2(0.05, 0.15), std::hypot(0.05, 0.15), 2.0}};
   radial.Update(pose, {}, echoes);
   ExploreMap map;
   map.Visit({0.025, 0.025});
@@ -277,7 +281,8 @@ struct GivenUpWedge : ::testing::Test {
   void SetUp() override {
     SpatialMap radial;
     std::vector<PsdRay> fan;
-    for (int deg = -4; deg <= 4; ++deg) fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 1.0});
+    for (int deg = -4; deg <= 4; ++deg)
+      fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 1.0});
     radial.Update({}, {}, fan);
     map.Visit({0, 0});
     map.Update({}, 0, radial);
@@ -320,7 +325,8 @@ TEST_F(GivenUpWedge, TheOneGivenUpTwiceWaitsForTheOthers) {
 TEST(ExploreMap, AvoidedWaysAreNotTraversableUntilPassedOrTriedAgain) {
   SpatialMap radial;
   std::vector<PsdRay> fan;
-  for (int deg = -4; deg <= 4; ++deg) fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 2.0});
+  for (int deg = -4; deg <= 4; ++deg)
+    fan.push_back({{0, 0}, DegToRad(deg), std::numeric_limits<double>::infinity(), 2.0});
   radial.Update({}, {}, fan);
   ExploreMap map;
   map.Update({}, 0, radial);

@@ -2,9 +2,9 @@
 // the shared EyeSim files), and the memories the exploring monitors rely on.
 #include <gtest/gtest.h>
 
-#include "app/test/run_mbl.h"
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
+#include "app/test/run_mbl.h"
 
 #include <array>
 #include <cstdio>
@@ -118,7 +118,8 @@ TEST(Navigation, ReportsStuckWhenMotionMakesNoProgress) {
 }
 
 TEST(Navigation, ARecipeOfTwoGoalModulesFindsTheCanAndReturns) {
-  const Result r = Mbl("plan " + kSource + "/tables/find-and-return.yaml " + kSource + "/worlds/eval/square1.sim --json");
+  const Result r =
+      Mbl("plan " + kSource + "/tables/find-and-return.yaml " + kSource + "/worlds/eval/square1.sim --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["steps"].size(), 2u);

@@ -141,9 +141,8 @@ TEST(PerceptionSim, CameraAloneAtOneMetre) {
 // A corridor 0.6 m wide along +x; the left wall has an opening from x = 0.8 to 1.3 into a side
 // corridor; the end wall is at x = 3 (beyond the horizon ahead).
 std::vector<Wall> CorridorWithOpening() {
-  return {MakeWall({-0.5, -0.3}, {3.0, -0.3}), MakeWall({-0.5, 0.3}, {0.8, 0.3}),
-          MakeWall({1.3, 0.3}, {3.0, 0.3}),    MakeWall({0.8, 0.3}, {0.8, 2.0}),
-          MakeWall({1.3, 0.3}, {1.3, 2.0}),    MakeWall({3.0, -0.3}, {3.0, 0.3}),
+  return {MakeWall({-0.5, -0.3}, {3.0, -0.3}), MakeWall({-0.5, 0.3}, {0.8, 0.3}), MakeWall({1.3, 0.3}, {3.0, 0.3}),
+          MakeWall({0.8, 0.3}, {0.8, 2.0}),    MakeWall({1.3, 0.3}, {1.3, 2.0}),  MakeWall({3.0, -0.3}, {3.0, 0.3}),
           MakeWall({-0.5, -0.3}, {-0.5, 0.3})};
 }
 
@@ -162,7 +161,7 @@ TEST(PerceptionSim, CorridorOpeningGivesAreaOfInterest) {
 
 TEST(PerceptionSim, DeadEndCorridorHasNoAreaOfInterest) {
   SimRun run(Scene({MakeWall({-0.5, -0.3}, {1.2, -0.3}), MakeWall({-0.5, 0.3}, {1.2, 0.3}),
-                 MakeWall({1.2, -0.3}, {1.2, 0.3}), MakeWall({-0.5, -0.3}, {-0.5, 0.3})}));
+                    MakeWall({1.2, -0.3}, {1.2, 0.3}), MakeWall({-0.5, -0.3}, {-0.5, 0.3})}));
   EXPECT_FALSE(run.perception.Map().AnyInterest());
   EXPECT_FALSE(run.perception.Trail().Recent(0).interest);
   // The end wall is there, straight ahead.
@@ -226,8 +225,8 @@ TEST(PerceptionSim, GoalDetectedAtTheRightBearingAndSide) {
     Vec2 at;
     Side side;
   };
-  for (const Case& c : {Case{{1.0, 0.35}, Side::kLeft}, Case{{0.9, 0.02}, Side::kAhead},
-                        Case{{1.3, -0.45}, Side::kRight}}) {
+  for (const Case& c :
+       {Case{{1.0, 0.35}, Side::kLeft}, Case{{0.9, 0.02}, Side::kAhead}, Case{{1.3, -0.45}, Side::kRight}}) {
     WorldModel model = Scene({});
     model.objects.push_back(RedCan(c.at));
     SimRun run(model);

@@ -140,7 +140,7 @@ TEST(SpatialMap, StandingStillRederivesWhenAnEchoChanges) {
   const int32_t open = map.AccessibleMm()[0];
   map.Update({}, {}, std::span(&far, 1));  // nothing changed
   EXPECT_EQ(map.AccessibleMm()[0], open);
-  map.Update({}, {}, std::span(&near, 1));  // still, but something came into the beam
+  map.Update({}, {}, std::span(&near, 1));            // still, but something came into the beam
   EXPECT_EQ(map.AccessibleMm()[0], 460 - (93 + 30));  // the echo at 0.46 m less the reach
   EXPECT_LT(map.AccessibleMm()[0], open);
   // The same as a map that saw it at once.
@@ -207,7 +207,8 @@ TEST(SpatialMap, CameraKeepsRememberedObstaclesInItsBlindZone) {
   // A PSD saw an obstacle 0.15 m ahead; the camera sees floor only from 0.2 m on.
   const PsdRay front{{0.06, 0}, 0, 0.09, 2.0};
   map.Update({}, {}, std::span(&front, 1));
-  auto rays = Rays(-30, 30, [](double) { return 2.0; }, false);
+  auto rays = Rays(
+      -30, 30, [](double) { return 2.0; }, false);
   for (FloorRay& ray : rays) ray.near = 0.2;
   map.Update({0.001, 0, 0}, rays, {});
   EXPECT_EQ(map.Sources()[0], Source::kPsd);
@@ -234,8 +235,10 @@ std::vector<FloorRay> CorridorWithOpening() {
     if (s < 0) r = std::min(r, -0.3 / s);
     if (s > 0) {
       const double x = 0.3 / s * c;  // where the ray meets y = 0.3
-      if (x < 0.8 || x > 1.3) r = std::min(r, 0.3 / s);
-      else r = std::min({r, 1.5 / s, 1.3 / c});
+      if (x < 0.8 || x > 1.3)
+        r = std::min(r, 0.3 / s);
+      else
+        r = std::min({r, 1.5 / s, 1.3 / c});
     }
     return r;
   });

@@ -17,8 +17,8 @@ namespace mbl::test {
 using Colour = std::array<double, 3>;
 
 struct SynthWall {
-  Vec2 a, b;              ///< m, robot frame
-  double height = 0.3;    ///< m
+  Vec2 a, b;            ///< m, robot frame
+  double height = 0.3;  ///< m
   Colour colour{200, 200, 200};
 };
 
@@ -134,8 +134,7 @@ inline SynthScene InRobotFrame(const SynthScene& world, const Pose2& pose) {
 }
 
 /// SensorData for the robot at `odometry` seeing `scene` (given in the robot frame).
-inline SensorData Sense(const SynthScene& scene, const RobotSpec& spec, const Pose2& odometry,
-                        double pan = 0) {
+inline SensorData Sense(const SynthScene& scene, const RobotSpec& spec, const Pose2& odometry, double pan = 0) {
   SensorData data;
   data.odometry = odometry;
   data.camera_pan = pan;

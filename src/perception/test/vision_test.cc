@@ -71,8 +71,8 @@ TEST(Vision, GoalSideBearingAndDistance) {
     Vec2 at;
     Side side;
   };
-  for (const Case& c : {Case{{1.0, 0.35}, Side::kLeft}, Case{{0.8, 0.0}, Side::kAhead},
-                        Case{{1.2, -0.5}, Side::kRight}}) {
+  for (const Case& c :
+       {Case{{1.0, 0.35}, Side::kLeft}, Case{{0.8, 0.0}, Side::kAhead}, Case{{1.2, -0.5}, Side::kRight}}) {
     SynthScene scene;
     scene.cans.push_back({c.at});
     vision.Process(Render(scene, spec, 0, spec.tilt));

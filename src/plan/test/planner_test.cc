@@ -21,7 +21,9 @@ class Fixed final : public GoalModule {
     return {0.5, 0.1, 0.2};
   }
   ModuleStatus Status() const override { return status_; }
-  FailReason Reason() const override { return status_ == ModuleStatus::kFailed ? FailReason::kStuck : FailReason::kNone; }
+  FailReason Reason() const override {
+    return status_ == ModuleStatus::kFailed ? FailReason::kStuck : FailReason::kNone;
+  }
   void Abort() override { status_ = ModuleStatus::kFailed; }
 
  private:

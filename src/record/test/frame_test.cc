@@ -123,8 +123,8 @@ Frame Varied() {
   f.bool_count = 70;
   f.scalars = {0.1f, -3.5f, 1e-20f, std::numeric_limits<float>::max(), 156.8f};
   Decision& d = f.decision;
-  d.status = {RuleStatus::kNotApplicable, RuleStatus::kZeroWeight, RuleStatus::kApplicable, RuleStatus::kCompeting,
-              RuleStatus::kChosen, RuleStatus::kNotApplicable, RuleStatus::kCompeting};
+  d.status = {RuleStatus::kNotApplicable, RuleStatus::kZeroWeight,    RuleStatus::kApplicable, RuleStatus::kCompeting,
+              RuleStatus::kChosen,        RuleStatus::kNotApplicable, RuleStatus::kCompeting};
   d.SetWeight(1, -0.5);
   d.SetWeight(2, 7);
   d.SetWeight(3, 0.1);
@@ -137,7 +137,8 @@ Frame Varied() {
   d.level = 2;
   d.competing = 3;
   f.action = "MX";
-  f.interim = {"point", 0.7853981633974483, {2.072348855285199, -0.25638003458183967}, "MX \"quoted\"\\\n", 2468.9, 0.5};
+  f.interim = {"point", 0.7853981633974483, {2.072348855285199, -0.25638003458183967}, "MX \"quoted\"\\\n", 2468.9,
+               0.5};
   f.command = {0.4601091424685727, -1.0471975511965976, std::nullopt};
   f.status = "running";
   f.reason = "none";
@@ -304,23 +305,28 @@ TEST(FrameReader, BadMessagesNameTheField) {
   EXPECT_EQ(ReadError("not json"), " | /frame message: expected an object");
   EXPECT_EQ(ReadError(""), " | /frame message: missing value");
   EXPECT_EQ(ReadError(text + "x"), " | /frame message: not JSON: byte " + std::to_string(text.size()) +
-                                        ": expected the end of the message, found 'x'");
+                                       ": expected the end of the message, found 'x'");
   EXPECT_EQ(ReadError(Replaced(text, "\"goal\":", "\"gaol\":")), "goal | /frame message: goal: missing");
   EXPECT_EQ(ReadError(Replaced(text, "\"pixels\":347,", "")), "goal.pixels | /frame message: goal.pixels: missing");
-  EXPECT_EQ(ReadError(Replaced(text, "\"t\":2469.1200000000003", "\"t\":\"soon\"")), "t | /frame message: t: expected a number");
-  EXPECT_EQ(ReadError(Replaced(text, "\"frame\":123456", "\"frame\":1.5")), "frame | /frame message: frame: expected an integer >= 0");
+  EXPECT_EQ(ReadError(Replaced(text, "\"t\":2469.1200000000003", "\"t\":\"soon\"")),
+            "t | /frame message: t: expected a number");
+  EXPECT_EQ(ReadError(Replaced(text, "\"frame\":123456", "\"frame\":1.5")),
+            "frame | /frame message: frame: expected an integer >= 0");
   EXPECT_EQ(ReadError(Replaced(text, "\"frame\":123456", "\"frame\":9223372036854775808")),
             "frame | /frame message: frame: integer out of range");  // the writer's int64
   EXPECT_EQ(ReadError(Replaced(text, "\"side\":\"left\"", "\"side\":\"up\"")),
             "goal.side | /frame message: goal.side: expected left, ahead or right");
-  EXPECT_EQ(ReadError(Replaced(text, "\"interest\":true", "\"interest\":1")), "interest | /frame message: interest: expected true or false");
-  EXPECT_EQ(ReadError(Replaced(text, "\"psd\":[[", "\"psd\":[[1],[")), "psd[0] | /frame message: psd[0]: expected 2 elements, found 1");
+  EXPECT_EQ(ReadError(Replaced(text, "\"interest\":true", "\"interest\":1")),
+            "interest | /frame message: interest: expected true or false");
+  EXPECT_EQ(ReadError(Replaced(text, "\"psd\":[[", "\"psd\":[[1],[")),
+            "psd[0] | /frame message: psd[0]: expected 2 elements, found 1");
   EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCnx\"")),
             "decision.status | /frame message: decision.status: rule 6: expected a status letter n, z, a, c or C");
   EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCcc\"")),
             "decision.weights[4] | /frame message: decision.weights[4]: rule 6 out of order (expected rule 5)");
   EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCn\"")),
-            "decision.weights[4] | /frame message: decision.weights[4]: rule 6 has no weight (its status is n or it is past the status)");
+            "decision.weights[4] | /frame message: decision.weights[4]: rule 6 has no weight (its status is n or it is "
+            "past the status)");
   EXPECT_EQ(ReadError(Replaced(text, "[6,1e-09,", "[6,1e-09,0],[6,1e-09,")),
             "decision.weights[5] | /frame message: decision.weights[5]: rule 6 out of order (expected no more rules)");
   EXPECT_EQ(ReadError(Replaced(text, "\"status\":\"nzacCnc\"", "\"status\":\"nzacCnca\"")),
@@ -331,22 +337,27 @@ TEST(FrameReader, BadMessagesNameTheField) {
             "bools | /frame message: bools: expected '0' or '1' per boolean slot");
   EXPECT_EQ(ReadError(Replaced(text, "\"scalars\":[0.1,", "\"scalars\":[0.1,{},")),
             "scalars[1] | /frame message: scalars[1]: expected a number");
-  EXPECT_EQ(ReadError(Replaced(text, "\"ticks\":[", "\"ticks\":[1e999,")), "ticks[0] | /frame message: ticks[0]: expected an integer");
+  EXPECT_EQ(ReadError(Replaced(text, "\"ticks\":[", "\"ticks\":[1e999,")),
+            "ticks[0] | /frame message: ticks[0]: expected an integer");
   EXPECT_EQ(ReadError(Replaced(text, "\"camera\":{", "\"camera\":{\"index\":-1,")),
             "camera.index | /frame message: camera.index: expected an integer >= 0");
   EXPECT_EQ(ReadError(Replaced(text, "\"command\":{\"v\":", "\"command\":{\"v\"")),
-            "command | /frame message: command: not JSON: byte " + std::to_string(text.find("\"command\":{\"v\":") + 14) +
-                ": expected ':', found '0'");
+            "command | /frame message: command: not JSON: byte " +
+                std::to_string(text.find("\"command\":{\"v\":") + 14) + ": expected ':', found '0'");
   // The map: bins, the frame it belongs to.
-  EXPECT_EQ(ReadError(text, Replaced(map, "\"ranges\":[0,", "\"ranges\":[")), "ranges | /map message: ranges: expected 360 elements, found 359");
+  EXPECT_EQ(ReadError(text, Replaced(map, "\"ranges\":[0,", "\"ranges\":[")),
+            "ranges | /map message: ranges: expected 360 elements, found 359");
   EXPECT_EQ(ReadError(text, Replaced(map, "\"frame\":123456", "\"frame\":7")),
             "frame | /map message: frame: 7 is not the /frame message's frame 123456");
-  EXPECT_EQ(ReadError(text, Replaced(map, "\"unknown\":\"0", "\"unknown\":\"x")), "unknown | /map message: unknown: expected a digit per bin");
-  EXPECT_EQ(ReadError(text, Replaced(map, "\"ranges\":[0,", "\"ranges\":[-1,")), "ranges[0] | /map message: ranges[0]: expected a range >= 0 m");
+  EXPECT_EQ(ReadError(text, Replaced(map, "\"unknown\":\"0", "\"unknown\":\"x")),
+            "unknown | /map message: unknown: expected a digit per bin");
+  EXPECT_EQ(ReadError(text, Replaced(map, "\"ranges\":[0,", "\"ranges\":[-1,")),
+            "ranges[0] | /map message: ranges[0]: expected a range >= 0 m");
   EXPECT_EQ(ReadError(text, "{}"), "ranges | /map message: ranges: missing");
   // Fields the reader does not know are skipped (the live display's extras), as is whitespace.
   std::string live = text;
-  live.insert(live.size() - 1, ",\"wall_time_ms\":1.7e12,\"in_control\":{\"rule\":3,\"a\":[null,true,\"\\u00e9\"]},\"decisions\":[]");
+  live.insert(live.size() - 1,
+              ",\"wall_time_ms\":1.7e12,\"in_control\":{\"rule\":3,\"a\":[null,true,\"\\u00e9\"]},\"decisions\":[]");
   EXPECT_EQ(ReadError(live, map), "");
   EXPECT_EQ(ReadError(" \n" + Replaced(text, ",\"t\":", " , \"t\" : ") + "\n", map), "");
 }
@@ -372,8 +383,7 @@ TEST(FrameReader, EveryPrefixAndMutationIsReadOrRefused) {
       FrameToJson(f, again);  // what reads writes again
       Frame twice;
       FrameFromJson(again, "", twice);
-    } catch (const FrameReadError&) {
-    }
+    } catch (const FrameReadError&) {}
   }
 }
 

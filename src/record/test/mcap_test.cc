@@ -149,8 +149,7 @@ TEST(Mcap, MalformedFilesAreErrorsWithByteOffsets) {
       }
       (void)rr.Attachments();
       (void)rr.AllMetadata();
-    } catch (const McapError&) {
-    }
+    } catch (const McapError&) {}
   }
 }
 

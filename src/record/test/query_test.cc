@@ -171,7 +171,8 @@ TEST(Query, ExplanationJsonHasTheFramesNumbers) {
   EXPECT_EQ(j["interim_goal"].dump(), parsed["interim"].dump());
   EXPECT_EQ(j["command"].dump(), parsed["command"].dump());
   EXPECT_EQ(j["goal_seen"].dump(), parsed["goal"].dump());
-  for (const char* field : {"draw", "total_weight", "level", "action"}) EXPECT_EQ(j[field], parsed["decision"][field]) << field;
+  for (const char* field : {"draw", "total_weight", "level", "action"})
+    EXPECT_EQ(j[field], parsed["decision"][field]) << field;
   EXPECT_EQ(j["scalars"]["PSD_FRONT"]["value"].dump(), parsed["scalars"][1].dump());
   EXPECT_EQ(WeightsJson(f.decision).dump(), parsed["decision"]["weights"].dump());
   EXPECT_EQ(StatusLetters(f.decision), parsed["decision"]["status"]);

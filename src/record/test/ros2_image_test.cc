@@ -19,15 +19,22 @@ TEST(Ros2Image, TheCdrLayoutIsRos2s) {
   // Encapsulation CDR_LE; stamp 12 s 250000000 ns; frame_id "cam\0" (length 4); height 1,
   // width 2; "mono8\0" (length 6); is_bigendian 0 (a byte needs no alignment), one byte of
   // padding to align step 2; the data's length 2 and its bytes.
-  const std::string expected("\x00\x01\x00\x00"
-                             "\x0c\x00\x00\x00" "\x80\xb2\xe6\x0e"
-                             "\x04\x00\x00\x00" "cam\x00"
-                             "\x01\x00\x00\x00" "\x02\x00\x00\x00"
-                             "\x06\x00\x00\x00" "mono8\x00"
-                             "\x00" "\x00"
-                             "\x02\x00\x00\x00"
-                             "\x02\x00\x00\x00" "\x07\x09",
-                             50);
+  const std::string expected(
+      "\x00\x01\x00\x00"
+      "\x0c\x00\x00\x00"
+      "\x80\xb2\xe6\x0e"
+      "\x04\x00\x00\x00"
+      "cam\x00"
+      "\x01\x00\x00\x00"
+      "\x02\x00\x00\x00"
+      "\x06\x00\x00\x00"
+      "mono8\x00"
+      "\x00"
+      "\x00"
+      "\x02\x00\x00\x00"
+      "\x02\x00\x00\x00"
+      "\x07\x09",
+      50);
   EXPECT_EQ(cdr, expected);
 }
 

@@ -113,7 +113,8 @@ TsInterfaces ParseInterfaces(std::string_view ts) {
 std::optional<TsMembers> ObjectType(const std::string& type, const TsInterfaces& all) {
   std::string t = type;
   for (const std::string suffix : {"| null", "|null"}) {
-    if (t.size() > suffix.size() && t.ends_with(suffix)) t = Trim(std::string_view(t).substr(0, t.size() - suffix.size()));
+    if (t.size() > suffix.size() && t.ends_with(suffix))
+      t = Trim(std::string_view(t).substr(0, t.size() - suffix.size()));
   }
   if (!t.empty() && t[0] == '{') return ParseMembers(Braced(t, 0));
   if (const auto it = all.find(t); it != all.end()) return it->second;
@@ -132,7 +133,8 @@ void Compare(const nlohmann::json& message, const TsMembers& members, const std:
       problems.push_back(where + "." + key + " is in the " + noun + " but not in types.ts");
       continue;
     }
-    if (m->display_only) problems.push_back(where + "." + key + " is in the " + noun + " but types.ts says live display only");
+    if (m->display_only)
+      problems.push_back(where + "." + key + " is in the " + noun + " but types.ts says live display only");
     if (!value.is_object()) continue;
     if (const auto nested = ObjectType(m->type, all)) {
       Compare(value, *nested, where + "." + key, all, noun, problems);
@@ -186,7 +188,8 @@ std::vector<std::string> Problems(std::string_view types_ts) {
   Compare(nlohmann::json::parse(frame), all.at("Frame"), "Frame", all, "message", problems);
   Compare(Properties(nlohmann::json::parse(FrameJsonSchema())), all.at("Frame"), "Frame", all, "schema", problems);
   Compare(nlohmann::json::parse(map), all.at("MapMsg"), "MapMsg", all, "message", problems);
-  Compare(Properties(nlohmann::json::parse(LaserScanJsonSchema())), all.at("MapMsg"), "MapMsg", all, "schema", problems);
+  Compare(Properties(nlohmann::json::parse(LaserScanJsonSchema())), all.at("MapMsg"), "MapMsg", all, "schema",
+          problems);
   return problems;
 }
 
@@ -218,23 +221,27 @@ std::string Without(std::string text, const std::string& what) {
 
 TEST(RecordWebTypes, AFieldMissingOnEitherSideIsFound) {
   const std::string ts = TypesTs();
-  EXPECT_EQ(Joined(Problems(Without(ts, "  pixels: number;\n"))), "Frame.goal.pixels is in the message but not in types.ts\n");
+  EXPECT_EQ(Joined(Problems(Without(ts, "  pixels: number;\n"))),
+            "Frame.goal.pixels is in the message but not in types.ts\n");
   EXPECT_EQ(Joined(Problems(Without(ts, "  reason: string;\n"))),
             "Frame.reason is in the message but not in types.ts\nFrame.reason is in the schema but not in types.ts\n");
-  EXPECT_EQ(Joined(Problems(Without(ts, "  unknown: string; // '1' = unknown\n"))),
-            "MapMsg.unknown is in the message but not in types.ts\nMapMsg.unknown is in the schema but not in types.ts\n");
+  EXPECT_EQ(
+      Joined(Problems(Without(ts, "  unknown: string; // '1' = unknown\n"))),
+      "MapMsg.unknown is in the message but not in types.ts\nMapMsg.unknown is in the schema but not in types.ts\n");
   std::string extra = ts;
   extra.insert(extra.find("  interest: boolean;\n"), "  interest_seen: number;\n");
-  EXPECT_EQ(Joined(Problems(extra)), "Frame.interest_seen is in types.ts but not in the message\n"
-                                     "Frame.interest_seen is in types.ts but not in the schema\n");
+  EXPECT_EQ(Joined(Problems(extra)),
+            "Frame.interest_seen is in types.ts but not in the message\n"
+            "Frame.interest_seen is in types.ts but not in the schema\n");
   extra = ts;
   extra.replace(extra.find("command: { v: number;"), 21, "command: { v: number; w: number;");
   EXPECT_EQ(Joined(Problems(extra)), "Frame.command.w is in types.ts but not in the message\n");
   // Display-only extras after the comment are fine when optional, and only then.
   extra = ts;
   extra.replace(extra.find("wall_time_ms?:"), 14, "wall_time_ms:");
-  EXPECT_EQ(Joined(Problems(extra)), "Frame.wall_time_ms is live display only, so it must be optional (wall_time_ms?:)\n"
-                                     "Frame.wall_time_ms is live display only, so it must be optional (wall_time_ms?:)\n");
+  EXPECT_EQ(Joined(Problems(extra)),
+            "Frame.wall_time_ms is live display only, so it must be optional (wall_time_ms?:)\n"
+            "Frame.wall_time_ms is live display only, so it must be optional (wall_time_ms?:)\n");
 }
 
 }  // namespace

@@ -30,7 +30,9 @@ class LineRobot final : public Robot {
     v_ = c.v;
     acts.push_back(c);
   }
-  std::optional<GroundTruth> Truth() const override { return truth ? std::optional<GroundTruth>({{x_, 0, 0}, bumped_ ? 1 : 0}) : std::nullopt; }
+  std::optional<GroundTruth> Truth() const override {
+    return truth ? std::optional<GroundTruth>({{x_, 0, 0}, bumped_ ? 1 : 0}) : std::nullopt;
+  }
 
   bool truth = true;
   int senses = 0;
@@ -84,7 +86,7 @@ TEST(Runner, TicksUntilTheGoalModuleEndsAndScoresWithGroundTruth) {
   EXPECT_EQ(robot.acts.back().v, 0);  // the last command is the one that ended it
   EXPECT_FALSE(runner.Step());        // and nothing runs after the end
   EXPECT_EQ(robot.acts.size(), 6u);
-  EXPECT_EQ(module.described, 0);     // nobody observed: no frame was filled
+  EXPECT_EQ(module.described, 0);  // nobody observed: no frame was filled
 }
 
 TEST(Runner, ObserversGetEveryTicksCompleteFrame) {

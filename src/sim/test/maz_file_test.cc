@@ -24,8 +24,8 @@ int CountWallUnits(const std::vector<std::string>& lines) {
 
 struct MazCase {
   const char* file;
-  double cell;          // m
-  Pose2 start;          // cells (x, y from the bottom-left corner), degrees
+  double cell;  // m
+  Pose2 start;  // cells (x, y from the bottom-left corner), degrees
   size_t warnings;
 };
 
@@ -54,13 +54,12 @@ TEST_P(SharedMaz, WallsStartAndWarnings) {
 
 INSTANTIATE_TEST_SUITE_P(
     All, SharedMaz,
-    ::testing::Values(MazCase{"maze1.maz", 0.36, {0.5, 0.5, 90}, 0},
-                      MazCase{"maze2.maz", 0.36, {0.5, 0.5, 90}, 0},
+    ::testing::Values(MazCase{"maze1.maz", 0.36, {0.5, 0.5, 90}, 0}, MazCase{"maze2.maz", 0.36, {0.5, 0.5, 90}, 0},
                       MazCase{"japan-1982.maz", 0.36, {0.5, 0.5, 90}, 9},  // nine '.'
                       MazCase{"size-example.maz", 0.10, {0.5, 0.5, 90}, 0},
-                      MazCase{"rect4.maz", 0.36, {1.5, 8.5, 180}, 3},       // l first; d s r more robots
-                      MazCase{"square1.maz", 0.36, {3.5, 1.5, 90}, 0},      // u at an even column
-                      MazCase{"square5.maz", 0.36, {1.5, 6.5, -90}, 4}),    // d first; four more robots
+                      MazCase{"rect4.maz", 0.36, {1.5, 8.5, 180}, 3},     // l first; d s r more robots
+                      MazCase{"square1.maz", 0.36, {3.5, 1.5, 90}, 0},    // u at an even column
+                      MazCase{"square5.maz", 0.36, {1.5, 6.5, -90}, 4}),  // d first; four more robots
     [](const auto& p) {
       std::string name = p.param.file;
       for (char& ch : name) {

@@ -10,8 +10,14 @@ namespace mbl {
 namespace {
 using namespace mbl::test;
 
-constexpr const char* kFiles[] = {"50.txt", "AAMC15Maze.txt", "apec2012.txt", "minimaze.txt", "practice-8x8-a.txt",
-                                  "training-10x5-test2.txt", "training-8x8-test1.txt", "uk2017f.txt"};
+constexpr const char* kFiles[] = {"50.txt",
+                                  "AAMC15Maze.txt",
+                                  "apec2012.txt",
+                                  "minimaze.txt",
+                                  "practice-8x8-a.txt",
+                                  "training-10x5-test2.txt",
+                                  "training-8x8-test1.txt",
+                                  "uk2017f.txt"};
 
 class SharedMicromouse : public ::testing::TestWithParam<const char*> {};
 
@@ -123,18 +129,22 @@ TEST(Micromouse, AWarningQuotingAPieceOfAUtf8CharacterIsStillUtf8) {
 TEST(Micromouse, MalformedInput) {
   EXPECT_EQ(ErrorOf([] { ParseMicromouse("o---o\n|   |\no---o\n|   |\n", "m.txt"); }),
             "m.txt:5:1: expected a closing post line (o---o)");
-  EXPECT_EQ(ErrorOf([] { ParseMicromouse("\n", "m.txt"); }),
-            "m.txt:1:1: a micromouse maze needs at least one row of cells: a post line (o---o), a cell line and a post line");
-  EXPECT_EQ(ErrorOf([] { ParseMicromouse("o---o\n|   |\n", "m.txt"); }),
-            "m.txt:3:1: a micromouse maze needs at least one row of cells: a post line (o---o), a cell line and a post line");
+  EXPECT_EQ(
+      ErrorOf([] { ParseMicromouse("\n", "m.txt"); }),
+      "m.txt:1:1: a micromouse maze needs at least one row of cells: a post line (o---o), a cell line and a post line");
+  EXPECT_EQ(
+      ErrorOf([] { ParseMicromouse("o---o\n|   |\n", "m.txt"); }),
+      "m.txt:3:1: a micromouse maze needs at least one row of cells: a post line (o---o), a cell line and a post line");
   std::string wide = "o" + std::string(40001, '-') + "\n|\no\n";
-  EXPECT_EQ(ErrorOf([&] { ParseMicromouse(wide, "m.txt"); }), "m.txt:1:40002: maze of more than 10000 columns of cells");
+  EXPECT_EQ(ErrorOf([&] { ParseMicromouse(wide, "m.txt"); }),
+            "m.txt:1:40002: maze of more than 10000 columns of cells");
   std::string tall;
   for (int i = 0; i < 20003; ++i) tall += i % 2 ? "|   |\n" : "o---o\n";
   EXPECT_EQ(ErrorOf([&] { ParseMicromouse(tall, "m.txt"); }), "m.txt:20002:1: maze of more than 10000 rows of cells");
   SceneOptions bad;
   bad.cell_size = -1;
-  EXPECT_EQ(ErrorOf([&] { LoadScene(Micromouse("50.txt"), bad); }), "--cell-size: cell size must be between 0 and 100 m");
+  EXPECT_EQ(ErrorOf([&] { LoadScene(Micromouse("50.txt"), bad); }),
+            "--cell-size: cell size must be between 0 and 100 m");
 }
 
 }  // namespace

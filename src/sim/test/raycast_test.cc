@@ -16,8 +16,7 @@ TEST(RayCaster, DistanceToWallAtAngles) {
   const RayCaster caster({test::MakeWall({1, -5}, {1, 5})});
   for (double deg : {0.0, 10.0, -25.0, 45.0, 60.0}) {
     const double a = DegToRad(deg);
-    EXPECT_NEAR(caster.Distance({0, 0}, {std::cos(a), std::sin(a)}, 10, 0.05, {}), 0.99 / std::cos(a), 1e-9)
-        << deg;
+    EXPECT_NEAR(caster.Distance({0, 0}, {std::cos(a), std::sin(a)}, 10, 0.05, {}), 0.99 / std::cos(a), 1e-9) << deg;
   }
   // Facing away, or beyond the range: nothing.
   EXPECT_TRUE(std::isinf(caster.Distance({0, 0}, {-1, 0}, 10, 0.05, {})));

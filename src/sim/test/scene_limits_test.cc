@@ -59,7 +59,8 @@ TEST(SceneLimits, HugeAnglesAreDirections) {
   EXPECT_LT(w.start.theta, kPi);
   Drive(w, 2);
   // Ordinary angles keep their exact radians (runs stay bit for bit what they were).
-  const std::string plain = Write("plain.sim", "maze " + std::filesystem::path(maze).filename().string() + "\ncan 900 900 37\n");
+  const std::string plain =
+      Write("plain.sim", "maze " + std::filesystem::path(maze).filename().string() + "\ncan 900 900 37\n");
   EXPECT_EQ(LoadScene(plain).objects.at(0).pose.theta, DegToRad(37));
 }
 
@@ -79,8 +80,8 @@ TEST(SceneLimits, APsdDirectionOfAnyFiniteSizeIsWrapped) {
 TEST(SceneLimits, DuplicateWallsBecomeOne) {
   std::string wld = "width 3000\nheight 3000\n";
   for (int i = 0; i < 60000; ++i) wld += "0 0 1000 0\n";
-  wld += "500 0 2000 0\n";                 // overlaps them: merged
-  wld += "2000 0 2500 0\n";                // touches the merged wall only: kept apart
+  wld += "500 0 2000 0\n";                   // overlaps them: merged
+  wld += "2000 0 2500 0\n";                  // touches the merged wall only: kept apart
   wld += "0 500 1000 500 10 100 255 0 0\n";  // same line, another colour
   wld += "0 500 1000 500\n";
   const WorldModel w = LoadScene(Write("dup.wld", wld));
@@ -107,7 +108,8 @@ TEST(SceneLimits, TheSharedHallwaysOverlappingWallIsMerged) {
 }
 
 TEST(SceneLimits, ObjectsOnOneSpotAreLeftOutButOne) {
-  std::string sim = "maze " + std::filesystem::path(Write("cans.maz", Slurp(EyeSim("rect4.maz")))).filename().string() + "\n";
+  std::string sim =
+      "maze " + std::filesystem::path(Write("cans.maz", Slurp(EyeSim("rect4.maz")))).filename().string() + "\n";
   for (int i = 0; i < 300; ++i) sim += "can 900 900 0\n";
   sim += "can 900 966 0\n";  // touching the first (radius 33 mm): kept
   const WorldModel w = LoadScene(Write("cans.sim", sim));

@@ -60,7 +60,8 @@ TEST(Scene, UnknownExtension) {
 TEST(Scene, Robots) {
   EXPECT_EQ(LoadRobot("s4y").name, "S4Y");
   EXPECT_EQ(LoadRobot(EyeSim("LabBot.robi")).name, "LabBot2");
-  EXPECT_EQ(ErrorOf([] { LoadRobot("Eve"); }), "<command line>: unknown robot 'Eve' (built-in: S4Y); give a .robi file");
+  EXPECT_EQ(ErrorOf([] { LoadRobot("Eve"); }),
+            "<command line>: unknown robot 'Eve' (built-in: S4Y); give a .robi file");
 }
 
 }  // namespace

@@ -68,10 +68,12 @@ TEST(Sim, SharedFilesNameTheMissingEyeSimTree) {
   const std::string shared = fs::path(MBL_THIRD_PARTY_DIR).lexically_normal().string();
   const std::string pan = EyeSim("PanTilt.sim");
   EXPECT_EQ(ErrorOf([&] { LoadScene(pan); }),
-            pan + ":2:7: cannot open file '" + shared + "/eyesim/worlds/worlds/Soccer1998.wld' (%sim% is the .sim's directory unless --sim-root DIR is given)");
+            pan + ":2:7: cannot open file '" + shared +
+                "/eyesim/worlds/worlds/Soccer1998.wld' (%sim% is the .sim's directory unless --sim-root DIR is given)");
   const std::string maze = EyeSim("MazeSearch.sim");
   EXPECT_EQ(ErrorOf([&] { LoadScene(maze); }),
-            maze + ":2:6: cannot open file '" + shared + "/eyesim/worlds/mazes/maze1.maz' (%sim% is the .sim's directory unless --sim-root DIR is given)");
+            maze + ":2:6: cannot open file '" + shared +
+                "/eyesim/worlds/mazes/maze1.maz' (%sim% is the .sim's directory unless --sim-root DIR is given)");
   SceneOptions options;
   options.sim_root = "/elsewhere";
   EXPECT_EQ(ErrorOf([&] { LoadScene(maze, options); }),
@@ -124,9 +126,13 @@ TEST(Sim, MalformedInput) {
   EXPECT_EQ(ErrorOf([&] { ParseSim("robi S4Y prog 1 2\n", "s.sim", {}, none); }),
             "s.sim:1:18: expected robot position angle in degrees (a number), got end of line");
   EXPECT_EQ(ErrorOf([&] { ParseSim("world\n", "s.sim", {}, none); }), "s.sim:1:6: expected a world or maze file name");
-  EXPECT_EQ(ErrorOf([&] { ParseSim("world x.sim\n", "s.sim", {}, Files({{"x.sim", ""}})); }),
+  EXPECT_EQ(ErrorOf([&] {
+              ParseSim("world x.sim\n", "s.sim", {}, Files({{"x.sim", ""}}));
+            }),
             "s.sim:1:7: a .sim scene cannot include another .sim scene");
-  EXPECT_EQ(ErrorOf([&] { ParseSim("maze m.maz\n", "s.sim", {}, Files({{"m.maz", "|_|\n36o\n"}})); }),
+  EXPECT_EQ(ErrorOf([&] {
+              ParseSim("maze m.maz\n", "s.sim", {}, Files({{"m.maz", "|_|\n36o\n"}}));
+            }),
             "m.maz:2:1: expected cell size in mm (a number), got '36o'");
 }
 

@@ -42,7 +42,7 @@ TEST(SimRobot, PsdRangeLimits) {
   opt.render_camera = false;
   SimRobot robot(world, opt);
   const SensorData s = robot.Sense();
-  EXPECT_TRUE(std::isinf(s.psd[0].distance));  // 2.9 m: beyond 2 m
+  EXPECT_TRUE(std::isinf(s.psd[0].distance));   // 2.9 m: beyond 2 m
   opt.start = Pose2{2.99 - 0.09 - 0.02, 0, 0};  // the sensor 2 cm from the face
   SimRobot close(world, opt);
   EXPECT_EQ(close.Sense().psd[0].distance, 0.05);  // nearer than min_range
@@ -59,7 +59,7 @@ void ExpectSensorsOnSimulatedTime(double latency, int expected_frames) {
     EXPECT_DOUBLE_EQ(s.time, 0.02 * k);
     EXPECT_DOUBLE_EQ(s.psd[0].time, s.time);
     if (s.camera) {
-      EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);       // when it was taken ...
+      EXPECT_NEAR(s.camera->time, 0.1 * frames, 1e-12);      // when it was taken ...
       EXPECT_NEAR(s.time, s.camera->time + latency, 1e-12);  // ... and when it arrived
       if (latency == 0) {
         EXPECT_EQ(s.camera->time, s.time);  // exactly: in the packet of the tick it was taken
@@ -92,8 +92,9 @@ TEST(SimRobot, ALateFrameShowsTheMomentItWasTaken) {
   uint64_t hash_late = 0, hash_here = 0;
   for (int k = 0; k < 60; ++k) {
     const Command turn{0.15, k < 30 ? 1.0 : -1.0, DegToRad(k < 30 ? 40 : -40)};
-    for (auto [robot, frames, hash] : {std::tuple{&now, &taken, static_cast<uint64_t*>(nullptr)},
-                                       std::tuple{&late, &arrived, &hash_late}, std::tuple{&late_here, &arrived_here, &hash_here}}) {
+    for (auto [robot, frames, hash] :
+         {std::tuple{&now, &taken, static_cast<uint64_t*>(nullptr)}, std::tuple{&late, &arrived, &hash_late},
+          std::tuple{&late_here, &arrived_here, &hash_here}}) {
       const SensorData s = robot->Sense();
       if (s.camera) frames->push_back(*s.camera);
       if (hash) *hash = HashSensorData(s, *hash);

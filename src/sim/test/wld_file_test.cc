@@ -77,7 +77,8 @@ TEST_P(PushedWld, PushFrameMovesWallsAndStart) {
   } else {
     EXPECT_LT(WallLength(w), length);
     ASSERT_EQ(w.warnings.size(), 1u);
-    EXPECT_EQ(w.warnings[0].message, std::to_string(lines - walls) + " walls overlapped others on the same line and were merged into them");
+    EXPECT_EQ(w.warnings[0].message,
+              std::to_string(lines - walls) + " walls overlapped others on the same line and were merged into them");
   }
   // `push 1199 961 0` then `0 0 0 3600` and `position 360 3420 0`.
   EXPECT_NEAR(w.walls[0].a.x, 1.199, 1e-12);

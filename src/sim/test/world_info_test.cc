@@ -51,7 +51,7 @@ TEST(WorldSvg, DrawsEveryWallObjectGoalAndTheStart) {
   const std::string svg = WorldToSvg(w, options);
   EXPECT_TRUE(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""));
   EXPECT_TRUE(svg.ends_with("</svg>\n"));
-  EXPECT_EQ(Count(svg, "<line"), w.walls.size() + 1);  // + the heading arrow's shaft
+  EXPECT_EQ(Count(svg, "<line"), w.walls.size() + 1);                       // + the heading arrow's shaft
   EXPECT_EQ(Count(svg, "<circle"), w.objects.size() + w.goals.size() + 1);  // + the robot
   EXPECT_EQ(Count(svg, "<polygon"), 1u);
   EXPECT_EQ(Count(svg, "<path id=\"overlay\"/>"), 1u);
