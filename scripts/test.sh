@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: release build + tests, ASan+UBSan build + tests, ThreadSanitizer on the
-# threaded code's tests, and a brief run of every libFuzzer target. `scripts/test.sh --quick`
-# runs the release tests only.
+# The whole test suite: release build + tests, the style and static checks (scripts/lint.sh),
+# ASan+UBSan build + tests, ThreadSanitizer on the threaded code's tests, and a brief run of every
+# libFuzzer target. `scripts/test.sh --quick` runs the release tests and the format check only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=0
@@ -10,7 +10,11 @@ quick=0
 # (scripts/build.sh installs the npm packages the conformance and console tests need.)
 scripts/build.sh release
 ctest --preset release --parallel 2 --timeout 900
-if ((quick)); then exit 0; fi
+if ((quick)); then
+  scripts/lint.sh --format
+  exit 0
+fi
+scripts/lint.sh
 
 scripts/build.sh asan
 ctest --preset asan --parallel 2 --timeout 1800

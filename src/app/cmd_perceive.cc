@@ -17,6 +17,7 @@
 #include "core/png.h"
 #include "perception/map_image.h"
 #include "perception/perception.h"
+#include "run/runner.h"
 #include "sim/sim_robot.h"
 
 namespace mbl::app {
@@ -27,39 +28,68 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   WritePngFile(path.string(), {image.data, image.cols, image.rows, image.channels(), image.step});
 }
 
-void Tick(SimRobot& robot, Perception& perception, const Command& command) {
-  robot.Act(command);
-  const SensorData data = robot.Sense();
-  perception.Update(data);
-}
+// Perceives every tick; with `scan`, looks left, right and back to the centre first: with the
+// pan servo, or by turning the robot itself (then the map's memory carries what was seen).
+class LookAround final : public GoalModule {
+ public:
+  LookAround(Perception& perception, bool scan) : perception_(perception), scan_(scan) {}
+  const std::string& Name() const override { return name_; }
+  ModuleStatus Status() const override { return status_; }
+  FailReason Reason() const override { return FailReason::kNone; }
+  void Abort() override { status_ = ModuleStatus::kFailed; }
 
-// Looks left, right and back to the centre, feeding Perception every tick: with the pan servo,
-// or by turning the robot itself (then the map's memory carries what was seen).
-void TurnScan(SimRobot& robot, Perception& perception) {
-  const CameraSpec& cam = *robot.Spec().camera;
-  const double swing = cam.hfov;
-  constexpr int kLimit = 500;  // ticks per look
-  constexpr int kSettle = 10;  // ticks at each target: at least one new frame (10 Hz, 20 ms ticks)
-  if (cam.pan_servo) {
-    for (double target : {cam.pan + swing, cam.pan - swing, cam.pan}) {
-      const Command look{0, 0, std::clamp(target, cam.pan_min, cam.pan_max)};
-      for (int i = 0; i < kLimit && std::abs(robot.CameraPan() - *look.camera_pan) > DegToRad(0.5); ++i) {
-        Tick(robot, perception, look);
-      }
-      for (int i = 0; i < kSettle; ++i) Tick(robot, perception, look);
+  Command Tick(const SensorData& data) override {
+    perception_.Update(data);
+    if (!started_) {
+      started_ = true;
+      start_ = perception_.Odometry().theta;
+      if (!scan_) look_ = 3;
     }
-    return;
-  }
-  const double start = perception.Odometry().theta;
-  for (double target : {start + swing, start - swing, start}) {
-    for (int i = 0; i < kLimit; ++i) {
-      const double error = WrapAngle(target - perception.Odometry().theta);
-      if (std::abs(error) < DegToRad(0.5)) break;
-      Tick(robot, perception, {0, std::clamp(4.0 * error, -1.5, 1.5), {}});
+    for (; look_ < 3; ++look_) {
+      if (const std::optional<Command> command = Look(data)) return *command;
+      ticks_ = settled_ = 0;
     }
-    for (int i = 0; i < kSettle; ++i) Tick(robot, perception, {});
+    status_ = ModuleStatus::kSucceeded;
+    return Command{};
   }
-}
+
+ private:
+  // The command of this tick of look number `look_` (left, right, centre); nullopt when it is done.
+  std::optional<Command> Look(const SensorData& data) {
+    const CameraSpec& cam = *perception_.Spec().camera;
+    const double offset = look_ == 0 ? cam.hfov : look_ == 1 ? -cam.hfov : 0;
+    Command command;  // settling: stand still (and keep the camera where it was sent)
+    bool there = true;
+    if (cam.pan_servo) {
+      command.camera_pan = std::clamp(cam.pan + offset, cam.pan_min, cam.pan_max);
+      there = std::abs(data.camera_pan - *command.camera_pan) <= DegToRad(0.5);
+    } else {
+      const double error = WrapAngle(start_ + offset - perception_.Odometry().theta);
+      there = std::abs(error) < DegToRad(0.5);
+      if (!there) command.omega = std::clamp(4.0 * error, -1.5, 1.5);
+    }
+    if (!there && ticks_ < kLimit) {
+      ++ticks_;
+      return command;
+    }
+    command.omega = 0;
+    if (settled_ < kSettle) {
+      ++settled_;
+      return command;
+    }
+    return std::nullopt;
+  }
+
+  static constexpr int kLimit = 500;  // ticks per look
+  static constexpr int kSettle = 10;  // ticks at each target: at least one new frame (10 Hz, 20 ms ticks)
+  std::string name_ = "look_around";
+  Perception& perception_;
+  bool scan_;
+  bool started_ = false;
+  double start_ = 0;  // rad, odometry heading when the scan began
+  int look_ = 0, ticks_ = 0, settled_ = 0;
+  ModuleStatus status_ = ModuleStatus::kRunning;
+};
 
 nlohmann::json MapJson(const Perception& perception) {
   const SpatialMap& map = perception.Map();
@@ -135,8 +165,8 @@ void AddPerceiveCommand(CLI::App& app) {
     options.start = pose;
     SimRobot robot(world, options);
     Perception perception(world.robot);
-    perception.Update(robot.Sense());
-    if (o->turn_scan) TurnScan(robot, perception);
+    LookAround look(perception, o->turn_scan);
+    Runner(robot, look).Run();
 
     const std::filesystem::path dir(o->out);
     std::error_code ec;

@@ -198,7 +198,7 @@ void FoxgloveServer::Stop() {
         a.sin_family = AF_INET;
         a.sin_port = htons(static_cast<uint16_t>(port_));
         a.sin_addr = address;
-        connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+        (void)connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);  // only to wake the poll: failure is fine
         close(fd);
       }
     });

@@ -16,6 +16,7 @@ int Draw(Rng& rng, int n) { return std::min(n - 1, static_cast<int>(rng.Uniform0
 
 std::vector<Vec2> TestGoals(const StateGrid& states) {
   std::vector<Vec2> goals;
+  goals.reserve(static_cast<size_t>(states.Count()));
   for (int s = 0; s < states.Count(); ++s) goals.push_back(states.Centre(s));
   return goals;
 }

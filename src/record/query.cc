@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <utility>
 
 #include "core/error.h"
 #include "record/recorder.h"
@@ -407,8 +408,7 @@ RecordedPath ExtractPath(const mcap::McapReader& reader) {
   Vec2 last{NAN, NAN};
   auto flush_piece = [&] {
     if (piece.points.empty()) return;
-    path.pieces.push_back(std::move(piece));
-    piece.points.clear();
+    path.pieces.push_back(std::exchange(piece, {piece.interest, {}}));
   };
   // Rotation on the spot: heading change while the robot stays within 2 cm of where it began.
   Vec2 anchor{NAN, NAN};

@@ -51,7 +51,7 @@ inline double FastAtan2(double y, double x) {
   if (!(ax < INFINITY && ay < INFINITY) || (ax == 0 && ay == 0)) return std::atan2(y, x);
   const bool steep = ay > ax;
   const double z = steep ? ax / ay : ay / ax;
-  const auto k = static_cast<size_t>(z * 64.0 + 0.5);
+  const auto k = static_cast<size_t>(z * 64.0 + 0.5);  // NOLINT(bugprone-incorrect-roundings): z >= 0
   const double c = static_cast<double>(k) / 64.0;
   const double u = (z - c) / (1.0 + z * c), u2 = u * u;
   double a = detail::AtanTable()[k] + u * (1.0 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 / 9))));

@@ -21,7 +21,7 @@ using Result = mbl::test::MblResult;
 Result Mbl(const std::string& args) { return mbl::test::RunMbl(args); }
 
 std::string TempFile(const std::string& name, const std::string& text) {
-  const std::string path = mbl::test::TempPath(name);
+  std::string path = mbl::test::TempPath(name);
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }

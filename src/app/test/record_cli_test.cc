@@ -40,7 +40,7 @@ std::string ReadAll(const std::string& path) {
 // One short recorded run shared by the tests.
 const std::string& Recording() {
   static const std::string path = [] {
-    const std::string p = Temp("run.mcap");
+    std::string p = Temp("run.mcap");
     const Result r = Mbl("run --time-limit 20 --seed 3 --json --record " + p);
     EXPECT_TRUE(r.code == 0 || r.code == 1) << r.out;
     return p;

@@ -176,7 +176,7 @@ TEST(Console, ServesTheFoxgloveProtocolAndTakesCommands) {
   const auto s3 = c.WaitForOp("status");
   ASSERT_TRUE(s3.has_value());
   EXPECT_NE((*s3)["message"].get<std::string>().find("number"), std::string::npos) << (*s3)["message"];
-  std::string junk = "\x01\x01\x00\x00\x00";
+  std::string junk("\x01\x01\x00\x00\x00", 5);
   junk += "[1,2";
   c.SendBinary(junk);
   ASSERT_TRUE(c.WaitForOp("status").has_value());

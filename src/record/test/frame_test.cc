@@ -1,6 +1,7 @@
 // Frame serialisation: valid JSON, exact doubles, deterministic text; and reading it back.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -168,7 +169,7 @@ TEST(FrameReader, ReadsBackBitForBit) {
   Frame back;
   FrameFromJson(text, map, back);
   EXPECT_EQ(back.index, f.index);
-  EXPECT_EQ(std::memcmp(&back.time, &f.time, sizeof(double)), 0);
+  EXPECT_EQ(std::bit_cast<uint64_t>(back.time), std::bit_cast<uint64_t>(f.time));
   EXPECT_EQ(back.true_pose.y, f.true_pose.y);
   EXPECT_TRUE(std::signbit(back.odometry.y));  // -0 stays -0
   EXPECT_EQ(back.psd, f.psd);

@@ -65,7 +65,7 @@ Frame Tick(uint64_t i) {
 
 // `n` ticks in chunks of a few frames each.
 std::string Record(const std::string& name, uint64_t n, const std::function<void(Frame&)>& change = {}) {
-  const std::string path = Temp(name);
+  std::string path = Temp(name);
   RecorderOptions o;
   o.thread = false;
   o.images = false;
@@ -213,7 +213,7 @@ TEST(Query, RuleSpans) {
   const std::string path = Record("spans.mcap", static_cast<uint64_t>(kChosen.size()));
   const mcap::McapReader r = mcap::McapReader::Open(path);
   const auto rules = RulesFromJson(kRules);
-  auto spans = [&](std::vector<bool> wanted) {
+  auto spans = [&](const std::vector<bool>& wanted) {
     std::string out;
     for (const RuleSpan& s : RuleSpans(r, rules, wanted)) {
       out += std::to_string(s.rule) + ":" + std::to_string(s.first_frame) + "-" + std::to_string(s.last_frame) + " ";

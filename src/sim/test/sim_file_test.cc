@@ -80,7 +80,7 @@ TEST(Sim, SharedFilesNameTheMissingEyeSimTree) {
             maze + ":2:6: cannot open file '/elsewhere/worlds/mazes/maze1.maz' (%sim% is '/elsewhere')");
 }
 
-FileReader Files(std::map<std::string, std::string> files) {
+FileReader Files(const std::map<std::string, std::string>& files) {
   return [files](const std::string& path) -> std::optional<std::string> {
     auto it = files.find(path);
     if (it == files.end()) return std::nullopt;
