@@ -109,7 +109,7 @@ Frame Varied() {
   f.camera = FrameCamera{2469.1, 24691, 0.5235987755982988, -0.08726646259971647, 160, 120};
   for (int b = 0; b < kBins; ++b) {
     f.map.range_mm[b] = b % 7 == 0 ? kNothingMm : b * 13 + b % 3;
-    f.map.source[b] = b % 7 == 0 ? 0 : static_cast<uint8_t>(1 + b % 4);
+    f.map.source[b] = static_cast<uint8_t>(b % 7 == 0 ? 0 : 1 + b % 4);
     f.map.age_mm[b] = b * 11 - 100;
     f.map.accessible_mm[b] = b % 5 == 0 ? 0 : 2000 - b;
     f.map.interest_mm[b] = b % 9 == 0 ? 350 : 0;
