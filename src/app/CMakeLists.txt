@@ -15,6 +15,7 @@ add_executable(mbl
   cmd_record.cc
   cmd_console.cc
   console_live.cc
+  console_qwindow.cc
   console_replay.cc
 )
 # Building, running and recording a scene's run (mbl run, eval, plan, replay, console, learn

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/console_mode.h"
+#include "app/console_qwindow.h"
 #include "app/console_session.h"
 #include "app/record_run.h"
 #include "app/sim_training.h"
@@ -310,35 +311,13 @@ class LiveSession {
     }
   }
 
-  /// While recording in manual mode with a point interim goal: one demonstration step per
-  /// held command (at most the learner's action duration), as learn::DemoStep.
+  /// While recording in manual mode, driving towards a point interim goal: demonstrations.
   void Demonstrate(const record::Frame& f) {
-    const learn::ProblemDef def = qtable_ ? qtable_->Def() : learn::DefaultProblem(robot_->Spec());
+    if (!demos_) return;
     const InterimGoal& g = nav_->State().goal;
     const bool driving = mode_.Manual() && manual_drive_ && g.kind == GoalKind::kPoint;
-    const Vec2 goal = driving ? f.odometry.ToLocal(g.point) : Vec2{};
-    const learn::Action action{f.command.v, f.command.omega};
-    if (demo_) {
-      const double held = f.time - demo_->start;
-      const bool changed = !driving || action.v != demo_->action.v || action.omega != demo_->action.omega;
-      if (changed || held >= def.actions.duration - 1e-9) {
-        learn::DemoStep step;
-        step.goal = demo_->goal;
-        step.action = demo_->action;
-        step.time = held;
-        step.next = driving ? goal : demo_->goal;
-        const learn::StateGrid grid(def.states);
-        if (driving && Norm(goal) <= def.states.reach) {
-          step.outcome = learn::Outcome::kReached;
-        } else if (driving && grid.StateOf(goal) == learn::StateGrid::kOutside) {
-          step.outcome = learn::Outcome::kLeft;
-        }
-        step.end = !driving;
-        if (held > 0) demos_.push_back(step);
-        demo_.reset();
-      }
-    }
-    if (driving && !demo_) demo_ = OpenDemo{goal, action, f.time};
+    demos_->Observe(f.time, driving ? std::optional<Vec2>(f.odometry.ToLocal(g.point)) : std::nullopt,
+                    {f.command.v, f.command.omega});
   }
 
   /// A decision a tick took: the display shows every one, though it gets at most display_hz
@@ -560,8 +539,7 @@ class LiveSession {
     recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
     record_file_ = file;
     recorded_frames_ = 0;
-    demos_.clear();
-    demo_.reset();
+    demos_.emplace(qtable_ ? qtable_->Def() : learn::DefaultProblem(robot_->Spec()));
     return "recording every tick to " + file;
   }
 
@@ -648,13 +626,13 @@ class LiveSession {
   std::string StopRecording() {
     recorder_->Close();
     recorder_.reset();
-    demo_.reset();
+    const std::vector<learn::DemoStep> steps = demos_ ? demos_->Take() : std::vector<learn::DemoStep>{};
+    demos_.reset();
     std::string out = "recorded " + std::to_string(recorded_frames_) + " frames to " + record_file_;
-    if (!demos_.empty()) {
+    if (!steps.empty()) {
       const std::string file = std::filesystem::path(record_file_).replace_extension(".demos").string();
-      learn::SaveDemos(demos_, file);
-      out += " and " + std::to_string(demos_.size()) + " demonstration steps to " + file + " (mbl learn --demos)";
-      demos_.clear();
+      learn::SaveDemos(steps, file);
+      out += " and " + std::to_string(steps.size()) + " demonstration steps to " + file + " (mbl learn --demos)";
     }
     return out;
   }
@@ -708,14 +686,7 @@ class LiveSession {
   bool unsaved_ = false, state_dirty_ = true;
   std::unique_ptr<RunRecorder> recorder_;
   std::string record_file_;
-  // Demonstrations: manual driving towards a point interim goal while recording.
-  struct OpenDemo {
-    Vec2 goal;
-    learn::Action action;
-    double start = 0;
-  };
-  std::optional<OpenDemo> demo_;
-  std::vector<learn::DemoStep> demos_;
+  std::optional<learn::DemoRecorder> demos_;  // demonstrations while recording
   uint64_t recorded_frames_ = 0;
   int recordings_ = 0;
 
@@ -725,69 +696,11 @@ class LiveSession {
 
 nlohmann::json LiveSession::QTableJson() const {
   if (!qtable_ && !learner_) return nullptr;
-  if (!qtable_json_.is_null()) return qtable_json_;
-  const learn::QTable& table = learner_ ? learner_->Table() : *qtable_;
-  const learn::ProblemDef& def = table.Def();
-  const learn::StateGrid grid(def.states);
-  const learn::ActionGrid actions(def.actions);
-  nlohmann::json states = nlohmann::json::array();
-  for (int s = 0; s < grid.Count(); ++s) {
-    const Vec2 c = grid.Centre(s);
-    const int best = table.Best(s);
-    const learn::Action a = actions.Get(best);
-    const learn::StepResult step = learn::Step(grid, def.actions, c, a);
-    states.push_back(
-        {{"index", s},
-         {"ring", grid.Ring(s)},
-         {"sector", grid.Sector(s)},
-         {"x", c.x},
-         {"y", c.y},
-         {"value", table.Value(s)},
-         {"best_action", best},
-         {"v", a.v},
-         {"omega", a.omega},
-         {"next", step.next >= 0 && step.next < grid.Count() ? nlohmann::json(step.next) : nlohmann::json(nullptr)},
-         {"outcome", step.outcome == learn::Outcome::kReached ? "reached"
-                     : step.outcome == learn::Outcome::kLeft  ? "left"
-                                                              : "continue"}});
+  if (qtable_json_.is_null()) {
+    const learn::LearningDriver::Current now = learning_driver_ ? learning_driver_->Now() : learn::LearningDriver::Current{};
+    qtable_json_ = QWindowJson(learner_ ? learner_->Table() : *qtable_, learner_ ? options_.qtable : DriverTableName(options_),
+                               learner_.get(), now);
   }
-  // While learning: where the robot is in the table now, the state its action should lead to,
-  // and the trajectory the greedy policy expects from here (states, best action each).
-  nlohmann::json current = nullptr;
-  if (learning_driver_ && learning_driver_->Now().active) {
-    const learn::LearningDriver::Current now = learning_driver_->Now();
-    const learn::StepResult to = learn::Step(grid, def.actions, now.goal, actions.Get(now.action));
-    nlohmann::json path = nlohmann::json::array();
-    Vec2 goal = now.goal;
-    for (int k = 0; k < 40; ++k) {
-      const int s = grid.StateOf(goal);
-      if (s < 0 || s >= grid.Count()) break;
-      path.push_back(s);
-      const learn::StepResult r = learn::Step(grid, def.actions, goal, actions.Get(table.Best(s)));
-      if (r.outcome != learn::Outcome::kContinue) break;
-      goal = r.goal;
-    }
-    current = {{"from", now.state},
-               {"to", to.next >= 0 && to.next < grid.Count() ? nlohmann::json(to.next) : nlohmann::json(nullptr)},
-               {"action", now.action},
-               {"goal", {now.goal.x, now.goal.y}},
-               {"path", path}};
-  }
-  qtable_json_ = {{"file", learner_ ? options_.qtable : DriverTableName(options_)},
-                  {"learning", learner_ != nullptr},
-                  {"steps", table.trained_steps},
-                  {"episodes", learner_ ? learner_->Episodes() : 0},
-                  {"current", current},
-                  {"can_save", true},
-                  {"save_command", "qtable_save"},
-                  {"rings", def.states.rings},
-                  {"sectors", def.states.sectors},
-                  {"reach", def.states.reach},
-                  {"horizon", def.states.horizon},
-                  {"span", def.states.span},
-                  {"terminal", grid.Terminal()},
-                  {"duration", def.actions.duration},
-                  {"states", states}};
   return qtable_json_;
 }
 

@@ -118,4 +118,28 @@ void SaveDemos(const std::vector<DemoStep>& steps, const std::string& path) {
   if (!out) throw InputError({path, 0, 0}, "cannot write the demonstrations");
 }
 
+void DemoRecorder::Observe(double time, std::optional<Vec2> goal, Action command) {
+  const bool driving = goal.has_value();
+  if (open_) {
+    const double held = time - open_->start;
+    const bool changed = !driving || command.v != open_->action.v || command.omega != open_->action.omega;
+    if (changed || held >= def_.actions.duration - 1e-9) {
+      DemoStep step;
+      step.goal = open_->goal;
+      step.action = open_->action;
+      step.time = held;
+      step.next = driving ? *goal : open_->goal;
+      if (driving && Norm(*goal) <= def_.states.reach) {
+        step.outcome = Outcome::kReached;
+      } else if (driving && grid_.StateOf(*goal) == StateGrid::kOutside) {
+        step.outcome = Outcome::kLeft;
+      }
+      step.end = !driving;
+      if (held > 0) steps_.push_back(step);
+      open_.reset();
+    }
+  }
+  if (driving && !open_) open_ = Open{*goal, command, time};
+}
+
 }  // namespace mbl::learn

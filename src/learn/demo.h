@@ -10,8 +10,10 @@
 // the command held (V m/s, OMEGA rad/s) for T s, the goal relative to the robot afterwards
 // (NX, NY, m) and OUTCOME: `go` (still driving), `reached` (within reach; T is the time it took),
 // `left` (the goal left the field of view) or `end` (the demonstration stopped there).
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/rng.h"
@@ -45,6 +47,35 @@ int DemonstratorAction(const ActionGrid& actions, Vec2 goal, const Demonstrator&
 /// for at least `seconds` of simulated time.
 std::vector<DemoStep> RecordDemonstrations(const ProblemDef& def, double seconds, Rng& rng,
                                            const Demonstrator& demonstrator = {});
+
+/// Turns an operator's driving into demonstration steps: one step per command held (at most the
+/// problem's action duration), while driving towards a point goal. Call Observe every control
+/// tick; a tick without a goal ends the open step (and the demonstration).
+class DemoRecorder {
+ public:
+  explicit DemoRecorder(const ProblemDef& def) : def_(def), grid_(def.states) {}
+  /// `goal`: the goal relative to the robot (m) while the operator drives towards one, else nullopt.
+  void Observe(double time, std::optional<Vec2> goal, Action command);
+  const std::vector<DemoStep>& Steps() const { return steps_; }
+  /// The steps so far, handed over (the open step stays open).
+  std::vector<DemoStep> Take() { return std::exchange(steps_, {}); }
+  /// Drops the open step and the steps so far.
+  void Clear() {
+    open_.reset();
+    steps_.clear();
+  }
+
+ private:
+  struct Open {
+    Vec2 goal;
+    Action action;
+    double start = 0;
+  };
+  ProblemDef def_;
+  StateGrid grid_;
+  std::optional<Open> open_;
+  std::vector<DemoStep> steps_;
+};
 
 std::string FormatDemos(const std::vector<DemoStep>& steps);
 /// InputError with file:line:column and what was expected.

@@ -84,3 +84,42 @@ TEST(DemoFile, RoundTripAndErrors) {
 
 }  // namespace
 }  // namespace mbl::learn
+
+namespace mbl::learn {
+namespace {
+
+// The operator's driving as demonstration steps: one per command held, cut at the action
+// duration, ending when the goal is reached or the driving stops.
+TEST(DemoRecorder, OneStepPerHeldCommand) {
+  const ProblemDef def = DefaultProblem(RobotSpec{});
+  DemoRecorder demos(def);
+  const Action forward{0.2, 0}, turn{0.1, 0.5};
+  double t = 0;
+  Vec2 goal{1.0, 0.0};
+  const auto tick = [&](std::optional<Vec2> g, Action a) {
+    demos.Observe(t, g, a);
+    t += 0.02;
+  };
+  for (int i = 0; i < 5; ++i) tick(goal, forward);  // held 0.1 s, then changed
+  for (int i = 0; i < 40; ++i) tick(goal, turn);    // held 0.8 s: cut at the action duration
+  tick(std::nullopt, Action{});                      // the operator stopped driving
+  const std::vector<DemoStep>& steps = demos.Steps();
+  ASSERT_GE(steps.size(), 3u);
+  EXPECT_EQ(steps[0].action.v, forward.v);
+  EXPECT_NEAR(steps[0].time, 0.1, 1e-9);
+  EXPECT_EQ(steps[1].action.omega, turn.omega);
+  for (const DemoStep& s : steps) EXPECT_LE(s.time, def.actions.duration + 1e-9);
+  EXPECT_TRUE(steps.back().end);  // the demonstration stopped there
+  EXPECT_FALSE(steps.front().end);
+  EXPECT_EQ(demos.Take().size(), steps.size());
+  EXPECT_TRUE(demos.Steps().empty());
+  // Within reach: the step is a terminal one.
+  demos.Observe(10, Vec2{0.5, 0}, forward);
+  demos.Observe(10.1, Vec2{def.states.reach / 2, 0}, forward);
+  demos.Observe(10.2, Vec2{def.states.reach / 2, 0}, Action{});
+  ASSERT_FALSE(demos.Steps().empty());
+  EXPECT_EQ(demos.Steps().front().outcome, Outcome::kReached);
+}
+
+}  // namespace
+}  // namespace mbl::learn
