@@ -697,9 +697,10 @@ class LiveSession {
 nlohmann::json LiveSession::QTableJson() const {
   if (!qtable_ && !learner_) return nullptr;
   if (qtable_json_.is_null()) {
-    const learn::LearningDriver::Current now = learning_driver_ ? learning_driver_->Now() : learn::LearningDriver::Current{};
-    qtable_json_ = QWindowJson(learner_ ? learner_->Table() : *qtable_, learner_ ? options_.qtable : DriverTableName(options_),
-                               learner_.get(), now);
+    const learn::LearningDriver::Current now =
+        learning_driver_ ? learning_driver_->Now() : learn::LearningDriver::Current{};
+    qtable_json_ = QWindowJson(learner_ ? learner_->Table() : *qtable_,
+                               learner_ ? options_.qtable : DriverTableName(options_), learner_.get(), now);
   }
   return qtable_json_;
 }

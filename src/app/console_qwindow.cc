@@ -55,21 +55,20 @@ nlohmann::json QWindowJson(const learn::QTable& table, const std::string& file, 
                {"path", path}};
   }
   return {{"file", file},
-                  {"learning", learner != nullptr},
-                  {"steps", table.trained_steps},
-                  {"episodes", learner ? learner->Episodes() : 0},
-                  {"current", current},
-                  {"can_save", true},
-                  {"save_command", "qtable_save"},
-                  {"rings", def.states.rings},
-                  {"sectors", def.states.sectors},
-                  {"reach", def.states.reach},
-                  {"horizon", def.states.horizon},
-                  {"span", def.states.span},
-                  {"terminal", grid.Terminal()},
-                  {"duration", def.actions.duration},
-                  {"states", states}};
+          {"learning", learner != nullptr},
+          {"steps", table.trained_steps},
+          {"episodes", learner ? learner->Episodes() : 0},
+          {"current", current},
+          {"can_save", true},
+          {"save_command", "qtable_save"},
+          {"rings", def.states.rings},
+          {"sectors", def.states.sectors},
+          {"reach", def.states.reach},
+          {"horizon", def.states.horizon},
+          {"span", def.states.span},
+          {"terminal", grid.Terminal()},
+          {"duration", def.actions.duration},
+          {"states", states}};
 }
-
 
 }  // namespace mbl::app

@@ -102,14 +102,15 @@ TEST(DemoRecorder, OneStepPerHeldCommand) {
   };
   for (int i = 0; i < 5; ++i) tick(goal, forward);  // held 0.1 s, then changed
   for (int i = 0; i < 40; ++i) tick(goal, turn);    // held 0.8 s: cut at the action duration
-  tick(std::nullopt, Action{});                      // the operator stopped driving
+  tick(std::nullopt, Action{});                     // the operator stopped driving
   const std::vector<DemoStep>& steps = demos.Steps();
   ASSERT_GE(steps.size(), 3u);
   EXPECT_EQ(steps[0].action.v, forward.v);
   EXPECT_NEAR(steps[0].time, 0.1, 1e-9);
   EXPECT_EQ(steps[1].action.omega, turn.omega);
-  for (const DemoStep& s : steps) EXPECT_LE(s.time, def.actions.duration + 1e-9);
-  EXPECT_TRUE(steps.back().end);  // the demonstration stopped there
+  for (const DemoStep& s : steps)
+    EXPECT_LE(s.time, def.actions.duration + 0.02 + 1e-9);  // cut on the first tick past it
+  EXPECT_TRUE(steps.back().end);                            // the demonstration stopped there
   EXPECT_FALSE(steps.front().end);
   EXPECT_EQ(demos.Take().size(), steps.size());
   EXPECT_TRUE(demos.Steps().empty());
