@@ -19,8 +19,9 @@ scripts/lint.sh
 scripts/build.sh asan
 ctest --preset asan --parallel 2 --timeout 1800
 
-# The code that runs on a second thread (a late camera frame's rendering) under ThreadSanitizer.
-scripts/build.sh tsan mbl_core_test physics_test perception_sim_test
-ctest --preset tsan --parallel 2 --timeout 900 -R '^(BackgroundJob|SimRobot|PerceptionSim)\.'
+# The code that runs on other threads under ThreadSanitizer: a late camera frame's rendering, the
+# recorder's writer (Ros2Image records through it) and the console server's connections.
+scripts/build.sh tsan mbl_core_test physics_test perception_sim_test record_test mbl_foxglove_server_test
+ctest --preset tsan --parallel 2 --timeout 900 -R '^(BackgroundJob|SimRobot|PerceptionSim|Ros2Image|FoxgloveServer)\.'
 
 scripts/fuzz.sh "${MBL_FUZZ_SECONDS:-20}"

@@ -46,6 +46,8 @@ struct Server {
     });
     server.Start();
   }
+  // The server's threads call the callbacks above: stop them before the members they write go.
+  ~Server() { server.Stop(); }
 };
 
 bool Eventually(const std::function<bool()>& f) {
