@@ -91,7 +91,7 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
     std::vector<FrameObserver> observers;
     if (record) {
       recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options);
-      observers.push_back([&recorder](const record::Frame& f) { recorder->Observe(f); });
+      observers.push_back(recorder->Observer());
     }
     const app::RunResult result = app::RunScene(world, options, observers);
     if (recorder) recorder->Close();

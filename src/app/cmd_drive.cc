@@ -50,7 +50,6 @@ class OpenLoop final : public GoalModule {
   const std::string& Name() const override { return name_; }
   Command Tick(const SensorData& data) override {
     hash_ = HashSensorData(data, hash_);
-    last_ = data;
     if (next_ == ticks_.size()) {
       status_ = ModuleStatus::kSucceeded;
       return Command{};
@@ -62,14 +61,12 @@ class OpenLoop final : public GoalModule {
   void Abort() override { status_ = ModuleStatus::kFailed; }
 
   uint64_t Hash() const { return hash_; }
-  const SensorData& Last() const { return last_; }
 
  private:
   std::string name_ = "open_loop";
   std::vector<Command> ticks_;
   size_t next_ = 0;
   uint64_t hash_ = 0xcbf29ce484222325ull;
-  SensorData last_;
   ModuleStatus status_ = ModuleStatus::kRunning;
 };
 
@@ -108,8 +105,9 @@ void AddDriveCommand(CLI::App& app) {
     options.physics.encoder_noise = o->encoder_noise;
     SimRobot robot(world, options);
     OpenLoop segments_played(segments, options.control_period);
-    Runner(robot, segments_played, speed).Run();
-    const SensorData& data = segments_played.Last();
+    Runner runner(robot, segments_played, speed);
+    runner.Run();
+    const SensorData& data = runner.Data();  // the last packet: nothing is sensed after the end
     const uint64_t hash = segments_played.Hash();
     const CollisionCounts& hits = robot.Sim().Collisions();
     nlohmann::json psd = nlohmann::json::array();

@@ -38,11 +38,7 @@ void AddPlanCommand(CLI::App& app) {
     o->recipe = *recipe_file;
     const WorldModel world = LoadScene(*scene);
     SceneRun run(world, *o);
-    std::unique_ptr<RunRecorder> recorder;
-    if (!record->empty()) {
-      recorder = std::make_unique<RunRecorder>(*record, *scene, world, *o);
-      run.GetRunner().AddObserver([&recorder](const record::Frame& f) { recorder->Observe(f); });
-    }
+    const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o);
     if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
     run.Run();
     if (recorder) recorder->Close();

@@ -77,11 +77,7 @@ void AddRunCommand(CLI::App& app) {
     o->speed = ParseSpeed(*speed);
     o->progress = !*json;
     SceneRun run(world, *o);
-    std::unique_ptr<RunRecorder> recorder;
-    if (!record->empty()) {
-      recorder = std::make_unique<RunRecorder>(*record, *scene, world, *o);
-      run.GetRunner().AddObserver([&recorder](const record::Frame& f) { recorder->Observe(f); });
-    }
+    const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o);
     if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
     PathTrace path;
     if (!svg->empty()) run.GetRunner().AddObserver(path.Observer());

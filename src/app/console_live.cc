@@ -230,7 +230,6 @@ class LiveSession {
                                               NavGoal{}, *rng_, std::move(driver));
     runner_ = std::make_unique<Runner>(*robot_, *nav_);
     runner_->AddObserver([this](const record::Frame& f) { OnFrame(f); });
-    index_ = 0;
     path_.Clear();
     mode_.Reset();
     camera_pending_ = false;
@@ -263,7 +262,6 @@ class LiveSession {
   void OnFrame(const record::Frame& f) {
     frame_ = f;
     frame_.camera_pixels = frame_.edge_pixels = {};  // valid only during this call: copied below
-    ++index_;
     if (recorder_) {
       try {
         recorder_->Observe(f);
@@ -416,7 +414,7 @@ class LiveSession {
         {"rules", console::RulesJson(table_)},
         {"actions", actions_},
         {"echo", echo_.Json()},
-        {"frame_count", index_},
+        {"frame_count", runner_->Ticks()},
         {"time", runner_->Data().time},
         {"speed", std::isfinite(options_.speed) ? nlohmann::json(options_.speed) : nlohmann::json("max")},
         {"status", StatusName(nav_->Status())},
@@ -671,7 +669,6 @@ class LiveSession {
   uint64_t decisions_dropped_ = 0;
   std::optional<NotedDecision> last_executed_;  // the last executed rule (not the wait rule)
   std::optional<NotedDecision> goal_setter_;    // the rule whose action set the interim goal
-  uint64_t index_ = 0;
   std::string text_;
   Image camera_;
   cv::Mat edges_;

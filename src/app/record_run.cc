@@ -130,6 +130,14 @@ void RunRecorder::Observe(const record::Frame& frame) {
 
 void RunRecorder::Close() { recorder_.Close(); }
 
+std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, const SceneArgs& scene,
+                                       const WorldModel& world, const RunOptions& options) {
+  if (path.empty()) return nullptr;
+  auto recorder = std::make_unique<RunRecorder>(path, scene, world, options);
+  run.GetRunner().AddObserver(recorder->Observer());
+  return recorder;
+}
+
 namespace {
 
 const mcap::KeyValues& RunMetadata(const mcap::McapReader& reader, std::optional<mcap::Metadata>& storage) {

@@ -29,12 +29,19 @@ class RunRecorder {
   RunRecorder(const std::string& path, const SceneArgs& scene, const WorldModel& world, const RunOptions& options);
   /// The frame observer: one frame per control tick, with its camera and edge images.
   void Observe(const record::Frame& frame);
+  FrameObserver Observer() {
+    return [this](const record::Frame& f) { Observe(f); };
+  }
   void Close();
 
  private:
   std::string path_;
   record::Recorder recorder_;
 };
+
+/// With a `path`, a recorder that observes `run` (it must outlive the run's ticks); else nullptr.
+std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, const SceneArgs& scene,
+                                       const WorldModel& world, const RunOptions& options);
 
 /// The world of a recording, from its attached scene files and scene options.
 WorldModel LoadRecordedWorld(const mcap::McapReader& reader);

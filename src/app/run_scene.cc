@@ -153,13 +153,9 @@ NavigationModule* SceneRun::Nav() { return const_cast<NavigationModule*>(std::as
 RunResult SceneRun::Run() {
   const bool progress = options_.progress && isatty(STDERR_FILENO);
   if (progress) {
-    double next = 0, path = 0;
-    std::optional<Pose2> last;
-    runner_->AddObserver([&next, &path, &last](const record::Frame& f) {
-      if (last) path += Norm(f.true_pose.Position() - last->Position());
-      last = f.true_pose;
+    runner_->AddObserver([this, next = 0.0](const record::Frame& f) mutable {
       if (f.time < next) return;
-      std::fprintf(stderr, "\r  t = %7.1f s  path %6.1f m", f.time, path);
+      std::fprintf(stderr, "\r  t = %7.1f s  path %6.1f m", f.time, runner_->Summary().path_length);
       next = f.time + 5;
     });
   }

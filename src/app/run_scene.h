@@ -69,7 +69,10 @@ class PathTrace {
   }
   void Add(double time, Pose2 pose);
   const std::string& Points() const { return points_; }
-  void Clear() { points_.clear(), next_ = 0; }
+  void Clear() {
+    points_.clear();
+    next_ = 0;
+  }
 
  private:
   std::string points_;

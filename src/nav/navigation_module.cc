@@ -151,7 +151,7 @@ void NavigationModule::Describe(record::Frame& f) const {
   f.interest = map.AnyInterest();
   f.goal = perception_.Goal();
   f.bools.assign(values_.words().begin(), values_.words().end());
-  f.bool_count = Schema().bool_count();
+  f.bool_count = NavigationMonitors().schema().bool_count();
   f.scalars.assign(values_.scalars().begin(), values_.scalars().end());
   f.decision = decision_;
   f.action = selector_.ChosenAction(decision_);

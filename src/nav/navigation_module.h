@@ -55,14 +55,9 @@ class NavigationModule final : public GoalModule {
   void Abort() override;
   void Describe(record::Frame& frame) const override;
 
-  const Perception& GetPerception() const { return perception_; }
   const NavState& State() const { return state_; }
-  const MonitorValues& Values() const { return values_; }
-  const MonitorSchema& Schema() const { return NavigationMonitors().schema(); }
   const Decision& LastDecision() const { return decision_; }
   const Selector& GetSelector() const { return selector_; }
-  /// Whether the chosen action of the last tick did anything (false e.g. for FL without an area).
-  bool ActionTookEffect() const { return action_effect_; }
   int64_t Decisions() const override { return decisions_; }
 
   // Live control (the operator console). None of these is used by a plain run.

@@ -31,7 +31,7 @@ void Runner::Capture(const Command& command) {
   const SensorData& data = data_;
   f.index = ticks_;
   f.time = data.time;
-  if (const auto truth = robot_.Truth()) f.true_pose = truth->pose;
+  if (truth_) f.true_pose = truth_->pose;  // as sensed: acting does not move the robot
   f.odometry = data.odometry;
   f.psd = data.psd;
   f.camera_pan = data.camera_pan;
@@ -55,7 +55,6 @@ void Runner::Capture(const Command& command) {
 
 bool Runner::Step() {
   if (finished_) return false;
-  const auto start = std::chrono::steady_clock::now();
   const Command command = module_.Tick(data_);
   robot_.Act(command);
   if (!observers_.empty()) {
@@ -74,12 +73,13 @@ bool Runner::Step() {
       truth_ = truth;
     }
   }
-  wall_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return !finished_;
 }
 
 RunSummary Runner::Run() {
+  const auto start = std::chrono::steady_clock::now();
   while (Step()) {}
+  wall_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Summary();
 }
 
@@ -91,7 +91,7 @@ RunSummary Runner::Summary() const {
   s.wall_time = wall_time_;
   s.ticks = ticks_;
   s.path_length = path_length_;
-  if (const auto truth = robot_.Truth()) s.collisions = truth->collisions;
+  if (truth_) s.collisions = truth_->collisions;
   return s;
 }
 

@@ -27,7 +27,7 @@ struct RunSummary {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
   double sim_time = 0;     ///< s, of the last tick
-  double wall_time = 0;    ///< s, spent in Step()
+  double wall_time = 0;    ///< s, spent in Run()
   uint64_t ticks = 0;      ///< control ticks run
   double path_length = 0;  ///< m, true path (0 without ground truth)
   int64_t collisions = 0;  ///< from ground truth (0 without)
@@ -49,6 +49,7 @@ class Runner {
   /// The packet the next tick acts on.
   const SensorData& Data() const { return data_; }
   bool Finished() const { return finished_; }
+  uint64_t Ticks() const { return ticks_; }
   /// Restarts pacing from now (after a pause the console does not race to catch up).
   void ResetPacing() { pacer_ = Pacer(pacer_.Speed()); }
 
