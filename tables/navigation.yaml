@@ -42,6 +42,9 @@ dead_end_length_m: 0.8       # DEAD_END: this much tea-coloured thread ahead
 heading_window_s: 3.0        # TURNED_* / STRAIGHT look back this far ...
 heading_change_deg: 30       # ... for a change of at least this
 
+# Memory.
+correct_drift: true          # match each camera frame against the explorer's grid to correct odometry drift
+
 # Goal-module failure.
 stuck_time_s: 20             # stuck: this long commanding motion without leaving ...
 stuck_radius_m: 0.15         # ... a circle of this radius

@@ -4,6 +4,7 @@
 // Exit 0 after a complete evaluation, 2 on bad input.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -45,15 +46,18 @@ nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 struct Summary {
   int runs = 0, successes = 0, false_successes = 0, stuck = 0, timed_out = 0;
   double median_time = 0, median_path = 0, median_path_all = 0, collisions_per_run = 0;
+  double median_belief_error = NAN, median_odometry_error = NAN;  // m, at the end of every run
   int64_t collisions = 0;
   double SuccessRate() const { return runs ? static_cast<double>(successes) / runs : 0.0; }
 };
 
 Summary Summarise(const std::vector<RunResult>& runs) {
   Summary s;
-  std::vector<double> times, paths, all_paths;
+  std::vector<double> times, paths, all_paths, belief_errors, odometry_errors;
   for (const RunResult& r : runs) {
     ++s.runs;
+    if (r.belief_error >= 0) belief_errors.push_back(r.belief_error);
+    if (r.odometry_error >= 0) odometry_errors.push_back(r.odometry_error);
     s.collisions += r.collisions;
     all_paths.push_back(r.path_length);
     if (TrueSuccess(r)) {
@@ -68,6 +72,8 @@ Summary Summarise(const std::vector<RunResult>& runs) {
   s.median_time = Median(times);
   s.median_path = Median(paths);
   s.median_path_all = Median(all_paths);
+  if (!belief_errors.empty()) s.median_belief_error = Median(belief_errors);
+  if (!odometry_errors.empty()) s.median_odometry_error = Median(odometry_errors);
   s.collisions_per_run = s.runs ? static_cast<double>(s.collisions) / s.runs : 0.0;
   return s;
 }
@@ -83,6 +89,8 @@ nlohmann::json RunJson(const RunResult& r) {
           {"path_length_m", r.path_length},
           {"collisions", r.collisions},
           {"decisions", r.decisions},
+          {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
+          {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
           {"ground_truth_goal_distance_m",
            r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
 }
@@ -97,6 +105,8 @@ nlohmann::json SummaryJson(const Summary& s) {
           {"median_time_to_goal_s", Number(s.median_time)},
           {"median_path_length_m", Number(s.median_path)},
           {"median_path_length_all_runs_m", Number(s.median_path_all)},
+          {"median_belief_error_m", Number(s.median_belief_error)},
+          {"median_odometry_error_m", Number(s.median_odometry_error)},
           {"collisions", s.collisions},
           {"collisions_per_run", s.collisions_per_run}};
 }
@@ -111,12 +121,14 @@ std::string Cell(double x, const char* format) {
 void PrintTable(const std::vector<SceneScore>& scenes, const Summary& overall, const RunOptions& o, int seeds) {
   std::printf("controller %s, %d seeds, time limit %.0f s; success = reported AND truly within %.1f m of the goal\n",
               o.controller.c_str(), seeds, o.time_limit, kSuccessRadius);
-  std::printf("%-24s %8s %6s %6s %6s %9s %9s %10s\n", "scene", "success", "false", "stuck", "t/out", "median_t",
-              "median_m", "coll/run");
+  std::printf("pose_err / odo_err: median m from the believed / odometry position to the true one at the end\n");
+  std::printf("%-24s %8s %6s %6s %6s %9s %9s %10s %9s %9s\n", "scene", "success", "false", "stuck", "t/out", "median_t",
+              "median_m", "coll/run", "pose_err", "odo_err");
   const auto row = [](const std::string& name, const Summary& s) {
-    std::printf("%-24s %3d/%-3d  %6d %6d %6d %9s %9s %10s\n", name.c_str(), s.successes, s.runs, s.false_successes,
-                s.stuck, s.timed_out, Cell(s.median_time, "%.1f").c_str(), Cell(s.median_path, "%.1f").c_str(),
-                Cell(s.collisions_per_run, "%.2f").c_str());
+    std::printf("%-24s %3d/%-3d  %6d %6d %6d %9s %9s %10s %9s %9s\n", name.c_str(), s.successes, s.runs,
+                s.false_successes, s.stuck, s.timed_out, Cell(s.median_time, "%.1f").c_str(),
+                Cell(s.median_path, "%.1f").c_str(), Cell(s.collisions_per_run, "%.2f").c_str(),
+                Cell(s.median_belief_error, "%.3f").c_str(), Cell(s.median_odometry_error, "%.3f").c_str());
   };
   for (const SceneScore& scene : scenes) row(scene.name, Summarise(scene.runs));
   row("overall", overall);

@@ -52,6 +52,8 @@ nlohmann::json RunResultJson(const RunResult& r) {
           {"collisions", r.collisions},
           {"decisions", r.decisions},
           {"seed", r.seed},
+          {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
+          {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
           {"ground_truth_goal_distance_m",
            r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
 }

@@ -187,6 +187,8 @@ RunResult SceneRun::Result() const {
   result.wall_time = s.wall_time;
   result.path_length = s.path_length;
   result.collisions = s.collisions;
+  result.odometry_error = s.odometry_error;
+  result.belief_error = s.belief_error;
   result.seed = options_.seed;
   result.decisions = module_->Decisions();
   for (const Vec2& goal : world_.goals) {

@@ -51,7 +51,9 @@ struct RunResult {
   int64_t collisions = 0;
   int64_t decisions = 0;  ///< ticks on which a rule other than "-" was chosen
   uint64_t seed = 0;
-  double goal_distance = -1;  ///< m, true distance from the robot to the nearest goal (-1: none)
+  double goal_distance = -1;   ///< m, true distance from the robot to the nearest goal (-1: none)
+  double odometry_error = -1;  ///< m from the odometry's position to the true one at the end
+  double belief_error = -1;    ///< m, the same for the position the controller believes
 };
 
 /// The rule table and navigation config of `options`, validated (InputError on bad input).

@@ -50,8 +50,8 @@ StateGrid::StateGrid(const StateGridDef& def) : def_(def) {
 
 int StateGrid::StateOf(Vec2 goal) const {
   const double d = std::sqrt(goal.x * goal.x + goal.y * goal.y);  // not hypot: the learner's hot path
+  if (!(d < def_.horizon)) return kOutside;                       // (and a goal that is not a number)
   if (d <= def_.reach) return Terminal();
-  if (d >= def_.horizon) return kOutside;
   const double bearing = std::atan2(goal.y, goal.x);
   const double from = bearing + 0.5 * def_.span;  // 0 at the right edge of the span
   if (from < 0 || from >= def_.span) return kOutside;

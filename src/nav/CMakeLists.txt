@@ -2,6 +2,7 @@ add_library(mbl_nav
   baselines.cc
   driver.cc
   explore_map.cc
+  localizer.cc
   nav_actions.cc
   nav_config.cc
   nav_monitors.cc

@@ -72,6 +72,13 @@ bool ExploreMap::Has(Vec2 p, uint16_t flag) const {
   return i && (cells_[static_cast<size_t>(*i)] & flag) != 0;
 }
 
+std::vector<Vec2> ExploreMap::CellsWith(uint16_t flag) const {
+  std::vector<Vec2> out;
+  for (int i = 0; i < kN * kN; ++i)
+    if ((cells_[static_cast<size_t>(i)] & flag) != 0) out.push_back(Centre(i));
+  return out;
+}
+
 void ExploreMap::Set(int index, uint16_t flag) {
   uint16_t& c = cells_[static_cast<size_t>(index)];
   if ((c & flag) != flag) {

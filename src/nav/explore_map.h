@@ -73,6 +73,9 @@ class ExploreMap {
   bool Wall(Vec2 p) const { return Has(p, kWall); }
   bool Visited(Vec2 p) const { return Has(p, kVisited); }
   bool Frontier(Vec2 p) const;
+  /// Every wall cell's centre, and every visited cell's (map-quality reports and tests).
+  std::vector<Vec2> WallCells() const { return CellsWith(kWall); }
+  std::vector<Vec2> VisitedCells() const { return CellsWith(kVisited); }
 
   /// A picture of the map for people (`scale` pixels per cell, +y up, cropped to what is known):
   /// unknown transparent, seen floor grey, traversable lighter (tan where only a PSD saw it),
@@ -109,6 +112,7 @@ class ExploreMap {
   static std::optional<int> Index(Vec2 p);
   static Vec2 Centre(int index);
   bool Has(Vec2 p, uint16_t flag) const;
+  std::vector<Vec2> CellsWith(uint16_t flag) const;
   template <typename F>
   static void ForCellsWithin(Vec2 p, double radius, F&& f);
   template <typename F>

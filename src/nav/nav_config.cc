@@ -73,6 +73,15 @@ NavConfig ParseNavConfig(const std::string& text, const std::string& filename) {
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
     const YAML::Mark mark = item.first.Mark();
+    if (key == "correct_drift") {
+      try {
+        config.correct_drift = item.second.as<bool>();
+      } catch (const YAML::Exception&) {
+        const YAML::Mark vm = item.second.Mark();
+        throw InputError({filename, vm.line + 1, vm.column + 1}, "expected true or false for '" + key + "'");
+      }
+      continue;
+    }
     const auto it = Keys().find(key);
     if (it == Keys().end()) {
       throw InputError({filename, mark.line + 1, mark.column + 1}, "unknown navigation setting '" + key + "'");

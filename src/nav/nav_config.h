@@ -44,6 +44,8 @@ struct NavConfig {
   double novel_visit = 3.0;              ///< s, NOVEL_*: less time than this spent near the area
   double linger_window = 12.0;           ///< s, LINGERING looks back this far ...
   double linger_radius = 0.25;           ///< m, ... for a robot that never left this radius
+  // Memory.
+  bool correct_drift = true;  ///< match each frame against the explorer's grid to correct odometry (Localizer)
   // Goal-module.
   double stuck_time = 20;      ///< s without progress while commanding motion: stuck
   double stuck_radius = 0.15;  ///< m, "progress" is leaving this radius

@@ -60,16 +60,16 @@ void NavigationModule::UpdateState(const SensorData& data) {
   NavState& s = state_;
   const double dt = s.time > 0 ? data.time - s.time : 0.0;
   s.time = data.time;
-  s.odometry = data.odometry;
-  s.headings.Add(data.time, data.odometry.theta);
+  s.odometry = localizer_.Belief(data.odometry);
+  s.headings.Add(data.time, s.odometry.theta);
   s.heading_change = s.headings.Change(data.time, config_.heading_window);
-  s.positions.Add(data.time, data.odometry.Position());
-  s.visits.Add(data.odometry.Position(), dt);
+  s.positions.Add(data.time, s.odometry.Position());
+  s.visits.Add(s.odometry.Position(), dt);
   if (data.camera) {
     s.last_frame_time = data.camera->time;
     s.frame_latency = data.time - data.camera->time;
   }
-  s.explore.Visit(data.odometry.Position());
+  s.explore.Visit(s.odometry.Position());
   if (data.camera) s.explore.Update(s.odometry, data.camera_pan, perception_.Map());
 
   UpdateEndGoal(s, perception_, goal_, config_, data.camera.has_value());
@@ -104,7 +104,9 @@ Command NavigationModule::Tick(const SensorData& data) {
     started_ = true;
     state_.camera_target = data.camera_pan;
   }
-  perception_.Update(data);
+  if (config_.correct_drift) localizer_.Predict(data.odometry);
+  perception_.Update(data, localizer_.Belief(data.odometry));
+  if (data.camera && config_.correct_drift) localizer_.Match(data.odometry, perception_.Map());
   UpdateState(data);
 
   monitors_.Evaluate(NavContext{perception_, data, state_, config_}, values_);

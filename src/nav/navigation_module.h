@@ -12,6 +12,7 @@
 #include "core/rule.h"
 #include "core/selector.h"
 #include "nav/driver.h"
+#include "nav/localizer.h"
 #include "nav/nav_actions.h"
 #include "nav/nav_config.h"
 #include "nav/nav_monitors.h"
@@ -59,6 +60,8 @@ class NavigationModule final : public GoalModule {
   const Decision& LastDecision() const { return decision_; }
   const Selector& GetSelector() const { return selector_; }
   int64_t Decisions() const override { return decisions_; }
+  std::optional<Pose2> Belief() const override { return state_.odometry; }
+  const Localizer& Localization() const { return localizer_; }
 
   // Live control (the operator console). None of these is used by a plain run.
   /// Replaces the rule table (validated against NavigationVocabulary()); the next tick selects
@@ -85,6 +88,7 @@ class NavigationModule final : public GoalModule {
   NavGoal goal_;
   Rng& rng_;
   Perception perception_;
+  Localizer localizer_;
   MonitorBank<NavContext> monitors_;
   MonitorValues values_;
   Selector selector_;

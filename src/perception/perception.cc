@@ -27,9 +27,9 @@ Pose2 Perception::OdometryAt(double time) const {
   return odometry_;                         // older than the ring, or not on a tick: the best there is
 }
 
-void Perception::Update(const SensorData& data) {
-  odometry_ = data.odometry;
-  past_[past_next_] = {data.time, data.odometry};
+void Perception::Update(const SensorData& data, const Pose2& pose) {
+  odometry_ = pose;
+  past_[past_next_] = {data.time, pose};
   past_next_ = (past_next_ + 1) % past_.size();
   std::span<const FloorRay> rays;
   if (vision_ && data.camera) {
@@ -51,8 +51,8 @@ void Perception::Update(const SensorData& data) {
   }
   const size_t n = std::min(psd_.size(), data.psd.size());
   for (size_t i = 0; i < n; ++i) psd_[i].distance = data.psd[i].distance;
-  map_.Update(data.odometry, rays, std::span<const PsdRay>(psd_.data(), n));
-  thread_.Update(data.odometry, map_.AnyInterest());
+  map_.Update(pose, rays, std::span<const PsdRay>(psd_.data(), n));
+  thread_.Update(pose, map_.AnyInterest());
 }
 
 }  // namespace mbl

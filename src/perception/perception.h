@@ -26,8 +26,10 @@ class Perception {
  public:
   explicit Perception(const RobotSpec& spec, PerceptionConfig config = {});
 
-  /// One tick: vision on a new camera frame (if any), then map and thread updates.
-  void Update(const SensorData& data);
+  /// One tick: vision on a new camera frame (if any), then map and thread updates, with the
+  /// robot at `pose` (its believed pose: the odometry, or the odometry corrected against a map).
+  void Update(const SensorData& data, const Pose2& pose);
+  void Update(const SensorData& data) { Update(data, data.odometry); }
 
   const RobotSpec& Spec() const { return spec_; }
   const SpatialMap& Map() const { return map_; }
@@ -36,7 +38,7 @@ class Perception {
   const std::optional<Vision>& Camera() const { return vision_; }
   /// The goal as seen in the last camera frame, robot frame of now (visible = false without one).
   const GoalObservation& Goal() const { return goal_; }
-  /// Odometry pose of the last update.
+  /// The pose of the last update.
   const Pose2& Odometry() const { return odometry_; }
 
  private:

@@ -79,6 +79,7 @@ class Planner final : public GoalModule {
   void Abort() override;
   /// The frame as the module in control describes it.
   void Describe(record::Frame& frame) const override;
+  std::optional<Pose2> Belief() const override { return current_ ? current_->Belief() : std::nullopt; }
   /// The decisions of every module the plan ran.
   int64_t Decisions() const override { return decisions_ + (current_ ? current_->Decisions() : 0); }
 

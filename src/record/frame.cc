@@ -129,6 +129,8 @@ void FrameToJson(const Frame& f, std::string& out) {
   AppendPose(out, f.true_pose);
   out += ",\"odometry\":";
   AppendPose(out, f.odometry);
+  out += ",\"belief\":";
+  AppendPose(out, f.belief);
   out += ",\"psd\":[";
   for (size_t i = 0; i < f.psd.size(); ++i) {
     if (i) out += ',';
@@ -424,6 +426,7 @@ std::string FrameJsonSchema() {
         {"t", {{"type", "number"}, {"description", "simulated time, s"}}},
         {"true_pose", pose},
         {"odometry", pose},
+        {"belief", pose},
         {"psd", {{"type", "array"}, {"description", "[time s, distance m or null]"}}},
         {"camera_pan", number},
         {"ticks", {{"type", "array"}, {"description", "encoder ticks left, right"}}},

@@ -65,7 +65,9 @@ struct Frame {
   uint64_t index = 0;                 ///< control tick number, 0 first
   double time = 0;                    ///< s, simulated
   Pose2 true_pose;                    ///< m, rad: ground truth after the tick's command
-  Pose2 odometry;                     ///< m, rad: the robot's belief (SensorData::odometry)
+  Pose2 odometry;                     ///< m, rad: the wheel odometry (SensorData::odometry)
+  Pose2 belief;                       ///< m, rad: the pose the controller believes (odometry corrected
+                                      ///< against its map; the odometry when it corrects nothing)
   std::vector<PsdReading> psd;        ///< as sensed
   double camera_pan = 0;              ///< rad, servo angle
   int64_t ticks_left = 0;             ///< encoder ticks

@@ -544,10 +544,11 @@ void ReadCommand(Cursor& c, Command& command) {
 void ReadFrame(std::string_view text, Frame& f) {
   Cursor c(text, "/frame");
   thread_local std::vector<WeightEntry> weights;  // kept between frames: no allocation per frame
-  static constexpr std::array<std::string_view, 18> kNames = {
-      "frame", "t",     "true_pose", "odometry", "psd",     "camera_pan", "ticks",  "camera", "interest",
-      "goal",  "bools", "scalars",   "decision", "interim", "command",    "status", "reason", "module"};
-  f.module.clear();  // recordings from before it was kept
+  static constexpr std::array<std::string_view, 19> kNames = {
+      "frame", "t",       "true_pose", "odometry", "psd",     "camera_pan", "ticks",  "camera", "interest", "goal",
+      "bools", "scalars", "decision",  "interim",  "command", "status",     "reason", "module", "belief"};
+  f.module.clear();     // recordings from before it was kept
+  bool belief = false;  // (recordings from before the Localizer: the belief was the odometry)
   c.Object(
       kNames,
       [&](size_t i) {
@@ -580,10 +581,15 @@ void ReadFrame(std::string_view text, Frame& f) {
           case 15: c.String(f.status); break;
           case 16: c.String(f.reason); break;
           case 17: c.String(f.module); break;
+          case 18:
+            ReadPose(c, f.belief);
+            belief = true;
+            break;
         }
       },
-      1u << 17);
+      (1u << 17) | (1u << 18));
   c.End();
+  if (!belief) f.belief = f.odometry;
 }
 
 template <typename T>

@@ -3,6 +3,7 @@
 // and reports running / succeeded / failed (with a reason) to whoever runs it: the Runner, or a
 // planner that sequences modules (and is a goal-module itself).
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "record/frame.h"
@@ -31,6 +32,9 @@ class GoalModule {
   virtual void Abort() = 0;
   /// Ticks so far on which a rule other than "-" (continue) was chosen.
   virtual int64_t Decisions() const { return 0; }
+  /// The pose the module believes the robot is at after the last tick (its odometry corrected
+  /// against its map), when it keeps one.
+  virtual std::optional<Pose2> Belief() const { return std::nullopt; }
   /// Writes what the last tick perceived and decided into its frame: spatial map, monitor
   /// values, decision, interim goal, edge image. Called only when someone observes the run, so
   /// an unobserved run pays nothing for it. The default writes nothing.

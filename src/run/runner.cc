@@ -33,6 +33,7 @@ void Runner::Capture(const Command& command) {
   f.time = data.time;
   if (truth_) f.true_pose = truth_->pose;  // as sensed: acting does not move the robot
   f.odometry = data.odometry;
+  f.belief = module_.Belief().value_or(data.odometry);
   f.psd = data.psd;
   f.camera_pan = data.camera_pan;
   f.ticks_left = data.ticks_left;
@@ -91,7 +92,13 @@ RunSummary Runner::Summary() const {
   s.wall_time = wall_time_;
   s.ticks = ticks_;
   s.path_length = path_length_;
-  if (truth_) s.collisions = truth_->collisions;
+  if (truth_) {
+    s.collisions = truth_->collisions;
+    const Pose2& truth = truth_->pose;
+    const auto error = [&](const Pose2& p) { return Norm(p.Position() - truth.Position()); };
+    s.odometry_error = error(data_.odometry);
+    s.belief_error = error(module_.Belief().value_or(data_.odometry));
+  }
   return s;
 }
 

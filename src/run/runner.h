@@ -26,11 +26,13 @@ using FrameObserver = std::function<void(const record::Frame&)>;
 struct RunSummary {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
-  double sim_time = 0;     ///< s, of the last tick
-  double wall_time = 0;    ///< s, spent in Run()
-  uint64_t ticks = 0;      ///< control ticks run
-  double path_length = 0;  ///< m, true path (0 without ground truth)
-  int64_t collisions = 0;  ///< from ground truth (0 without)
+  double sim_time = 0;         ///< s, of the last tick
+  double wall_time = 0;        ///< s, spent in Run()
+  uint64_t ticks = 0;          ///< control ticks run
+  double path_length = 0;      ///< m, true path (0 without ground truth)
+  int64_t collisions = 0;      ///< from ground truth (0 without)
+  double odometry_error = -1;  ///< m from the odometry's position to the true one at the end (-1: no truth)
+  double belief_error = -1;    ///< m, the same for the module's believed pose
 };
 
 class Runner {

@@ -181,9 +181,9 @@ function draw(): void {
     showCollisions(frame);
     world.track(frame);
     drawGoalView(byId<HTMLCanvasElement>("goal-view"), frame);
-    const [x, y, th] = frame.odometry;
+    const [x, y, th] = frame.belief ?? frame.odometry;
     byId("frame-info").textContent =
-      `frame ${frame.frame}  t ${frame.t.toFixed(2)} s  odometry ${x.toFixed(3)}, ${y.toFixed(3)}, ${((th * 180) / Math.PI).toFixed(1)}°  ${frame.status}`;
+      `frame ${frame.frame}  t ${frame.t.toFixed(2)} s  belief ${x.toFixed(3)}, ${y.toFixed(3)}, ${((th * 180) / Math.PI).toFixed(1)}°  ${frame.status}`;
     if (state?.mode === "replay") graphs.setCurrent(frame.frame);
     else graphs.addLiveFrame(frame);
     drewFrame = frame;

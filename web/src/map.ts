@@ -39,7 +39,7 @@ export class SpatialMap {
   track(frame: Frame): void {
     if (frame.frame < this.lastFrame || frame.frame > this.lastFrame + 50) this.thread = [];
     this.lastFrame = frame.frame;
-    const [x, y] = frame.odometry;
+    const [x, y] = frame.belief ?? frame.odometry;
     const last = this.thread[this.thread.length - 1];
     if (!last || Math.hypot(last.x - x, last.y - y) > 0.01) {
       this.thread.push({ x, y, interest: frame.interest });
@@ -145,7 +145,7 @@ export class SpatialMap {
     }
 
     if (frame) {
-      const [ox, oy, oth] = frame.odometry;
+      const [ox, oy, oth] = frame.belief ?? frame.odometry;
       const c = Math.cos(oth);
       const s = Math.sin(oth);
       const toRobot = (x: number, y: number): [number, number] => {

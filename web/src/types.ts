@@ -38,6 +38,7 @@ export interface Frame {
   t: number;
   true_pose: Pose;
   odometry: Pose;
+  belief: Pose; // odometry corrected against the robot's map (the map's frame)
   psd: [number, number | null][];
   camera_pan: number | null;
   ticks: [number, number];

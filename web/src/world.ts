@@ -1,7 +1,8 @@
 // The world as it truly is (issue 26, 23), beside the robot's map: the scene's walls and objects
 // as placed (the /console state's `world`, live simulation only), the robot's true pose and path
-// (the frames' `true_pose`), where odometry believes it is (a hollow triangle: odometry starts at
-// the true start pose, so the two drift apart in the same frame) and the camera's field of view.
+// (the frames' `true_pose`), where odometry says it is (a hollow orange triangle: odometry starts
+// at the true start pose, so the two drift apart in the same frame), where the controller believes
+// it is (odometry corrected against its map: hollow green) and the camera's field of view.
 // Objects are drawn where the frame's `true_objects` says they are now (they can be pushed),
 // else as placed.
 // North (+y) is up. Without a world (replay) the true path is drawn on its own.
@@ -165,8 +166,9 @@ export class WorldView {
     ctx.arc(v.x(tx), v.y(ty), reach, -(pan + robot.hfov / 2), -(pan - robot.hfov / 2));
     ctx.closePath();
     ctx.fill();
-    // Where odometry believes the robot is, then the robot itself.
+    // Where odometry says the robot is, where the controller believes it is, then the robot itself.
     drawRobot(ctx, v, frame.odometry, "#ffb347", false);
+    if (frame.belief) drawRobot(ctx, v, frame.belief, "#5fd38d", false);
     const bump = performance.now() < this.flashUntil;
     drawRobot(ctx, v, frame.true_pose, bump ? "#ff2020" : "#ffffff", true, bump ? 1.6 : 1);
   }

@@ -138,6 +138,10 @@ TEST(Cli, BadInputExitsTwoWithTheFileAndLine) {
   const Result r = Mbl("run --time-limit 1 --config " + config);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find(config + ":2:1: unknown navigation setting 'no_such_key'"), std::string::npos) << r.out;
+  const std::string drift = TempFile("drift.yaml", "correct_drift: sometimes\n");
+  const Result d = Mbl("run --time-limit 1 --config " + drift);
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.out.find(drift + ":1:16: expected true or false for 'correct_drift'"), std::string::npos) << d.out;
   EXPECT_EQ(Mbl("run --speed fast").code, 2);
   EXPECT_EQ(Mbl("render --pose 1,2 -o /tmp/x.png").code, 2);
 }

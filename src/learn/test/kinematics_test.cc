@@ -88,6 +88,8 @@ TEST(Grid, StatesCoverTheFieldAndRingsGrow) {
   EXPECT_EQ(g.StateOf({0.01, 0}), g.Terminal());
   EXPECT_EQ(g.StateOf({2.0, 0}), StateGrid::kOutside);
   EXPECT_EQ(g.StateOf({-1.0, 0}), StateGrid::kOutside);  // behind: outside a 240 degree span
+  EXPECT_EQ(g.StateOf({NAN, 0}), StateGrid::kOutside);   // a goal that is not a number is nowhere on the grid
+  EXPECT_EQ(g.StateOf({INFINITY, 0}), StateGrid::kOutside);
   for (int s = 0; s < g.Count(); ++s) EXPECT_EQ(g.StateOf(g.Centre(s)), s);
   EXPECT_NEAR((g.Outer(11) - g.Inner(11)) / (g.Outer(0) - g.Inner(0)), 4.0, 1e-9);
   EXPECT_NEAR(g.Outer(11), 1.5, 1e-12);

@@ -5,14 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <vector>
 
 #include "core/rng.h"
 #include "nav/explore_map.h"
+#include "nav/localizer.h"
 #include "nav/nav_config.h"
 #include "nav/navigation_module.h"
+#include "sim/noise.h"
 #include "sim/scene_loader.h"
 #include "sim/sim_robot.h"
 
@@ -31,9 +34,13 @@ double DistanceToWalls(const WorldModel& world, Vec2 p) {
   return best;
 }
 
-// The shipped table in a competition maze (50.txt unless told) for `seconds` of simulated time.
+// The shipped table in a competition maze (50.txt unless told) for `seconds` of simulated time,
+// with a noise profile (ideal unless told) and the Localizer on or off (off unless told: with exact
+// odometry these tests check the grid itself, which the Localizer's matches would blur by
+// centimetres).
 struct MazeRun {
   uint64_t seed;
+  std::string noise;
   WorldModel world;
   RuleTable table = RuleTable::Load(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt", NavigationVocabulary());
   NavConfig config = LoadNavConfig(std::string(MBL_SOURCE_DIR) + "/tables/navigation.yaml");
@@ -41,17 +48,28 @@ struct MazeRun {
   SimRobot robot{world, [this] {
                    SimRobotOptions o;
                    o.seed = seed;
+                   o.SetNoise(*NoiseProfile(noise));
                    return o;
                  }()};
-  NavigationModule nav{"find_goal", world.robot, table, config, NavGoal{}, rng};
+  NavigationModule nav;
   int mx_goals = 0;
   int mx_goals_driving = 0;            // set while the robot truly drove faster than 0.15 m/s
   std::vector<Vec2> true_path;         // the robot's true positions, one every 2 cm
   std::vector<Pose2> true_poses;       // every tick's
   std::optional<ExploreMap> planning;  // the map at the first decision after 60 s with a way
 
-  explicit MazeRun(double seconds, uint64_t run_seed = 1, const std::string& maze = "50.txt")
-      : seed(run_seed), world(LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/" + maze)) {
+  explicit MazeRun(double seconds, uint64_t run_seed = 1, const std::string& maze = "50.txt",
+                   const std::string& noise_profile = "ideal", bool correct_drift = false)
+      : seed(run_seed),
+        noise(noise_profile),
+        world(LoadScene(std::string(MBL_THIRD_PARTY_DIR) + "/micromouse/" + maze)),
+        nav(
+            "find_goal", world.robot, table,
+            [&] {
+              config.correct_drift = correct_drift;
+              return config;
+            }(),
+            NavGoal{}, rng) {
     SensorData data = robot.Sense();
     std::string previous;
     while (data.time < seconds && nav.Status() == ModuleStatus::kRunning) {
@@ -428,6 +446,79 @@ TEST(ExploreMap, WithNoFrontierLeftThePlanFirstLooksWhereOnlyAPsdSaw) {
   SeeSquareRoom(map, true);
   ASSERT_FALSE(map.Plan({0, 0}).empty());
   EXPECT_GT(Norm(map.PathFrontier()), 0.3) << "the sweep's place, as in a room the camera saw";
+}
+
+// What the map is worth against the ground truth after a run: the share of its wall cells within
+// 0.08 m of a true wall, the share of its visited cells within reach of the true path, and how
+// far the believed position ended from the true one.
+struct MapQuality {
+  double walls_on_walls = 0;
+  double visited_on_path = 0;
+  double pose_error = 0;
+};
+
+MapQuality Quality(const MazeRun& run) {
+  const ExploreMap& map = run.nav.State().explore;
+  MapQuality q;
+  int walls = 0, on = 0;
+  for (const Vec2& p : map.WallCells()) ++walls, on += DistanceToWalls(run.world, p) <= 0.08;
+  q.walls_on_walls = walls ? static_cast<double>(on) / walls : 0;
+  int visited = 0, near = 0;
+  for (const Vec2& p : map.VisitedCells()) {
+    ++visited;
+    double nearest = 1e9;
+    for (const Vec2& t : run.true_path) nearest = std::min(nearest, Norm(p - t));
+    near += nearest <= 0.12 + 0.036 + 0.02;  // as VisitedCellsAreWhereTheRobotTrulyWas
+  }
+  q.visited_on_path = visited ? static_cast<double>(near) / visited : 0;
+  q.pose_error = Norm(run.nav.State().odometry.Position() - run.robot.TruePose().Position());
+  return q;
+}
+
+// The Localizer under the realistic profile, 15 minutes in a maze the behaviours were not tuned on
+// (uk2017f, a 2017 UK final), against the same run without it. (docs/noise.md has the table for
+// every profile.)
+TEST(Localizer, KeepsTheMapOnTheTrueWallsDespiteDrift) {
+  const MazeRun with(900, 2, "uk2017f.txt", "realistic", true);
+  const MazeRun without(900, 2, "uk2017f.txt", "realistic", false);
+  const MapQuality a = Quality(with), b = Quality(without);
+  std::printf(
+      "realistic, uk2017f, seed 2: walls on walls %.2f / %.2f, visited on path %.2f / %.2f, "
+      "pose error %.3f / %.3f m (with / without the Localizer)\n",
+      a.walls_on_walls, b.walls_on_walls, a.visited_on_path, b.visited_on_path, a.pose_error, b.pose_error);
+  EXPECT_GE(a.walls_on_walls, 0.7);
+  EXPECT_GE(a.visited_on_path, 0.85);
+  EXPECT_LT(a.pose_error, 0.3);
+  EXPECT_GT(b.pose_error, 3 * a.pose_error) << "without correction the odometry should have drifted far";
+  EXPECT_LT(b.walls_on_walls, a.walls_on_walls);
+  EXPECT_LT(b.visited_on_path, a.visited_on_path);
+}
+
+// With exact odometry there is nothing to correct: the Localizer may only add the matches' noise,
+// centimetres (docs/noise.md).
+TEST(Localizer, WithExactOdometryStaysNearTheTruth) {
+  const MazeRun run(300, 1, "uk2017f.txt", "ideal", true);
+  const MapQuality q = Quality(run);
+  EXPECT_LT(q.pose_error, 0.2);
+  EXPECT_GE(q.walls_on_walls, 0.9);
+  EXPECT_TRUE(run.nav.Localization().WallDirection().has_value()) << "a micromouse maze's walls are rectilinear";
+  EXPECT_NEAR(*run.nav.Localization().WallDirection(), 0.0, DegToRad(1.5));
+}
+
+// Nothing sensed: the belief is the odometry; non-finite odometry does not poison it.
+TEST(Localizer, WithoutMatchesTheBeliefIsTheOdometry) {
+  Localizer localizer;
+  SpatialMap map;
+  const Pose2 odometry{1.5, -2.0, 0.3};
+  localizer.Predict(odometry);
+  EXPECT_FALSE(localizer.Match(odometry, map));
+  const Pose2 belief = localizer.Belief(odometry);
+  EXPECT_NEAR(belief.x, odometry.x, 1e-12);
+  EXPECT_NEAR(belief.y, odometry.y, 1e-12);
+  EXPECT_NEAR(belief.theta, odometry.theta, 1e-12);
+  localizer.Predict({NAN, 0, 0});
+  EXPECT_FALSE(localizer.Match({NAN, 0, 0}, map));
+  EXPECT_EQ(localizer.Matches(), 0);
 }
 
 }  // namespace

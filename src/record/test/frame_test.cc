@@ -19,6 +19,7 @@ Frame Sample() {
   f.time = 0.24000000000000002;
   f.true_pose = {1.0 / 3.0, -2.5, 0.1};
   f.odometry = {0.3, -2.4, 0.12};
+  f.belief = {0.31, -2.45, 0.11};
   f.psd = {{0.24, 0.5}, {0.24, std::numeric_limits<double>::infinity()}};
   f.camera = FrameCamera{0.2, 2, 0.0, -0.087, 160, 120};
   f.map.range_mm.fill(kNothingMm);
@@ -172,6 +173,7 @@ TEST(FrameReader, ReadsBackBitForBit) {
   EXPECT_EQ(std::bit_cast<uint64_t>(back.time), std::bit_cast<uint64_t>(f.time));
   EXPECT_EQ(back.true_pose.y, f.true_pose.y);
   EXPECT_TRUE(std::signbit(back.odometry.y));  // -0 stays -0
+  EXPECT_EQ(back.belief, f.belief);
   EXPECT_EQ(back.psd, f.psd);
   EXPECT_EQ(back.psd[1].distance, std::numeric_limits<double>::infinity());
   EXPECT_EQ(back.ticks_left, f.ticks_left);
@@ -217,6 +219,20 @@ TEST(FrameReader, ReadsBackBitForBit) {
   FrameToJson(back, again);
   EXPECT_EQ(again, text);
   EXPECT_EQ(back.map.range_mm, FrameMap{}.range_mm);
+}
+
+// Recordings from before the Localizer have no belief: it was the odometry.
+TEST(FrameReader, AFrameWithoutABeliefBelievesItsOdometry) {
+  const Frame f = Sample();
+  std::string text, map;
+  FrameToJson(f, text);
+  MapToJson(f, map);
+  const size_t at = text.find(",\"belief\":");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find(']', at) + 1 - at);
+  Frame back;
+  FrameFromJson(text, map, back);
+  EXPECT_EQ(back.belief, f.odometry);
 }
 
 TEST(FrameReader, ReadsBackRandomFrames) {
