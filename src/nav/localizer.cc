@@ -14,7 +14,10 @@ constexpr float kMatureHits = 30;       // a cell keeps its first hits: later on
                                         // that has drifted since, would drag the surface along
 constexpr float kMinHits = 4;           // hits a surface needs (a phantom edge is seen once or twice)
 constexpr double kLine = 0.4;           // smaller / larger spread of the hits: along a line below this
-constexpr double kSurfaceSigma = 0.01;  // m, the surface's own uncertainty (wall thickness, noise)
+// m, the surface's own uncertainty: a wall's thickness, its hits' noise, and the drift of the belief
+// it was mapped from (which the matches cannot know: at 0.01 m they held the heading to the map
+// and let the walls' directions correct it too little; docs/lab-notes.md)
+constexpr double kSurfaceSigma = 0.05;
 constexpr double kGate = 3;             // standard deviations: farther points are not on the surface
 // The odometry's growth of uncertainty per metre driven and per radian turned: about twice
 // what the realistic profile's wheels do (a heading error of ~1.5 % of the turning, docs/noise.md),
@@ -35,7 +38,7 @@ constexpr double kSegmentGap = 0.04;
 constexpr double kSegmentLength = 0.12;
 constexpr double kSegmentAcross = 0.02;
 constexpr double kSegmentSigma0 = 0.002;
-constexpr double kSegmentSigmaAngle = DegToRad(1);
+constexpr double kSegmentSigmaAngle = DegToRad(0.25);
 constexpr int kDirectionFrames = 30;          // frames with segments the walls' direction is learnt over
 constexpr double kDirectionAgreement = 0.85;  // resultant of (cos 4a, sin 4a) per segment: rectilinear
 constexpr double kAlignGate = DegToRad(10);   // a segment farther off every wall direction is not a wall

@@ -486,9 +486,9 @@ TEST(Localizer, KeepsTheMapOnTheTrueWallsDespiteDrift) {
       "realistic, uk2017f, seed 2: walls on walls %.2f / %.2f, visited on path %.2f / %.2f, "
       "pose error %.3f / %.3f m (with / without the Localizer)\n",
       a.walls_on_walls, b.walls_on_walls, a.visited_on_path, b.visited_on_path, a.pose_error, b.pose_error);
-  EXPECT_GE(a.walls_on_walls, 0.7);
-  EXPECT_GE(a.visited_on_path, 0.85);
-  EXPECT_LT(a.pose_error, 0.3);
+  EXPECT_GE(a.walls_on_walls, 0.85);
+  EXPECT_GE(a.visited_on_path, 0.9);
+  EXPECT_LT(a.pose_error, 0.2);
   EXPECT_GT(b.pose_error, 3 * a.pose_error) << "without correction the odometry should have drifted far";
   EXPECT_LT(b.walls_on_walls, a.walls_on_walls);
   EXPECT_LT(b.visited_on_path, a.visited_on_path);
@@ -499,7 +499,7 @@ TEST(Localizer, KeepsTheMapOnTheTrueWallsDespiteDrift) {
 TEST(Localizer, WithExactOdometryStaysNearTheTruth) {
   const MazeRun run(300, 1, "uk2017f.txt", "ideal", true);
   const MapQuality q = Quality(run);
-  EXPECT_LT(q.pose_error, 0.2);
+  EXPECT_LT(q.pose_error, 0.12);
   EXPECT_GE(q.walls_on_walls, 0.9);
   EXPECT_TRUE(run.nav.Localization().WallDirection().has_value()) << "a micromouse maze's walls are rectilinear";
   EXPECT_NEAR(*run.nav.Localization().WallDirection(), 0.0, DegToRad(1.5));
