@@ -28,13 +28,14 @@ WorldModel NoGoal50() {
 }
 
 void BM_NavigationRun15Min(benchmark::State& state, const char* driver, double camera_latency,
-                           const char* noise = "ideal") {
+                           const char* noise = "ideal", bool correct_drift = true) {
   const WorldModel world = NoGoal50();
   app::RunOptions options;
   options.seed = 1;
   options.driver = driver;
   options.camera_latency = camera_latency;
   options.noise = noise;
+  options.correct_drift = correct_drift;
   options.time_limit = 900;
   double sim_time = 0;
   for (auto _ : state) {
@@ -55,8 +56,17 @@ BENCHMARK_CAPTURE(BM_NavigationRun15Min, cautious, "cautious", 0.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();
-// What the sensor and actuator model costs (camera noise on every frame, PSD and wheel draws).
+// What the sensor and actuator model costs (camera noise on every frame, PSD and wheel draws), and
+// what the Localizer does (_uncorrected: without it).
 BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_realistic, "learned", 0.0, "realistic")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_realistic_uncorrected, "learned", 0.0, "realistic", false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_uncorrected, "learned", 0.0, "ideal", false)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();

@@ -98,7 +98,7 @@ struct LearnArgs {
   double max_speed = 0;
   int64_t progressive_steps = learn::LearnParams{}.progressive_steps;
   bool sim = false;
-  std::string noise = "ideal";
+  std::string noise = "realistic";
   double noise_scale = 1;
 };
 

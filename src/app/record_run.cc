@@ -102,6 +102,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   recorder_.Attach(kRulesJsonAttachment, "application/json", rules.dump());
   recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(NavigationMonitors().schema()).dump());
 
+  const bool correct_drift = options.correct_drift.value_or(LoadNavigationConfig(options.config).correct_drift);
   recorder_.Meta(std::string(record::kRunMetadata), {{"mbl_version", MBL_VERSION},
                                                      {"seed", std::to_string(options.seed)},
                                                      {"time_limit_s", Exact(options.time_limit)},
@@ -111,6 +112,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                                                      {"camera_latency_s", Exact(options.camera_latency)},
                                                      {"noise", options.noise},
                                                      {"noise_scale", Exact(options.noise_scale)},
+                                                     {"correct_drift", correct_drift ? "true" : "false"},
                                                      {"scene", world.files.empty() ? "" : world.files.front()},
                                                      {"scene_arg", scene.scene},
                                                      {"cell_size_m", Exact(scene.cell_size)},
@@ -200,7 +202,12 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   o.driver = m.count("driver") ? m.at("driver") : "cautious";
   if (m.count("camera_latency_s"))
     o.camera_latency = ParseExact(m, "camera_latency_s", file);  // (0 before it was kept)
-  if (m.count("noise")) o.noise = m.at("noise");                 // (ideal before noise existed)
+  o.noise = m.count("noise") ? m.at("noise") : "ideal";  // (ideal before noise existed)
+  // (No Localizer before it was kept.)
+  const std::string drift = m.count("correct_drift") ? m.at("correct_drift") : "false";
+  if (drift != "true" && drift != "false")
+    throw InputError({file, 0, 0}, "recording metadata mbl.run has a bad correct_drift '" + drift + "'");
+  o.correct_drift = drift == "true";
   if (m.count("noise_scale")) o.noise_scale = ParseExact(m, "noise_scale", file);
   (void)RunNoise(o.noise, o.noise_scale, file + " (metadata mbl.run noise)");
   std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules},

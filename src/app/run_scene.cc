@@ -128,6 +128,7 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       rng_(options.seed),
       table_(LoadNavigationTable(options.rules)),
       config_(LoadNavigationConfig(options.config)) {
+  if (options.correct_drift) config_.correct_drift = *options.correct_drift;
   robot_ = std::make_unique<SimRobot>(world, SimOptions(options), rng_);
   if (!options.recipe.empty()) {
     if (options.controller != "rules")

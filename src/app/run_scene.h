@@ -6,6 +6,7 @@
 #include <iosfwd>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/rule.h"
@@ -31,9 +32,12 @@ struct RunOptions {
   std::string driver = "learned";  ///< trajectory driver of the rules controller: learned | cautious
   std::string qtable;              ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
   double camera_latency = 0;       ///< s from taking a camera frame to its arrival (SimRobotOptions)
-  std::string noise = "ideal";     ///< sensor and actuator profile (sim/noise.h): ideal | realistic | harsh
+  std::string noise = "realistic";  ///< sensor and actuator profile (sim/noise.h): ideal | realistic | harsh
   double noise_scale = 1;          ///< every figure of the profile times this
   std::string recipe;              ///< plan recipe (.yaml) of goal-modules; "" = one find_goal module
+  /// Overrides the navigation config's correct_drift (a replay of a recording made before the
+  /// Localizer existed runs without it).
+  std::optional<bool> correct_drift;
 };
 
 /// The simulated robot of a run: its seed, camera latency and noise (InputError for an unknown

@@ -153,8 +153,11 @@ TEST(RecordCli, ANoisyRunReplaysBitForBit) {
     return std::hypot(j["odometry"][0].get<double>() - j["true_pose"][0].get<double>(),
                       j["odometry"][1].get<double>() - j["true_pose"][1].get<double>());
   };
+  const std::string q = Temp("ideal.mcap");
+  const Result exact = Mbl("run --time-limit 20 --seed 3 --noise ideal --record " + q);
+  ASSERT_TRUE(exact.code == 0 || exact.code == 1) << exact.out;
   const double noisy = drift(nlohmann::json::parse(Mbl("why " + p + " --time 15 --json").out));
-  const double ideal = drift(nlohmann::json::parse(Mbl("why " + Recording() + " --time 15 --json").out));
+  const double ideal = drift(nlohmann::json::parse(Mbl("why " + q + " --time 15 --json").out));
   EXPECT_LT(ideal, 0.003);  // encoder quantisation only
   EXPECT_GT(noisy, ideal);
 }
@@ -311,9 +314,10 @@ TEST(RecordCli, SigkilledRecordingIsReadable) {
           "--json", "--record", rec.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until a few chunks are on disk (a chunk at least every 10 s simulated = 0.5 s here).
+  // Wait until a few chunks of frames are on disk (a chunk at least every 10 s simulated = 0.5 s
+  // here; the camera's noisy images, in chunks of their own, fill ~0.2 MB a simulated second).
   struct stat st {};
-  for (int i = 0; i < 600 && (stat(rec.c_str(), &st) != 0 || st.st_size < 250'000); ++i) {
+  for (int i = 0; i < 600 && (stat(rec.c_str(), &st) != 0 || st.st_size < 5'000'000); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   kill(child, SIGKILL);
