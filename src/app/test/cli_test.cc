@@ -291,3 +291,44 @@ TEST(Cli, ConsoleBindAddressesAreParsedStrictly) {
 }
 
 }  // namespace
+
+namespace {
+
+// `mbl eval --noise-scale LIST --compare LINES`: a degradation table with a row per line and
+// scale, the runs at scale 0 noise-free, and an SVG plot of it.
+TEST(CliEval, ADegradationTableHasARowPerLineAndScale) {
+  const std::string svg = mbl::test::TempPath("degradation.svg");
+  const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square1.sim";
+  const auto r = Mbl("eval " + scene + " --seeds 2 --noise-scale 0,2 --compare learned,cautious --json --plot " + svg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["degradation"].size(), 4u);
+  EXPECT_EQ(j["degradation"][0]["line"], "learned");
+  EXPECT_EQ(j["degradation"][0]["noise_scale"], 0.0);
+  EXPECT_EQ(j["degradation"][3]["line"], "cautious");
+  EXPECT_EQ(j["degradation"][3]["noise_scale"], 2.0);
+  for (const auto& row : j["degradation"]) EXPECT_EQ(row["runs"], 2);
+  // Scale 0 is the ideal profile: odometry exact to the encoder ticks.
+  EXPECT_LT(j["degradation"][0]["median_odometry_error_m"].get<double>(), 0.01);
+  EXPECT_GT(j["degradation"][1]["median_odometry_error_m"].get<double>(), 0.01);
+  std::ifstream in(svg);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str().rfind("<svg", 0), 0u);
+  EXPECT_NE(text.str().find(">cautious</text>"), std::string::npos);
+  EXPECT_NE(text.str().find("<polyline"), std::string::npos);
+}
+
+TEST(CliEval, BadDegradationOptionsAreErrors) {
+  const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square1.sim";
+  EXPECT_EQ(Mbl("eval " + scene + " --seeds 1 --noise-scale 0,-1").code, 2);
+  EXPECT_EQ(Mbl("eval " + scene + " --seeds 1 --noise-scale 1,x").code, 2);
+  const auto compare = Mbl("eval " + scene + " --seeds 1 --compare learned,fast");
+  EXPECT_EQ(compare.code, 2);
+  EXPECT_NE(compare.out.find("--compare: expected learned, cautious, wall-follower or random-walk, got 'fast'"),
+            std::string::npos)
+      << compare.out;
+  EXPECT_EQ(Mbl("eval " + scene + " --seeds 1 --plot table.png").code, 2);
+}
+
+}  // namespace
