@@ -137,7 +137,6 @@ void PrintTable(const std::vector<SceneScore>& scenes, const Summary& overall, c
               overall.false_successes);
 }
 
-
 // Every scene x seed with `options`, `jobs` at a time; results by scene, then seed.
 std::vector<SceneScore> Evaluate(const std::vector<WorldModel>& worlds, const std::vector<std::string>& files,
                                  const RunOptions& options, int seeds, int jobs) {
@@ -204,8 +203,8 @@ struct Point {
 };
 
 void PrintDegradation(const std::vector<Point>& points, const RunOptions& o, int seeds, size_t scenes) {
-  std::printf("noise profile %s times each scale, %zu scenes x %d seeds, time limit %.0f s\n", o.noise.c_str(),
-              scenes, seeds, o.time_limit);
+  std::printf("noise profile %s times each scale, %zu scenes x %d seeds, time limit %.0f s\n", o.noise.c_str(), scenes,
+              seeds, o.time_limit);
   std::printf("%-14s %6s %9s %6s %6s %9s %9s\n", "line", "scale", "success", "rate", "false", "median_t", "pose_err");
   for (const Point& p : points) {
     const Summary& s = p.summary;
@@ -234,16 +233,18 @@ std::string DegradationSvg(const std::vector<Point>& points, const std::vector<d
                 "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
                 width, height);
   svg += buf;
-  std::snprintf(buf, sizeof buf, "<text x=\"%.0f\" y=\"20\" font-size=\"14\">mbl eval: %s noise times the scale</text>\n",
-                kLeft, o.noise.c_str());
+  std::snprintf(buf, sizeof buf,
+                "<text x=\"%.0f\" y=\"20\" font-size=\"14\">mbl eval: %s noise times the scale</text>\n", kLeft,
+                o.noise.c_str());
   svg += buf;
   for (int panel = 0; panel < 2; ++panel) {
     const double x0 = kLeft + panel * (kW + kGap), y0 = kTop;
     const double top = panel == 0 ? 100 : max_time;
     const auto px = [&](double scale) { return x0 + scale / max_scale * kW; };
     const auto py = [&](double v) { return y0 + kH - v / top * kH; };
-    std::snprintf(buf, sizeof buf, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" stroke=\"#888\"/>\n",
-                  x0, y0, kW, kH);
+    std::snprintf(buf, sizeof buf,
+                  "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" stroke=\"#888\"/>\n", x0,
+                  y0, kW, kH);
     svg += buf;
     for (int k = 0; k <= 4; ++k) {
       const double v = top * k / 4;

@@ -202,7 +202,7 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   o.driver = m.count("driver") ? m.at("driver") : "cautious";
   if (m.count("camera_latency_s"))
     o.camera_latency = ParseExact(m, "camera_latency_s", file);  // (0 before it was kept)
-  o.noise = m.count("noise") ? m.at("noise") : "ideal";  // (ideal before noise existed)
+  o.noise = m.count("noise") ? m.at("noise") : "ideal";          // (ideal before noise existed)
   // (No Localizer before it was kept.)
   const std::string drift = m.count("correct_drift") ? m.at("correct_drift") : "false";
   if (drift != "true" && drift != "false")

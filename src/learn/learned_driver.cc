@@ -94,7 +94,7 @@ Command LearnedDriver::Drive(const DriveInput& s, const RobotSpec& robot) {
   if (!s.Pursuing() || s.suspended) return cmd;
   if (s.goal.kind == GoalKind::kHeading) {
     const double error = WrapAngle(s.goal.heading - s.odometry.theta);
-    cmd.omega = TurnToward(error, robot.max_turn);
+    cmd.omega = TurnInPlace(error, robot.max_turn);
     return cmd;
   }
   const Vec2 goal = s.odometry.ToLocal(s.goal.point);

@@ -10,7 +10,7 @@ Command CautiousDriver::Drive(const DriveInput& s, const RobotSpec& robot) {
   const double max_turn = std::min(config_.cautious_turn, robot.max_turn);
   if (s.goal.kind == GoalKind::kHeading) {
     Command cmd;
-    cmd.omega = TurnToward(WrapAngle(s.goal.heading - s.odometry.theta), max_turn);
+    cmd.omega = TurnInPlace(WrapAngle(s.goal.heading - s.odometry.theta), max_turn);
     return cmd;
   }
   const Vec2 to = s.goal.point - s.odometry.Position();

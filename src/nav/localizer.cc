@@ -6,19 +6,19 @@
 namespace mbl {
 namespace {
 
-constexpr int32_t kFreshMm = 60;        // as the explorer's grid: points sensed within this much motion
-constexpr int32_t kMaxRangeMm = 900;    // farther, a floor boundary is off by several centimetres
-constexpr int kMinPoints = 8;           // fewer points on known surfaces: no correction
-constexpr int kIterations = 3;          // re-associating each time
-constexpr float kMatureHits = 30;       // a cell keeps its first hits: later ones, seen from a belief
-                                        // that has drifted since, would drag the surface along
-constexpr float kMinHits = 4;           // hits a surface needs (a phantom edge is seen once or twice)
-constexpr double kLine = 0.4;           // smaller / larger spread of the hits: along a line below this
+constexpr int32_t kFreshMm = 60;      // as the explorer's grid: points sensed within this much motion
+constexpr int32_t kMaxRangeMm = 900;  // farther, a floor boundary is off by several centimetres
+constexpr int kMinPoints = 8;         // fewer points on known surfaces: no correction
+constexpr int kIterations = 3;        // re-associating each time
+constexpr float kMatureHits = 30;     // a cell keeps its first hits: later ones, seen from a belief
+                                      // that has drifted since, would drag the surface along
+constexpr float kMinHits = 4;         // hits a surface needs (a phantom edge is seen once or twice)
+constexpr double kLine = 0.4;         // smaller / larger spread of the hits: along a line below this
 // m, the surface's own uncertainty: a wall's thickness, its hits' noise, and the drift of the belief
 // it was mapped from (which the matches cannot know: at 0.01 m they held the heading to the map
 // and let the walls' directions correct it too little; docs/lab-notes.md)
 constexpr double kSurfaceSigma = 0.05;
-constexpr double kGate = 3;             // standard deviations: farther points are not on the surface
+constexpr double kGate = 3;  // standard deviations: farther points are not on the surface
 // The odometry's growth of uncertainty per metre driven and per radian turned: about twice
 // what the realistic profile's wheels do (a heading error of ~1.5 % of the turning, docs/noise.md),
 // so that matches may correct it.

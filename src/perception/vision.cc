@@ -190,10 +190,20 @@ void Vision::FindGoal(double time) {
     row = end;
   }
   goal_.time = time;
-  const cv::Rect box = cv::boundingRect(goal_mask_);
-  if (box.empty()) return;
-  goal_.pixels = cv::countNonZero(goal_mask_(box));
-  if (goal_.pixels < t.min_pixels) return;
+  const cv::Rect all = cv::boundingRect(goal_mask_);
+  if (all.empty() || cv::countNonZero(goal_mask_(all)) < t.min_pixels) return;
+  // The goal is the largest red blob: the box around every red pixel would join a noisy
+  // camera's scattered red pixels into a goal as wide as the image (false successes).
+  const int blobs = cv::connectedComponentsWithStats(goal_mask_(all), blob_labels_, blob_stats_, blob_centres_, 8);
+  int best = 0, area = 0;
+  for (int i = 1; i < blobs; ++i) {
+    if (blob_stats_.at<int>(i, cv::CC_STAT_AREA) > area) best = i, area = blob_stats_.at<int>(i, cv::CC_STAT_AREA);
+  }
+  goal_.pixels = area;
+  if (area < t.min_pixels) return;
+  const cv::Rect box(all.x + blob_stats_.at<int>(best, cv::CC_STAT_LEFT),
+                     all.y + blob_stats_.at<int>(best, cv::CC_STAT_TOP), blob_stats_.at<int>(best, cv::CC_STAT_WIDTH),
+                     blob_stats_.at<int>(best, cv::CC_STAT_HEIGHT));
   const auto bearing_at = [&](double u, double v) {
     const Vec3 d = camera_.Ray(u, v);
     return std::atan2(d.y, d.x);

@@ -29,7 +29,7 @@ struct GoalThresholds {
   int hue_high_min = 170;    ///< ... or [hue_high_min, 180) (red wraps around hue 0)
   int saturation_min = 120;  ///< 0..255
   int value_min = 60;        ///< 0..255
-  int min_pixels = 4;        ///< px, smaller blobs are noise
+  int min_pixels = 4;        ///< px, smaller blobs are noise (the goal is the largest blob)
 };
 
 struct VisionConfig {
@@ -57,7 +57,7 @@ struct GoalObservation {
   Side side = Side::kAhead;
   double bearing = 0;              ///< rad, robot frame, anticlockwise from the heading
   double width = 0;                ///< rad, apparent angular width
-  int pixels = 0;                  ///< px, area of the red mask
+  int pixels = 0;                  ///< px, area of the largest red blob
   std::optional<double> distance;  ///< m, robot centre to the goal's base, when the base is in view
   double time = 0;                 ///< s, time of the frame it was seen in
 };
@@ -97,8 +97,9 @@ class Vision {
   cv::Mat hsv_, value_, smooth_, edges_, goal_mask_;
   std::optional<SmallGaussian> blur_;
   CannyEdges canny_;
-  cv::Mat low_;                     // min(R, G, B) (scratch)
-  std::vector<uint8_t> goal_rows_;  // per row: 1 = holds a goal candidate pixel
+  cv::Mat low_;                                      // min(R, G, B) (scratch)
+  std::vector<uint8_t> goal_rows_;                   // per row: 1 = holds a goal candidate pixel
+  cv::Mat blob_labels_, blob_stats_, blob_centres_;  // scratch: the goal mask's blobs
   std::vector<FloorRay> rays_;
   size_t ray_count_ = 0;
   int search_top_ = 0;

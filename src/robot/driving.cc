@@ -16,10 +16,21 @@ const char* GoalKindName(GoalKind kind) {
 
 double TurnToward(double error, double max_turn) { return std::clamp(4.0 * error, -max_turn, max_turn); }
 
+double TurnInPlace(double error, double max_turn) {
+  constexpr double kMinTurn = 1.0, kSettled = DegToRad(1);
+  const double omega = TurnToward(error, max_turn);
+  if (std::abs(error) <= kSettled || std::abs(omega) >= kMinTurn) return omega;
+  return std::copysign(std::min(kMinTurn, max_turn), error);
+}
+
 Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance) {
   Command cmd;
+  if (std::abs(error) > face_tolerance) {
+    cmd.omega = TurnInPlace(error, max_turn);
+    return cmd;
+  }
   cmd.omega = TurnToward(error, max_turn);
-  if (std::abs(error) <= face_tolerance) cmd.v = std::min(speed, 2.0 * distance) * std::cos(error);
+  cmd.v = std::min(speed, 2.0 * distance) * std::cos(error);
   return cmd;
 }
 

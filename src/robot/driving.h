@@ -54,10 +54,14 @@ class Driver {
 /// The turn rate towards a heading `error` rad away: proportional, 4 * error, so it slows near
 /// the target and does not overshoot; at most `max_turn` either way.
 double TurnToward(double error, double max_turn);
+/// TurnToward for a robot turning on the spot: beyond 1 degree off, at least 1 rad/s (4.5 cm/s at
+/// the wheels of a 9 cm wheel base), since motors do not turn below a deadband and a proportional
+/// turn would stall short of the tolerance (a heading goal never reached: stuck).
+double TurnInPlace(double error, double max_turn);
 
 /// Rotate-then-go towards a point `error` rad off the heading and `distance` m away: turn at
-/// TurnToward(error, max_turn); within `face_tolerance`, also drive at up to `speed`, slower
-/// than 2 * distance and scaled by cos(error).
+/// TurnInPlace(error, max_turn); within `face_tolerance`, drive at up to `speed`, slower than
+/// 2 * distance and scaled by cos(error), turning at TurnToward.
 Command FaceThenGo(double error, double distance, double speed, double max_turn, double face_tolerance);
 
 }  // namespace mbl

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/rng.h"
@@ -475,23 +477,27 @@ MapQuality Quality(const MazeRun& run) {
   return q;
 }
 
-// The Localizer under the realistic profile, 15 minutes in a maze the behaviours were not tuned on
-// (uk2017f, a 2017 UK final), against the same run without it. (docs/noise.md has the table for
-// every profile.)
+// The Localizer under each profile, 15 minutes (or until the goal) in a maze the behaviours were
+// not tuned on (uk2017f, a 2017 UK final), against the same runs without it; prints the table
+// docs/noise.md quotes. Under realistic the map must stay on the true walls and path.
 TEST(Localizer, KeepsTheMapOnTheTrueWallsDespiteDrift) {
-  const MazeRun with(900, 2, "uk2017f.txt", "realistic", true);
-  const MazeRun without(900, 2, "uk2017f.txt", "realistic", false);
-  const MapQuality a = Quality(with), b = Quality(without);
-  std::printf(
-      "realistic, uk2017f, seed 2: walls on walls %.2f / %.2f, visited on path %.2f / %.2f, "
-      "pose error %.3f / %.3f m (with / without the Localizer)\n",
-      a.walls_on_walls, b.walls_on_walls, a.visited_on_path, b.visited_on_path, a.pose_error, b.pose_error);
-  EXPECT_GE(a.walls_on_walls, 0.85);
-  EXPECT_GE(a.visited_on_path, 0.9);
-  EXPECT_LT(a.pose_error, 0.2);
-  EXPECT_GT(b.pose_error, 3 * a.pose_error) << "without correction the odometry should have drifted far";
-  EXPECT_LT(b.walls_on_walls, a.walls_on_walls);
-  EXPECT_LT(b.visited_on_path, a.visited_on_path);
+  std::printf("| profile | Localizer | wall cells on true walls | visited cells on the true path | pose error (m) |\n");
+  for (const char* profile : {"ideal", "realistic", "harsh"}) {
+    const MazeRun with(900, 2, "uk2017f.txt", profile, true);
+    const MazeRun without(900, 2, "uk2017f.txt", profile, false);
+    const MapQuality a = Quality(with), b = Quality(without);
+    for (const auto& [name, q] : {std::pair{"on", a}, std::pair{"off", b}}) {
+      std::printf("| %s | %s | %.2f | %.2f | %.3f |\n", profile, name, q.walls_on_walls, q.visited_on_path,
+                  q.pose_error);
+    }
+    if (std::string(profile) != "realistic") continue;
+    EXPECT_GE(a.walls_on_walls, 0.85);
+    EXPECT_GE(a.visited_on_path, 0.9);
+    EXPECT_LT(a.pose_error, 0.2);
+    EXPECT_GT(b.pose_error, 3 * a.pose_error) << "without correction the odometry should have drifted far";
+    EXPECT_LT(b.walls_on_walls, a.walls_on_walls);
+    EXPECT_LT(b.visited_on_path, a.visited_on_path);
+  }
 }
 
 // With exact odometry there is nothing to correct: the Localizer may only add the matches' noise,
