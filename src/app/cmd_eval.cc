@@ -420,6 +420,7 @@ void AddEvalCommand(CLI::App& app) {
     }
     if (!plot->empty()) {
       std::vector<std::string> names;
+      names.reserve(lines.size());
       for (const Line& line : lines) names.push_back(line.name);
       WriteFileAtomically(*plot, DegradationSvg(points, *scales, names, *o), "plot");
     }
