@@ -9,7 +9,7 @@ quick=0
 
 # (scripts/build.sh installs the npm packages the conformance and console tests need.)
 scripts/build.sh release
-ctest --preset release --parallel 2 --timeout 900
+ctest --preset release --output-on-failure --parallel 2 --timeout 900
 if ((quick)); then
   scripts/lint.sh --format
   exit 0
@@ -17,11 +17,11 @@ fi
 scripts/lint.sh
 
 scripts/build.sh asan
-ctest --preset asan --parallel 2 --timeout 1800
+ctest --preset asan --output-on-failure --parallel 2 --timeout 1800
 
 # The code that runs on other threads under ThreadSanitizer: a late camera frame's rendering, the
 # recorder's writer (Ros2Image records through it) and the console server's connections.
 scripts/build.sh tsan mbl_core_test physics_test perception_sim_test record_test mbl_foxglove_server_test
-ctest --preset tsan --parallel 2 --timeout 900 -R '^(BackgroundJob|SimRobot|PerceptionSim|Ros2Image|FoxgloveServer)\.'
+ctest --preset tsan --output-on-failure --parallel 2 --timeout 900 -R '^(BackgroundJob|SimRobot|PerceptionSim|Ros2Image|FoxgloveServer)\.'
 
 scripts/fuzz.sh "${MBL_FUZZ_SECONDS:-20}"
