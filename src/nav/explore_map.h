@@ -17,8 +17,8 @@
 // a PSD saw is in sight; with none of that left either (the goal hides where the robot never
 // went), it sweeps: to the nearest traversable cell 0.2 m clear of the visited ones.
 // `mbl run --explore-map FILE.png` draws the map.
-// Like everything the robot knows, it is in the odometry frame (odometry drifts only when the
-// wheels slip, e.g. against a wall).
+// Like everything the robot knows, it is in the believed frame: the odometry, which drifts,
+// corrected by the Localizer (nav/localizer.h) against what the robot has seen.
 #include <array>
 #include <cstdint>
 #include <optional>

@@ -1,7 +1,7 @@
 #pragma once
 // The navigation goal-module's own memory: the interim goal the actions set and the drivers
-// pursue, and the short history the monitors read. Everything is in the odometry frame: the
-// robot never knows its true pose.
+// pursue, and the short history the monitors read. Everything is in the believed frame (the
+// odometry corrected by the Localizer; "odometry" below): the robot never knows its true pose.
 #include <array>
 #include <cmath>
 #include <limits>
