@@ -47,7 +47,7 @@ nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 struct Summary {
   int runs = 0, successes = 0, false_successes = 0, stuck = 0, timed_out = 0;
   double median_time = 0, median_path = 0, median_path_all = 0, collisions_per_run = 0;
-  double median_belief_error = NAN, median_odometry_error = NAN;  // m, at the end of every run
+  double median_belief_error = 0, median_odometry_error = 0;  // m, at the end of every run
   int64_t collisions = 0;
   double SuccessRate() const { return runs ? static_cast<double>(successes) / runs : 0.0; }
 };
@@ -73,8 +73,8 @@ Summary Summarise(const std::vector<RunResult>& runs) {
   s.median_time = Median(times);
   s.median_path = Median(paths);
   s.median_path_all = Median(all_paths);
-  if (!belief_errors.empty()) s.median_belief_error = Median(belief_errors);
-  if (!odometry_errors.empty()) s.median_odometry_error = Median(odometry_errors);
+  s.median_belief_error = Median(belief_errors);
+  s.median_odometry_error = Median(odometry_errors);
   s.collisions_per_run = s.runs ? static_cast<double>(s.collisions) / s.runs : 0.0;
   return s;
 }
@@ -374,7 +374,6 @@ void AddEvalCommand(CLI::App& app) {
           nlohmann::json j = SummaryJson(overall);
           j["line"] = line.name;
           j["noise_scale"] = k;
-          j["success_rate"] = overall.SuccessRate();
           degradation.push_back(j);
           continue;
         }

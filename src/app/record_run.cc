@@ -80,7 +80,8 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   const std::string config_name =
       options.config.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.yaml" : options.config;
   recorder_.Attach(kRulesAttachment, "text/plain", Required(ReadRunFile(rules_name), rules_name));
-  recorder_.Attach(kConfigAttachment, "application/yaml", Required(ReadRunFile(config_name), config_name));
+  const std::string config_text = Required(ReadRunFile(config_name), config_name);
+  recorder_.Attach(kConfigAttachment, "application/yaml", config_text);
   const std::string qtable_name = options.driver == "learned" ? DriverTableName(options) : "";
   if (!qtable_name.empty()) {
     recorder_.Attach(kQTableAttachment, "application/octet-stream", Required(ReadRunFile(qtable_name), qtable_name));
@@ -102,7 +103,8 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   recorder_.Attach(kRulesJsonAttachment, "application/json", rules.dump());
   recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(NavigationMonitors().schema()).dump());
 
-  const bool correct_drift = options.correct_drift.value_or(LoadNavigationConfig(options.config).correct_drift);
+  // (From the attached text: the file is read once, and the flag is the attached config's.)
+  const bool correct_drift = options.correct_drift.value_or(ParseNavConfig(config_text, config_name).correct_drift);
   recorder_.Meta(std::string(record::kRunMetadata), {{"mbl_version", MBL_VERSION},
                                                      {"seed", std::to_string(options.seed)},
                                                      {"time_limit_s", Exact(options.time_limit)},

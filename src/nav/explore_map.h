@@ -69,6 +69,12 @@ class ExploreMap {
   /// While looking or sweeping, the place counts as looked at and swept instead.
   void GiveUp(Vec2 p);
 
+  /// The grid's geometry (kSize x kSize cells of kCell, row-major, the origin at the centre),
+  /// which the Localizer's surface grid shares: the cell holding `p` (nullopt off the grid), and
+  /// a cell's centre.
+  static std::optional<int> Index(Vec2 p);
+  static Vec2 Centre(int index);
+
   bool Traversable(Vec2 p) const { return Index(p) && Traversable(*Index(p)); }
   bool Wall(Vec2 p) const { return Has(p, kWall); }
   bool Visited(Vec2 p) const { return Has(p, kVisited); }
@@ -109,8 +115,6 @@ class ExploreMap {
   };
 
   static int CellOf(double v) { return static_cast<int>(std::floor(v / kCell)) + kSize / 2; }
-  static std::optional<int> Index(Vec2 p);
-  static Vec2 Centre(int index);
   bool Has(Vec2 p, uint16_t flag) const;
   std::vector<Vec2> CellsWith(uint16_t flag) const;
   template <typename F>

@@ -47,11 +47,6 @@ constexpr double kAlignGate = DegToRad(10);   // a segment farther off every wal
 constexpr double kPsdSigma0 = 0.005, kPsdSigma2 = 0.02;
 constexpr double kCameraSigma0 = 0.01, kCameraSigma2 = 0.04;
 
-Pose2 Compose(const Pose2& a, const Pose2& b) {
-  const Vec2 p = a.ToWorld(b.Position());
-  return {p.x, p.y, WrapAngle(a.theta + b.theta)};
-}
-
 // Solves h x = g for a 3 x 3 symmetric positive definite h (Cholesky).
 std::array<double, 3> Solve(const std::array<double, 9>& h, const std::array<double, 3>& g) {
   const double l00 = std::sqrt(h[0]);
@@ -75,9 +70,12 @@ std::array<double, 3> InverseDiagonal(const std::array<double, 9>& h) {
   return d;
 }
 
+constexpr int kN = ExploreMap::kSize;  // the surface grid has the explorer's geometry
+constexpr double kCell = ExploreMap::kCell;
+
 }  // namespace
 
-Localizer::Localizer() : index_(static_cast<size_t>(kSize) * kSize, -1) {}
+Localizer::Localizer() : index_(static_cast<size_t>(kN) * kN, -1) {}
 
 Pose2 Localizer::Belief(const Pose2& odometry) const { return Compose(correction_, odometry); }
 
@@ -100,12 +98,12 @@ void Localizer::Predict(const Pose2& odometry) {
   variance_[2] = std::min(variance_[2] + turn * turn, kMaxTurnSigma * kMaxTurnSigma);
 }
 
-int Localizer::CellIndex(Vec2 world) const {
-  if (!(std::abs(world.x) < kSize * kCell && std::abs(world.y) < kSize * kCell)) return -1;  // (and NaN)
-  const int x = static_cast<int>(std::floor(world.x / kCell)) + kSize / 2;
-  const int y = static_cast<int>(std::floor(world.y / kCell)) + kSize / 2;
-  if (x < 1 || y < 1 || x >= kSize - 1 || y >= kSize - 1) return -1;
-  return y * kSize + x;
+int Localizer::CellIndex(Vec2 world) {
+  if (!(std::abs(world.x) < kN * kCell && std::abs(world.y) < kN * kCell)) return -1;  // (and NaN)
+  const auto i = ExploreMap::Index(world);
+  if (!i) return -1;
+  const int x = *i % kN, y = *i / kN;  // (Surface reads the 3 x 3 cells around)
+  return x < 1 || y < 1 || x >= kN - 1 || y >= kN - 1 ? -1 : *i;
 }
 
 void Localizer::Add(Vec2 world) {
@@ -116,8 +114,8 @@ void Localizer::Add(Vec2 world) {
     k = static_cast<int32_t>(cells_.size());
     cells_.emplace_back();
   }
-  const double cx = ((i % kSize) - kSize / 2 + 0.5) * kCell, cy = ((i / kSize) - kSize / 2 + 0.5) * kCell;
-  const auto dx = static_cast<float>(world.x - cx), dy = static_cast<float>(world.y - cy);
+  const Vec2 centre = ExploreMap::Centre(i);
+  const auto dx = static_cast<float>(world.x - centre.x), dy = static_cast<float>(world.y - centre.y);
   Cell& c = cells_[static_cast<size_t>(k)];
   if (c.n >= kMatureHits) return;
   c.n += 1, c.sx += dx, c.sy += dy, c.sxx += dx * dx, c.sxy += dx * dy, c.syy += dy * dy;
@@ -130,7 +128,7 @@ bool Localizer::Surface(Vec2 world, Vec2& mean, Vec2& normal) const {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      const int32_t k = index_[static_cast<size_t>(i + dy * kSize + dx)];
+      const int32_t k = index_[static_cast<size_t>(i + dy * kN + dx)];
       if (k < 0) continue;
       const Cell& c = cells_[static_cast<size_t>(k)];
       const double ox = dx * kCell, oy = dy * kCell;
@@ -150,8 +148,7 @@ bool Localizer::Surface(Vec2 world, Vec2& mean, Vec2& normal) const {
   if (large <= 0 || small > kLine * kLine * large) return false;
   const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);  // of the larger eigenvector
   normal = {-std::sin(angle), std::cos(angle)};
-  const double cx = ((i % kSize) - kSize / 2 + 0.5) * kCell, cy = ((i / kSize) - kSize / 2 + 0.5) * kCell;
-  mean = {cx + mx, cy + my};
+  mean = ExploreMap::Centre(i) + Vec2{mx, my};
   return true;
 }
 

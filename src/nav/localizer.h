@@ -22,6 +22,7 @@
 #include <optional>
 #include <vector>
 
+#include "nav/explore_map.h"
 #include "perception/spatial_map.h"
 #include "robot/geometry.h"
 
@@ -48,9 +49,6 @@ class Localizer {
   /// The walls' direction (rad, modulo 90 degrees) once it is known to be rectilinear.
   std::optional<double> WallDirection() const { return grid_direction_; }
 
-  static constexpr int kSize = 512;      ///< cells per side of the surface grid (25.6 m)
-  static constexpr double kCell = 0.05;  ///< m
-
  private:
   // Hits in a cell, relative to its centre (m): count and first and second moments.
   struct Cell {
@@ -72,13 +70,13 @@ class Localizer {
   // The surface near `world`: a line through `mean` with unit `normal`, from the hits in the
   // 3 x 3 cells around it; false where there are too few or they do not lie along a line.
   bool Surface(Vec2 world, Vec2& mean, Vec2& normal) const;
-  int CellIndex(Vec2 world) const;
+  static int CellIndex(Vec2 world);  // ExploreMap::Index, -1 off the grid or on its border
 
   Pose2 correction_;
   Pose2 last_odometry_;
   bool started_ = false;
   std::array<double, 3> variance_{0, 0, 0};  // of the belief: x, y (m^2), theta (rad^2)
-  std::vector<int32_t> index_;               // per cell: into cells_, -1 for none
+  std::vector<int32_t> index_;               // per cell of the explorer's grid geometry: into cells_, -1 for none
   std::vector<Cell> cells_;
   std::vector<Point> points_;  // scratch
   std::vector<Segment> segments_;

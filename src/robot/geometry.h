@@ -101,4 +101,10 @@ struct Pose2 {
   friend bool operator==(Pose2, Pose2) = default;
 };
 
+/// The pose `local`, given in `frame`'s frame, in the parent frame.
+inline Pose2 Compose(const Pose2& frame, const Pose2& local) {
+  const Vec2 p = frame.ToWorld(local.Position());
+  return {p.x, p.y, WrapAngle(frame.theta + local.theta)};
+}
+
 }  // namespace mbl

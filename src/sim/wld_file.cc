@@ -43,11 +43,6 @@ struct Line {
   }
 };
 
-Pose2 Compose(const Pose2& frame, const Pose2& local) {
-  const Vec2 p = frame.ToWorld(local.Position());
-  return {p.x, p.y, WrapAngle(frame.theta + local.theta)};
-}
-
 uint8_t Channel(const Line& l, size_t i) {
   const int v = ParseInt(l.file, l.text.number, l.tokens[i], "colour channel 0..255");
   if (v < 0 || v > 255) l.Fail(i, "colour channel must be 0..255");
