@@ -87,7 +87,8 @@ BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_80ms, "learned", 0.08)
 // and edge images), with the other core free or busy (a spinning thread, as when two runs share
 // the machine: then the writer thread's work adds to the wall time). Process CPU time is
 // reported as well (the writer thread's included).
-void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
+void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy,
+                        record::CameraFormat camera = record::CameraFormat::kJpeg) {
   const WorldModel world = NoGoal50();
   app::RunOptions options;
   options.seed = 1;
@@ -107,7 +108,9 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy) {
     std::unique_ptr<app::RunRecorder> recorder;
     std::vector<FrameObserver> observers;
     if (record) {
-      recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options);
+      record::RecorderOptions recorder_options;
+      recorder_options.camera = camera;
+      recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options, recorder_options);
       observers.push_back(recorder->Observer());
     }
     const app::RunResult result = app::RunScene(world, options, observers);
@@ -136,6 +139,16 @@ BENCHMARK_CAPTURE(BM_RecordCost15Min, plain_busy, false, true)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_busy, true, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_raw_camera, true, false, record::CameraFormat::kRaw)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_raw_camera_busy, true, true, record::CameraFormat::kRaw)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime()

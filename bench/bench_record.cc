@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/run_scene.h"
+#include "core/jpeg.h"
 #include "record/recorder.h"
 #include "sim/scene_loader.h"
 
@@ -59,8 +60,10 @@ void BM_RecorderWriter15Min(benchmark::State& state, record::RecorderOptions opt
   std::filesystem::remove(path);
 }
 
-record::RecorderOptions Options(bool images, bool map, const std::string& compression = "zstd") {
+record::RecorderOptions Options(bool images, bool map, const std::string& compression = "zstd",
+                                record::CameraFormat camera = record::CameraFormat::kJpeg) {
   record::RecorderOptions o;
+  o.camera = camera;
   o.compression = compression;
   o.images = images;
   o.map = map;
@@ -68,6 +71,8 @@ record::RecorderOptions Options(bool images, bool map, const std::string& compre
 }
 
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, everything, Options(true, true))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RecorderWriter15Min, raw_camera, Options(true, true, "zstd", record::CameraFormat::kRaw))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, no_images, Options(false, true))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, no_map, Options(true, false))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, frames_only, Options(false, false))->Unit(benchmark::kMillisecond);
@@ -108,6 +113,23 @@ void BM_MapToJson(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MapToJson)->Unit(benchmark::kMillisecond);
+
+void BM_CameraJpeg(benchmark::State& state) {
+  const std::vector<Tick>& ticks = Ticks();
+  std::string jpeg;
+  size_t bytes = 0, images = 0;
+  for (auto _ : state) {
+    bytes = images = 0;
+    for (const Tick& t : ticks) {
+      if (t.camera.empty()) continue;
+      EncodeJpeg({t.camera.data, t.camera.cols, t.camera.rows, 3, t.camera.step}, 90, jpeg);
+      bytes += jpeg.size();
+      ++images;
+    }
+  }
+  state.counters["KB_per_image"] = images ? static_cast<double>(bytes) / static_cast<double>(images) / 1e3 : 0;
+}
+BENCHMARK(BM_CameraJpeg)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mbl

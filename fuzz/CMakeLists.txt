@@ -23,6 +23,9 @@ mbl_fuzz_target(fuzz_qtable fuzz_qtable.cc mbl_learn)
 # The MCAP reader (recordings from crashed or foreign writers).
 mbl_fuzz_target(fuzz_mcap fuzz_mcap.cc mbl_record)
 
+# Recorded images as the console's replay reads them (ROS 2 Image / CompressedImage, JPEG).
+mbl_fuzz_target(fuzz_image fuzz_image.cc mbl_record)
+
 # The frame reader (/frame and /map messages back into Frames: what reads writes the same again).
 mbl_fuzz_target(fuzz_frame fuzz_frame.cc mbl_record)
 

@@ -12,6 +12,7 @@ PACKAGES=(
   libbox2d-dev                        # physics (2.4.1)
   libopencv-core-dev libopencv-imgproc-dev
   libpng-dev libzstd-dev
+  libturbojpeg0-dev                   # the camera's JPEGs in recordings (src/core/jpeg.h)
   zlib1g-dev                          # MCAP CRCs (src/record)
   nodejs                              # @mcap/core conformance check (tools/mcap-check; npm ci in scripts/test.sh)
   gnuplot-nox                         # mbl learn experiment plots

@@ -26,19 +26,20 @@ void AddPlanCommand(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   auto json = std::make_shared<bool>(false);
   auto record = std::make_shared<std::string>();
+  auto record_options = std::make_shared<record::RecorderOptions>();
   auto trace = std::make_shared<bool>(false);
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
   AddRunOptions(*cmd, *o);
-  cmd->add_option("--record", *record, "Record every tick to this MCAP file (mbl why/path/replay read it)");
+  AddRecordOptions(*cmd, *record, *record_options);
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
   cmd->add_flag("--json", *json, "Print the outcomes as JSON");
-  cmd->callback([recipe_file, scene, o, json, record, trace] {
+  cmd->callback([recipe_file, scene, o, json, record, record_options, trace] {
     o->recipe = *recipe_file;
     const WorldModel world = LoadScene(*scene);
     SceneRun run(world, *o);
-    const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o);
+    const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o, *record_options);
     if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
     run.Run();
     if (recorder) recorder->Close();

@@ -42,6 +42,20 @@ void AddNoiseOptions(CLI::App& cmd, std::string& profile, double& scale) {
       ->capture_default_str();
 }
 
+void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options) {
+  cmd.add_option("--record", path,
+                 "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
+  cmd.add_option_function<std::string>(
+         "--record-camera",
+         [&options](const std::string& v) {
+           options.camera = v == "raw" ? record::CameraFormat::kRaw : record::CameraFormat::kJpeg;
+         },
+         "How the recording keeps the camera: jpeg (CompressedImage, quality 90) | raw (Image; 10x the bytes under "
+         "noise)")
+      ->check(CLI::IsMember({"jpeg", "raw"}))
+      ->default_str("jpeg");
+}
+
 nlohmann::json RunResultJson(const RunResult& r) {
   return {{"status", StatusName(r.status)},
           {"reason", ReasonName(r.reason)},
@@ -66,8 +80,8 @@ void AddRunCommand(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto svg = std::make_shared<std::string>();
   auto record = std::make_shared<std::string>();
-  cmd->add_option("--record", *record,
-                  "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
+  auto record_options = std::make_shared<record::RecorderOptions>();
+  AddRecordOptions(*cmd, *record, *record_options);
   auto trace = std::make_shared<bool>(false);
   auto explore_png = std::make_shared<std::string>();
   cmd->add_option(
@@ -84,7 +98,7 @@ void AddRunCommand(CLI::App& app) {
   AddRunOptions(*cmd, *o);
   cmd->add_flag("--json", *json, "Print the result as JSON");
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
-  cmd->callback([scene, o, speed, json, svg, record, trace, explore_png] {
+  cmd->callback([scene, o, speed, json, svg, record, record_options, trace, explore_png] {
     if (!explore_png->empty() && o->controller != "rules") {
       throw InputError({"--explore-map", 0, 0}, "the baselines keep no explorer's map: use it with --controller rules");
     }
@@ -92,7 +106,7 @@ void AddRunCommand(CLI::App& app) {
     o->speed = ParseSpeed(*speed);
     o->progress = !*json;
     SceneRun run(world, *o);
-    const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o);
+    const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o, *record_options);
     if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
     PathTrace path;
     if (!svg->empty()) run.GetRunner().AddObserver(path.Observer());

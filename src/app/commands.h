@@ -4,6 +4,10 @@
 // through `ExitCode`.
 #include <CLI/CLI.hpp>
 
+namespace mbl::record {
+struct RecorderOptions;
+}  // namespace mbl::record
+
 namespace mbl::app {
 
 struct RunOptions;
@@ -35,5 +39,7 @@ void AddConsoleCommand(CLI::App& app);
 CLI::Option* AddRunOptions(CLI::App& cmd, RunOptions& options);
 /// --noise PROFILE and --noise-scale K (run, eval, plan, console: through AddRunOptions; learn --sim).
 void AddNoiseOptions(CLI::App& cmd, std::string& profile, double& scale);
+/// --record FILE and --record-camera jpeg|raw (run, plan).
+void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options);
 
 }  // namespace mbl::app

@@ -1,10 +1,13 @@
 // The replay console session: a recording's frames served by seek, and its timeline
 // (docs/console.md).
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "app/console_session.h"
 #include "app/record_run.h"
+#include "core/jpeg.h"
 #include "nav/nav_actions.h"
 #include "record/frame.h"
 #include "record/mcap.h"
@@ -16,6 +19,9 @@ namespace mbl::app {
 
 namespace {
 
+/// Pixels a replayed JPEG may decode to (a camera's images are 160 x 120).
+constexpr size_t kMaxImagePixels = size_t{1} << 22;
+
 /// One channel's messages by position, through the chunk message indexes.
 struct MessageRefs {
   struct Ref {
@@ -24,10 +30,12 @@ struct MessageRefs {
     uint64_t offset = 0;
   };
   std::vector<Ref> refs;
+  std::string schema;  ///< the channel's schema name
 
   void Load(const mcap::McapReader& r, std::string_view topic) {
     const mcap::Channel* channel = r.FindChannel(topic);
     if (!channel) return;
+    if (const auto it = r.Schemas().find(channel->schema_id); it != r.Schemas().end()) schema = it->second.name;
     for (size_t c = 0; c < r.Chunks().size(); ++c) {
       for (const mcap::IndexEntry& e : r.MessageIndex(c, channel->id)) refs.push_back({e.log_time, c, e.offset});
     }
@@ -108,12 +116,25 @@ class ReplaySession {
   }
 
   /// An image message as the page's foxglove.RawImage JSON: recordings keep images as ROS 2
-  /// Images in CDR (older ones as that JSON already).
-  std::string ReadImage(const MessageRefs::Ref& ref) const {
+  /// Images or CompressedImages (JPEG) in CDR, older ones as that JSON already. Nothing for a
+  /// message that is none of these (the page keeps its last image).
+  std::optional<std::string> ReadImage(const MessageRefs& channel, const MessageRefs::Ref& ref) const {
     const std::string_view data = reader_.MessageAt(ref.chunk, ref.offset).data;
-    const auto image = record::Ros2ImageFromCdr(data);
-    if (!image) return std::string(data);
     std::string out;
+    if (channel.schema == record::kRos2CompressedImageSchemaName) {
+      const auto image = record::Ros2CompressedImageFromCdr(data);
+      if (!image || image->format != "jpeg") return std::nullopt;
+      try {
+        const JpegImage pixels = DecodeJpeg(image->data, kMaxImagePixels);
+        record::RawImageToJson(image->time, image->frame_id, pixels.width, pixels.height,
+                               pixels.channels == 3 ? "rgb8" : "mono8", pixels.pixels, out);
+      } catch (const std::runtime_error&) {
+        return std::nullopt;
+      }
+      return out;
+    }
+    const auto image = record::Ros2ImageFromCdr(data);
+    if (!image) return data.starts_with("{") ? std::optional<std::string>(data) : std::nullopt;
     record::RawImageToJson(image->time, image->frame_id, image->width, image->height, image->encoding, image->pixels,
                            out);
     return out;
@@ -135,8 +156,12 @@ class ReplaySession {
     const std::string text = Read(ref);
     Send(channels_.frame, ref.log_time, console::WithWallTime(text, console::WallTimeMs()));
     if (const auto* m = maps_.AtOrBefore(ref.log_time)) Send(channels_.map, m->log_time, Read(*m));
-    if (const auto* c = cameras_.AtOrBefore(ref.log_time)) Send(channels_.camera, c->log_time, ReadImage(*c));
-    if (const auto* e = edges_.AtOrBefore(ref.log_time)) Send(channels_.edges, e->log_time, ReadImage(*e));
+    if (const auto* c = cameras_.AtOrBefore(ref.log_time)) {
+      if (auto image = ReadImage(cameras_, *c)) Send(channels_.camera, c->log_time, std::move(*image));
+    }
+    if (const auto* e = edges_.AtOrBefore(ref.log_time)) {
+      if (auto image = ReadImage(edges_, *e)) Send(channels_.edges, e->log_time, std::move(*image));
+    }
     server_.BroadcastTime(ref.log_time);
     std::ostringstream line;
     line << "frame " << frame << " at t=" << static_cast<double>(ref.log_time) / 1e9 << " s";

@@ -55,14 +55,17 @@ std::string Required(const std::optional<std::string>& text, const std::string& 
 }  // namespace
 
 RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const WorldModel& world,
-                         const RunOptions& options)
-    : path_(path), recorder_([&]() -> const std::string& {
-        if (options.controller != "rules") {
-          throw InputError({"--record", 0, 0},
-                           "only the rules controller is recorded (got --controller " + options.controller + ")");
-        }
-        return path;
-      }()) {
+                         const RunOptions& options, const record::RecorderOptions& recorder)
+    : path_(path),
+      recorder_(
+          [&]() -> const std::string& {
+            if (options.controller != "rules") {
+              throw InputError({"--record", 0, 0},
+                               "only the rules controller is recorded (got --controller " + options.controller + ")");
+            }
+            return path;
+          }(),
+          recorder) {
   // Everything needed to run again: the scene's files under their own names, the robot file,
   // the rule table and config, and the run's settings.
   std::vector<std::string> attached;
@@ -137,9 +140,10 @@ void RunRecorder::Observe(const record::Frame& frame) {
 void RunRecorder::Close() { recorder_.Close(); }
 
 std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, const SceneArgs& scene,
-                                       const WorldModel& world, const RunOptions& options) {
+                                       const WorldModel& world, const RunOptions& options,
+                                       const record::RecorderOptions& recorder_options) {
   if (path.empty()) return nullptr;
-  auto recorder = std::make_unique<RunRecorder>(path, scene, world, options);
+  auto recorder = std::make_unique<RunRecorder>(path, scene, world, options, recorder_options);
   run.GetRunner().AddObserver(recorder->Observer());
   return recorder;
 }

@@ -26,7 +26,8 @@ class RunRecorder {
  public:
   /// Creates the recording and writes the attachments and metadata (InputError when the file
   /// cannot be created or the run is not recordable).
-  RunRecorder(const std::string& path, const SceneArgs& scene, const WorldModel& world, const RunOptions& options);
+  RunRecorder(const std::string& path, const SceneArgs& scene, const WorldModel& world, const RunOptions& options,
+              const record::RecorderOptions& recorder = {});
   /// The frame observer: one frame per control tick, with its camera and edge images.
   void Observe(const record::Frame& frame);
   FrameObserver Observer() {
@@ -41,7 +42,8 @@ class RunRecorder {
 
 /// With a `path`, a recorder that observes `run` (it must outlive the run's ticks); else nullptr.
 std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, const SceneArgs& scene,
-                                       const WorldModel& world, const RunOptions& options);
+                                       const WorldModel& world, const RunOptions& options,
+                                       const record::RecorderOptions& recorder = {});
 
 /// The world of a recording, from its attached scene files and scene options.
 WorldModel LoadRecordedWorld(const mcap::McapReader& reader);

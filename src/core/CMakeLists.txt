@@ -3,6 +3,7 @@ add_library(mbl_core
   background_job.cc
   error.cc
   file.cc
+  jpeg.cc
   png.cc
   example_vocabulary.cc
   monitor.cc
@@ -11,8 +12,12 @@ add_library(mbl_core
 )
 target_include_directories(mbl_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
-target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PNG::PNG)
+# libjpeg-turbo's TurboJPEG API (Debian: libturbojpeg0-dev), which ships no CMake config.
+find_path(MBL_TURBOJPEG_INCLUDE turbojpeg.h REQUIRED)
+find_library(MBL_TURBOJPEG turbojpeg REQUIRED)
+target_include_directories(mbl_core PRIVATE ${MBL_TURBOJPEG_INCLUDE})
+target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PNG::PNG ${MBL_TURBOJPEG})
 
 mbl_test(mbl_core_test
-  SOURCES test/background_job_test.cc test/file_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc
+  SOURCES test/background_job_test.cc test/file_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/png_test.cc test/jpeg_test.cc
   LIBS mbl_core PNG::PNG)

@@ -306,20 +306,6 @@ void MapToJson(const Frame& f, std::string& out) {
   out += '}';
 }
 
-void CompressedImageToJson(double time, std::string_view frame_id, std::string_view format, std::string_view data,
-                           std::string& out) {
-  out.clear();
-  out += "{\"timestamp\":";
-  AppendStamp(out, time);
-  out += ",\"frame_id\":";
-  AppendString(out, frame_id);
-  out += ",\"format\":";
-  AppendString(out, format);
-  out += ",\"data\":\"";
-  AppendBase64(out, data);
-  out += "\"}";
-}
-
 void RawImageToJson(double time, std::string_view frame_id, int width, int height, std::string_view encoding,
                     std::string_view pixels, std::string& out) {
   out.clear();
@@ -475,20 +461,6 @@ std::string LaserScanJsonSchema() {
                         {"accessible_mm", numbers},
                         {"interest_mm", numbers},
                         {"unknown", {{"type", "string"}}}}}};
-  return s.dump();
-}
-
-std::string CompressedImageJsonSchema() {
-  const nlohmann::json time = {{"type", "object"},
-                               {"properties", {{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}}}}}};
-  nlohmann::json s = {{"title", "foxglove.CompressedImage"},
-                      {"description", "A compressed image"},
-                      {"type", "object"},
-                      {"properties",
-                       {{"timestamp", time},
-                        {"frame_id", {{"type", "string"}}},
-                        {"data", {{"type", "string"}, {"contentEncoding", "base64"}}},
-                        {"format", {{"type", "string"}}}}}};
   return s.dump();
 }
 

@@ -127,12 +127,6 @@ char StatusLetter(RuleStatus status);
 /// The JSON schemas of the /frame and /map messages.
 std::string FrameJsonSchema();
 std::string LaserScanJsonSchema();
-/// foxglove.CompressedImage's JSON schema.
-std::string CompressedImageJsonSchema();
-/// A foxglove.CompressedImage message (data base64-encoded, as Foxglove's JSON encoding wants).
-void CompressedImageToJson(double time, std::string_view frame_id, std::string_view format, std::string_view data,
-                           std::string& out);
-
 /// foxglove.RawImage's JSON schema.
 std::string RawImageJsonSchema();
 /// A foxglove.RawImage message: `encoding` "rgb8" or "mono8", rows of width * channels bytes.

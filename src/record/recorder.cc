@@ -6,9 +6,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <utility>
 
-#include "core/png.h"
+#include "core/jpeg.h"
 
 namespace mbl::record {
 
@@ -33,13 +34,18 @@ Recorder::Recorder(const std::string& path, RecorderOptions options)
   frame_channel_ = writer_.AddChannel(std::string(kFrameTopic), "json", frame_schema);
   map_channel_ = writer_.AddChannel(std::string(kMapTopic), "json", map_schema);
   if (options_.images) {
-    const uint16_t image_schema =
-        options_.png ? writer_.AddSchema("foxglove.CompressedImage", "jsonschema", CompressedImageJsonSchema())
-                     : writer_.AddSchema(std::string(kRos2ImageSchemaName), "ros2msg", std::string(Ros2ImageSchema()));
-    const std::string encoding = options_.png ? "json" : "cdr";
+    if (options_.jpeg_quality < 1 || options_.jpeg_quality > 100) {
+      throw std::invalid_argument("recorder: JPEG quality must be 1..100");
+    }
+    const uint16_t raw_schema =
+        writer_.AddSchema(std::string(kRos2ImageSchemaName), "ros2msg", std::string(Ros2ImageSchema()));
+    const uint16_t camera_schema = options_.camera == CameraFormat::kJpeg
+                                       ? writer_.AddSchema(std::string(kRos2CompressedImageSchemaName), "ros2msg",
+                                                           std::string(Ros2CompressedImageSchema()))
+                                       : raw_schema;
     // Images in chunks of their own: zstd is faster on pixels and on text apart than mixed.
-    camera_channel_ = writer_.AddChannel(std::string(kCameraTopic), encoding, image_schema, {}, 1);
-    edges_channel_ = writer_.AddChannel(std::string(kEdgesTopic), encoding, image_schema, {}, 1);
+    camera_channel_ = writer_.AddChannel(std::string(kCameraTopic), "cdr", camera_schema, {}, 1);
+    edges_channel_ = writer_.AddChannel(std::string(kEdgesTopic), "cdr", raw_schema, {}, 1);
   }
   if (options_.thread) {
     ring_.resize(std::max<size_t>(options_.queue, 2));
@@ -60,18 +66,19 @@ void Recorder::Attach(const std::string& name, const std::string& media_type, st
 
 void Recorder::Meta(const std::string& name, const mcap::KeyValues& values) { writer_.AddMetadata(name, values); }
 
-void Recorder::WriteImage(uint16_t channel, double time, const char* frame_id, const cv::Mat& image) {
-  if (options_.png) {
-    EncodePng({image.data, image.cols, image.rows, image.channels(), image.step}, options_.png_compression, png_);
-    CompressedImageToJson(time, frame_id, "png", png_, text_);
-    writer_.Write(channel, LogTime(time), text_);
-    return;
-  }
+void Recorder::WriteRaw(uint16_t channel, double time, const cv::Mat& image) {
   // Raw pixels as a ROS 2 Image in CDR, copied once (into the chunk); zstd squeezes flat regions.
   const cv::Mat m = image.isContinuous() ? image : image.clone();
   const std::string_view pixels(reinterpret_cast<const char*>(m.data), m.total() * m.elemSize());
-  Ros2ImageHeadToCdr(time, frame_id, m.cols, m.rows, m.channels() == 3 ? "rgb8" : "mono8", pixels.size(), text_);
+  Ros2ImageHeadToCdr(time, "camera", m.cols, m.rows, m.channels() == 3 ? "rgb8" : "mono8", pixels.size(), text_);
   const std::string_view parts[] = {text_, pixels};
+  writer_.Write(channel, LogTime(time), parts, LogTime(time));
+}
+
+void Recorder::WriteJpeg(uint16_t channel, double time, const cv::Mat& image) {
+  EncodeJpeg({image.data, image.cols, image.rows, image.channels(), image.step}, options_.jpeg_quality, jpeg_);
+  Ros2CompressedImageHeadToCdr(time, "camera", "jpeg", jpeg_.size(), text_);
+  const std::string_view parts[] = {text_, jpeg_};
   writer_.Write(channel, LogTime(time), parts, LogTime(time));
 }
 
@@ -84,8 +91,14 @@ void Recorder::Serialise(const Job& job) {
     MapToJson(frame, text_);
     writer_.Write(map_channel_, t, text_);
   }
-  if (options_.images && !job.camera.empty()) WriteImage(camera_channel_, frame.time, "camera", job.camera);
-  if (options_.images && !job.edges.empty()) WriteImage(edges_channel_, frame.time, "camera", job.edges);
+  if (options_.images && !job.camera.empty()) {
+    if (options_.camera == CameraFormat::kJpeg) {
+      WriteJpeg(camera_channel_, frame.time, job.camera);
+    } else {
+      WriteRaw(camera_channel_, frame.time, job.camera);
+    }
+  }
+  if (options_.images && !job.edges.empty()) WriteRaw(edges_channel_, frame.time, job.edges);
   // A deterministic bound on what a crash can lose, whatever the wall-clock pace.
   if (frame.time - last_flush_time_ >= options_.flush_sim_seconds) {
     writer_.Flush();

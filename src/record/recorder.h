@@ -1,8 +1,8 @@
 #pragma once
 // Recorder: writes Frames to an MCAP file (DESIGN.md section 2: an observer outside the core).
 // Channels: /frame (mbl.Frame JSON, every tick), /map (foxglove.LaserScan JSON with MBL's bins,
-// on ticks with a new camera frame unless map_every_tick), /camera and /edges (foxglove.RawImage,
-// or foxglove.CompressedImage PNG, on ticks with a new camera frame).
+// on ticks with a new camera frame unless map_every_tick), /camera (ROS 2 CompressedImage JPEG,
+// or Image with raw pixels) and /edges (ROS 2 Image, mono8), on ticks with a new camera frame.
 // Attachments and metadata make the recording self-contained (scene, robot, rules, config,
 // seed, version).
 //
@@ -34,14 +34,19 @@ inline constexpr std::string_view kEdgesTopic = "/edges";
 /// Metadata record with the run's settings (seed, version, scene options, ...).
 inline constexpr std::string_view kRunMetadata = "mbl.run";
 
+/// How /camera keeps its pixels. JPEG by default: a noisy camera's raw pixels hardly compress
+/// (a 15-minute recording is 400 MB raw, 60 MB as JPEG) and cost the writer more than all else.
+/// The edge image stays raw (binary edges: zstd squeezes them, JPEG would blur them).
+enum class CameraFormat { kJpeg, kRaw };
+
 struct RecorderOptions {
   bool images = true;  ///< write /camera and /edges
   bool map = true;     ///< write /map
   /// false: /map on ticks with a new camera frame (10 Hz) and the first; true: every tick. The
   /// map is six arrays of 360 bins, most of a recording's bytes and its writer's time.
   bool map_every_tick = false;
-  bool png = false;                  ///< foxglove.CompressedImage PNG instead of RawImage (slower to write)
-  int png_compression = 1;           ///< 0-9, zlib level of the PNGs
+  CameraFormat camera = CameraFormat::kJpeg;
+  int jpeg_quality = 90;             ///< 1..100
   double flush_sim_seconds = 10;     ///< s of simulated time after which the open chunk is written
   double flush_wall_seconds = 2;     ///< s of wall time after which the open chunk is written
   uint64_t chunk_size = 2 << 20;     ///< bytes of uncompressed records per chunk
@@ -74,7 +79,8 @@ class Recorder {
     cv::Mat camera, edges;
   };
   void Serialise(const Job& job);
-  void WriteImage(uint16_t channel, double time, const char* frame_id, const cv::Mat& image);
+  void WriteRaw(uint16_t channel, double time, const cv::Mat& image);
+  void WriteJpeg(uint16_t channel, double time, const cv::Mat& image);
   void Run();  // the writer thread
 
   RecorderOptions options_;
@@ -83,7 +89,7 @@ class Recorder {
   double last_flush_time_ = 0;
   uint64_t written_ = 0;  // frames handed to Write
   std::string text_;
-  std::string png_;
+  std::string jpeg_;
 
   // A ring of jobs: [tail_, head_) are queued; slots are reused so steady state allocates nothing.
   std::vector<Job> ring_;

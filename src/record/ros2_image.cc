@@ -74,6 +74,7 @@ class CdrIn {
     return std::string(b.substr(0, n - 1));
   }
   void Skip(size_t n) { at_ += n; }
+  size_t Remaining() const { return in_.size() - std::min(at_, in_.size()); }
 
  private:
   uint8_t Fail() {
@@ -88,6 +89,17 @@ class CdrIn {
 
 }  // namespace
 
+// The dependencies both image messages name.
+#define MBL_ROS2_HEADER_SCHEMA                                                         \
+  "================================================================================\n" \
+  "MSG: std_msgs/Header\n"                                                             \
+  "builtin_interfaces/Time stamp\n"                                                    \
+  "string frame_id\n"                                                                  \
+  "================================================================================\n" \
+  "MSG: builtin_interfaces/Time\n"                                                     \
+  "int32 sec\n"                                                                        \
+  "uint32 nanosec\n"
+
 std::string_view Ros2ImageSchema() {
   return "std_msgs/Header header\n"
          "uint32 height\n"
@@ -95,20 +107,18 @@ std::string_view Ros2ImageSchema() {
          "string encoding\n"
          "uint8 is_bigendian\n"
          "uint32 step\n"
-         "uint8[] data\n"
-         "================================================================================\n"
-         "MSG: std_msgs/Header\n"
-         "builtin_interfaces/Time stamp\n"
-         "string frame_id\n"
-         "================================================================================\n"
-         "MSG: builtin_interfaces/Time\n"
-         "int32 sec\n"
-         "uint32 nanosec\n";
+         "uint8[] data\n" MBL_ROS2_HEADER_SCHEMA;
 }
 
-void Ros2ImageHeadToCdr(double time, std::string_view frame_id, int width, int height, std::string_view encoding,
-                        size_t pixel_bytes, std::string& out) {
-  CdrOut o(out);
+std::string_view Ros2CompressedImageSchema() {
+  return "std_msgs/Header header\n"
+         "string format\n"
+         "uint8[] data\n" MBL_ROS2_HEADER_SCHEMA;
+}
+#undef MBL_ROS2_HEADER_SCHEMA
+
+namespace {
+void HeaderToCdr(double time, std::string_view frame_id, CdrOut& o) {
   auto sec = static_cast<int64_t>(std::floor(time));
   int64_t nanosec = std::llround((time - static_cast<double>(sec)) * 1e9);
   if (nanosec >= 1000000000) {
@@ -118,6 +128,24 @@ void Ros2ImageHeadToCdr(double time, std::string_view frame_id, int width, int h
   o.I32(static_cast<int32_t>(sec));
   o.U32(static_cast<uint32_t>(nanosec));
   o.String(frame_id);
+}
+
+// The header, or false when the bytes are not little-endian CDR.
+bool HeaderFromCdr(std::string_view cdr, CdrIn& in, double& time, std::string& frame_id) {
+  if (cdr.size() < 4 || cdr[0] != 0 || cdr[1] != 1) return false;  // CDR_LE only
+  in.Skip(4);
+  const auto sec = static_cast<int32_t>(in.U32());
+  const uint32_t nanosec = in.U32();
+  time = sec + nanosec * 1e-9;
+  frame_id = in.String();
+  return in.ok();
+}
+}  // namespace
+
+void Ros2ImageHeadToCdr(double time, std::string_view frame_id, int width, int height, std::string_view encoding,
+                        size_t pixel_bytes, std::string& out) {
+  CdrOut o(out);
+  HeaderToCdr(time, frame_id, o);
   o.U32(static_cast<uint32_t>(height));
   o.U32(static_cast<uint32_t>(width));
   o.String(encoding);
@@ -133,14 +161,9 @@ void Ros2ImageToCdr(double time, std::string_view frame_id, int width, int heigh
 }
 
 std::optional<Ros2Image> Ros2ImageFromCdr(std::string_view cdr) {
-  if (cdr.size() < 4 || cdr[0] != 0 || cdr[1] != 1) return std::nullopt;  // CDR_LE only
   CdrIn in(cdr);
-  in.Skip(4);
   Ros2Image image;
-  const auto sec = static_cast<int32_t>(in.U32());
-  const uint32_t nanosec = in.U32();
-  image.time = sec + nanosec * 1e-9;
-  image.frame_id = in.String();
+  if (!HeaderFromCdr(cdr, in, image.time, image.frame_id)) return std::nullopt;
   image.height = static_cast<int>(in.U32());
   image.width = static_cast<int>(in.U32());
   image.encoding = in.String();
@@ -152,6 +175,24 @@ std::optional<Ros2Image> Ros2ImageFromCdr(std::string_view cdr) {
       static_cast<uint64_t>(image.step) * static_cast<uint64_t>(image.height) != n) {
     return std::nullopt;
   }
+  return image;
+}
+
+void Ros2CompressedImageHeadToCdr(double time, std::string_view frame_id, std::string_view format, size_t data_bytes,
+                                  std::string& out) {
+  CdrOut o(out);
+  HeaderToCdr(time, frame_id, o);
+  o.String(format);
+  o.U32(static_cast<uint32_t>(data_bytes));  // the data sequence's length; its bytes follow
+}
+
+std::optional<Ros2CompressedImage> Ros2CompressedImageFromCdr(std::string_view cdr) {
+  CdrIn in(cdr);
+  Ros2CompressedImage image;
+  if (!HeaderFromCdr(cdr, in, image.time, image.frame_id)) return std::nullopt;
+  image.format = in.String();
+  image.data = in.Bytes(in.U32());
+  if (!in.ok() || in.Remaining() != 0) return std::nullopt;
   return image;
 }
 

@@ -169,6 +169,39 @@ TEST(RecordCli, BadNoiseOptionsAreErrors) {
   }
 }
 
+// The camera as JPEG by default (a noisy camera's raw pixels are most of a recording's bytes),
+// raw on request; the edge image raw either way.
+TEST(RecordCli, TheCameraIsRecordedAsJpegOrRaw) {
+  std::map<std::string, uint64_t> sizes;
+  for (const std::string format : {"", "jpeg", "raw"}) {
+    const std::string p = Temp("camera-" + format + ".mcap");
+    const Result run =
+        Mbl("run --time-limit 10 --seed 3 --record " + p + (format.empty() ? "" : " --record-camera " + format));
+    ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
+    const auto reader = mbl::mcap::McapReader::Open(p);
+    const auto* camera = reader.FindChannel(mbl::record::kCameraTopic);
+    const auto* edges = reader.FindChannel(mbl::record::kEdgesTopic);
+    ASSERT_TRUE(camera && edges);
+    EXPECT_EQ(reader.Schemas().at(camera->schema_id).name,
+              format == "raw" ? "sensor_msgs/msg/Image" : "sensor_msgs/msg/CompressedImage")
+        << format;
+    EXPECT_EQ(reader.Schemas().at(edges->schema_id).name, "sensor_msgs/msg/Image");
+    uint64_t bytes = 0;
+    reader.AllMessages(
+        [&](const mbl::mcap::Message& m) {
+          bytes += m.data.size();
+          return true;
+        },
+        camera->id);
+    sizes[format] = bytes;
+  }
+  EXPECT_EQ(sizes[""], sizes["jpeg"]);
+  EXPECT_LT(sizes["jpeg"] * 5, sizes["raw"]);
+  const Result bad = Mbl("run --time-limit 1 --record " + Temp("bad.mcap") + " --record-camera png");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--record-camera"), std::string::npos) << bad.out;
+}
+
 // A plan runs through the same loop as a run: recorded, explained and replayed alike, its
 // frames naming the step in control.
 TEST(RecordCli, APlanIsRecordedExplainedAndReplayed) {

@@ -594,6 +594,7 @@ TEST(Console, ReplaySeeksToARecordedFrame) {
   c.Subscribe(1, ids["/frame"]);
   c.Subscribe(2, ids["/console"]);
   c.Subscribe(3, ids["/map"]);
+  c.Subscribe(5, ids["/camera"]);
   const auto state = c.WaitForMessage(2);
   ASSERT_TRUE(state.has_value());
   EXPECT_EQ((*state)["mode"], "replay");
@@ -607,6 +608,12 @@ TEST(Console, ReplaySeeksToARecordedFrame) {
   EXPECT_EQ((*f)["decision"]["status"], expected["decision"]["status"]);
   EXPECT_TRUE(f->contains("wall_time_ms"));
   ASSERT_TRUE(c.WaitForMessage(3, [&](const json& m) { return m.contains("ranges"); }));
+  // The recording keeps the camera as JPEG; the page gets it decoded, as a RawImage.
+  const auto camera = c.WaitForMessage(5);
+  ASSERT_TRUE(camera.has_value());
+  EXPECT_EQ((*camera)["encoding"], "rgb8");
+  EXPECT_EQ((*camera)["width"], 160);
+  EXPECT_EQ((*camera)["data"].get<std::string>().size(), 160u * 120u * 3u / 3u * 4u);  // base64 of the pixels
 
   c.Subscribe(4, ids["/timeline"]);
   const auto timeline = c.WaitForMessage(4);

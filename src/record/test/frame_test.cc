@@ -78,7 +78,7 @@ TEST(Frame, JsonIsValidAndExact) {
   EXPECT_EQ(m["intensities"][3], 2);
   EXPECT_TRUE(nlohmann::json::accept(FrameJsonSchema()));
   EXPECT_TRUE(nlohmann::json::accept(LaserScanJsonSchema()));
-  EXPECT_TRUE(nlohmann::json::accept(CompressedImageJsonSchema()));
+  EXPECT_TRUE(nlohmann::json::accept(RawImageJsonSchema()));
 }
 
 TEST(Frame, Base64RoundTrip) {
@@ -87,7 +87,7 @@ TEST(Frame, Base64RoundTrip) {
   }
   EXPECT_EQ(Base64("abcd"), "YWJjZA==");
   std::string img;
-  CompressedImageToJson(1.5, "camera", "png", "xyz", img);
+  RawImageToJson(1.5, "camera", 3, 1, "mono8", "xyz", img);
   const auto j = nlohmann::json::parse(img);
   EXPECT_EQ(j["timestamp"]["sec"], 1);
   EXPECT_EQ(j["timestamp"]["nsec"], 500000000);

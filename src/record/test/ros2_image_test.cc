@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/jpeg.h"
 #include "record/mcap.h"
 #include "record/recorder.h"
 
@@ -67,10 +68,43 @@ TEST(Ros2Image, WhatIsNotAnImageIsRefused) {
   EXPECT_FALSE(Ros2ImageFromCdr(big_endian));
 }
 
-TEST(Ros2Image, RecordingsCarryImagesAsRos2ImagesInCdr) {
+TEST(Ros2Image, TheCompressedImageCdrLayoutIsRos2s) {
+  std::string cdr;
+  Ros2CompressedImageHeadToCdr(12.25, "cam", "jpeg", 3, cdr);
+  cdr += "\xff\xd8\xff";
+  // CDR_LE; stamp; frame_id "cam\0"; format "jpeg\0" (length 5) and 3 bytes of padding to align
+  // the data's length; the length 3 and the bytes.
+  const std::string expected(
+      "\x00\x01\x00\x00"
+      "\x0c\x00\x00\x00"
+      "\x80\xb2\xe6\x0e"
+      "\x04\x00\x00\x00"
+      "cam\x00"
+      "\x05\x00\x00\x00"
+      "jpeg\x00"
+      "\x00\x00\x00"
+      "\x03\x00\x00\x00"
+      "\xff\xd8\xff",
+      39);
+  EXPECT_EQ(cdr, expected);
+  const auto image = Ros2CompressedImageFromCdr(cdr);
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->time, 12.25);
+  EXPECT_EQ(image->frame_id, "cam");
+  EXPECT_EQ(image->format, "jpeg");
+  EXPECT_EQ(image->data, "\xff\xd8\xff");
+  for (size_t n = 0; n < cdr.size(); ++n) EXPECT_FALSE(Ros2CompressedImageFromCdr(cdr.substr(0, n))) << n;
+  EXPECT_FALSE(Ros2CompressedImageFromCdr(cdr + "x"));  // bytes past the message
+}
+
+// The recorder's /camera channel: JPEG CompressedImages by default, raw Images on request; the
+// edges stay raw (binary edges survive zstd, not JPEG).
+void CheckRecordedImages(CameraFormat format) {
   const std::string path = ::testing::TempDir() + "/" + std::to_string(getpid()) + "-ros2-image.mcap";
   {
-    Recorder recorder(path);
+    RecorderOptions options;
+    options.camera = format;
+    Recorder recorder(path, options);
     Frame frame;
     frame.camera = FrameCamera{0, 0, 0, 0, 160, 120};
     cv::Mat camera(120, 160, CV_8UC3, cv::Scalar(10, 20, 30)), edges(120, 160, CV_8UC1, cv::Scalar(255));
@@ -78,23 +112,44 @@ TEST(Ros2Image, RecordingsCarryImagesAsRos2ImagesInCdr) {
     recorder.Close();
   }
   const mcap::McapReader reader = mcap::McapReader::Open(path);
-  for (std::string_view topic : {kCameraTopic, kEdgesTopic}) {
+  const auto schema_of = [&](std::string_view topic) {
     const mcap::Channel* channel = reader.FindChannel(topic);
-    ASSERT_NE(channel, nullptr);
+    EXPECT_NE(channel, nullptr);
     EXPECT_EQ(channel->message_encoding, "cdr");
-  }
+    return channel ? reader.Schemas().at(channel->schema_id) : mcap::Schema{};
+  };
+  const mcap::Schema camera_schema = schema_of(kCameraTopic), edges_schema = schema_of(kEdgesTopic);
+  EXPECT_EQ(camera_schema.encoding, "ros2msg");
+  EXPECT_EQ(camera_schema.name, format == CameraFormat::kJpeg ? kRos2CompressedImageSchemaName : kRos2ImageSchemaName);
+  EXPECT_EQ(edges_schema.name, kRos2ImageSchemaName);
   int images = 0;
   reader.AllMessages([&](const mcap::Message& m) {
-    const auto image = Ros2ImageFromCdr(m.data);
     if (m.channel_id == reader.FindChannel(kCameraTopic)->id) {
       ++images;
-      EXPECT_TRUE(image && image->encoding == "rgb8" && image->pixels.substr(0, 3) == "\x0a\x14\x1e");
+      if (format == CameraFormat::kJpeg) {
+        const auto image = Ros2CompressedImageFromCdr(m.data);
+        EXPECT_TRUE(image && image->format == "jpeg");
+        if (!image) return true;
+        const JpegImage pixels = DecodeJpeg(image->data);
+        EXPECT_EQ(pixels.width, 160);
+        EXPECT_EQ(pixels.height, 120);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(static_cast<uint8_t>(pixels.pixels[c]), 10 * (c + 1), 2) << c;
+      } else {
+        const auto image = Ros2ImageFromCdr(m.data);
+        EXPECT_TRUE(image && image->encoding == "rgb8" && image->pixels.substr(0, 3) == "\x0a\x14\x1e");
+      }
+    } else if (m.channel_id == reader.FindChannel(kEdgesTopic)->id) {
+      const auto image = Ros2ImageFromCdr(m.data);
+      EXPECT_TRUE(image && image->encoding == "mono8" && image->pixels.size() == 160u * 120u);
     }
     return true;
   });
   EXPECT_EQ(images, 1);
   unlink(path.c_str());
 }
+
+TEST(Ros2Image, RecordingsCarryTheCameraAsJpegByDefault) { CheckRecordedImages(RecorderOptions{}.camera); }
+TEST(Ros2Image, RecordingsCarryTheCameraRawOnRequest) { CheckRecordedImages(CameraFormat::kRaw); }
 
 }  // namespace
 }  // namespace mbl::record
