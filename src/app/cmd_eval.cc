@@ -341,7 +341,7 @@ void AddEvalCommand(CLI::App& app) {
     }
     if (!plot->empty() && !plot->ends_with(".svg")) throw InputError({"--plot", 0, 0}, "expected an .svg file name");
     if (scales->empty()) scales->push_back(1);
-    for (double k : *scales) (void)RunNoise(o->noise, k, "--noise-scale");
+    for (double k : *scales) (void)RunNoise(o->noise, k, {}, "--noise-scale");
     std::vector<Line> lines;
     for (const std::string& name : *compare) lines.push_back(MakeLine(name, *o));
     if (lines.empty()) lines.push_back({LineName(*o), *o});

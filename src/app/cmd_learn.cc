@@ -152,7 +152,7 @@ void RunLearn(const LearnArgs& args) {
     };
     point(learner, 0);
     int64_t next = every;
-    const NoiseModel noise = RunNoise(args.noise, args.noise_scale);
+    const NoiseModel noise = RunNoise(args.noise, args.noise_scale, LoadRobotNoise(args.robot, DiskReader()));
     sim_result = TrainInSimulator(
         learner, robot, seconds, args.seed,
         [&](const learn::QLearner& l, double t) {

@@ -216,7 +216,7 @@ class LiveSession {
   void Restart() {
     runner_.reset();  // it refers to the robot and module below
     rng_ = std::make_unique<Rng>(options_.seed);
-    robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_), *rng_);
+    robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_, world_), *rng_);
     std::unique_ptr<Driver> driver;
     learning_driver_ = nullptr;
     if (learner_) {  // the learner (and what it learnt) outlives a reset

@@ -215,7 +215,7 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
     throw InputError({file, 0, 0}, "recording metadata mbl.run has a bad correct_drift '" + drift + "'");
   o.correct_drift = drift == "true";
   if (m.count("noise_scale")) o.noise_scale = ParseExact(m, "noise_scale", file);
-  (void)RunNoise(o.noise, o.noise_scale, file + " (metadata mbl.run noise)");
+  (void)RunNoise(o.noise, o.noise_scale, {}, file + " (metadata mbl.run noise)");
   std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules},
                                                              {kConfigAttachment, &o.config}};
   if (m.count("qtable") && !m.at("qtable").empty()) files.emplace_back(kQTableAttachment, &o.qtable);

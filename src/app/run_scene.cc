@@ -86,8 +86,9 @@ void WritePathSvg(const WorldModel& world, const std::string& points, const std:
   WriteFileAtomically(file, WorldToSvg(world, options), "SVG");  // the console's reader never sees half
 }
 
-NoiseModel RunNoise(const std::string& profile, double scale, const std::string& where) {
-  const std::optional<NoiseModel> noise = NoiseProfile(profile);
+NoiseModel RunNoise(const std::string& profile, double scale, const std::optional<NoiseModel>& realistic,
+                    const std::string& where) {
+  const std::optional<NoiseModel> noise = NoiseProfile(profile, realistic);
   if (!noise) {
     std::string names;
     for (const std::string& n : NoiseProfileNames()) names += (names.empty() ? "" : " | ") + n;
@@ -99,11 +100,11 @@ NoiseModel RunNoise(const std::string& profile, double scale, const std::string&
   return noise->Scaled(scale);
 }
 
-SimRobotOptions SimOptions(const RunOptions& options) {
+SimRobotOptions SimOptions(const RunOptions& options, const WorldModel& world) {
   SimRobotOptions sim;
   sim.seed = options.seed;
   sim.camera_latency = options.camera_latency;
-  sim.SetNoise(RunNoise(options.noise, options.noise_scale));
+  sim.SetNoise(RunNoise(options.noise, options.noise_scale, world.noise));
   return sim;
 }
 
@@ -129,7 +130,7 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       table_(LoadNavigationTable(options.rules)),
       config_(LoadNavigationConfig(options.config)) {
   if (options.correct_drift) config_.correct_drift = *options.correct_drift;
-  robot_ = std::make_unique<SimRobot>(world, SimOptions(options), rng_);
+  robot_ = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
   if (!options.recipe.empty()) {
     if (options.controller != "rules")
       throw InputError({"--controller", 0, 0}, "a plan runs the rules controller's goal-modules");

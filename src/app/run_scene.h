@@ -42,9 +42,11 @@ struct RunOptions {
 
 /// The simulated robot of a run: its seed, camera latency and noise (InputError for an unknown
 /// noise profile or a bad scale).
-SimRobotOptions SimOptions(const RunOptions& options);
+SimRobotOptions SimOptions(const RunOptions& options, const WorldModel& world);
 /// The sensor and actuator model of `profile` times `scale` (InputError naming `where`).
-NoiseModel RunNoise(const std::string& profile, double scale, const std::string& where = "--noise");
+/// The noise model of a profile name at a scale; `realistic`: the world's own figures (a noise file).
+NoiseModel RunNoise(const std::string& profile, double scale, const std::optional<NoiseModel>& realistic = {},
+                    const std::string& where = "--noise");
 
 struct RunResult {
   ModuleStatus status = ModuleStatus::kRunning;

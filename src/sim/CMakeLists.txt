@@ -44,7 +44,7 @@ target_sources(mbl_sim PRIVATE
   raycast.cc
   sim_robot.cc
 )
-target_link_libraries(mbl_sim PRIVATE box2d::box2d)
+target_link_libraries(mbl_sim PRIVATE box2d::box2d yaml-cpp)
 mbl_test(physics_test SOURCES test/raycast_test.cc test/camera_test.cc test/physics_test.cc
          test/sim_robot_test.cc test/noise_test.cc LIBS mbl_sim mbl_run)  # mbl_run: the pacer, for speed-independence
 # Scenes at and past the limits, driven with perception (mbl_perception depends on robot only).

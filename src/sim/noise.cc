@@ -1,8 +1,13 @@
 #include "sim/noise.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
+
+#include "core/error.h"
 
 namespace mbl {
 namespace {
@@ -42,8 +47,7 @@ NoiseModel NoiseModel::Scaled(double k) const {
 
 std::vector<std::string> NoiseProfileNames() { return {"ideal", "realistic", "harsh"}; }
 
-std::optional<NoiseModel> NoiseProfile(std::string_view name) {
-  if (name == "ideal") return NoiseModel{};
+NoiseModel RealisticNoise() {
   NoiseModel r;  // every figure and its source: docs/noise.md
   // Sharp GP2D12 class: output voltage about 1/d with a constant spread, so the distance's error
   // grows with d²; folds back below 10 cm; a reading every 38 ms; the emitter's pulse spikes.
@@ -66,9 +70,118 @@ std::optional<NoiseModel> NoiseProfile(std::string_view name) {
   r.camera.exposure_jitter = 0.03;
   r.camera.vignetting = 0.2;
   r.camera.pan_error = 0.0087;
-  if (name != "realistic" && name != "harsh") return std::nullopt;
-  if (name == "harsh") r = r.Scaled(2);
   return r;
+}
+
+std::optional<NoiseModel> NoiseProfile(std::string_view name, const std::optional<NoiseModel>& realistic) {
+  if (name == "ideal") return NoiseModel{};
+  if (name == "realistic") return realistic ? *realistic : RealisticNoise();
+  if (name == "harsh") return (realistic ? *realistic : RealisticNoise()).Scaled(2);
+  return std::nullopt;
+}
+
+namespace {
+
+// A noise file's keys: section, name, and where the figure lives.
+struct NoiseKey {
+  std::string_view section, name;
+  double* (*number)(NoiseModel&);
+  bool* (*flag)(NoiseModel&);
+  double min = 0, max = 0;  // the values taken (probabilities up to 1, calibration errors signed)
+};
+
+const std::vector<NoiseKey>& NoiseKeys() {
+  static const std::vector<NoiseKey> keys = {
+      {"psd", "sigma", [](NoiseModel& m) { return &m.psd.sigma; }, nullptr, 0, 1},
+      {"psd", "sigma_at_1m", [](NoiseModel& m) { return &m.psd.sigma_at_1m; }, nullptr, 0, 1},
+      {"psd", "fold_back", nullptr, [](NoiseModel& m) { return &m.psd.fold_back; }},
+      {"psd", "dropout", [](NoiseModel& m) { return &m.psd.dropout; }, nullptr, 0, 1},
+      {"psd", "spike", [](NoiseModel& m) { return &m.psd.spike; }, nullptr, 0, 1},
+      {"psd", "spike_size", [](NoiseModel& m) { return &m.psd.spike_size; }, nullptr, 0, 10},
+      {"psd", "period", [](NoiseModel& m) { return &m.psd.period; }, nullptr, 0, 10},
+      {"wheels", "encoder_noise", [](NoiseModel& m) { return &m.wheels.encoder_noise; }, nullptr, 0, 1},
+      {"wheels", "diameter_error", [](NoiseModel& m) { return &m.wheels.diameter_error; }, nullptr, -0.5, 0.5},
+      {"wheels", "base_error", [](NoiseModel& m) { return &m.wheels.base_error; }, nullptr, -0.5, 0.5},
+      {"wheels", "slip", [](NoiseModel& m) { return &m.wheels.slip; }, nullptr, 0, 1},
+      {"wheels", "motor_lag", [](NoiseModel& m) { return &m.wheels.motor_lag; }, nullptr, 0, 10},
+      {"wheels", "deadband", [](NoiseModel& m) { return &m.wheels.deadband; }, nullptr, 0, 10},
+      {"camera", "pixel_noise", [](NoiseModel& m) { return &m.camera.pixel_noise; }, nullptr, 0, 100},
+      {"camera", "exposure_jitter", [](NoiseModel& m) { return &m.camera.exposure_jitter; }, nullptr, 0, 1},
+      {"camera", "vignetting", [](NoiseModel& m) { return &m.camera.vignetting; }, nullptr, 0, 0.9},
+      {"camera", "pan_error", [](NoiseModel& m) { return &m.camera.pan_error; }, nullptr, 0, 1},
+  };
+  return keys;
+}
+
+[[noreturn]] void Fail(const std::string& file, const YAML::Mark& mark, const std::string& message) {
+  throw InputError({file, mark.line + 1, mark.column + 1}, message);
+}
+
+std::string KeysOf(std::string_view section) {
+  std::string out;
+  for (const NoiseKey& k : NoiseKeys()) {
+    if (k.section == section) out += (out.empty() ? "" : ", ") + std::string(k.name);
+  }
+  return out;
+}
+
+}  // namespace
+
+NoiseModel ParseNoiseFile(const std::string& text, const std::string& filename) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    Fail(filename, e.mark, "invalid YAML: " + e.msg);
+  }
+  NoiseModel model = RealisticNoise();
+  if (root.IsNull()) return model;
+  if (!root.IsMap()) Fail(filename, root.Mark(), "expected a map with base, psd, wheels and camera");
+  if (const YAML::Node base = root["base"]) {
+    const std::string name = base.IsScalar() ? base.Scalar() : "";
+    if (name == "ideal") {
+      model = NoiseModel{};
+    } else if (name != "realistic") {
+      Fail(filename, base.Mark(), "expected base: realistic or base: ideal");
+    }
+  }
+  for (const auto& section : root) {
+    const std::string name = section.first.IsScalar() ? section.first.Scalar() : "";
+    if (name == "base") continue;
+    if (name != "psd" && name != "wheels" && name != "camera")
+      Fail(filename, section.first.Mark(), "unknown section '" + name + "' (expected base, psd, wheels or camera)");
+    if (section.second.IsNull()) continue;
+    if (!section.second.IsMap()) Fail(filename, section.second.Mark(), "expected a map of " + name + " figures");
+    for (const auto& item : section.second) {
+      const std::string key = item.first.IsScalar() ? item.first.Scalar() : "";
+      const auto it = std::find_if(NoiseKeys().begin(), NoiseKeys().end(),
+                                   [&](const NoiseKey& k) { return k.section == name && k.name == key; });
+      if (it == NoiseKeys().end()) {
+        Fail(filename, item.first.Mark(), "unknown " + name + " figure '" + key + "' (expected " + KeysOf(name) + ")");
+      }
+      if (it->flag) {
+        try {
+          *it->flag(model) = item.second.as<bool>();
+        } catch (const YAML::Exception&) {
+          Fail(filename, item.second.Mark(), "expected true or false for '" + key + "'");
+        }
+        continue;
+      }
+      double value = 0;
+      try {
+        value = item.second.as<double>();
+      } catch (const YAML::Exception&) {
+        Fail(filename, item.second.Mark(), "expected a number for '" + key + "'");
+      }
+      if (!(value >= it->min && value <= it->max)) {
+        std::ostringstream range;
+        range << "expected a number from " << it->min << " to " << it->max << " for '" << key << "'";
+        Fail(filename, item.second.Mark(), range.str());
+      }
+      *it->number(model) = value;
+    }
+  }
+  return model;
 }
 
 double NoisyPsd(double d, double min_range, double max_range, const PsdNoise& noise, Rng& rng) {

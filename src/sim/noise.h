@@ -57,10 +57,19 @@ struct NoiseModel {
   NoiseModel Scaled(double k) const;
 };
 
-/// The named profiles: ideal (all zero), realistic, harsh (twice realistic); nullopt otherwise.
-std::optional<NoiseModel> NoiseProfile(std::string_view name);
+/// The built-in realistic figures (the S4Y's parts; docs/noise.md cites them).
+NoiseModel RealisticNoise();
+/// The named profiles: ideal (all zero), realistic (`realistic`, else the built-in figures),
+/// harsh (twice realistic); nullopt for another name.
+std::optional<NoiseModel> NoiseProfile(std::string_view name, const std::optional<NoiseModel>& realistic = {});
 /// Their names, in that order.
 std::vector<std::string> NoiseProfileNames();
+
+/// A noise file (YAML: docs/noise.md "Noise files"): the realistic figures of a robot (beside its
+/// .robi as NAME.noise.yaml) or of a scene (`noise FILE` in a .sim). Sections psd, wheels and
+/// camera of `key: value`; figures not given keep those of `base` (realistic, the default, or
+/// ideal). Throws InputError naming the file, line and column of a bad key or value.
+NoiseModel ParseNoiseFile(const std::string& text, const std::string& filename);
 
 /// A standard normal number from the generator's uniforms (Box-Muller; not
 /// std::normal_distribution, whose algorithm differs between standard libraries).

@@ -64,6 +64,19 @@ RobotSpec LoadRobot(const std::string& name_or_path) {
   return LoadRobi(name_or_path);
 }
 
+std::string RobotNoisePath(const std::string& robi_path) {
+  const std::filesystem::path p(robi_path);
+  return (p.parent_path() / p.stem()).string() + ".noise.yaml";
+}
+
+std::optional<NoiseModel> LoadRobotNoise(const std::string& name_or_path, const FileReader& read) {
+  if (name_or_path.find('/') == std::string::npos && !Lower(name_or_path).ends_with(".robi")) return std::nullopt;
+  const std::string path = RobotNoisePath(name_or_path);
+  const std::optional<std::string> text = read(path);
+  if (!text) return std::nullopt;
+  return ParseNoiseFile(*text, path);
+}
+
 WorldModel LoadScene(const std::string& path, const SceneOptions& options) {
   if (!(options.cell_size > 0 && options.cell_size <= 100)) {
     throw InputError({"--cell-size", 0, 0}, "cell size must be between 0 and 100 m");

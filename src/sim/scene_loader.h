@@ -55,7 +55,8 @@ WorldModel ParseMicromouse(std::string_view text, const std::string& filename, d
 
 /// `.sim`: `world FILE` / `maze FILE` (relative to the .sim, `%sim%` = options.sim_root),
 /// `object x y phi friction MODEL` (MODEL containing "can": a red goal can, else a pushable box),
-/// `can x y phi`, `robi FILE|NAME [program] [x y phi]` (NAME: a built-in robot such as S4Y).
+/// `can x y phi`, `robi FILE|NAME [program] [x y phi]` (NAME: a built-in robot such as S4Y) and,
+/// an MBL extension, `noise FILE.yaml` (the scene's noise figures, over the robot's own).
 /// Missing files are InputErrors at the line naming them.
 WorldModel ParseSim(std::string_view text, const std::string& filename, const SceneOptions& options,
                     const FileReader& read);
@@ -69,5 +70,10 @@ std::optional<RobotSpec> BuiltinRobot(const std::string& name);
 
 /// A robot from a `.robi` path, or a built-in robot's name. InputError when it is neither.
 RobotSpec LoadRobot(const std::string& name_or_path);
+
+/// Where a robot file's own noise figures are: NAME.noise.yaml beside NAME.robi.
+std::string RobotNoisePath(const std::string& robi_path);
+/// That file's figures when `read` finds it (a .robi path; nothing for a built-in robot's name).
+std::optional<NoiseModel> LoadRobotNoise(const std::string& name_or_path, const FileReader& read);
 
 }  // namespace mbl

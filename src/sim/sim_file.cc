@@ -91,6 +91,7 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
   std::vector<WorldObject> objects;
   std::optional<RobotSpec> robot;
   std::optional<Pose2> robot_pose;
+  std::optional<NoiseModel> robot_noise, scene_noise;
   std::vector<LoadWarning> warnings;
   std::vector<std::string> files;
   auto warn = [&](const Line& l, size_t i, const std::string& message) {
@@ -123,6 +124,12 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
                           : MakeBox(pose, model);
       o.friction = friction;
       objects.push_back(o);
+    } else if (key == "noise") {
+      // noise FILE.yaml: this scene's noise figures, over the robot's (an MBL extension).
+      if (scene_noise) throw InputError(l.Where(0), "a second noise file");
+      const std::string path = ResolvePath(l.Word(1, "a noise file name (.yaml)").text, filename, options);
+      scene_noise = ParseNoiseFile(ReadOrFail(read, path, l, 1, options), path);
+      files.push_back(path);
     } else if (key == "can") {
       objects.push_back(MakeCan(l.Pose(1, "can position", true)));
     } else if (key == "robi" || key == "robot") {
@@ -136,6 +143,8 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
         const std::string path = ResolvePath(name, filename, options);
         robot = ParseRobi(ReadOrFail(read, path, l, 1, options), path);
         files.push_back(path);
+        robot_noise = LoadRobotNoise(path, read);  // NAME.noise.yaml beside NAME.robi, if any
+        if (robot_noise) files.push_back(RobotNoisePath(path));
       } else {
         robot = BuiltinRobot(std::string(name));
         if (!robot) {
@@ -162,6 +171,7 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
     out.objects.push_back(std::move(o));
   }
   if (robot) out.robot = std::move(*robot);
+  out.noise = scene_noise ? scene_noise : robot_noise;
   if (robot_pose) out.start = *robot_pose;
   out.warnings.insert(out.warnings.begin(), warnings.begin(), warnings.end());
   out.files.insert(out.files.end(), files.begin(), files.end());

@@ -4,11 +4,13 @@
 // Dynamic state (poses, time, RNG) lives elsewhere (see physics).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "robot/geometry.h"
 #include "robot/robot_spec.h"
+#include "sim/noise.h"
 
 namespace mbl {
 
@@ -59,6 +61,9 @@ struct WorldModel {
   Rgb floor_colour{90, 90, 90};
   std::vector<LoadWarning> warnings;
   std::vector<std::string> files;  ///< every file read to build this world
+  /// The realistic figures of this robot or scene (a noise file: sim/noise.h); nullopt: the
+  /// built-in ones.
+  std::optional<NoiseModel> noise;
 };
 
 }  // namespace mbl

@@ -13,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -160,6 +161,26 @@ TEST(RecordCli, ANoisyRunReplaysBitForBit) {
   const double ideal = drift(nlohmann::json::parse(Mbl("why " + q + " --time 15 --json").out));
   EXPECT_LT(ideal, 0.003);  // encoder quantisation only
   EXPECT_GT(noisy, ideal);
+}
+
+// A scene's noise file sets the realistic figures: `base: ideal` and nothing else drives as
+// exactly as --noise ideal; the file is attached, so the recording replays without it.
+TEST(RecordCli, AScenesNoiseFileIsUsedAndRecorded) {
+  const std::string dir = Temp("noise-scene");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/exact.yaml") << "base: ideal\n";
+  std::ofstream(dir + "/exact.sim") << "maze " << MBL_SOURCE_DIR << "/worlds/warehouse.maz\nnoise exact.yaml\n"
+                                    << "can 2340 1980 0\nrobi S4Y\n";
+  const std::string p = Temp("noise-scene.mcap");
+  const Result run = Mbl("run " + dir + "/exact.sim --time-limit 20 --seed 3 --noise realistic --record " + p);
+  ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
+  const nlohmann::json at = nlohmann::json::parse(Mbl("why " + p + " --time 15 --json").out);
+  EXPECT_LT(std::hypot(at["odometry"][0].get<double>() - at["true_pose"][0].get<double>(),
+                       at["odometry"][1].get<double>() - at["true_pose"][1].get<double>()),
+            0.003);  // encoder quantisation only
+  std::filesystem::remove_all(dir);
+  const Result r = Mbl("replay " + p + " --verify");
+  EXPECT_EQ(r.code, 0) << r.out;
 }
 
 TEST(RecordCli, BadNoiseOptionsAreErrors) {

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "sim/sim_robot.h"
 #include "sim/test/sim_test_util.h"
 
@@ -25,6 +27,54 @@ TEST(Noise, ProfilesScaleAndZeroIsIdeal) {
   EXPECT_TRUE(Realistic().Scaled(0).Ideal());
   EXPECT_LE(Realistic().Scaled(1000).psd.dropout, 0.5);
   EXPECT_FALSE(NoiseProfile("noisy"));
+}
+
+std::string ErrorText(const std::string& yaml) {
+  try {
+    ParseNoiseFile(yaml, "r.noise.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Noise, ANoiseFileSetsFiguresOverTheRealisticOnesOrOverIdeal) {
+  EXPECT_EQ(ParseNoiseFile("", "r.noise.yaml"), Realistic());
+  EXPECT_EQ(ParseNoiseFile("# nothing but a comment\n", "r.noise.yaml"), Realistic());
+  const NoiseModel m = ParseNoiseFile(
+      "psd:\n  sigma_at_1m: 0.05\n  fold_back: false\nwheels:\n  diameter_error: -0.004\ncamera:\n"
+      "  pixel_noise: 5\n",
+      "r.noise.yaml");
+  NoiseModel want = Realistic();
+  want.psd.sigma_at_1m = 0.05;
+  want.psd.fold_back = false;
+  want.wheels.diameter_error = -0.004;
+  want.camera.pixel_noise = 5;
+  EXPECT_EQ(m, want);
+  const NoiseModel only_wheels = ParseNoiseFile("base: ideal\nwheels: {slip: 0.02}\n", "r.noise.yaml");
+  NoiseModel slip;
+  slip.wheels.slip = 0.02;
+  EXPECT_EQ(only_wheels, slip);
+  // The profiles take the file's figures as realistic; harsh is twice them.
+  EXPECT_EQ(*NoiseProfile("realistic", m), m);
+  EXPECT_EQ(*NoiseProfile("harsh", m), m.Scaled(2));
+  EXPECT_TRUE(NoiseProfile("ideal", m)->Ideal());
+}
+
+TEST(Noise, ABadNoiseFileNamesTheLineColumnAndWhatWasExpected) {
+  EXPECT_EQ(ErrorText("psd:\n  sigma: fast\n"), "r.noise.yaml:2:10: expected a number for 'sigma'");
+  EXPECT_EQ(ErrorText("psd:\n  sigma: 2\n"), "r.noise.yaml:2:10: expected a number from 0 to 1 for 'sigma'");
+  EXPECT_EQ(ErrorText("psd:\n  sigma: .nan\n"), "r.noise.yaml:2:10: expected a number from 0 to 1 for 'sigma'");
+  EXPECT_EQ(ErrorText("wheels:\n  slipp: 0.1\n"),
+            "r.noise.yaml:2:3: unknown wheels figure 'slipp' (expected encoder_noise, diameter_error, base_error, "
+            "slip, motor_lag, deadband)");
+  EXPECT_EQ(ErrorText("lidar: {}\n"),
+            "r.noise.yaml:1:1: unknown section 'lidar' (expected base, psd, wheels or camera)");
+  EXPECT_EQ(ErrorText("base: harsh\n"), "r.noise.yaml:1:7: expected base: realistic or base: ideal");
+  EXPECT_EQ(ErrorText("psd: 3\n"), "r.noise.yaml:1:6: expected a map of psd figures");
+  EXPECT_EQ(ErrorText("psd:\n  fold_back: sometimes\n"), "r.noise.yaml:2:14: expected true or false for 'fold_back'");
+  EXPECT_EQ(ErrorText("- 1\n"), "r.noise.yaml:1:1: expected a map with base, psd, wheels and camera");
+  EXPECT_NE(ErrorText("psd: {sigma: 1\n").find("r.noise.yaml:"), std::string::npos);  // invalid YAML
 }
 
 struct Stats {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "sim/test/test_util.h"
@@ -26,6 +28,44 @@ class SimTree : public ::testing::Test {
   }
   fs::path root_;
 };
+
+// A robot's noise figures beside its file (NAME.noise.yaml), a scene's over them (`noise FILE`),
+// both read as scene files (so recordings attach them) and errors named in the noise file.
+TEST_F(SimTree, NoiseFilesOfTheRobotAndOfTheScene) {
+  Copy(EyeSim("S4Y.robi"), "robots/S4Y.robi");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    fs::create_directories((root_ / name).parent_path());
+    std::ofstream(root_ / name) << text;
+  };
+  write("robots/S4Y.noise.yaml", "psd:\n  sigma_at_1m: 0.05\n");
+  write("worn.yaml", "base: ideal\nwheels:\n  slip: 0.05\n");
+  write("plain.sim", "robi robots/S4Y.robi 500 500 0\n");
+  write("worn.sim", "noise worn.yaml\nrobi robots/S4Y.robi 500 500 0\n");
+  write("builtin.sim", "robi S4Y 500 500 0\n");
+  const WorldModel plain = LoadScene((root_ / "plain.sim").string());
+  ASSERT_TRUE(plain.noise);
+  EXPECT_EQ(plain.noise->psd.sigma_at_1m, 0.05);
+  EXPECT_EQ(plain.noise->wheels, RealisticNoise().wheels);
+  EXPECT_EQ(std::count(plain.files.begin(), plain.files.end(), (root_ / "robots/S4Y.noise.yaml").string()), 1);
+  const WorldModel worn = LoadScene((root_ / "worn.sim").string());
+  ASSERT_TRUE(worn.noise);
+  NoiseModel slip;
+  slip.wheels.slip = 0.05;
+  EXPECT_EQ(*worn.noise, slip);  // the scene's figures win
+  EXPECT_EQ(std::count(worn.files.begin(), worn.files.end(), (root_ / "worn.yaml").string()), 1);
+  EXPECT_FALSE(LoadScene((root_ / "builtin.sim").string()).noise);  // the built-in figures
+
+  write("bad.sim", "robi robots/S4Y.robi\nnoise bad.yaml\n");
+  write("bad.yaml", "camera:\n  vignetting: 2\n");
+  EXPECT_EQ(ErrorOf([&] { LoadScene((root_ / "bad.sim").string()); }),
+            (root_ / "bad.yaml").string() + ":2:15: expected a number from 0 to 0.9 for 'vignetting'");
+  write("missing.sim", "noise nowhere.yaml\n");
+  EXPECT_NE(ErrorOf([&] { LoadScene((root_ / "missing.sim").string()); }).find("missing.sim:1:7: cannot open file"),
+            std::string::npos);
+  write("twice.sim", "noise worn.yaml\nnoise worn.yaml\n");
+  EXPECT_NE(ErrorOf([&] { LoadScene((root_ / "twice.sim").string()); }).find("twice.sim:2:1: a second noise file"),
+            std::string::npos);
+}
 
 TEST_F(SimTree, PanTilt) {
   Copy(EyeSim("PanTilt.sim"), "PanTilt.sim");
