@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sim/camera.h"
+#include "sim/noise.h"
 #include "sim/scene_loader.h"
 #include "sim/sim_robot.h"
 
@@ -90,11 +91,12 @@ void BM_PsdRay(benchmark::State& state) {
 }
 BENCHMARK(BM_PsdRay);
 
-void BM_CameraFrame(benchmark::State& state) {
+void BM_CameraFrame(benchmark::State& state, bool lit) {
   const WorldModel& w = Maze();
   const RayCaster caster(w.walls);
   const CameraSpec cam = w.robot.camera.value_or(CameraSpec{});
   CameraRenderer renderer(cam);
+  if (lit) renderer.SetLighting(RealisticNoise().camera.lighting, RealisticNoise().camera.light_spacing);
   Image im;
   double a = 0;
   for (auto _ : state) {
@@ -103,7 +105,8 @@ void BM_CameraFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(im.rgb.data());
   }
 }
-BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CameraFrame, even_light, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CameraFrame, realistic_light, true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace mbl

@@ -12,9 +12,11 @@ MapConfig WithRadius(MapConfig map, const RobotSpec& spec) {
 }  // namespace
 
 Perception::Perception(const RobotSpec& spec, PerceptionConfig config)
-    : spec_(spec), map_(WithRadius(config.map, spec)), thread_(config.thread_spacing_mm) {
+    : spec_(spec), map_(WithRadius(config.map, spec)), thread_(config.thread_spacing_mm), config_(config) {
   if (spec.camera) vision_.emplace(*spec.camera, config.vision);
   psd_.resize(spec.psds.size());
+  psd_time_.assign(spec.psds.size(), -INFINITY);
+  psd_lost_.assign(spec.psds.size(), 0);
   for (size_t i = 0; i < spec.psds.size(); ++i) {
     const PsdSpec& p = spec.psds[i];
     psd_[i] = {{p.position.x, p.position.y}, p.angle, INFINITY, p.max_range};
@@ -50,8 +52,19 @@ void Perception::Update(const SensorData& data, const Pose2& pose) {
     }
   }
   const size_t n = std::min(psd_.size(), data.psd.size());
-  for (size_t i = 0; i < n; ++i) psd_[i].distance = data.psd[i].distance;
-  map_.Update(pose, rays, std::span<const PsdRay>(psd_.data(), n));
+  psd_used_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    const PsdReading& r = data.psd[i];
+    const bool lost = !(r.distance <= psd_[i].max_range);
+    if (r.time != psd_time_[i]) {  // a new reading (PSDs read slower than the control ticks)
+      psd_time_[i] = r.time;
+      psd_lost_[i] = lost ? psd_lost_[i] + 1 : 0;
+    }
+    if (lost && psd_lost_[i] < config_.psd_lost_to_clear) continue;
+    psd_[i].distance = r.distance;
+    psd_used_.push_back(psd_[i]);
+  }
+  map_.Update(pose, rays, psd_used_);
   thread_.Update(pose, map_.AnyInterest());
 }
 

@@ -20,6 +20,10 @@ struct PerceptionConfig {
   VisionConfig vision;
   MapConfig map;               ///< robot_radius_mm is taken from the RobotSpec
   int thread_spacing_mm = 50;  ///< mm between thread points
+  /// Consecutive lost PSD readings ("nothing in range") before the map believes them: a
+  /// triangulation sensor loses echoes at grazing angles, and one lost echo must not clear a
+  /// wall it saw a reading ago. 1: every reading counts.
+  int psd_lost_to_clear = 2;
 };
 
 class Perception {
@@ -47,6 +51,10 @@ class Perception {
   SpatialMap map_;
   Thread thread_;
   std::vector<PsdRay> psd_;
+  std::vector<PsdRay> psd_used_;  // this tick's readings the map takes
+  std::vector<double> psd_time_;  // per PSD: the time of the last reading counted
+  std::vector<int> psd_lost_;     // per PSD: lost readings in a row
+  PerceptionConfig config_;
   GoalObservation goal_;
   Pose2 odometry_;
   // The odometry of recent updates (ring), to find where the robot was when a frame was taken.

@@ -34,6 +34,27 @@ CameraRenderer::CameraRenderer(const CameraSpec& spec)
       cx_(0.5 * spec.width),
       cy_(0.5 * spec.height) {}
 
+void CameraRenderer::SetLighting(double amplitude, double spacing) {
+  light_amplitude_ = spacing > 0 ? std::clamp(amplitude, 0.0, 1.0) : 0;
+  light_per_m_ = spacing > 0 ? 1 / spacing : 0;
+  // Half of each axis's share of the light, in 1/256: the two shares sum to 256 * Light.
+  light_table_.resize(kLightTable);
+  for (size_t i = 0; i < kLightTable; ++i) {
+    const double sn = std::sin(kPi * (static_cast<double>(i) + 0.5) / kLightTable);
+    light_table_[i] = static_cast<uint32_t>(std::lround(128 * (1 - light_amplitude_ * sn * sn)));
+  }
+}
+
+uint32_t CameraRenderer::LightAt(double x, double y) const {
+  // sin²(pi x / spacing) from a table over one spacing: a floor pixel costs no trigonometry.
+  const auto index = [&](double v) {
+    const double turns = v * light_per_m_;
+    return static_cast<size_t>(static_cast<int64_t>(std::floor((turns - std::floor(turns)) * kLightTable)) &
+                               (kLightTable - 1));
+  };
+  return light_table_[index(x)] + light_table_[index(y)];
+}
+
 void CameraRenderer::Prepare(double tilt) {
   // Keep every pixel ray in front of the camera (see the header's limit).
   const double vhalf = std::atan(cy_ / f_);
@@ -81,6 +102,15 @@ void CameraRenderer::Prepare(double tilt) {
   column_runs_[width_] = static_cast<int>(runs_.size());
   faces_.resize(static_cast<size_t>(bins_) * kHits);
   face_count_.resize(static_cast<size_t>(bins_));
+  // Where each row's pixels meet the floor, per unit camera height: t (X, a) with t = 1 / -Z.
+  floor_along_.assign(static_cast<size_t>(height_), 0);
+  floor_across_.assign(static_cast<size_t>(height_), 0);
+  for (int r = 0; r < height_; ++r) {
+    const double z = Z(b_[r]);
+    if (z >= 0) continue;  // at or above the horizon: never the floor
+    floor_along_[r] = X(b_[r]) / -z;
+    floor_across_[r] = 1 / -z;
+  }
   same_as_previous_.resize(static_cast<size_t>(bins_));
 }
 
@@ -112,8 +142,10 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
       fc.oy = -syaw * hit.n_out.x + cyaw * hit.n_out.y;
       fc.od = std::max(0.0, hit.t_out * Dot(hit.n_out, d));
       fc.height = hit.height;
-      fc.face = Shade(hit.colour, FaceLight(hit.n_in));
-      fc.top = hit.colour;
+      const Vec2 at = view.position + hit.t_in * d;
+      const double light = light_amplitude_ > 0 ? LightAt(at.x, at.y) / 256.0 : 1.0;
+      fc.face = Shade(hit.colour, light * FaceLight(hit.n_in));
+      fc.top = light == 1 ? hit.colour : Shade(hit.colour, light);
     }
     face_count_[j] = static_cast<uint8_t>(n);
     // Bins whose rays cross the same flat faces classify their pixels alike: one run for both.
@@ -166,6 +198,18 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
       }
       for (int r = rows.first; r < rows.second; ++r, p += stride) std::memcpy(p, c.data(), 3);
     };
+    // The floor, in even light one colour; in uneven light each pixel in the light of its floor point.
+    const double ax = -syaw * a * h, ay = cyaw * a * h;
+    auto fill_floor = [&](std::pair<int, int> rows) {
+      if (light_amplitude_ <= 0) return fill(rows, floor);
+      uint8_t* p = col + static_cast<size_t>(rows.first) * stride;
+      for (int r = rows.first; r < rows.second; ++r, p += stride) {
+        const double along = h * floor_along_[r], across = floor_across_[r];
+        const uint32_t k =
+            LightAt(view.position.x + cyaw * along + ax * across, view.position.y + syaw * along + ay * across);
+        for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>((floor[c] * k + 128) >> 8);
+      }
+    };
     for (int ri = column_runs_[u]; ri < column_runs_[u + 1]; ++ri) {
       Run run = runs_[ri];
       while (ri + 1 < column_runs_[u + 1] && std::abs(runs_[ri + 1].bin - run.bin) == 1 &&
@@ -181,12 +225,17 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
         fill(rows, c);
         (rows.first == lo ? lo : hi) = rows.first == lo ? rows.second : rows.first;
       };
+      auto take_floor = [&](std::pair<int, int> rows) {
+        if (rows.first == rows.second) return;
+        fill_floor(rows);
+        (rows.first == lo ? lo : hi) = rows.first == lo ? rows.second : rows.first;
+      };
       for (int k = 0; k < n && lo < hi; ++k) {
         const Face& fc = faces[k];
         const double w_in = fc.mx * fcos + fc.my * a;
         const double dz = fc.height - h;
         // Reaches the floor before this obstacle (z < 0 at its face).
-        take(where(-h * w_in - fc.d * fs, h * fc.mx * sin_tilt_ - fc.d * cos_tilt_, lo, hi), floor);
+        take_floor(where(-h * w_in - fc.d * fs, h * fc.mx * sin_tilt_ - fc.d * cos_tilt_, lo, hi));
         // Meets the face below its top.
         take(where(dz * w_in - fc.d * fs, -dz * fc.mx * sin_tilt_ - fc.d * cos_tilt_, lo, hi), fc.face);
         // Comes down onto its top (only a camera above it can).
@@ -198,7 +247,7 @@ void CameraRenderer::Render(const RayCaster& caster, std::span<const WorldObject
       // Past every obstacle: sky above the horizon, floor below.
       const auto sky = where(fs, cos_tilt_, lo, hi);
       fill(sky, kSkyColour);
-      fill({sky.second, hi}, floor);
+      fill_floor({sky.second, hi});
     }
   }
 }

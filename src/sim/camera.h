@@ -53,6 +53,12 @@ class CameraRenderer {
   void Render(const RayCaster& caster, std::span<const WorldObject> objects, const CameraView& view, Rgb floor,
               Image& out);
 
+  /// Uneven light across the walls: ceiling lights on a square grid `spacing` m apart light a
+  /// face point at (x, y) by 1 - amplitude (sin²(pi x / spacing) + sin²(pi y / spacing)) / 2, so
+  /// faces and floor are brightest under a light and 1 - amplitude as bright midway. 0: even
+  /// light.
+  void SetLighting(double amplitude, double spacing);
+
  private:
   struct Run {  // rows [r0, r1) of one column that fall into one azimuth bin
     uint16_t r0, r1, bin;
@@ -66,10 +72,12 @@ class CameraRenderer {
   static constexpr int kHits = 6;
 
   void Prepare(double tilt);
+  uint32_t LightAt(double x, double y) const;  // the lighting at a world point, 256 = 1
 
   int width_, height_;
   double f_, cx_, cy_;
   double tilt_ = 0;
+  double light_amplitude_ = 0;
   bool prepared_ = false;
   double cos_tilt_ = 1, sin_tilt_ = 0;
   double s_lo_ = 0;  // untilted image coordinate of bin 0's left edge
@@ -79,8 +87,12 @@ class CameraRenderer {
   std::vector<Vec2> bin_rays_;    // per bin: unit ray in the camera's horizontal frame
   std::vector<int> column_runs_;  // per column: first run (CSR, width + 1 entries)
   std::vector<Run> runs_;
-  std::vector<Face> faces_;                // bins_ * kHits
-  std::vector<uint8_t> face_count_;        // per bin
+  std::vector<Face> faces_;                         // bins_ * kHits
+  std::vector<uint8_t> face_count_;                 // per bin
+  std::vector<double> floor_along_, floor_across_;  // per row: its floor point per m of camera height
+  static constexpr size_t kLightTable = 1024;
+  std::vector<uint32_t> light_table_;  // 128 (1 - amplitude sin²(pi i / n)), over one spacing
+  double light_per_m_ = 0;
   std::vector<uint8_t> same_as_previous_;  // per bin: crosses the same flat faces as bin - 1
   std::array<RayHit, kMaxRayHits> previous_;
 };

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "robot/geometry.h"
 
 namespace mbl {
 namespace {
@@ -31,17 +32,23 @@ NoiseModel NoiseModel::Scaled(double k) const {
   m.psd.dropout = Probability(psd.dropout, k);
   m.psd.spike = Probability(psd.spike, k);
   m.psd.spike_size *= k;
-  m.psd.period = k > 0 ? psd.period : 0;  // a timing, not an error: kept, except at scale 0
+  m.psd.period = k > 0 ? psd.period : 0;                // a timing, not an error: kept, except at scale 0
+  m.psd.grazing_angle = k > 0 ? psd.grazing_angle : 0;  // a geometry, as the period
+  m.psd.grazing_dropout = Probability(psd.grazing_dropout, k);
   m.wheels.encoder_noise *= k;
   m.wheels.diameter_error *= k;
   m.wheels.base_error *= k;
   m.wheels.slip *= k;
   m.wheels.motor_lag *= k;
   m.wheels.deadband *= k;
+  m.wheels.stall_spin = std::min(1.0, wheels.stall_spin * k);
   m.camera.pixel_noise *= k;
   m.camera.exposure_jitter *= k;
   m.camera.vignetting = std::min(0.9, camera.vignetting * k);
   m.camera.pan_error *= k;
+  m.camera.lighting = std::min(0.9, camera.lighting * k);
+  m.camera.light_spacing = k > 0 ? camera.light_spacing : 0;
+  m.camera.exposure_time = k > 0 ? camera.exposure_time : 0;
   return m;
 }
 
@@ -58,6 +65,9 @@ NoiseModel RealisticNoise() {
   r.psd.spike = 0.01;
   r.psd.spike_size = 0.03;
   r.psd.period = 0.038;
+  // Usable above about 40 degrees between beam and surface: 50 degrees from the normal.
+  r.psd.grazing_angle = 0.8727;
+  r.psd.grazing_dropout = 0.5;
   // A small differential drive with rubber tyres and geared DC motors under speed control.
   r.wheels.encoder_noise = 0.02;
   r.wheels.diameter_error = 0.001;
@@ -65,11 +75,17 @@ NoiseModel RealisticNoise() {
   r.wheels.slip = 0.01;
   r.wheels.motor_lag = 0.03;
   r.wheels.deadband = 0.01;
+  r.wheels.stall_spin = 0.3;
   // An OV6620-class CMOS camera (S/N 48 dB) behind a small lens; a hobby servo (5 us deadband).
   r.camera.pixel_noise = 2;
   r.camera.exposure_jitter = 0.03;
   r.camera.vignetting = 0.2;
   r.camera.pan_error = 0.0087;
+  // Warehouse lighting: EN 12464-1 asks a uniformity Emin / Eavg of 0.4 in storage aisles.
+  r.camera.lighting = 0.3;
+  r.camera.light_spacing = 2.0;
+  // Indoors an OV6620 needs about 1/100 s at its default gain.
+  r.camera.exposure_time = 0.01;
   return r;
 }
 
@@ -99,16 +115,22 @@ const std::vector<NoiseKey>& NoiseKeys() {
       {"psd", "spike", [](NoiseModel& m) { return &m.psd.spike; }, nullptr, 0, 1},
       {"psd", "spike_size", [](NoiseModel& m) { return &m.psd.spike_size; }, nullptr, 0, 10},
       {"psd", "period", [](NoiseModel& m) { return &m.psd.period; }, nullptr, 0, 10},
+      {"psd", "grazing_angle", [](NoiseModel& m) { return &m.psd.grazing_angle; }, nullptr, 0, 1.5707963267948966},
+      {"psd", "grazing_dropout", [](NoiseModel& m) { return &m.psd.grazing_dropout; }, nullptr, 0, 1},
       {"wheels", "encoder_noise", [](NoiseModel& m) { return &m.wheels.encoder_noise; }, nullptr, 0, 1},
       {"wheels", "diameter_error", [](NoiseModel& m) { return &m.wheels.diameter_error; }, nullptr, -0.5, 0.5},
       {"wheels", "base_error", [](NoiseModel& m) { return &m.wheels.base_error; }, nullptr, -0.5, 0.5},
       {"wheels", "slip", [](NoiseModel& m) { return &m.wheels.slip; }, nullptr, 0, 1},
       {"wheels", "motor_lag", [](NoiseModel& m) { return &m.wheels.motor_lag; }, nullptr, 0, 10},
       {"wheels", "deadband", [](NoiseModel& m) { return &m.wheels.deadband; }, nullptr, 0, 10},
+      {"wheels", "stall_spin", [](NoiseModel& m) { return &m.wheels.stall_spin; }, nullptr, 0, 1},
       {"camera", "pixel_noise", [](NoiseModel& m) { return &m.camera.pixel_noise; }, nullptr, 0, 100},
       {"camera", "exposure_jitter", [](NoiseModel& m) { return &m.camera.exposure_jitter; }, nullptr, 0, 1},
       {"camera", "vignetting", [](NoiseModel& m) { return &m.camera.vignetting; }, nullptr, 0, 0.9},
       {"camera", "pan_error", [](NoiseModel& m) { return &m.camera.pan_error; }, nullptr, 0, 1},
+      {"camera", "lighting", [](NoiseModel& m) { return &m.camera.lighting; }, nullptr, 0, 0.9},
+      {"camera", "light_spacing", [](NoiseModel& m) { return &m.camera.light_spacing; }, nullptr, 0, 100},
+      {"camera", "exposure_time", [](NoiseModel& m) { return &m.camera.exposure_time; }, nullptr, 0, 0.1},
   };
   return keys;
 }
@@ -184,9 +206,15 @@ NoiseModel ParseNoiseFile(const std::string& text, const std::string& filename) 
   return model;
 }
 
-double NoisyPsd(double d, double min_range, double max_range, const PsdNoise& noise, Rng& rng) {
+double NoisyPsd(double d, double min_range, double max_range, const PsdNoise& noise, Rng& rng, double incidence) {
   const double inf = std::numeric_limits<double>::infinity();
   if (noise.dropout > 0 && rng.Uniform01() < noise.dropout) return inf;
+  // At a grazing angle the spot stretches and most of its light reflects away from the detector.
+  if (noise.grazing_dropout > 0 && std::isfinite(d) && incidence > noise.grazing_angle) {
+    const double p =
+        noise.grazing_dropout * (incidence - noise.grazing_angle) / std::max(1e-9, kPi / 2 - noise.grazing_angle);
+    if (rng.Uniform01() < p) return inf;
+  }
   const bool spike = noise.spike > 0 && rng.Uniform01() < noise.spike;
   if (!std::isfinite(d)) return spike ? max_range - noise.spike_size * rng.Uniform01() : d;
   // Below the minimum range the output voltage falls again: the reading looks farther.
@@ -198,8 +226,10 @@ double NoisyPsd(double d, double min_range, double max_range, const PsdNoise& no
   return std::max(d, min_range);
 }
 
-CameraNoiseModel::CameraNoiseModel(const CameraNoise& noise, int width, int height) : noise_(noise) {
-  active_ = noise.pixel_noise > 0 || noise.exposure_jitter > 0 || noise.vignetting > 0;
+CameraNoiseModel::CameraNoiseModel(const CameraNoise& noise, int width, int height, double focal_px)
+    : noise_(noise), focal_px_(focal_px) {
+  active_ = noise.pixel_noise > 0 || noise.exposure_jitter > 0 || noise.vignetting > 0 ||
+            (noise.exposure_time > 0 && focal_px > 0);
   if (!active_ || width <= 0 || height <= 0) return;
   const auto w = static_cast<size_t>(width), h = static_cast<size_t>(height);
   vignette_.resize(3 * w * h);
@@ -223,18 +253,51 @@ CameraNoiseModel::CameraNoiseModel(const CameraNoise& noise, int width, int heig
   }
 }
 
-CameraNoiseModel::Draws CameraNoiseModel::Draw(Rng& rng) const {
+CameraNoiseModel::Draws CameraNoiseModel::Draw(Rng& rng, double turn_rate) const {
   Draws d;
+  // A turn sweeps the scene across the sensor by f * rate * exposure pixels; forward motion's
+  // blur (a zoom of a fraction of a pixel at these speeds) is left out.
+  if (noise_.exposure_time > 0 && std::isfinite(turn_rate))
+    d.smear = static_cast<float>(std::min(32.0, focal_px_ * std::abs(turn_rate) * noise_.exposure_time));
   if (noise_.exposure_jitter > 0)
     d.gain = static_cast<float>(std::max(0.0, 1.0 + noise_.exposure_jitter * Gaussian(rng)));
   if (!table_.empty()) d.offset = static_cast<uint32_t>(rng.Next() & 0xffff);
   return d;
 }
 
+// Each pixel averages the row over the `smear` pixels centred on it (a box of any width, the
+// row's border pixels extended). The box covers pixel x + j by the same share for every x, so it
+// is a convolution with a few fixed taps (weights in 1/65536).
+void CameraNoiseModel::Blur(float smear, Image& image) const {
+  const int w = image.width, h = image.height;
+  const double lo = 0.5 - 0.5 * smear, hi = 0.5 + 0.5 * smear;  // the box, in pixel x's coordinates
+  const int j0 = static_cast<int>(std::floor(lo)), j1 = static_cast<int>(std::ceil(hi)) - 1;
+  std::vector<uint32_t> taps;
+  for (int j = j0; j <= j1; ++j) {
+    const double cover = std::min<double>(hi, j + 1) - std::max<double>(lo, j);
+    taps.push_back(static_cast<uint32_t>(std::lround(65536 * std::max(0.0, cover) / smear)));
+  }
+  row_copy_.resize(3 * static_cast<size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    uint8_t* row = image.rgb.data() + 3 * static_cast<size_t>(y) * static_cast<size_t>(w);
+    std::copy_n(row, row_copy_.size(), row_copy_.begin());
+    for (int x = 0; x < w; ++x) {
+      uint32_t acc[3] = {1u << 15, 1u << 15, 1u << 15};  // (rounding)
+      for (size_t t = 0; t < taps.size(); ++t) {
+        const int k = std::clamp(x + j0 + static_cast<int>(t), 0, w - 1);
+        for (int c = 0; c < 3; ++c) acc[c] += taps[t] * row_copy_[static_cast<size_t>(3 * k + c)];
+      }
+      for (int c = 0; c < 3; ++c) row[3 * x + c] = static_cast<uint8_t>(std::min<uint32_t>(255, acc[c] >> 16));
+    }
+  }
+}
+
 void CameraNoiseModel::Apply(const Draws& draws, Image& image) const {
   if (!active_) return;
   const size_t n = image.rgb.size();
-  if (vignette_.size() != n || static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * 3 != n) return;
+  if (static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * 3 != n) return;
+  if (draws.smear > 1.0f / 16) Blur(draws.smear, image);
+  if (vignette_.size() != n) return;
   uint8_t* rgb = image.rgb.data();
   const uint16_t* vig = vignette_.data();
   const auto exposure = static_cast<uint32_t>(std::lround(256 * std::clamp(static_cast<double>(draws.gain), 0.0, 4.0)));

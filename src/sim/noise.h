@@ -23,6 +23,10 @@ struct PsdNoise {
   double spike = 0;        ///< probability of a spike (the emitter's pulse): the reading is nearer
   double spike_size = 0;   ///< m, a spike reads up to this much nearer (uniform)
   double period = 0;       ///< s between readings; 0: the robot's PSD rate (not scaled; scale 0 drops it)
+  /// rad from the surface's normal beyond which the spot's reflection misses the detector more
+  /// and more (not scaled; scale 0 drops it)
+  double grazing_angle = 0;
+  double grazing_dropout = 0;  ///< probability that a reading is lost at 90°, rising linearly from grazing_angle
   friend bool operator==(const PsdNoise&, const PsdNoise&) = default;
 };
 
@@ -34,6 +38,9 @@ struct WheelNoise {
   double slip = 0;            ///< relative over-count of a wheel's travel per m/s² of its acceleration
   double motor_lag = 0;       ///< s, the motors' first-order time constant
   double deadband = 0;        ///< m/s: a wheel commanded slower than this does not turn
+  /// 0..1: against a wall or a heavy object, this share of the wheels' set-point travel that the
+  /// body does not make is counted anyway (the wheels spin on the floor)
+  double stall_spin = 0;
   friend bool operator==(const WheelNoise&, const WheelNoise&) = default;
 };
 
@@ -43,6 +50,9 @@ struct CameraNoise {
   double exposure_jitter = 0;  ///< relative standard deviation of each frame's brightness
   double vignetting = 0;       ///< relative brightness fall-off at the image's corners
   double pan_error = 0;        ///< rad, standard deviation of where the servo settles about its target
+  double lighting = 0;         ///< 0..1, how much darker a wall is midway between ceiling lights than under one
+  double light_spacing = 0;    ///< m between ceiling lights (not scaled; scale 0 drops it)
+  double exposure_time = 0;    ///< s: turning smears the image by the turn in this time (not scaled)
   friend bool operator==(const CameraNoise&, const CameraNoise&) = default;
 };
 
@@ -75,21 +85,25 @@ NoiseModel ParseNoiseFile(const std::string& text, const std::string& filename);
 /// std::normal_distribution, whose algorithm differs between standard libraries).
 double Gaussian(Rng& rng);
 
-/// A PSD reading `d` (m, +infinity: nothing in range) as the sensor reports it.
-double NoisyPsd(double d, double min_range, double max_range, const PsdNoise& noise, Rng& rng);
+/// A PSD reading `d` (m, +infinity: nothing in range) as the sensor reports it; `incidence` (rad)
+/// is the beam's angle to the normal of the surface it hit (0: head-on).
+double NoisyPsd(double d, double min_range, double max_range, const PsdNoise& noise, Rng& rng, double incidence = 0);
 
-/// Camera noise: per-pixel sensor noise, each frame's exposure, vignetting. Draw() takes the
-/// frame's random numbers (on the simulation's thread, in order); Apply() may then run on the
-/// render thread.
+/// Camera noise: motion blur, per-pixel sensor noise, each frame's exposure, vignetting. Draw()
+/// takes the frame's random numbers (on the simulation's thread, in order); Apply() may then run
+/// on the render thread.
 class CameraNoiseModel {
  public:
-  CameraNoiseModel(const CameraNoise& noise, int width, int height);
+  /// `focal_px`: the lens's focal length in pixels (how far a turn smears the image).
+  CameraNoiseModel(const CameraNoise& noise, int width, int height, double focal_px = 0);
   bool Active() const { return active_; }
   struct Draws {
     float gain = 1;       // exposure
     uint32_t offset = 0;  // into the noise table
+    float smear = 0;      // px of horizontal motion blur
   };
-  Draws Draw(Rng& rng) const;
+  /// `turn_rate`: rad/s the camera turns (robot and servo) while the frame is exposed.
+  Draws Draw(Rng& rng, double turn_rate = 0) const;
   void Apply(const Draws& draws, Image& image) const;
 
  private:
@@ -97,6 +111,9 @@ class CameraNoiseModel {
   std::vector<uint16_t> vignette_;  // per pixel and channel, 256 = 1 (integers: it vectorises)
   std::vector<int8_t> table_;       // Gaussian levels, a window of it per frame
   CameraNoise noise_;
+  double focal_px_ = 0;
+  mutable std::vector<uint8_t> row_copy_;  // the blur's copy of one row (render thread only)
+  void Blur(float smear, Image& image) const;
 };
 
 }  // namespace mbl

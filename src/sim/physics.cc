@@ -221,6 +221,13 @@ void Simulation::Step() {
   const double ds = (after.x - before.x) * std::cos(mid) + (after.y - before.y) * std::sin(mid);
   const double true_half_base = half_base * (1 + wn.base_error);
   double left = ds - turn * true_half_base, right = ds + turn * true_half_base;
+  // Held back by a wall or a heavy object, the wheels turn on towards their set-point and spin
+  // on the floor: the encoders count part of the travel the body did not make.
+  if (wn.stall_spin > 0 && !free_ && Touching()) {
+    const double set_left = (set_v_ - set_w_ * half_base) * dt, set_right = (set_v_ + set_w_ * half_base) * dt;
+    left += wn.stall_spin * (set_left - left);
+    right += wn.stall_spin * (set_right - right);
+  }
   if (wn.slip > 0) {
     const double rate_left = left / dt, rate_right = right / dt;
     constexpr double kMaxSlip = 0.2;  // a bump's spike of acceleration spins the wheels, within reason
@@ -247,6 +254,11 @@ void Simulation::Step() {
     const b2Vec2 p = ob->GetPosition();
     objects_[k].pose = {p.x / kScale, p.y / kScale, ob->GetAngle()};
   }
+}
+
+bool Simulation::Touching() const {
+  return b2_->wall_contacts > 0 ||
+         std::any_of(b2_->object_contacts.begin(), b2_->object_contacts.end(), [](int n) { return n > 0; });
 }
 
 int64_t Simulation::FreeFlightSteps() const {

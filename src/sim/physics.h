@@ -98,6 +98,7 @@ class Simulation {
              std::optional<Pose2> start, mbl::Rng* rng = nullptr);
   struct Box2d;
   int64_t FreeFlightSteps() const;  // steps the robot surely cannot touch anything in
+  bool Touching() const;            // the robot touches a wall or an object now
 
   WorldModel model_;
   PhysicsOptions options_;

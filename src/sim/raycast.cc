@@ -295,7 +295,7 @@ double RayCaster::Clearance(Vec2 p, double max_radius, std::span<const WorldObje
 }
 
 double RayCaster::Distance(Vec2 origin, Vec2 dir, double max_distance, double beam_height,
-                           std::span<const WorldObject> objects) const {
+                           std::span<const WorldObject> objects, Vec2* normal) const {
   CastLimits lim;
   lim.max_distance = max_distance;
   lim.eye_height = beam_height;
@@ -303,8 +303,11 @@ double RayCaster::Distance(Vec2 origin, Vec2 dir, double max_distance, double be
   lim.max_hits = kMaxRayHits;
   std::array<RayHit, kMaxRayHits> hits;
   const int n = Cast(origin, dir, lim, objects, hits);
-  for (int k = 0; k < n; ++k)
-    if (HitList::Blocks(hits[k], lim)) return hits[k].t_in;
+  for (int k = 0; k < n; ++k) {
+    if (!HitList::Blocks(hits[k], lim)) continue;
+    if (normal) *normal = hits[k].n_in;
+    return hits[k].t_in;
+  }
   return kInf;
 }
 

@@ -70,7 +70,12 @@ class RayCaster {
   /// Distance (m) along `dir` to the first obstacle at least `beam_height` tall, or +infinity when
   /// there is none within `max_distance`.
   double Distance(Vec2 origin, Vec2 dir, double max_distance, double beam_height,
-                  std::span<const WorldObject> objects) const;
+                  std::span<const WorldObject> objects) const {
+    return Distance(origin, dir, max_distance, beam_height, objects, nullptr);
+  }
+  /// The same, with the unit outward normal of the face hit in `normal` (unchanged on no hit).
+  double Distance(Vec2 origin, Vec2 dir, double max_distance, double beam_height, std::span<const WorldObject> objects,
+                  Vec2* normal) const;
 
   /// Distance (m) from `p` to the nearest wall or object footprint (negative inside one), or
   /// `max_radius` when nothing is nearer.

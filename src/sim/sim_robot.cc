@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "robot/camera_model.h"
+
 namespace mbl {
 namespace {
 
@@ -32,8 +34,12 @@ void SimRobot::Init() {
     tilt_ = spec.camera->tilt;
     camera_steps_ = StepsPer(1.0 / spec.camera->frame_rate, dt);
     latency_steps_ = std::clamp<int64_t>(std::llround(options_.camera_latency / dt), 0, camera_steps_ - 1);
-    if (options_.render_camera) renderer_.emplace(*spec.camera);
-    CameraNoiseModel noise(options_.camera_noise, spec.camera->width, spec.camera->height);
+    if (options_.render_camera) {
+      renderer_.emplace(*spec.camera);
+      renderer_->SetLighting(options_.camera_noise.lighting, options_.camera_noise.light_spacing);
+    }
+    CameraNoiseModel noise(options_.camera_noise, spec.camera->width, spec.camera->height,
+                           CameraModel::FocalLength(*spec.camera));
     if (noise.Active()) camera_noise_.emplace(std::move(noise));
   }
   psd_.resize(spec.psds.size());
@@ -72,6 +78,7 @@ void SimRobot::Act(const Command& command) {
 }
 
 void SimRobot::Advance() {
+  const double heading_before = sim_.RobotPose().theta, pan_before = pan_;
   sim_.Step();
   const RobotSpec& spec = Spec();
   const double dt = sim_.StepSize();
@@ -79,6 +86,7 @@ void SimRobot::Advance() {
     const double slew = spec.camera->pan_speed * dt;
     pan_ += std::clamp(pan_target_ - pan_, -slew, slew);
   }
+  camera_turn_rate_ = (WrapAngle(sim_.RobotPose().theta - heading_before) + (pan_ - pan_before)) / dt;
   // Odometry from the tick counts alone.
   const int64_t left = sim_.TicksLeft(), right = sim_.TicksRight();
   if (left != ticks_left_ || right != ticks_right_) {
@@ -113,9 +121,11 @@ void SimRobot::MeasurePsds() {
     const Vec2 origin{pose.x + c * psd.position.x - s * psd.position.y,
                       pose.y + s * psd.position.x + c * psd.position.y};
     const Vec2 dir{c * psd_dirs_[k].x - s * psd_dirs_[k].y, s * psd_dirs_[k].x + c * psd_dirs_[k].y};
-    double d = sim_.Caster().Distance(origin, dir, psd.max_range, psd.position.z, sim_.Objects());
+    Vec2 normal{-dir.x, -dir.y};
+    double d = sim_.Caster().Distance(origin, dir, psd.max_range, psd.position.z, sim_.Objects(), &normal);
     if (options_.psd_noise != PsdNoise{}) {
-      d = NoisyPsd(d, psd.min_range, psd.max_range, options_.psd_noise, sim_.Random());
+      const double incidence = std::acos(std::clamp(-Dot(dir, normal), -1.0, 1.0));
+      d = NoisyPsd(d, psd.min_range, psd.max_range, options_.psd_noise, sim_.Random(), incidence);
     }
     psd_[k] = {t, std::max(d, psd.min_range)};
   }
@@ -135,7 +145,8 @@ void SimRobot::TakeFrame() {
   frame.pan = pan_;
   frame.tilt = tilt_;
   const CameraView view = ViewFromRobot(cam, sim_.RobotPose(), pan_ + pan_error_, tilt_);
-  const CameraNoiseModel::Draws noise = camera_noise_ ? camera_noise_->Draw(sim_.Random()) : CameraNoiseModel::Draws{};
+  const CameraNoiseModel::Draws noise =
+      camera_noise_ ? camera_noise_->Draw(sim_.Random(), camera_turn_rate_) : CameraNoiseModel::Draws{};
   if (latency_steps_ == 0) {
     renderer_->Render(sim_.Caster(), sim_.Objects(), view, sim_.Model().floor_colour, frame.image);
     if (camera_noise_) camera_noise_->Apply(noise, frame.image);

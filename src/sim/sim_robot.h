@@ -105,6 +105,7 @@ class SimRobot final : public Robot {
   std::optional<InFlight> in_flight_;
   double pan_ = 0, pan_target_ = 0, tilt_ = 0;  // pan_: where the robot believes the servo is
   double pan_error_ = 0;                        // rad, where it truly settles, off pan_target_
+  double camera_turn_rate_ = 0;                 // rad/s the camera truly turned in the last step
   std::optional<CameraNoiseModel> camera_noise_;
   Pose2 odometry_;
   int64_t ticks_left_ = 0, ticks_right_ = 0;

@@ -67,6 +67,41 @@ TEST_P(WallBoundary, FloorEdgeAtPinholeRow) {
 
 INSTANTIATE_TEST_SUITE_P(Tilts, WallBoundary, testing::Values(0.0, -5.0, -20.0, 5.0));
 
+// Uneven light: a wall along x = 1, midway between two rows of ceiling lights 2 m apart; across
+// the wall its brightness follows the lighting formula column by column, the floor before it is
+// lit alike, and nothing moves.
+TEST(Camera, LightingVariesAcrossAWallAndLeavesTheGeometry) {
+  const RayCaster caster({test::MakeWall({1.0, -20}, {1.0, 20}, 0.3)});
+  const CameraSpec spec = Spec();
+  CameraRenderer even(spec), uneven(spec);
+  uneven.SetLighting(0.3, 2.0);
+  Image a, b;
+  even.Render(caster, {}, {{0, 0}, spec.position.z, 0, 0}, kFloor, a);
+  uneven.Render(caster, {}, {{0, 0}, spec.position.z, 0, 0}, kFloor, b);
+  const CameraModel model(spec, 0, 0);
+  const int row = 58;  // on the wall in every column (its floor edge is below row 66)
+  for (int col : {0, 40, 80, 120, 159}) {
+    EXPECT_EQ(Pixel(b, col, FirstFloorRow(a, col) - 1)[0] > Pixel(b, col, FirstFloorRow(a, col))[0],
+              Pixel(a, col, FirstFloorRow(a, col) - 1)[0] > Pixel(a, col, FirstFloorRow(a, col))[0])
+        << col;  // the wall's foot where it was
+    const double face = 1.0 - 0.01;
+    const double y = (80 - (col + 0.5)) * face / model.Focal();
+    const double sx = std::sin(kPi * face / 2), sy = std::sin(kPi * y / 2);
+    const double light = 1 - 0.3 * 0.5 * (sx * sx + sy * sy);
+    EXPECT_NEAR(Pixel(b, col, row)[0], Pixel(a, col, row)[0] * light, 1.0) << col;
+  }
+  // The floor is lit by the same lights: at a wall's foot as the wall, so its contrast stays.
+  for (int col : {0, 80, 159}) {
+    const int foot = FirstFloorRow(a, col);
+    const double ratio_even = static_cast<double>(Pixel(a, col, foot - 1)[0]) / Pixel(a, col, foot)[0];
+    const double ratio_lit = static_cast<double>(Pixel(b, col, foot - 1)[0]) / Pixel(b, col, foot)[0];
+    EXPECT_NEAR(ratio_lit, ratio_even, 0.03) << col;
+  }
+  // The floor right below the camera (x about 0.3 m: near a row of lights) is brighter than the
+  // floor at the wall's foot (x = 1, midway).
+  EXPECT_GT(Pixel(b, 80, 119)[0], Pixel(b, 80, FirstFloorRow(a, 80))[0] + 10);
+}
+
 // An oblique wall seen by a camera tilted 20 degrees down, turned 30 degrees: the floor edge in
 // each column is where the floor point of that column's pixels crosses the wall face.
 TEST(Camera, ObliqueWallEdgeIsExact) {

@@ -67,7 +67,7 @@ TEST(Noise, ABadNoiseFileNamesTheLineColumnAndWhatWasExpected) {
   EXPECT_EQ(ErrorText("psd:\n  sigma: .nan\n"), "r.noise.yaml:2:10: expected a number from 0 to 1 for 'sigma'");
   EXPECT_EQ(ErrorText("wheels:\n  slipp: 0.1\n"),
             "r.noise.yaml:2:3: unknown wheels figure 'slipp' (expected encoder_noise, diameter_error, base_error, "
-            "slip, motor_lag, deadband)");
+            "slip, motor_lag, deadband, stall_spin)");
   EXPECT_EQ(ErrorText("lidar: {}\n"),
             "r.noise.yaml:1:1: unknown section 'lidar' (expected base, psd, wheels or camera)");
   EXPECT_EQ(ErrorText("base: harsh\n"), "r.noise.yaml:1:7: expected base: realistic or base: ideal");
@@ -80,12 +80,12 @@ TEST(Noise, ABadNoiseFileNamesTheLineColumnAndWhatWasExpected) {
 struct Stats {
   double mean = 0, sd = 0, lost = 0;
 };
-Stats Sample(double d, const PsdNoise& noise, int n = 40000) {
+Stats Sample(double d, const PsdNoise& noise, int n = 40000, double incidence = 0) {
   Rng rng(3);
   double sum = 0, sum2 = 0;
   int kept = 0, lost = 0;
   for (int i = 0; i < n; ++i) {
-    const double r = NoisyPsd(d, 0.1, 0.8, noise, rng);
+    const double r = NoisyPsd(d, 0.1, 0.8, noise, rng, incidence);
     if (!std::isfinite(r)) {
       ++lost;
       continue;
@@ -96,6 +96,22 @@ Stats Sample(double d, const PsdNoise& noise, int n = 40000) {
   }
   const double mean = sum / kept;
   return {mean, std::sqrt(sum2 / kept - mean * mean), static_cast<double>(lost) / n};
+}
+
+// A beam meeting a wall obliquely loses its echo more often the more it grazes: none below the
+// grazing angle, half of the readings at 90 degrees (realistic).
+TEST(Noise, PsdReadingsAreLostAtGrazingAngles) {
+  PsdNoise only_grazing = Realistic().psd;
+  only_grazing.dropout = only_grazing.spike = 0;
+  const double g = only_grazing.grazing_angle;
+  EXPECT_NEAR(g, 50 * kPi / 180, 1e-3);
+  EXPECT_EQ(Sample(0.4, only_grazing, 20000, 0).lost, 0);
+  EXPECT_EQ(Sample(0.4, only_grazing, 20000, g - 0.01).lost, 0);
+  const double at_70 = 70 * kPi / 180, at_90 = kPi / 2;
+  EXPECT_NEAR(Sample(0.4, only_grazing, 20000, at_70).lost, 0.5 * (at_70 - g) / (at_90 - g), 0.015);
+  EXPECT_NEAR(Sample(0.4, only_grazing, 20000, at_90).lost, 0.5, 0.015);
+  EXPECT_EQ(NoiseProfile("harsh")->psd.grazing_angle, g);                 // a geometry: not scaled
+  EXPECT_DOUBLE_EQ(NoiseProfile("harsh")->psd.grazing_dropout, 1.0 / 2);  // a probability, at most 1/2
 }
 
 // Triangulation: the error grows with the distance squared; the sensor folds back below its
@@ -133,6 +149,58 @@ TEST(Noise, TheIdealModelDrawsNothingAndChangesNothing) {
     b.Act(c);
     ASSERT_EQ(HashSensorData(a.Sense()), HashSensorData(b.Sense())) << i;
   }
+}
+
+// The simulated PSDs in a corridor 0.6 m wide: the left one meets its wall head-on, the front
+// one, turned 10 degrees to the left, meets the same wall 80 degrees from its normal.
+double PsdLost(size_t psd, double heading) {
+  WorldModel world;
+  world.walls = {test::MakeWall({-3, -0.3}, {3, -0.3}), test::MakeWall({3, -0.3}, {3, 0.3}),
+                 test::MakeWall({3, 0.3}, {-3, 0.3}), test::MakeWall({-3, 0.3}, {-3, -0.3})};
+  world.robot = test::TestRobot();
+  SimRobotOptions opt;
+  opt.seed = 4;
+  opt.render_camera = false;
+  PsdNoise grazing = Realistic().psd;
+  grazing.dropout = grazing.spike = grazing.sigma = grazing.sigma_at_1m = 0;
+  opt.psd_noise = grazing;
+  opt.start = Pose2{0, 0, heading};
+  SimRobot robot(world, opt);
+  int lost = 0, n = 0;
+  for (; n < 2000; ++n) {
+    robot.Act({0, 0, {}});
+    lost += !std::isfinite(robot.Sense().psd[psd].distance);
+  }
+  return static_cast<double>(lost) / n;
+}
+
+TEST(Noise, TheSimulatedPsdsLoseEchoesFromWallsTheyMeetObliquely) {
+  EXPECT_EQ(PsdLost(1, 0), 0);  // left, head-on
+  EXPECT_NEAR(PsdLost(0, DegToRad(10)), 0.5 * (80.0 - 50) / 40, 0.04);
+}
+
+// Driving into a wall: the body stops, the wheels spin on and the encoders count some of it.
+double OdometryAheadAfterPushingAWall(double stall_spin) {
+  WorldModel world = test::Room(1);
+  SimRobotOptions opt;
+  opt.seed = 2;
+  opt.render_camera = false;
+  WheelNoise wheels;
+  wheels.stall_spin = stall_spin;
+  opt.physics.wheels = wheels;
+  SimRobot robot(world, opt);
+  SensorData s = robot.Sense();
+  while (s.time < 10) {  // the wall is 0.9 m ahead: 4.5 s at 0.2 m/s, then 5.5 s of pushing
+    robot.Act({0.2, 0, {}});
+    s = robot.Sense();
+  }
+  EXPECT_NEAR(robot.TruePose().x, 1 - world.robot.diameter / 2 - 0.01, 0.02);
+  return s.odometry.x - robot.TruePose().x;
+}
+
+TEST(Noise, WheelsSpinAgainstAWallAndTheEncodersCountIt) {
+  EXPECT_NEAR(OdometryAheadAfterPushingAWall(0), 0, 0.005);
+  EXPECT_NEAR(OdometryAheadAfterPushingAWall(Realistic().wheels.stall_spin), 0.3 * 0.2 * 5.5, 0.06);
 }
 
 // Odometry: where the robot believes it is after driving a 1 m square loop, against the truth.
@@ -219,6 +287,39 @@ TEST(Noise, CameraNoiseHasItsSizeAndVignettingDarkensTheCorners) {
 
 // The servo settles off its target; the robot believes the target (the frame says so), the
 // image shows where the camera truly looks.
+// Turning smears the image sideways by f * rate * exposure pixels: a sharp vertical edge spreads
+// over that many pixels, the image's mean brightness stays, and a still camera stays sharp.
+TEST(Noise, TurningBlursTheImageByTheTurnDuringTheExposure) {
+  CameraNoise blur_only;
+  blur_only.exposure_time = 0.01;
+  const CameraNoiseModel model(blur_only, 40, 2, 140);
+  ASSERT_TRUE(model.Active());
+  Rng rng(1);
+  EXPECT_EQ(model.Draw(rng, 0).smear, 0);
+  const CameraNoiseModel::Draws d = model.Draw(rng, -3.0);  // 3 rad/s: 4.2 px
+  EXPECT_NEAR(d.smear, 140 * 3.0 * 0.01, 1e-5);
+  Image edge;
+  edge.width = 40;
+  edge.height = 2;
+  edge.rgb.resize(40 * 2 * 3);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 40; ++x)
+      for (int c = 0; c < 3; ++c) edge.rgb[static_cast<size_t>((y * 40 + x) * 3 + c)] = x < 20 ? 0 : 200;
+  Image sharp = edge;
+  model.Apply({}, sharp);
+  EXPECT_EQ(sharp.rgb, edge.rgb);
+  Image blurred = edge;
+  model.Apply(d, blurred);
+  const auto at = [&](int x) { return int{blurred.rgb[static_cast<size_t>(x * 3)]}; };
+  EXPECT_EQ(at(16), 0);  // more than half the smear from the edge: untouched
+  EXPECT_EQ(at(23), 200);
+  EXPECT_NEAR(at(19), 200 * (0.5 * 4.2 - 0.5) / 4.2, 1);  // the box over pixel 19 reaches 1.6 px past the edge
+  EXPECT_NEAR(at(20), 200 * (0.5 * 4.2 + 0.5) / 4.2, 1);
+  long sum_in = 0, sum_out = 0;
+  for (size_t i = 0; i < edge.rgb.size(); ++i) sum_in += edge.rgb[i], sum_out += blurred.rgb[i];
+  EXPECT_NEAR(static_cast<double>(sum_out), static_cast<double>(sum_in), 0.01 * static_cast<double>(sum_in));
+}
+
 TEST(Noise, ThePanServoSettlesOffItsTargetAndTheRobotDoesNotKnow) {
   WorldModel world = test::Room(1);
   world.objects = {test::MakeObject(ObjectKind::kCan, {0.5, 0.1, 0})};
