@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -272,23 +273,34 @@ void CameraNoiseModel::Blur(float smear, Image& image) const {
   const int w = image.width, h = image.height;
   const double lo = 0.5 - 0.5 * smear, hi = 0.5 + 0.5 * smear;  // the box, in pixel x's coordinates
   const int j0 = static_cast<int>(std::floor(lo)), j1 = static_cast<int>(std::ceil(hi)) - 1;
-  std::vector<uint32_t> taps;
-  for (int j = j0; j <= j1; ++j) {
-    const double cover = std::min<double>(hi, j + 1) - std::max<double>(lo, j);
-    taps.push_back(static_cast<uint32_t>(std::lround(65536 * std::max(0.0, cover) / smear)));
+  std::array<uint32_t, 40> taps{};
+  const int count = std::min<int>(j1 - j0 + 1, static_cast<int>(taps.size()));
+  for (int t = 0; t < count; ++t) {
+    const double cover = std::min<double>(hi, j0 + t + 1) - std::max<double>(lo, j0 + t);
+    taps[static_cast<size_t>(t)] = static_cast<uint32_t>(std::lround(65536 * std::max(0.0, cover) / smear));
   }
-  row_copy_.resize(3 * static_cast<size_t>(w));
+  // Each row into a buffer with its border pixels repeated `pad` times either side, then the taps
+  // summed over the interleaved channels (stride 3): plain loops the compiler vectorises.
+  const int pad = std::max(-j0, j1 + count);
+  const size_t row_bytes = 3 * static_cast<size_t>(w), padded = row_bytes + 6 * static_cast<size_t>(pad);
+  row_copy_.resize(padded);
+  sums_.resize(row_bytes);
   for (int y = 0; y < h; ++y) {
-    uint8_t* row = image.rgb.data() + 3 * static_cast<size_t>(y) * static_cast<size_t>(w);
-    std::copy_n(row, row_copy_.size(), row_copy_.begin());
-    for (int x = 0; x < w; ++x) {
-      uint32_t acc[3] = {1u << 15, 1u << 15, 1u << 15};  // (rounding)
-      for (size_t t = 0; t < taps.size(); ++t) {
-        const int k = std::clamp(x + j0 + static_cast<int>(t), 0, w - 1);
-        for (int c = 0; c < 3; ++c) acc[c] += taps[t] * row_copy_[static_cast<size_t>(3 * k + c)];
-      }
-      for (int c = 0; c < 3; ++c) row[3 * x + c] = static_cast<uint8_t>(std::min<uint32_t>(255, acc[c] >> 16));
+    uint8_t* row = image.rgb.data() + static_cast<size_t>(y) * row_bytes;
+    uint8_t* in = row_copy_.data();
+    for (int k = 0; k < pad; ++k) {
+      std::copy_n(row, 3, in + 3 * static_cast<size_t>(k));
+      std::copy_n(row + row_bytes - 3, 3, in + 3 * static_cast<size_t>(pad + w + k));
     }
+    std::copy_n(row, row_bytes, in + 3 * static_cast<size_t>(pad));
+    std::fill(sums_.begin(), sums_.end(), 1u << 15);  // (rounding)
+    uint32_t* acc = sums_.data();
+    for (int t = 0; t < count; ++t) {
+      const uint8_t* from = in + 3 * static_cast<ptrdiff_t>(pad + j0 + t);
+      const uint32_t weight = taps[static_cast<size_t>(t)];
+      for (size_t i = 0; i < row_bytes; ++i) acc[i] += weight * from[i];
+    }
+    for (size_t i = 0; i < row_bytes; ++i) row[i] = static_cast<uint8_t>(std::min<uint32_t>(255, acc[i] >> 16));
   }
 }
 

@@ -112,7 +112,8 @@ class CameraNoiseModel {
   std::vector<int8_t> table_;       // Gaussian levels, a window of it per frame
   CameraNoise noise_;
   double focal_px_ = 0;
-  mutable std::vector<uint8_t> row_copy_;  // the blur's copy of one row (render thread only)
+  mutable std::vector<uint8_t> row_copy_;  // the blur's copy of one row, padded (render thread only)
+  mutable std::vector<uint32_t> sums_;     // and its sums
   void Blur(float smear, Image& image) const;
 };
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -59,6 +61,22 @@ TEST(Noise, ANoiseFileSetsFiguresOverTheRealisticOnesOrOverIdeal) {
   EXPECT_EQ(*NoiseProfile("realistic", m), m);
   EXPECT_EQ(*NoiseProfile("harsh", m), m.Scaled(2));
   EXPECT_TRUE(NoiseProfile("ideal", m)->Ideal());
+}
+
+// The example in docs/noise.md parses, and says what it says.
+TEST(Noise, TheDocumentedNoiseFileExampleParses) {
+  std::ifstream in(std::string(MBL_SOURCE_DIR) + "/docs/noise.md");
+  const std::string doc{std::istreambuf_iterator<char>(in), {}};
+  const size_t start = doc.find("```yaml\n# robots/worn.noise.yaml");
+  ASSERT_NE(start, std::string::npos);
+  const size_t body = doc.find('\n', start) + 1;
+  const NoiseModel m = ParseNoiseFile(doc.substr(body, doc.find("```", body) - body), "worn.noise.yaml");
+  EXPECT_EQ(m.wheels.diameter_error, -0.004);
+  EXPECT_EQ(m.wheels.stall_spin, 0.5);
+  EXPECT_EQ(m.camera.pixel_noise, 4);
+  EXPECT_EQ(m.psd, Realistic().psd);
+  EXPECT_EQ(ErrorText("wheels:\n  diameter_error: 0.6\n"),
+            "r.noise.yaml:2:19: expected a number from -0.5 to 0.5 for 'diameter_error'");
 }
 
 TEST(Noise, ABadNoiseFileNamesTheLineColumnAndWhatWasExpected) {
