@@ -17,6 +17,9 @@ mbl_fuzz_target(fuzz_wld fuzz_wld.cc mbl_sim mbl_perception)
 mbl_fuzz_target(fuzz_sim fuzz_sim.cc mbl_sim mbl_perception)
 mbl_fuzz_target(fuzz_micromouse fuzz_micromouse.cc mbl_sim mbl_perception)
 
+# Noise files (src/sim/noise.h).
+mbl_fuzz_target(fuzz_noise fuzz_noise.cc mbl_sim)
+
 # qtable.q and demonstration files (src/learn).
 mbl_fuzz_target(fuzz_qtable fuzz_qtable.cc mbl_learn)
 
