@@ -1,7 +1,7 @@
 #pragma once
 // JPEG encoding and decoding through libjpeg-turbo's TurboJPEG API: recordings keep the camera
-// image as JPEG because a noisy sensor's pixels do not compress losslessly (raw, zstd leaves
-// them at about 90 % of their size and spends most of the recorder's time trying).
+// image as JPEG because a noisy sensor's pixels hardly compress losslessly (raw, zstd leaves
+// them at about 70 % of their size and spends most of the recorder's time trying).
 #include <cstddef>
 #include <cstdint>
 #include <string>
