@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "sim/sim_robot.h"
 #include "sim/test/sim_test_util.h"
+#include "sim/test/test_util.h"
 
 namespace mbl {
 namespace {
@@ -32,12 +33,7 @@ TEST(Noise, ProfilesScaleAndZeroIsIdeal) {
 }
 
 std::string ErrorText(const std::string& yaml) {
-  try {
-    ParseNoiseFile(yaml, "r.noise.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::ErrorOf([&] { ParseNoiseFile(yaml, "r.noise.yaml"); });
 }
 
 TEST(Noise, ANoiseFileSetsFiguresOverTheRealisticOnesOrOverIdeal) {
