@@ -1,6 +1,7 @@
 // One full engine tick: monitor evaluation over precomputed inputs + selection (evaluate,
 // level, draw). Issue targets: <= 1 us for 44 rules / 40 monitors, <= 50 us for 10,000 rules /
-// 1,000 monitors. Run: build/release/bench/mbl_bench_engine --benchmark_repetitions=5
+// 1,000 monitors; a table-defined monitor at most ~20 ns a tick (BM_TableMonitors, 100 of them).
+// Run: build/release/bench/mbl_bench_engine --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -97,6 +98,47 @@ void BM_Tick(benchmark::State& state) {
   state.counters["chosen_fraction"] = static_cast<double>(chosen) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_Tick)->ArgNames({"monitors", "rules"})->Args({40, 44})->Args({1000, 10000})->Unit(benchmark::kMicrosecond);
+
+// 100 table-defined monitors over the 40 built-in ones of BM_Tick's small engine, in the forms a
+// table uses, in equal shares: a threshold; a boolean combination; a held-for threshold; a
+// difference against a threshold; a min of two scalars; and a scalar (arithmetic only). Each
+// reads what the one before it defined too, so the dependency order is not trivial.
+void BM_TableMonitors(benchmark::State& state) {
+  const auto e = MakeEngine(40, 44);
+  const int count = static_cast<int>(state.range(0));
+  std::string text;
+  auto scalar = [](int i) { return "M" + std::to_string(5 * (i % 8)); };
+  auto boolean = [](int i) { return "M" + std::to_string(5 * (i % 7) + 1); };
+  for (int i = 0; i < count; ++i) {
+    const std::string name = "T" + std::to_string(i), previous = i ? "T" + std::to_string(i - 1) : boolean(i);
+    switch (i % 6) {
+      case 0: text += "monitor " + name + " = " + scalar(i) + " < 0.5\n"; break;
+      case 1: text += "monitor " + name + " = " + previous + " & !" + boolean(i) + "\n"; break;
+      case 2: text += "monitor " + name + " = " + scalar(i) + " > 0.25 for 2s\n"; break;
+      case 3: text += "monitor " + name + " = " + scalar(i) + " - " + scalar(i + 1) + " > 0.1 | " + previous + "\n"; break;
+      case 4: text += "monitor " + name + " = min(" + scalar(i) + ", " + scalar(i + 3) + ") <= 0.3\n"; break;
+      default: text += "monitor " + name + " = abs(" + scalar(i) + " - " + scalar(i + 2) + ") * 1000\n"; break;
+    }
+  }
+  const RuleTable table = RuleTable::Parse(text, "bench", {&e->registry.schema(), &e->actions});
+  // The built-in monitors' values of 64 ticks, cycled; each tick's table monitors overwrite
+  // only their own slots.
+  std::vector<MonitorValues> ticks(64, MonitorValues(table.schema()));
+  for (size_t t = 0; t < ticks.size(); ++t) e->bank->Evaluate(Inputs{e->ticks[t].data()}, ticks[t]);
+  TableMonitorEvaluator monitors(table.monitors());
+  size_t i = 0;
+  double time = 0;
+  for (auto _ : state) {
+    MonitorValues& values = ticks[i++ & 63];
+    monitors.Evaluate(time, values);
+    time += 0.1;
+    benchmark::DoNotOptimize(values);
+  }
+  state.counters["ns_per_monitor"] = benchmark::Counter(
+      static_cast<double>(count) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TableMonitors)->ArgName("monitors")->Arg(100)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 }  // namespace mbl

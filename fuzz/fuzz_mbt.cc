@@ -1,5 +1,6 @@
-// libFuzzer target for the .mbt table parser: any input either parses (and then round-trips
-// exactly and compiles into a selector) or throws TableError; nothing else.
+// libFuzzer target for the .mbt table parser, monitor definitions included: any input either
+// parses (and then round-trips exactly, its monitors evaluate and it compiles into a selector)
+// or throws TableError; nothing else.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -15,8 +16,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const mbl::RuleTable table = mbl::RuleTable::Parse(text, "fuzz.mbt", vocab);
     if (table.Save() != text) std::abort();
-    const mbl::Selector selector(table, *vocab.monitors);
-    mbl::MonitorValues values(*vocab.monitors);
+    const mbl::Selector selector(table, table.schema());
+    mbl::MonitorValues values(table.schema());
+    mbl::TableMonitorEvaluator monitors(table.monitors());
+    for (int tick = 0; tick < 3; ++tick) monitors.Evaluate(0.5 * tick, values);
     mbl::Rng rng(1);
     mbl::Decision d;
     selector.Select(values, rng, d);

@@ -14,7 +14,9 @@ void AddCheckCommand(CLI::App& app) {
   auto vocabulary = AddVocabularyOption(*cmd);
   cmd->callback([file, vocabulary] {
     const RuleTable table = RuleTable::Load(*file, BuiltinVocabulary(*vocabulary));  // throws TableError -> exit 2
-    std::cout << *file << ": " << table.size() << " rules, valid\n";
+    std::cout << *file << ": " << table.size() << " rules";
+    if (!table.monitors().empty()) std::cout << ", " << table.monitors().size() << " monitors";
+    std::cout << ", valid\n";
   });
 }
 

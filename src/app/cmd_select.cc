@@ -24,8 +24,10 @@ struct SelectOptions {
   std::shared_ptr<std::string> vocabulary;
 };
 
-// Parses "NAME,!NAME,SCALAR=3.5"; monitors not named stay false / 0.
-MonitorValues ParseSituation(const std::string& spec, const MonitorSchema& schema) {
+// Parses "NAME,!NAME,SCALAR=3.5" into values of the table's schema; monitors not named stay
+// false / 0. The table's own monitors are not set: they follow from the ones they read.
+MonitorValues ParseSituation(const std::string& spec, const RuleTable& table) {
+  const MonitorSchema& schema = table.schema();
   MonitorValues values(schema);
   const std::string where = "--set";
   size_t pos = 0;
@@ -45,6 +47,10 @@ MonitorValues ParseSituation(const std::string& spec, const MonitorSchema& schem
     const auto id = schema.Find(name);
     if (!id) throw InputError({where, 0, column}, "unknown monitor '" + name + "' (see `mbl monitors`)");
     const MonitorInfo& info = schema.info(*id);
+    if (!info.definition.empty()) {
+      throw InputError({where, 0, column}, "'" + name + "' is defined in the table (" + info.definition +
+                                               "): set the monitors it reads");
+    }
     if (info.kind == MonitorKind::kBool) {
       if (eq != std::string::npos) {
         throw InputError({where, 0, column}, "'" + name + "' is a boolean monitor: write NAME or !NAME");
@@ -66,11 +72,27 @@ MonitorValues ParseSituation(const std::string& spec, const MonitorSchema& schem
   return values;
 }
 
+// The table-defined monitors' values: {"NAME": true | number}.
+nlohmann::json TableMonitorValues(const RuleTable& table, const MonitorValues& values) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int i = 0; i < table.monitors().size(); ++i) {
+    const TableMonitor& m = table.monitors().monitor(i);
+    if (m.kind == MonitorKind::kBool) {
+      out[m.name] = values.Bool(m.slot);
+    } else {
+      out[m.name] = values.Scalar(m.slot);
+    }
+  }
+  return out;
+}
+
 void RunSelect(const SelectOptions& o) {
   const Vocabulary vocab = BuiltinVocabulary(*o.vocabulary);
   const RuleTable table = RuleTable::Load(o.file, vocab);
-  const MonitorValues values = ParseSituation(o.set, *vocab.monitors);
-  const Selector selector(table, *vocab.monitors);
+  MonitorValues values = ParseSituation(o.set, table);
+  // One instant: a monitor held `for` a time is false here.
+  TableMonitorEvaluator(table.monitors()).Evaluate(0.0, values);
+  const Selector selector(table, table.schema());
   Rng rng(o.seed);
   Decision first, d;
   selector.Evaluate(values, d);
@@ -87,6 +109,7 @@ void RunSelect(const SelectOptions& o) {
     j["table"] = o.file;
     j["seed"] = o.seed;
     j["draws"] = o.draws;
+    j["table_monitors"] = TableMonitorValues(table, values);
     for (int r = 0; r < selector.size(); ++r) {
       j["rules"][r]["count"] = counts[r];
       j["rules"][r]["line"] = table.line_of(r);
@@ -94,6 +117,9 @@ void RunSelect(const SelectOptions& o) {
     }
     std::cout << j.dump(2) << "\n";
     return;
+  }
+  for (const auto& [name, value] : TableMonitorValues(table, values).items()) {
+    std::cout << "monitor " << name << " = " << value.dump() << "  (" << table.schema().info(*table.schema().Find(name)).definition << ")\n";
   }
   std::cout << std::left << std::setw(4) << "#" << std::setw(8) << "action" << std::setw(7) << "level" << std::setw(10)
             << "weight" << std::setw(16) << "status" << std::setw(9) << "prob";

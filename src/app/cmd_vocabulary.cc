@@ -1,6 +1,7 @@
 // `mbl monitors` and `mbl actions`: what a table may name, so nobody has to read the source.
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
@@ -28,8 +29,12 @@ void AddMonitorsCommand(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Print JSON");
   auto vocabulary = AddVocabularyOption(*cmd);
-  cmd->callback([json, vocabulary] {
-    const MonitorSchema& schema = *BuiltinVocabulary(*vocabulary).monitors;
+  auto table_file = std::make_shared<std::string>();
+  cmd->add_option("--table", *table_file, "A .mbt table: its own monitors (`monitor NAME = ...`) are listed too");
+  cmd->callback([json, vocabulary, table_file] {
+    std::optional<RuleTable> table;
+    if (!table_file->empty()) table = RuleTable::Load(*table_file, BuiltinVocabulary(*vocabulary));
+    const MonitorSchema& schema = table ? table->schema() : *BuiltinVocabulary(*vocabulary).monitors;
     if (*json) {
       std::cout << MonitorsToJson(schema).dump(2) << "\n";
       return;
@@ -39,6 +44,11 @@ void AddMonitorsCommand(CLI::App& app) {
       std::string kind = m.kind == MonitorKind::kBool ? "bool" : "scalar";
       if (!m.unit.empty()) kind += " [" + m.unit + "]";
       std::cout << std::left << std::setw(16) << m.name << std::setw(18) << kind << m.description;
+      if (!m.definition.empty() && m.definition != m.description) std::cout << "  = " << m.definition;
+      if (!m.definition.empty()) {
+        std::cout << "  (table)\n";
+        continue;
+      }
       if (!m.reads.empty()) {
         std::cout << "  (reads";
         for (const std::string& r : m.reads) std::cout << " " << r;

@@ -151,7 +151,7 @@ class LiveSession {
         settings_(settings),
         table_(settings.learn ? LearningTable() : LoadNavigationTable(options.rules)),
         config_(settings.learn ? LearningConfig() : LoadNavigationConfig(options.config)),
-        monitors_(MonitorsToJson(NavigationMonitors().schema())),
+        monitors_(MonitorsToJson(table_.schema())),
         world_json_(WorldJson(world)),
         actions_(ActionsToJson(NavigationActions())) {
     config_.time_limit = options.time_limit;

@@ -63,7 +63,14 @@ class ReplaySession {
       throw InputError({path, 0, 0},
                        "the recording has no indexed frames (a recording cut off before its first chunk?)");
     }
-    const Vocabulary vocab = NavigationVocabulary();
+    // The recorded table's own monitors are part of the vocabulary its rules were written in.
+    std::optional<RuleTable> recorded;
+    if (const auto a = reader_.FindAttachment(kRulesAttachment)) {
+      try {
+        recorded = RuleTable::Parse(a->data, kRulesAttachment, NavigationVocabulary());
+      } catch (const InputError&) {}
+    }
+    const Vocabulary vocab = recorded ? recorded->vocabulary() : NavigationVocabulary();
     if (const auto a = reader_.FindAttachment(kRulesJsonAttachment)) {
       rules_ = console::RulesJsonFromRecording(nlohmann::json::parse(a->data, nullptr, false), vocab);
     } else {

@@ -104,7 +104,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                      {"text", FormatRule(table.rule(r))}});
   }
   recorder_.Attach(kRulesJsonAttachment, "application/json", rules.dump());
-  recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(NavigationMonitors().schema()).dump());
+  recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(table.schema()).dump());
 
   // (From the attached text: the file is read once, and the flag is the attached config's.)
   const bool correct_drift = options.correct_drift.value_or(ParseNavConfig(config_text, config_name).correct_drift);

@@ -12,6 +12,12 @@ struct SourceLocation {
   int column = 0;    ///< 1-based, 0 when unknown
 };
 
+/// One problem found in a file, with its place (a table reports all of them at once).
+struct Diagnostic {
+  SourceLocation where;
+  std::string message;
+};
+
 /// Formats "file:line:column: message" (omitting unknown parts).
 std::string FormatLocated(const SourceLocation& where, const std::string& message);
 

@@ -70,6 +70,7 @@ nlohmann::json MonitorsToJson(const MonitorSchema& schema) {
                    {"unit", m.unit},
                    {"description", m.description},
                    {"reads", m.reads}});
+    if (!m.definition.empty()) out.back()["definition"] = m.definition;
   }
   return out;
 }

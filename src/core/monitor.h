@@ -30,6 +30,7 @@ struct MonitorInfo {
   std::string description;         ///< one line, shown in the console
   std::string unit;                ///< scalars only, e.g. "mm", "deg"; may be empty
   std::vector<std::string> reads;  ///< names of monitors whose values this one reads
+  std::string definition = {};     ///< a table-defined monitor's expression ("" for C++ monitors)
 };
 
 /// A programming error in the monitor set (cycle, unknown dependency, duplicate name).
@@ -184,7 +185,7 @@ class MonitorBank {
 };
 
 /// Every monitor as JSON, in id order: name, kind ("bool" | "scalar"), slot, unit, description,
-/// reads (`mbl monitors --json`, recordings' monitors.json, the console's state).
+/// reads, and a table-defined monitor's definition (`mbl monitors --json`, recordings' monitors.json, the console's state).
 nlohmann::json MonitorsToJson(const MonitorSchema& schema);
 
 }  // namespace mbl

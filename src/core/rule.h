@@ -7,9 +7,11 @@
 //           monitor equals v, linear between points, constant beyond the ends, v strictly
 //           increasing).
 //   SUPPORT boolean monitors required true (NAME) or false (!NAME).
+// A monitor line:  monitor NAME = EXPRESSION [for DURATION] [; description]   (table_monitor.h)
 // Lines starting with '#' and blank lines are kept as they are. Load -> Save is byte-exact;
 // a rule that is edited is written back in canonical form.
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -19,6 +21,7 @@
 #include "core/action.h"
 #include "core/error.h"
 #include "core/monitor.h"
+#include "core/table_monitor.h"
 
 namespace mbl {
 
@@ -85,11 +88,6 @@ std::string FormatWeight(const Weight& weight);
 /// Shortest text that reads back as the same double ("10", "0.25", "1e-07").
 std::string FormatNumber(double value);
 
-struct Diagnostic {
-  SourceLocation where;
-  std::string message;
-};
-
 /// All the errors found in one table; what() lists them, one per line.
 class TableError : public InputError {
  public:
@@ -133,7 +131,12 @@ class RuleTable {
   /// Returns the rule's new index; a rule already at the edge stays.
   int Move(int index, int delta);
 
+  /// What the rules were validated against: the vocabulary's monitors followed by the table's
+  /// own (`monitor` lines), and its actions. Selectors and monitor values are made from this.
   const Vocabulary& vocabulary() const { return vocab_; }
+  const MonitorSchema& schema() const { return *vocab_.monitors; }
+  /// The monitors the table defines (evaluate them with a TableMonitorEvaluator).
+  const TableMonitorSet& monitors() const { return monitors_; }
 
  private:
   struct Line {
@@ -148,6 +151,8 @@ class RuleTable {
   bool final_newline_ = true;
   std::string filename_;
   Vocabulary vocab_;
+  TableMonitorSet monitors_;
+  std::shared_ptr<const MonitorSchema> schema_;  // the combined schema when the table defines monitors
 };
 
 }  // namespace mbl

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -234,23 +235,38 @@ RuleTable RuleTable::Parse(std::string_view text, const std::string& filename, c
   const bool empty = text.empty();
   table.final_newline_ = !empty && text.back() == '\n';
   if (table.final_newline_) text.remove_suffix(1);
+  // Monitor definitions first: rules may use monitors defined further down.
   int line_number = 0;
   for (size_t pos = 0; !empty;) {
     size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
     const std::string_view line = text.substr(pos, end - pos);
     ++line_number;
-    Line entry{std::string(line), std::nullopt};
     if (line.find('\0') != std::string_view::npos) {
       errors.push_back({{filename, line_number, static_cast<int>(line.find('\0')) + 1},
                         "unexpected NUL byte; a table is a text file"});
-    } else if (!IsCommentOrBlank(line)) {
-      entry.rule = RuleParser(vocab, filename, line_number, errors).Parse(line, 1);
+    } else if (TableMonitorSet::IsDefinition(line)) {
+      table.monitors_.ParseLine(line, filename, line_number, errors);
     }
-    table.lines_.push_back(std::move(entry));
+    table.lines_.push_back({std::string(line), std::nullopt});
     if (end == text.size()) break;
     pos = end + 1;
   }
+  if (!table.monitors_.empty()) {
+    table.schema_ = table.monitors_.Resolve(*vocab.monitors, errors);
+    table.vocab_.monitors = table.schema_.get();
+  }
+  for (size_t i = 0; i < table.lines_.size(); ++i) {
+    Line& entry = table.lines_[i];
+    if (IsCommentOrBlank(entry.text) || TableMonitorSet::IsDefinition(entry.text) ||
+        entry.text.find('\0') != std::string::npos) {
+      continue;
+    }
+    entry.rule = RuleParser(table.vocab_, filename, static_cast<int>(i) + 1, errors).Parse(entry.text, 1);
+  }
+  std::stable_sort(errors.begin(), errors.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return a.where.line != b.where.line ? a.where.line < b.where.line : a.where.column < b.where.column;
+  });
   if (!errors.empty()) throw TableError(std::move(errors));
   table.Reindex();
   return table;

@@ -18,8 +18,10 @@ NavigationModule::NavigationModule(std::string name, const RobotSpec& robot, con
       rng_(rng),
       perception_(robot),
       monitors_(NavigationMonitors().Instantiate()),
-      values_(NavigationMonitors().schema()),
-      selector_(table, NavigationMonitors().schema(), &NavigationActions()),
+      values_(table.schema()),
+      table_monitors_(table.monitors()),
+      bool_count_(table.schema().bool_count()),
+      selector_(table, table.schema(), &NavigationActions()),
       driver_(driver ? std::move(driver) : std::make_unique<CautiousDriver>(config)),
       progress_(config) {}
 
@@ -110,6 +112,7 @@ Command NavigationModule::Tick(const SensorData& data) {
   UpdateState(data);
 
   monitors_.Evaluate(NavContext{perception_, data, state_, config_}, values_);
+  table_monitors_.Evaluate(state_.time, values_);
   selector_.Select(values_, rng_, decision_);
   if (execute_ || execute_once_) {
     execute_once_ = false;
@@ -153,7 +156,7 @@ void NavigationModule::Describe(record::Frame& f) const {
   f.interest = map.AnyInterest();
   f.goal = perception_.Goal();
   f.bools.assign(values_.words().begin(), values_.words().end());
-  f.bool_count = NavigationMonitors().schema().bool_count();
+  f.bool_count = bool_count_;
   f.scalars.assign(values_.scalars().begin(), values_.scalars().end());
   f.decision = decision_;
   f.action = selector_.ChosenAction(decision_);
@@ -173,8 +176,12 @@ void NavigationModule::Describe(record::Frame& f) const {
 }
 
 void NavigationModule::SetTable(const RuleTable& table) {
-  selector_ = Selector(table, NavigationMonitors().schema(), &NavigationActions());
+  selector_ = Selector(table, table.schema(), &NavigationActions());
   decision_ = Decision{};
+  // The table's own monitors may have changed: their values and memory start afresh.
+  values_ = MonitorValues(table.schema());
+  table_monitors_ = TableMonitorEvaluator(table.monitors());
+  bool_count_ = table.schema().bool_count();
 }
 
 bool NavigationModule::PerformAction(int action) {

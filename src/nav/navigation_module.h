@@ -44,7 +44,8 @@ void UpdateEndGoal(NavState& state, const Perception& perception, const NavGoal&
 
 class NavigationModule final : public GoalModule {
  public:
-  /// `table` must have been validated against NavigationVocabulary(). `rng` is the run's one
+  /// `table` must have been validated against NavigationVocabulary() (the monitors it defines
+  /// itself are evaluated after the built-in ones). `rng` is the run's one
   /// generator (selection and random actions); it must outlive the module.
   NavigationModule(std::string name, const RobotSpec& robot, const RuleTable& table, const NavConfig& config,
                    NavGoal goal, Rng& rng, std::unique_ptr<Driver> driver = nullptr);
@@ -90,7 +91,9 @@ class NavigationModule final : public GoalModule {
   Perception perception_;
   Localizer localizer_;
   MonitorBank<NavContext> monitors_;
-  MonitorValues values_;
+  MonitorValues values_;  // the built-in monitors' and the table's own
+  TableMonitorEvaluator table_monitors_;
+  int bool_count_;
   Selector selector_;
   Decision decision_;
   std::unique_ptr<Driver> driver_;
