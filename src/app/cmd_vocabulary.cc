@@ -1,4 +1,5 @@
 // `mbl monitors` and `mbl actions`: what a table may name, so nobody has to read the source.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -39,11 +40,13 @@ void AddMonitorsCommand(CLI::App& app) {
       std::cout << MonitorsToJson(schema).dump(2) << "\n";
       return;
     }
+    size_t width = 0;
+    for (int i = 0; i < schema.size(); ++i) width = std::max(width, schema.info(i).name.size());
     for (int i = 0; i < schema.size(); ++i) {
       const MonitorInfo& m = schema.info(i);
       std::string kind = m.kind == MonitorKind::kBool ? "bool" : "scalar";
       if (!m.unit.empty()) kind += " [" + m.unit + "]";
-      std::cout << std::left << std::setw(16) << m.name << std::setw(18) << kind << m.description;
+      std::cout << std::left << std::setw(static_cast<int>(width) + 2) << m.name << std::setw(18) << kind << m.description;
       if (!m.definition.empty() && m.definition != m.description) std::cout << "  = " << m.definition;
       if (!m.definition.empty()) {
         std::cout << "  (table)\n";

@@ -1,6 +1,8 @@
 // The `mbl` command line as users drive it: exit codes, error messages, JSON fields.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <sys/wait.h>
 #include <unistd.h>
 #include "run_mbl.h"  // (same folder: these tests link no mbl library)
@@ -47,6 +49,55 @@ TEST(Cli, CheckAcceptsShippedTablesAndRejectsBadOnesWithEveryError) {
   EXPECT_NE(r.out.find(bad + ":3:8: unknown monitor 'NOPE'"), std::string::npos) << r.out;
   EXPECT_EQ(Mbl("check /nonexistent.mbt").code, 2);
   EXPECT_EQ(Mbl("check --vocabulary nosuch " + kExample).code, 2);
+}
+
+// The done-when of table-defined monitors: a cycle, an unknown name and a type error, each with
+// file:line:column, all in one run, exit 2.
+TEST(Cli, CheckReportsTableMonitorCyclesUnknownNamesAndTypeErrors) {
+  const std::string bad = TempFile("bad-monitors.mbt",
+                                   "monitor LOOP_A = LOOP_B & PURSUING\n"
+                                   "monitor LOOP_B = !LOOP_A\n"
+                                   "monitor NEAR = PSD_FRONTT < 200\n"
+                                   "monitor ODD = PSD_LEFT & PURSUING\n"
+                                   "MG 1 1 NEAR\n");
+  const Result r = Mbl("check " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(bad + ":2:9: monitor dependency cycle: LOOP_A -> LOOP_B -> LOOP_A"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(bad + ":3:16: unknown monitor 'PSD_FRONTT'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(bad + ":4:15: '&' needs a boolean on each side; 'PSD_LEFT' is a scalar monitor"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;  // nothing about rule 5's NEAR
+}
+
+TEST(Cli, TableMonitorsAreListedCheckedAndSelectedWith) {
+  const std::string table = TempFile("own.mbt",
+                                     "monitor WALL_NEAR = DIST_AHEAD < 0.3 & !GOAL_VISIBLE ; a wall close ahead\n"
+                                     "monitor SIDE_GAP = abs(DIST_LEFT - DIST_RIGHT)\n"
+                                     "RL90 10 =SIDE_GAP:1@0,9@1 WALL_NEAR\n"
+                                     "STOP 5 1\n");
+  Result r = Mbl("check --vocabulary example " + table);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("2 rules, 2 monitors, valid"), std::string::npos) << r.out;
+  r = Mbl("monitors --vocabulary example --table " + table);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("WALL_NEAR"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a wall close ahead  = DIST_AHEAD < 0.3 & !GOAL_VISIBLE  (table)"), std::string::npos) << r.out;
+  const auto json = nlohmann::json::parse(Mbl("monitors --vocabulary example --json --table " + table).out);
+  EXPECT_EQ(json.back()["name"], "SIDE_GAP");
+  EXPECT_EQ(json.back()["kind"], "scalar");
+  EXPECT_EQ(json.back()["definition"], "abs(DIST_LEFT - DIST_RIGHT)");
+  // select evaluates them from the monitors they read.
+  r = Mbl("select --vocabulary example " + table + " --set 'DIST_AHEAD=0.1,DIST_LEFT=0.2,DIST_RIGHT=0.7' --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["table_monitors"]["WALL_NEAR"], true);
+  EXPECT_NEAR(j["table_monitors"]["SIDE_GAP"].get<double>(), 0.5, 1e-6);
+  EXPECT_EQ(j["rules"][0]["status"], "chosen");
+  EXPECT_NEAR(j["rules"][0]["weight"].get<double>(), 5.0, 1e-5);
+  r = Mbl("select --vocabulary example " + table + " --set 'WALL_NEAR'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("'WALL_NEAR' is defined in the table"), std::string::npos) << r.out;
 }
 
 TEST(Cli, SelectPrintsEveryRuleAndCountsDraws) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include "run_mbl.h"  // (same folder: these tests link no mbl library)
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -133,6 +134,50 @@ TEST(RecordCli, EveryRecordedFrameReadsBackBitForBit) {
   }
   EXPECT_EQ(with_map, maps.size());
   EXPECT_GT(chosen, 10u);
+}
+
+// A table's own monitors run with the navigation module: recorded in every frame like the
+// built-in ones (with their definitions in the recording), explained by `why`, and replayed bit
+// for bit from the recording alone.
+TEST(RecordCli, TableDefinedMonitorsAreRecordedExplainedAndReplayed) {
+  const std::string table = Temp("own-monitors.mbt");
+  {
+    std::ofstream out(table);
+    out << ReadAll(std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt")
+        << "monitor SIDE_GAP = abs(PSD_LEFT - PSD_RIGHT) ; how far off-centre\n"
+           "monitor WALL_NEAR = PSD_FRONT < 400 & !PURSUING\n"
+           "monitor OPEN_SIDE = PSD_LEFT >= 2000 | PSD_RIGHT >= 2000\n"
+           "STOP -10 0 WALL_NEAR OPEN_SIDE ; weight 0: shown, never drawn\n";
+  }
+  const std::string p = Temp("own-monitors.mcap");
+  const Result run = Mbl("run --time-limit 10 --seed 3 --rules " + table + " --record " + p);
+  ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
+  int open_side = 0;
+  for (const double t : {1.0, 3.0, 5.0, 7.0, 9.0}) {
+    const Result why = Mbl("why " + p + " --time " + std::to_string(t) + " --json");
+    ASSERT_EQ(why.code, 0) << why.out;
+    const auto j = nlohmann::json::parse(why.out);
+    const auto& s = j["scalars"];
+    ASSERT_TRUE(s.contains("SIDE_GAP")) << s;
+    EXPECT_NEAR(s["SIDE_GAP"]["value"].get<double>(),
+                std::fabs(s["PSD_LEFT"]["value"].get<double>() - s["PSD_RIGHT"]["value"].get<double>()), 1e-3);
+    const auto& held = j["monitors_held"];
+    const bool open = std::find(held.begin(), held.end(), "OPEN_SIDE") != held.end();
+    EXPECT_EQ(open, s["PSD_LEFT"]["value"].get<double>() >= 2000 || s["PSD_RIGHT"]["value"].get<double>() >= 2000);
+    open_side += open;
+  }
+  EXPECT_GT(open_side, 0);  // (the run does pass open sides: the monitor is not trivially false)
+  const Result replay = Mbl("replay " + p + " --verify");
+  EXPECT_EQ(replay.code, 0) << replay.out;
+  EXPECT_NE(replay.out.find("match the recording bit for bit"), std::string::npos) << replay.out;
+  // Without the table's monitors the same seed drives the same run: they only observe here.
+  const Result plain = Mbl("run --time-limit 10 --seed 3 --json");
+  const Result own = Mbl("run --time-limit 10 --seed 3 --json --rules " + table);
+  const auto a = nlohmann::json::parse(plain.out.substr(plain.out.find('{')));
+  const auto b = nlohmann::json::parse(own.out.substr(own.out.find('{')));
+  EXPECT_EQ(a["decisions"], b["decisions"]);
+  EXPECT_EQ(a["path_length_m"], b["path_length_m"]);
+  EXPECT_EQ(a["belief_error_m"], b["belief_error_m"]);
 }
 
 TEST(RecordCli, ReplayMatchesBitForBit) {

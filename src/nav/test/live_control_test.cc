@@ -2,6 +2,11 @@
 // and step, actions performed on request, manual driving.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
+
 #include "core/rng.h"
 #include "nav/nav_config.h"
 #include "nav/navigation_module.h"
@@ -31,6 +36,47 @@ struct Fixture {
     return c;
   }
 };
+
+// docs/file-formats.md's example of table-defined monitors, taken from the page itself.
+std::string DocumentedMonitorExample() {
+  std::ifstream in(std::string(MBL_SOURCE_DIR) + "/docs/file-formats.md");
+  const std::string page{std::istreambuf_iterator<char>(in), {}};
+  const size_t section = page.find("### Monitors defined in a table");
+  const size_t start = page.find("```\n", section) + 4;
+  return page.substr(start, page.find("```", start) - start);
+}
+
+// A table with monitors of its own, swapped in live (the console's table load): they are
+// evaluated every tick after the built-in ones and described in the frame like them.
+TEST(NavLiveControl, ATablesOwnMonitorsAreEvaluatedEveryTick) {
+  Fixture f;
+  const std::string example = DocumentedMonitorExample();
+  ASSERT_NE(example.find("monitor SIDE_GAP"), std::string::npos) << example;
+  const std::string path = std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt";
+  std::ifstream in(path);
+  const std::string text = std::string{std::istreambuf_iterator<char>(in), {}} + example;
+  const RuleTable table = RuleTable::Parse(text, "with-monitors.mbt", NavigationVocabulary());
+  ASSERT_EQ(table.monitors().size(), 5);
+  f.nav.SetTable(table);
+  const MonitorSchema& schema = table.schema();
+  auto slot = [&](const char* name) { return schema.slot(*schema.Find(name)); };
+  auto bit = [](const record::Frame& frame, int s) { return ((frame.bools[s >> 6] >> (s & 63)) & 1u) != 0; };
+  int blocked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    f.Tick();
+    record::Frame frame;
+    f.nav.Describe(frame);
+    ASSERT_EQ(frame.bool_count, schema.bool_count());
+    ASSERT_EQ(frame.scalars.size(), static_cast<size_t>(schema.scalar_count()));
+    const bool near = frame.scalars[slot("PSD_FRONT")] < 200;
+    EXPECT_EQ(bit(frame, slot("NEAR_WALL")), near) << "tick " << i;
+    EXPECT_EQ(bit(frame, slot("BLOCKED")), near && !bit(frame, slot("GOAL_AHEAD"))) << "tick " << i;
+    EXPECT_FLOAT_EQ(frame.scalars[slot("SIDE_GAP")],
+                    std::fabs(frame.scalars[slot("PSD_LEFT")] - frame.scalars[slot("PSD_RIGHT")]));
+    blocked += bit(frame, slot("BLOCKED"));
+  }
+  EXPECT_GT(blocked, 0);  // the robot does come close to walls in 40 s
+}
 
 TEST(NavLiveControl, WithoutExecutionRulesAreChosenButNotExecuted) {
   Fixture f;
