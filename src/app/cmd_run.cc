@@ -4,6 +4,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "app/builtins.h"
 #include "app/commands.h"
 #include "app/record_run.h"
 #include "app/run_scene.h"
@@ -73,7 +74,8 @@ nlohmann::json RunResultJson(const RunResult& r) {
 }
 
 void AddRunCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("run", "Run the navigation goal-module in a scene until it finds the goal or fails");
+  auto* cmd = app.add_subcommand(
+      "run", "Run a goal-module (default find_goal: navigation) in a scene until it succeeds or fails");
   auto scene = AddSceneArgs(*cmd);
   auto o = std::make_shared<RunOptions>();
   auto speed = std::make_shared<std::string>("max");
@@ -88,8 +90,10 @@ void AddRunCommand(CLI::App& app) {
       "--explore-map", *explore_png,
       "Write the explorer's remembered map (MX) at the end of the run to this PNG file (and under the path in --svg)");
   cmd->add_option("--svg", *svg, "Write the world with the true path driven to this SVG file");
-  cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
-  cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
+  cmd->add_option("--module", o->module, "The goal-module to run: " + CurrentRegistry().ModuleNames())
+      ->capture_default_str();
+  cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the module's own (tables/navigation.mbt)");
+  cmd->add_option("--config", o->config, "The module's settings (.yaml); default: its own (tables/navigation.yaml)");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")
       ->check(CLI::PositiveNumber);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/builtins.h"
 #include "app/vocabulary.h"
 #include "core/example_vocabulary.h"
 #include "nav/navigation_module.h"
@@ -13,14 +14,14 @@
 namespace mbl::app {
 
 Vocabulary BuiltinVocabulary(const std::string& name) {
-  if (name == "navigation") return NavigationVocabulary();
-  if (name == "example") return ExampleVocabulary();
-  throw InputError({"--vocabulary", 0, 0}, "expected navigation or example, got '" + name + "'");
+  if (const VocabularyType* v = CurrentRegistry().FindVocabulary(name)) return v->vocabulary;
+  throw InputError({"--vocabulary", 0, 0}, "expected " + CurrentRegistry().VocabularyNames() + ", got '" + name + "'");
 }
 
 std::shared_ptr<std::string> AddVocabularyOption(CLI::App& cmd) {
   auto name = std::make_shared<std::string>("navigation");
-  cmd.add_option("--vocabulary", *name, "Monitors and actions: navigation (default) or example");
+  cmd.add_option("--vocabulary", *name, "Monitors and actions: " + CurrentRegistry().VocabularyNames())
+      ->capture_default_str();
   return name;
 }
 
@@ -75,6 +76,25 @@ void AddActionsCommand(CLI::App& app) {
     }
     for (const ActionInfo& a : actions.all()) {
       std::cout << std::left << std::setw(9) << a.name << a.description << (a.motion ? "" : " (not motion)") << "\n";
+    }
+  });
+}
+
+void AddModulesCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("modules", "List every registered goal-module type: name, vocabulary, table, description");
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([json] {
+    nlohmann::json out = nlohmann::json::array();
+    for (const ModuleType& m : CurrentRegistry().modules()) {
+      out.push_back({{"name", m.name}, {"vocabulary", m.vocabulary}, {"rules", m.rules}, {"description", m.description}});
+    }
+    if (*json) {
+      std::cout << out.dump(2) << "\n";
+      return;
+    }
+    for (const ModuleType& m : CurrentRegistry().modules()) {
+      std::cout << std::left << std::setw(18) << m.name << std::setw(14) << m.vocabulary << m.description << "\n";
     }
   });
 }

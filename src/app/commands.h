@@ -19,6 +19,7 @@ void AddCheckCommand(CLI::App& app);
 void AddSelectCommand(CLI::App& app);
 void AddMonitorsCommand(CLI::App& app);
 void AddActionsCommand(CLI::App& app);
+void AddModulesCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddWhyCommand(CLI::App& app);

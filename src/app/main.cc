@@ -1,10 +1,13 @@
-// mbl: the command line. `mbl --help` lists every command, `mbl CMD --help` its options.
+// mbl::Main: the command line. `mbl --help` lists every command, `mbl CMD --help` its options.
+// The `mbl` executable is Main over Builtins() (mbl_main.cc); a user's executable is Main over a
+// registry with their own vocabulary and goal-modules added (builtins.h).
 #include <cmath>
 #include <exception>
 #include <iostream>
 #include <sstream>
 #include <string>
 
+#include "app/builtins.h"
 #include "app/commands.h"
 #include "core/error.h"
 
@@ -13,6 +16,21 @@ int& ExitCode() {
   static int code = 0;
   return code;
 }
+namespace {
+const Registry* current_registry = nullptr;
+}  // namespace
+
+const Registry& CurrentRegistry() {
+  static const Registry builtins = Builtins();  // (library users that never called Main)
+  return current_registry ? *current_registry : builtins;
+}
+
+const ModuleType& FindModuleType(const std::string& name, const std::string& where) {
+  if (const ModuleType* type = CurrentRegistry().FindModule(name)) return *type;
+  throw InputError({where, 0, 0}, "unknown goal-module '" + name + "' (expected " + CurrentRegistry().ModuleNames() +
+                                      "; see `mbl modules`)");
+}
+
 namespace {
 
 // Every option that takes a value rejects an empty one, and every number option NaN and the
@@ -41,7 +59,9 @@ void RequireMeaningfulValues(CLI::App& app) {
 }  // namespace
 }  // namespace mbl::app
 
-int main(int argc, char** argv) {
+int mbl::Main(int argc, char** argv, const Registry& registry) {
+  mbl::app::current_registry = &registry;
+  mbl::app::ExitCode() = 0;
   CLI::App app{"MBL: multimodal behaviour learning for mobile robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", MBL_VERSION);
@@ -49,6 +69,7 @@ int main(int argc, char** argv) {
   mbl::app::AddSelectCommand(app);
   mbl::app::AddMonitorsCommand(app);
   mbl::app::AddActionsCommand(app);
+  mbl::app::AddModulesCommand(app);
   mbl::app::AddRunCommand(app);
   mbl::app::AddEvalCommand(app);
   mbl::app::AddWhyCommand(app);

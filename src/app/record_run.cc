@@ -1,5 +1,7 @@
 #include "app/record_run.h"
 
+#include "app/builtins.h"
+
 #include <charconv>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -78,13 +80,16 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   if (!robot.empty() && std::find(attached.begin(), attached.end(), robot) == attached.end()) {
     if (const auto text = ReadRunFile(robot)) recorder_.Attach(robot, "text/plain", *text);
   }
-  const std::string rules_name =
-      options.rules.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.mbt" : options.rules;
+  const ModuleType& type = RunModuleType(options);
+  // The navigation modules read tables/navigation.yaml when no --config is given; other modules
+  // have settings of their own only when --config names them.
+  const bool navigation = type.vocabulary == "navigation";
+  const std::string rules_name = options.rules.empty() ? type.rules : options.rules;
   const std::string config_name =
-      options.config.empty() ? std::string(kBuiltinPrefix) + "tables/navigation.yaml" : options.config;
+      options.config.empty() && navigation ? std::string(kBuiltinPrefix) + "tables/navigation.yaml" : options.config;
   recorder_.Attach(kRulesAttachment, "text/plain", Required(ReadRunFile(rules_name), rules_name));
-  const std::string config_text = Required(ReadRunFile(config_name), config_name);
-  recorder_.Attach(kConfigAttachment, "application/yaml", config_text);
+  const std::string config_text = config_name.empty() ? "" : Required(ReadRunFile(config_name), config_name);
+  if (!config_name.empty()) recorder_.Attach(kConfigAttachment, "application/yaml", config_text);
   const std::string qtable_name = options.driver == "learned" ? DriverTableName(options) : "";
   if (!qtable_name.empty()) {
     recorder_.Attach(kQTableAttachment, "application/octet-stream", Required(ReadRunFile(qtable_name), qtable_name));
@@ -94,7 +99,7 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   }
 
   // For `mbl why`: the rules and monitors by index and slot.
-  const RuleTable table = LoadNavigationTable(options.rules);
+  const RuleTable table = LoadModuleTable(type, options.rules);
   nlohmann::json rules = nlohmann::json::array();
   for (int r = 0; r < table.size(); ++r) {
     rules.push_back({{"index", r},
@@ -107,11 +112,13 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
   recorder_.Attach(kMonitorsJsonAttachment, "application/json", MonitorsToJson(table.schema()).dump());
 
   // (From the attached text: the file is read once, and the flag is the attached config's.)
-  const bool correct_drift = options.correct_drift.value_or(ParseNavConfig(config_text, config_name).correct_drift);
+  const bool correct_drift =
+      options.correct_drift.value_or(navigation && ParseNavConfig(config_text, config_name).correct_drift);
   recorder_.Meta(std::string(record::kRunMetadata), {{"mbl_version", MBL_VERSION},
                                                      {"seed", std::to_string(options.seed)},
                                                      {"time_limit_s", Exact(options.time_limit)},
                                                      {"controller", options.controller},
+                                                     {"module", type.name},
                                                      {"driver", options.driver},
                                                      {"qtable", qtable_name},
                                                      {"camera_latency_s", Exact(options.camera_latency)},
@@ -216,8 +223,10 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   o.correct_drift = drift == "true";
   if (m.count("noise_scale")) o.noise_scale = ParseExact(m, "noise_scale", file);
   (void)RunNoise(o.noise, o.noise_scale, {}, file + " (metadata mbl.run noise)");
-  std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules},
-                                                             {kConfigAttachment, &o.config}};
+  o.module = m.count("module") ? m.at("module") : "find_goal";  // (find_goal before modules were named)
+  const ModuleType& type = FindModuleType(o.module, file + " (metadata mbl.run module)");
+  std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules}};
+  if (!m.count("config") || !m.at("config").empty()) files.emplace_back(kConfigAttachment, &o.config);
   if (m.count("qtable") && !m.at("qtable").empty()) files.emplace_back(kQTableAttachment, &o.qtable);
   if (m.count("recipe") && !m.at("recipe").empty()) files.emplace_back(kRecipeAttachment, &o.recipe);
   for (const auto& [attachment, target] : files) {
@@ -226,8 +235,10 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
     // Checked here, so an error names the recording and the attachment, not the copy below.
     const std::string name = file + " (attachment " + attachment + ")";
     if (FindInvalidUtf8(a->data)) throw InputError({name, 0, 0}, "invalid UTF-8");
-    if (target == &o.rules) (void)RuleTable::Parse(a->data, name, NavigationVocabulary());
-    if (target == &o.config) (void)ParseNavConfig(a->data, name);
+    if (target == &o.rules) {
+      (void)RuleTable::Parse(a->data, name, CurrentRegistry().FindVocabulary(type.vocabulary)->vocabulary);
+    }
+    if (target == &o.config && type.vocabulary == "navigation") (void)ParseNavConfig(a->data, name);
     if (target == &o.qtable) (void)learn::ParseQTable(a->data, name);
     if (target == &o.recipe) (void)ParseRecipe(a->data, name);
     *target = work_dir + "/" + attachment;

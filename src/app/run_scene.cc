@@ -1,5 +1,7 @@
 #include "app/run_scene.h"
 
+#include "app/builtins.h"
+
 #include <unistd.h>
 
 #include <utility>
@@ -47,15 +49,39 @@ learn::QTable LoadDriverTable(const std::string& path) {
                             std::string(kBuiltinPrefix) + std::string(kShippedDriverTable));
 }
 
-std::unique_ptr<Driver> MakeDriver(const RunOptions& options) {
-  if (options.driver == "cautious") {
-    if (!options.qtable.empty())
-      throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
+std::unique_ptr<Driver> MakeDriver(const RunOptions& options) { return MakeDriver(options.driver, options.qtable); }
+
+std::unique_ptr<Driver> MakeDriver(const std::string& driver, const std::string& qtable) {
+  if (driver == "cautious") {
+    if (!qtable.empty()) throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
     return nullptr;  // the module's default
   }
-  if (options.driver != "learned")
-    throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + options.driver + "'");
-  return std::make_unique<learn::LearnedDriver>(LoadDriverTable(options.qtable));
+  if (driver != "learned") throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + driver + "'");
+  return std::make_unique<learn::LearnedDriver>(LoadDriverTable(qtable));
+}
+
+const ModuleType& RunModuleType(const RunOptions& options) {
+  if (options.recipe.empty()) return FindModuleType(options.module);
+  const Recipe recipe = LoadRecipe(options.recipe);
+  if (recipe.steps.empty()) throw InputError({options.recipe, 0, 0}, "the recipe has no steps");
+  const RecipeStep& first = recipe.steps.front();
+  return FindModuleType(first.module, options.recipe + ":" + std::to_string(first.line) + ":" +
+                                          std::to_string(first.column));
+}
+
+RuleTable LoadModuleTable(const ModuleType& type, const std::string& path) {
+  const Vocabulary vocabulary = CurrentRegistry().FindVocabulary(type.vocabulary)->vocabulary;
+  const std::string& file = path.empty() ? type.rules : path;
+  if (file.empty()) {
+    throw InputError({"--rules", 0, 0}, "goal-module '" + type.name + "' has no table of its own: give --rules FILE");
+  }
+  if (file.rfind(kBuiltinPrefix, 0) == 0) {
+    const std::string shipped = file.substr(std::string_view(kBuiltinPrefix).size());
+    const auto text = BuiltinFile(shipped);
+    if (!text) throw InputError({file, 0, 0}, "no such built-in file");
+    return RuleTable::Parse(*text, file, vocabulary);
+  }
+  return RuleTable::Load(file, vocabulary);
 }
 
 FrameObserver TraceTo(std::ostream& out) {
@@ -108,48 +134,42 @@ SimRobotOptions SimOptions(const RunOptions& options, const WorldModel& world) {
   return sim;
 }
 
-std::unique_ptr<GoalModule> MakePlanModule(const RecipeStep& step, const PlanMemory& memory, const RobotSpec& robot,
-                                           const RuleTable& table, const NavConfig& config, Rng& rng,
-                                           const RunOptions& options) {
-  NavConfig c = config;
-  if (step.time_limit) c.time_limit = *step.time_limit;
-  NavGoal goal;
-  if (step.module == "return_to_start") {
-    goal.kind = NavGoal::Kind::kPoint;
-    goal.point = memory.start.Position();
-  } else if (step.module != "find_goal") {
-    return nullptr;
-  }
-  return std::make_unique<NavigationModule>(step.module, robot, table, c, goal, rng, MakeDriver(options));
-}
-
 SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
     : world_(world),
       options_(options),
       rng_(options.seed),
-      table_(LoadNavigationTable(options.rules)),
-      config_(LoadNavigationConfig(options.config)) {
-  if (options.correct_drift) config_.correct_drift = *options.correct_drift;
+      type_(&RunModuleType(options)),
+      table_(LoadModuleTable(*type_, options.rules)),
+      module_options_{{"driver", options.driver},
+                      {"qtable", options.qtable},
+                      {"correct_drift", options.correct_drift ? (*options.correct_drift ? "true" : "false") : ""}} {
   robot_ = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
   if (!options.recipe.empty()) {
     if (options.controller != "rules")
       throw InputError({"--controller", 0, 0}, "a plan runs the rules controller's goal-modules");
-    MakeDriver(options);  // validates --driver / --qtable before the plan starts
-    auto plan =
-        std::make_unique<Planner>(LoadRecipe(options.recipe), [this](const RecipeStep& step, const PlanMemory& memory) {
-          return MakePlanModule(step, memory, world_.robot, table_, config_, rng_, options_);
+    Recipe recipe = LoadRecipe(options.recipe);
+    for (const RecipeStep& step : recipe.steps) {
+      const ModuleType* type = CurrentRegistry().FindModule(step.module);
+      if (type && type->vocabulary != type_->vocabulary) {
+        throw InputError({recipe.source, step.line, step.column},
+                         "goal-module '" + step.module + "' reads tables in vocabulary '" + type->vocabulary +
+                             "', the plan's first step in '" + type_->vocabulary + "': a plan's steps share one table");
+      }
+    }
+    auto plan = std::make_unique<Planner>(
+        std::move(recipe), [this](const RecipeStep& step, const PlanMemory& memory) -> std::unique_ptr<GoalModule> {
+          const ModuleType* type = CurrentRegistry().FindModule(step.module);
+          if (!type) return nullptr;
+          return MakeModule(*type, step.module, step.time_limit, &memory);
         });
     plan_ = plan.get();
     module_ = std::move(plan);
   } else if (options.controller == "rules") {
-    NavConfig config = config_;
-    config.time_limit = options.time_limit;
-    auto m = std::make_unique<NavigationModule>("find_goal", world.robot, table_, config, NavGoal{}, rng_,
-                                                MakeDriver(options));
-    nav_ = m.get();
-    module_ = std::move(m);
+    module_ = MakeModule(*type_, type_->name, options.time_limit, nullptr);
+    nav_ = dynamic_cast<NavigationModule*>(module_.get());
   } else {
-    NavConfig config = config_;
+    NavConfig config = LoadNavigationConfig(options.config);
+    if (options.correct_drift) config.correct_drift = *options.correct_drift;
     config.time_limit = options.time_limit;
     module_ = MakeBaseline(options.controller, world.robot, config, rng_);
     if (!module_)
@@ -157,6 +177,14 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
                        "expected rules, wall-follower or random-walk, got '" + options.controller + "'");
   }
   runner_ = std::make_unique<Runner>(*robot_, *module_, options.speed);
+}
+
+std::unique_ptr<GoalModule> SceneRun::MakeModule(const ModuleType& type, const std::string& name,
+                                                 std::optional<double> time_limit, const PlanMemory* plan) {
+  const ModuleContext context{name, world_.robot, table_, rng_, time_limit, plan, options_.config, module_options_};
+  std::unique_ptr<GoalModule> module = type.make(context);
+  if (!module) throw std::logic_error("goal-module type '" + type.name + "' made no module");
+  return module;
 }
 
 const NavigationModule* SceneRun::Nav() const {

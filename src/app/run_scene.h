@@ -5,6 +5,7 @@
 #include <functional>
 #include <iosfwd>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "nav/nav_config.h"
 #include "nav/navigation_module.h"
 #include "plan/planner.h"
+#include "plan/registry.h"
 #include "run/runner.h"
 #include "sim/sim_robot.h"
 #include "sim/world.h"
@@ -22,8 +24,8 @@
 namespace mbl::app {
 
 struct RunOptions {
-  std::string rules;   ///< .mbt file; "" = the shipped tables/navigation.mbt
-  std::string config;  ///< navigation .yaml; "" = the shipped tables/navigation.yaml
+  std::string rules;   ///< .mbt file; "" = the module type's own (navigation: the shipped tables/navigation.mbt)
+  std::string config;  ///< the module's settings; "" = its own (navigation: the shipped tables/navigation.yaml)
   uint64_t seed = 1;
   double time_limit = 900;                                 ///< s, simulated
   double speed = std::numeric_limits<double>::infinity();  ///< sim seconds per wall second
@@ -34,7 +36,8 @@ struct RunOptions {
   double camera_latency = 0;        ///< s from taking a camera frame to its arrival (SimRobotOptions)
   std::string noise = "realistic";  ///< sensor and actuator profile (sim/noise.h): ideal | realistic | harsh
   double noise_scale = 1;           ///< every figure of the profile times this
-  std::string recipe;               ///< plan recipe (.yaml) of goal-modules; "" = one find_goal module
+  std::string module = "find_goal";  ///< the registered goal-module type a run without a recipe runs
+  std::string recipe;               ///< plan recipe (.yaml) of goal-modules; "" = one `module`
   /// Overrides the navigation config's correct_drift (a replay of a recording made before the
   /// Localizer existed runs without it).
   std::optional<bool> correct_drift;
@@ -64,6 +67,11 @@ struct RunResult {
 
 /// The rule table and navigation config of `options`, validated (InputError on bad input).
 RuleTable LoadNavigationTable(const std::string& path);
+/// The goal-module type a run runs: its recipe's first step's, or --module's (InputError).
+const ModuleType& RunModuleType(const RunOptions& options);
+/// A module type's table: `path`, or the type's own (a file or builtin:...), validated against
+/// its vocabulary (InputError; also when neither is given).
+RuleTable LoadModuleTable(const ModuleType& type, const std::string& path);
 NavConfig LoadNavigationConfig(const std::string& path);
 
 /// The Q-table file of the learned driver: `options.qtable`, or the shipped "builtin:tables/driver.q".
@@ -73,6 +81,7 @@ learn::QTable LoadDriverTable(const std::string& path);
 /// The trajectory driver `options` ask for (nullptr: the goal-module's own, the cautious one).
 /// InputError for an unknown driver or a bad Q-table.
 std::unique_ptr<Driver> MakeDriver(const RunOptions& options);
+std::unique_ptr<Driver> MakeDriver(const std::string& driver, const std::string& qtable);
 
 /// The true path of a run as SVG polyline points ("x,y x,y ...", m), one every 0.1 s.
 class PathTrace {
@@ -102,12 +111,6 @@ FrameObserver TraceTo(std::ostream& out);
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,
                   const ExploreMap::Image* grid = nullptr);
 
-/// The goal-modules a plan may name: find_goal (the red goal, by vision) and return_to_start
-/// (the odometry pose where the plan started).
-std::unique_ptr<GoalModule> MakePlanModule(const RecipeStep& step, const PlanMemory& memory, const RobotSpec& robot,
-                                           const RuleTable& table, const NavConfig& config, Rng& rng,
-                                           const RunOptions& options);
-
 /// A run ready to tick. InputError on bad options or files.
 class SceneRun {
  public:
@@ -131,11 +134,15 @@ class SceneRun {
   RunResult Result() const;
 
  private:
+  std::unique_ptr<GoalModule> MakeModule(const ModuleType& type, const std::string& name,
+                                         std::optional<double> time_limit, const PlanMemory* plan);
+
   const WorldModel& world_;
   RunOptions options_;
   Rng rng_;
+  const ModuleType* type_;
   RuleTable table_;
-  NavConfig config_;
+  std::map<std::string, std::string> module_options_;
   std::unique_ptr<SimRobot> robot_;
   std::unique_ptr<GoalModule> module_;
   NavigationModule* nav_ = nullptr;

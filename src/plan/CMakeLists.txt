@@ -1,4 +1,4 @@
 # mbl_plan: recipes and the planner, a goal-module that sequences goal-modules.
-add_library(mbl_plan planner.cc)
+add_library(mbl_plan planner.cc registry.cc)
 target_link_libraries(mbl_plan PUBLIC mbl_core mbl_run PRIVATE yaml-cpp)
 mbl_test(planner_test SOURCES test/planner_test.cc LIBS mbl_plan)
