@@ -12,13 +12,16 @@ namespace {
 
 void PrintSummary(const WorldModel& w) {
   const Bounds b = WorldBounds(w);
-  size_t cans = 0;
-  for (const WorldObject& o : w.objects) cans += o.kind == ObjectKind::kCan;
+  size_t cans = 0, posts = 0;
+  for (const WorldObject& o : w.objects) {
+    cans += o.kind == ObjectKind::kCan;
+    posts += o.kind == ObjectKind::kPost;
+  }
   std::cout << std::fixed << std::setprecision(3);
   std::cout << "scene " << w.name << " (" << (w.files.empty() ? "" : w.files.front()) << ")\n"
             << "  walls:   " << w.walls.size() << " segments, " << TotalWallLength(w) << " m in total\n"
             << "  extent:  (" << b.min.x << ", " << b.min.y << ") to (" << b.max.x << ", " << b.max.y << ") m\n"
-            << "  objects: " << cans << " cans, " << w.objects.size() - cans << " boxes\n"
+            << "  objects: " << cans << " cans, " << w.objects.size() - cans - posts << " boxes, " << posts << " posts\n"
             << "  goals:  ";
   if (w.goals.empty()) std::cout << " none";
   for (const Vec2& g : w.goals) std::cout << " (" << g.x << ", " << g.y << ")";

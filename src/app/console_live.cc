@@ -118,7 +118,7 @@ nlohmann::json WorldJson(const WorldModel& w) {
   for (const WorldObject& o : w.objects) {
     char colour[8];
     std::snprintf(colour, sizeof colour, "#%02x%02x%02x", o.colour[0], o.colour[1], o.colour[2]);
-    objects.push_back({{"kind", o.kind == ObjectKind::kCan ? "can" : "box"},
+    objects.push_back({{"kind", ObjectKindName(o.kind)},
                        {"x", o.pose.x},
                        {"y", o.pose.y},
                        {"phi", o.pose.theta},

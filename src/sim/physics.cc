@@ -85,7 +85,7 @@ Simulation::Simulation(const WorldModel& model, std::unique_ptr<mbl::Rng> own, c
   for (size_t k = 0; k < objects_.size(); ++k) {
     const WorldObject& o = objects_[k];
     b2BodyDef bd;
-    bd.type = b2_dynamicBody;
+    bd.type = o.kind == ObjectKind::kPost ? b2_staticBody : b2_dynamicBody;  // posts stand fixed
     bd.position = ToB2(o.pose.Position());
     bd.angle = static_cast<float>(o.pose.theta);
     b2Body* body = world.CreateBody(&bd);
@@ -93,7 +93,7 @@ Simulation::Simulation(const WorldModel& model, std::unique_ptr<mbl::Rng> own, c
     b2PolygonShape square;
     double area = 0;
     b2FixtureDef fd;
-    if (o.kind == ObjectKind::kCan) {
+    if (IsRound(o.kind)) {
       circle.m_radius = ToB2(o.radius);
       fd.shape = &circle;
       area = kPi * o.radius * o.radius;

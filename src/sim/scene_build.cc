@@ -43,6 +43,18 @@ WorldObject MakeCan(Pose2 pose, const std::string& model) {
   return can;
 }
 
+WorldObject MakePost(Vec2 position, Rgb colour) {
+  WorldObject post;
+  post.kind = ObjectKind::kPost;
+  post.pose = {position.x, position.y, 0};
+  post.radius = 0.03;  // a 6 cm pole, taller than the walls: seen over them
+  post.height = 0.25;
+  post.mass = 1;
+  post.colour = colour;
+  post.model = "post";
+  return post;
+}
+
 WorldObject MakeBox(Pose2 pose, const std::string& model) {
   WorldObject box;
   box.kind = ObjectKind::kBox;

@@ -29,6 +29,8 @@ class GridWalls {
 WorldObject MakeCan(Pose2 pose, const std::string& model = "can");
 /// A pushable box standing at `pose`.
 WorldObject MakeBox(Pose2 pose, const std::string& model);
+/// A fixed post 6 cm across and 25 cm tall, in `colour` (the `.sim` line `post x y R G B`).
+WorldObject MakePost(Vec2 position, Rgb colour);
 /// Adds a red goal can to the world and its position to the goals.
 void AddGoalCan(WorldModel& world, Pose2 pose, const std::string& model = "can");
 

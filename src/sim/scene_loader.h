@@ -56,8 +56,8 @@ WorldModel ParseMicromouse(std::string_view text, const std::string& filename, d
 /// `.sim`: `world FILE` / `maze FILE` (relative to the .sim, `%sim%` = options.sim_root),
 /// `object x y phi friction MODEL` (MODEL containing "can": a red goal can, else a pushable box),
 /// `can x y phi`, `robi FILE|NAME [program] [x y phi]` (NAME: a built-in robot such as S4Y) and,
-/// an MBL extension, `noise FILE.yaml` (the scene's noise figures, over the robot's own).
-/// Missing files are InputErrors at the line naming them.
+/// MBL extensions: `noise FILE.yaml` (the scene's noise figures, over the robot's own) and
+/// `post x y R G B` (a fixed coloured post, mm and 0..255). Missing files are InputErrors at the line naming them.
 WorldModel ParseSim(std::string_view text, const std::string& filename, const SceneOptions& options,
                     const FileReader& read);
 

@@ -130,6 +130,19 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
       const std::string path = ResolvePath(l.Word(1, "a noise file name (.yaml)").text, filename, options);
       scene_noise = ParseNoiseFile(ReadOrFail(read, path, l, 1, options), path);
       files.push_back(path);
+    } else if (key == "post") {
+      // post x y R G B: a fixed coloured post (an MBL extension; landmarks and targets).
+      if (l.tokens.size() != 6) throw InputError(l.Where(3), "expected post x y R G B (mm, colour 0..255)");
+      auto channel = [&](size_t i) {
+        const double v = l.Number(i, "a colour channel 0..255");
+        if (!(v >= 0 && v <= 255 && v == std::floor(v))) throw InputError(l.Where(i), "expected a colour channel 0..255");
+        return static_cast<uint8_t>(v);
+      };
+      const Vec2 at{l.Number(1, "post x in mm") * kMm, l.Number(2, "post y in mm") * kMm};
+      if (!(std::fabs(at.x) <= kMaxCoordinate && std::fabs(at.y) <= kMaxCoordinate)) {
+        throw InputError(l.Where(1), "coordinates beyond 10 km");
+      }
+      objects.push_back(MakePost(at, {channel(3), channel(4), channel(5)}));
     } else if (key == "can") {
       objects.push_back(MakeCan(l.Pose(1, "can position", true)));
     } else if (key == "robi" || key == "robot") {

@@ -28,7 +28,17 @@ struct Wall {
   Rgb colour{200, 200, 200};
 };
 
-enum class ObjectKind { kCan, kBox };
+enum class ObjectKind {
+  kCan,   ///< the red goal can: a light cylinder
+  kBox,   ///< a pushable square box
+  kPost,  ///< a coloured post: a fixed cylinder (a landmark or a target; MBL's `post` line)
+};
+/// Cylinders (cans, posts) and squares (boxes) are all the shapes there are.
+inline bool IsRound(ObjectKind kind) { return kind != ObjectKind::kBox; }
+/// "can" | "box" | "post" (scene JSON, the console).
+inline const char* ObjectKindName(ObjectKind kind) {
+  return kind == ObjectKind::kCan ? "can" : kind == ObjectKind::kBox ? "box" : "post";
+}
 
 struct WorldObject {
   ObjectKind kind = ObjectKind::kBox;

@@ -92,7 +92,7 @@ nlohmann::json WorldToJson(const WorldModel& world) {
   }
   nlohmann::json objects = nlohmann::json::array();
   for (const WorldObject& o : world.objects) {
-    objects.push_back({{"kind", o.kind == ObjectKind::kCan ? "can" : "box"},
+    objects.push_back({{"kind", ObjectKindName(o.kind)},
                        {"x", Round(o.pose.x)},
                        {"y", Round(o.pose.y)},
                        {"heading_deg", Deg(o.pose.theta)},

@@ -52,7 +52,7 @@ std::string WorldToSvg(const WorldModel& world, const SvgOptions& options) {
            Css(w.colour) + "\" stroke-width=" + Q(std::max(w.thickness, 0.002)) + " stroke-linecap=\"square\"/>\n";
   }
   for (const WorldObject& o : world.objects) {
-    if (o.kind == ObjectKind::kCan) {
+    if (IsRound(o.kind)) {
       svg += "<circle cx=" + Q(o.pose.x) + " cy=" + Q(o.pose.y) + " r=" + Q(o.radius) + " fill=\"" + Css(o.colour) +
              "\"/>\n";
     } else {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "sim/scene_build.h"
 #include "sim/test/sim_test_util.h"
 
 namespace mbl {
@@ -98,6 +99,17 @@ TEST(Physics, BoxIsPushedAndStopsByFriction) {
   EXPECT_LT(stopped.x - pushed, 0.05);  // slid a little and stopped
   Advance(sim, 1);
   EXPECT_EQ(sim.Objects()[0].pose, stopped);
+}
+
+TEST(Physics, APostStandsFixedAndStopsTheRobot) {
+  WorldModel world = test::Room(3);
+  world.objects = {MakePost({0.4, 0}, {30, 180, 50})};
+  Simulation sim(world, 1);
+  sim.SetDrive(0.3, 0);
+  Advance(sim, 2);
+  EXPECT_EQ(sim.Objects()[0].pose, world.objects[0].pose);
+  EXPECT_EQ(sim.Collisions().objects, 1);
+  EXPECT_LT(sim.RobotPose().x, 0.4 - 0.03 - 0.093 + 0.003);
 }
 
 TEST(Physics, HeavyBoxStallsTheRobot) {

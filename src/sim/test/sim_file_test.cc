@@ -155,6 +155,25 @@ TEST(Sim, ObjectsRobotsAndPositionsFromABuffer) {
   EXPECT_EQ(w.warnings[0].line, 6);
 }
 
+TEST(Sim, PostsAreFixedColouredLandmarksNotGoals) {
+  const WorldModel w = ParseSim("post 1900 600 220 30 30\npost -500 0 0 0 255\n", "s.sim", {}, NoFiles());
+  ASSERT_EQ(w.objects.size(), 2u);
+  EXPECT_EQ(w.objects[0].kind, ObjectKind::kPost);
+  EXPECT_NEAR(w.objects[0].pose.x, 1.9, 1e-12);
+  EXPECT_NEAR(w.objects[0].pose.y, 0.6, 1e-12);
+  EXPECT_EQ(w.objects[0].colour[0], 220);
+  EXPECT_EQ(w.objects[1].colour[2], 255);
+  EXPECT_TRUE(w.goals.empty());
+  EXPECT_EQ(ErrorOf([&] { ParseSim("post 1 2 3 4\n", "s.sim", {}, NoFiles()); }),
+            "s.sim:1:10: expected post x y R G B (mm, colour 0..255)");
+  EXPECT_EQ(ErrorOf([&] { ParseSim("post 1 2 3 4 256\n", "s.sim", {}, NoFiles()); }),
+            "s.sim:1:14: expected a colour channel 0..255");
+  EXPECT_EQ(ErrorOf([&] { ParseSim("post 1 2 3 4.5 6\n", "s.sim", {}, NoFiles()); }),
+            "s.sim:1:12: expected a colour channel 0..255");
+  EXPECT_EQ(ErrorOf([&] { ParseSim("post 1e12 2 3 4 5\n", "s.sim", {}, NoFiles()); }),
+            "s.sim:1:6: coordinates beyond 10 km");
+}
+
 TEST(Sim, MalformedInput) {
   const FileReader none = NoFiles();
   EXPECT_EQ(ErrorOf([&] { ParseSim("can 1 2x 0\n", "s.sim", {}, none); }),
