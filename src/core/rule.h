@@ -135,6 +135,11 @@ class RuleTable {
   /// own (`monitor` lines), and its actions. Selectors and monitor values are made from this.
   const Vocabulary& vocabulary() const { return vocab_; }
   const MonitorSchema& schema() const { return *vocab_.monitors; }
+  /// schema(), kept alive by the pointer (a table's own monitors make a schema of its own; the
+  /// vocabulary's is not owned).
+  std::shared_ptr<const MonitorSchema> SharedSchema() const {
+    return schema_ ? schema_ : std::shared_ptr<const MonitorSchema>(std::shared_ptr<void>(), vocab_.monitors);
+  }
   /// The monitors the table defines (evaluate them with a TableMonitorEvaluator).
   const TableMonitorSet& monitors() const { return monitors_; }
 

@@ -17,11 +17,7 @@ NavigationModule::NavigationModule(std::string name, const RobotSpec& robot, con
       goal_(goal),
       rng_(rng),
       perception_(robot),
-      monitors_(NavigationMonitors().Instantiate()),
-      values_(table.schema()),
-      table_monitors_(table.monitors()),
-      bool_count_(table.schema().bool_count()),
-      selector_(table, table.schema(), &NavigationActions()),
+      engine_(NavigationMonitors(), NavigationActions(), table),
       driver_(driver ? std::move(driver) : std::make_unique<CautiousDriver>(config)),
       progress_(config) {}
 
@@ -111,15 +107,12 @@ Command NavigationModule::Tick(const SensorData& data) {
   if (data.camera && config_.correct_drift) localizer_.Match(data.odometry, perception_.Map());
   UpdateState(data);
 
-  monitors_.Evaluate(NavContext{perception_, data, state_, config_}, values_);
-  table_monitors_.Evaluate(state_.time, values_);
-  selector_.Select(values_, rng_, decision_);
+  const int action = engine_.Decide(NavContext{perception_, data, state_, config_}, state_.time, rng_);
   if (execute_ || execute_once_) {
     execute_once_ = false;
-    const int action = selector_.ChosenActionId(decision_);
     action_effect_ = ExecuteAction(action, {state_, perception_, config_, rng_});
     state_.no_effect = !action_effect_;
-    if (decision_.chosen >= 0 && action != Id(NavAction::kContinue)) ++decisions_;
+    if (engine_.LastDecision().chosen >= 0 && action != Id(NavAction::kContinue)) ++decisions_;
   }
 
   if (state_.end_goal_reached) {
@@ -155,11 +148,7 @@ void NavigationModule::Describe(record::Frame& f) const {
   f.map.unknown = map.UnknownBins();
   f.interest = map.AnyInterest();
   f.goal = perception_.Goal();
-  f.bools.assign(values_.words().begin(), values_.words().end());
-  f.bool_count = bool_count_;
-  f.scalars.assign(values_.scalars().begin(), values_.scalars().end());
-  f.decision = decision_;
-  f.action = selector_.ChosenAction(decision_);
+  engine_.Describe(f);
   f.effect = action_effect_;
   const InterimGoal& g = state_.goal;
   f.interim.kind = GoalKindName(g.kind);
@@ -176,12 +165,7 @@ void NavigationModule::Describe(record::Frame& f) const {
 }
 
 void NavigationModule::SetTable(const RuleTable& table) {
-  selector_ = Selector(table, table.schema(), &NavigationActions());
-  decision_ = Decision{};
-  // The table's own monitors may have changed: their values and memory start afresh.
-  values_ = MonitorValues(table.schema());
-  table_monitors_ = TableMonitorEvaluator(table.monitors());
-  bool_count_ = table.schema().bool_count();
+  engine_.SetTable(table);  // (the last decision's rule indices belonged to the old table)
 }
 
 bool NavigationModule::PerformAction(int action) {

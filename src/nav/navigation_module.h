@@ -20,6 +20,7 @@
 #include "nav/progress_watch.h"
 #include "perception/perception.h"
 #include "run/goal_module.h"
+#include "run/rule_engine.h"
 
 namespace mbl {
 
@@ -58,8 +59,8 @@ class NavigationModule final : public GoalModule {
   void Describe(record::Frame& frame) const override;
 
   const NavState& State() const { return state_; }
-  const Decision& LastDecision() const { return decision_; }
-  const Selector& GetSelector() const { return selector_; }
+  const Decision& LastDecision() const { return engine_.LastDecision(); }
+  const Selector& GetSelector() const { return engine_.GetSelector(); }
   int64_t Decisions() const override { return decisions_; }
   std::optional<Pose2> Belief() const override { return state_.odometry; }
   const Localizer& Localization() const { return localizer_; }
@@ -90,12 +91,7 @@ class NavigationModule final : public GoalModule {
   Rng& rng_;
   Perception perception_;
   Localizer localizer_;
-  MonitorBank<NavContext> monitors_;
-  MonitorValues values_;  // the built-in monitors' and the table's own
-  TableMonitorEvaluator table_monitors_;
-  int bool_count_;
-  Selector selector_;
-  Decision decision_;
+  RuleEngine<NavContext> engine_;  // monitors, the table's own, selection: as any module's
   std::unique_ptr<Driver> driver_;
   NavState state_;
   ModuleStatus status_ = ModuleStatus::kRunning;
