@@ -92,3 +92,15 @@ endif()
 
 # A clone of this repository alone must build and pass: nothing may refer to files beside it.
 add_test(NAME self_contained COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-self-contained.sh)
+
+include(cmake/install.cmake)
+# The SDK as a user meets it: examples/hello-module built against an install of this build.
+if(NOT MBL_TSAN AND NOT MBL_FUZZ)
+  set(_sdk_flags "")
+  if(MBL_SANITIZE)
+    set(_sdk_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+  endif()
+  add_test(NAME sdk_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-sdk-example.sh ${CMAKE_BINARY_DIR}
+                                    ${CMAKE_BINARY_DIR}/sdk-example ${CMAKE_BUILD_TYPE} "${_sdk_flags}")
+  set_tests_properties(sdk_example PROPERTIES TIMEOUT 900)
+endif()

@@ -12,7 +12,7 @@ add_library(mbl_console
   foxglove_server.cc
   console_protocol.cc
 )
-target_include_directories(mbl_console PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(mbl_console PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 find_package(Threads REQUIRED)
 target_link_libraries(mbl_console PUBLIC mbl_core mbl_record nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE mbl::civetweb)

@@ -11,7 +11,11 @@ add_library(mbl_core
   selector.cc
   table_monitor.cc
 )
-target_include_directories(mbl_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# The SDK's public headers (include/mbl/, version.h generated) and, installed, the headers
+# they include (include/mbl/private: not an API of their own; cmake/install.cmake).
+target_include_directories(mbl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                           $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                           $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/mbl/private>)
 find_package(Threads REQUIRED)
 # libjpeg-turbo's TurboJPEG API (Debian: libturbojpeg0-dev), which ships no CMake config.
 find_path(MBL_TURBOJPEG_INCLUDE turbojpeg.h REQUIRED)

@@ -8,7 +8,7 @@ add_library(mbl_perception
   thread.cc
   vision.cc
 )
-target_include_directories(mbl_perception PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(mbl_perception PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(mbl_perception PUBLIC mbl_robot mbl::opencv)
 
 mbl_test(perception_test

@@ -10,7 +10,7 @@ add_library(mbl_record
   ros2_image.cc
   trace.cc
 )
-target_include_directories(mbl_record PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(mbl_record PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 target_link_libraries(mbl_record PUBLIC mbl_core mbl_robot mbl_perception nlohmann_json::nlohmann_json

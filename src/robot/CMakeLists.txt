@@ -5,7 +5,7 @@ add_library(mbl_robot
   camera_model.cc
   driving.cc
 )
-target_include_directories(mbl_robot PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(mbl_robot PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(mbl_robot PUBLIC mbl_core)
 
 mbl_test(robot_file_test SOURCES test/robot_file_test.cc test/text_scan_test.cc LIBS mbl_robot)

@@ -1,6 +1,6 @@
 # mbl_sim: see DESIGN.md section 3. Each part adds its sources with target_sources below.
 add_library(mbl_sim)
-target_include_directories(mbl_sim PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(mbl_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(mbl_sim PUBLIC mbl_robot)
 
 # --- Scene and robot loaders (.maz, .wld, .sim, micromouse .txt, built-in files) ---

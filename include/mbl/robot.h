@@ -1,0 +1,6 @@
+#pragma once
+// The robot as a goal-module sees it: SensorData (PSDs, camera frame and pan, odometry, time),
+// Command (v, omega, camera pan), RobotSpec (sensors, mounting, limits), Pose2 and Vec2 (m, rad).
+#include "robot/geometry.h"
+#include "robot/robot_spec.h"
+#include "robot/sensor_data.h"
