@@ -104,3 +104,8 @@ if(NOT MBL_TSAN AND NOT MBL_FUZZ)
                                     ${CMAKE_BINARY_DIR}/sdk-example ${CMAKE_BUILD_TYPE} "${_sdk_flags}")
   set_tests_properties(sdk_example PROPERTIES TIMEOUT 900)
 endif()
+# docs/extending.md followed step by step (it installs build/release: the release build's test).
+if(CMAKE_BINARY_DIR STREQUAL "${CMAKE_CURRENT_SOURCE_DIR}/build/release")
+  add_test(NAME tutorial COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-tutorial.sh ${CMAKE_BINARY_DIR}/tutorial)
+  set_tests_properties(tutorial PROPERTIES TIMEOUT 900)
+endif()

@@ -115,7 +115,9 @@ void BM_TableMonitors(benchmark::State& state) {
       case 0: text += "monitor " + name + " = " + scalar(i) + " < 0.5\n"; break;
       case 1: text += "monitor " + name + " = " + previous + " & !" + boolean(i) + "\n"; break;
       case 2: text += "monitor " + name + " = " + scalar(i) + " > 0.25 for 2s\n"; break;
-      case 3: text += "monitor " + name + " = " + scalar(i) + " - " + scalar(i + 1) + " > 0.1 | " + previous + "\n"; break;
+      case 3:
+        text += "monitor " + name + " = " + scalar(i) + " - " + scalar(i + 1) + " > 0.1 | " + previous + "\n";
+        break;
       case 4: text += "monitor " + name + " = min(" + scalar(i) + ", " + scalar(i + 3) + ") <= 0.3\n"; break;
       default: text += "monitor " + name + " = abs(" + scalar(i) + " - " + scalar(i + 2) + ") * 1000\n"; break;
     }
@@ -134,9 +136,9 @@ void BM_TableMonitors(benchmark::State& state) {
     time += 0.1;
     benchmark::DoNotOptimize(values);
   }
-  state.counters["ns_per_monitor"] = benchmark::Counter(
-      static_cast<double>(count) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_monitor"] =
+      benchmark::Counter(static_cast<double>(count) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TableMonitors)->ArgName("monitors")->Arg(100)->Unit(benchmark::kNanosecond);
 

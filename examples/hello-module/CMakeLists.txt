@@ -21,6 +21,9 @@ add_test(NAME module_listed COMMAND hello-mbl modules)
 add_test(NAME version_agrees COMMAND hello-mbl --version)
 set_tests_properties(version_agrees PROPERTIES PASS_REGULAR_EXPRESSION "^${mbl_VERSION}")
 set_tests_properties(module_listed PROPERTIES PASS_REGULAR_EXPRESSION "visit_posts +posts")
+# A two-step plan of the module's goal-modules succeeds.
+add_test(NAME tour_plan COMMAND hello-mbl plan ${CMAKE_CURRENT_SOURCE_DIR}/tour.yaml ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim
+                                --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt)
 # The robot visits the three posts in order: it says so, and the recording's ground truth agrees.
 add_test(NAME visits_the_posts_in_order
          COMMAND ${CMAKE_COMMAND} -DMBL=$<TARGET_FILE:hello-mbl> -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}

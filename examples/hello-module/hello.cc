@@ -1,25 +1,26 @@
 // hello-module: a goal-module of one's own, built only against the installed SDK
-// (docs/extending.md). The robot visits three coloured posts in order, red, green, blue: a C++
-// monitor with memory (where the next post is in the camera image), the actions that drive, the
-// table-defined monitors of posts.mbt, and a goal-module that reports success to the planner.
+// (docs/extending.md). The robot visits coloured posts in order (red, green, blue; then, in a plan,
+// back to red): a C++ monitor with memory (where the next post is in the camera image), the
+// actions that drive, the table-defined monitors of posts.mbt, and goal-modules that report
+// success or failure to the planner.
 #include <mbl/mbl.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace hello {
 
-using Colour = std::array<int, 3>;
-constexpr std::array<Colour, 3> kOrder = {{{220, 30, 30}, {30, 180, 50}, {40, 70, 230}}};
+enum Post { kRed, kGreen, kBlue };  // also the colour channel that dominates the post's pixels
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
 // What the monitors read each tick.
 struct Sight {
   const mbl::SensorData& data;
   const mbl::RobotSpec& robot;
-  int next;  // the post to visit next (index into kOrder)
+  Post next;  // the post to visit next
 };
 
 // NEXT_BEARING: the next post's bearing in degrees anticlockwise from ahead, NaN when it is not in
@@ -32,7 +33,7 @@ class NextBearing final : public mbl::Monitor<Sight> {
     bearing_ = kUnknown;
     if (!s.data.camera) return bearing_;
     const mbl::Image& im = s.data.camera->image;
-    const int channel = s.next;  // red, green, blue: the post's own colour dominates its pixels
+    const int channel = s.next;
     double columns = 0;
     int count = 0;
     for (int i = 0; i < im.width * im.height; ++i) {
@@ -51,7 +52,7 @@ class NextBearing final : public mbl::Monitor<Sight> {
   void Reset() override { post_ = -1; }
 
  private:
-  int post_ = -1;
+  int post_ = -1;  // the post bearing_ is of
   double bearing_ = kUnknown;
 };
 
@@ -84,8 +85,9 @@ const mbl::ActionSet& Actions() {
 
 class VisitPosts final : public mbl::GoalModule {
  public:
-  explicit VisitPosts(const mbl::ModuleContext& c)
-      : name_(c.name),
+  VisitPosts(const mbl::ModuleContext& c, std::vector<Post> order)
+      : order_(std::move(order)),
+        name_(c.name),
         robot_(c.robot),
         rng_(c.rng),
         time_limit_(c.time_limit.value_or(300)),
@@ -102,7 +104,7 @@ class VisitPosts final : public mbl::GoalModule {
   mbl::Command Tick(const mbl::SensorData& data) override {
     if (status_ != mbl::ModuleStatus::kRunning) return {};
     if (data.time >= time_limit_) Fail(mbl::FailReason::kTimedOut);
-    const int action = engine_.Decide(Sight{data, robot_, next_}, data.time, rng_);
+    const int action = engine_.Decide(Sight{data, robot_, order_[visited_]}, data.time, rng_);
     if (action != kContinue) {
       action_ = action;
       ++decisions_;
@@ -115,7 +117,7 @@ class VisitPosts final : public mbl::GoalModule {
       case kGo: command = {0.25, std::clamp(3 * bearing, -1.0, 1.0), {}}; break;
       case kAvoid: command = {-0.1, 1.5, {}}; break;
       case kTouch:
-        if (++next_ == static_cast<int>(kOrder.size())) status_ = mbl::ModuleStatus::kSucceeded;
+        if (++visited_ == order_.size()) status_ = mbl::ModuleStatus::kSucceeded;
         action_ = kSearch;
         break;
     }
@@ -128,13 +130,14 @@ class VisitPosts final : public mbl::GoalModule {
     reason_ = reason;
   }
 
+  std::vector<Post> order_;
   std::string name_;
   const mbl::RobotSpec& robot_;
   mbl::Rng& rng_;
   double time_limit_;
   mbl::RuleEngine<Sight> engine_;
   mbl::MonitorRef bearing_;
-  int next_ = 0;
+  size_t visited_ = 0;
   int action_ = kSearch;
   int64_t decisions_ = 0;
   mbl::ModuleStatus status_ = mbl::ModuleStatus::kRunning;
@@ -142,9 +145,14 @@ class VisitPosts final : public mbl::GoalModule {
 };
 
 void Register(mbl::Registry& registry) {
-  registry.AddVocabulary({"posts", "hello-module: the next post's bearing, the front PSD", {&Monitors().schema(), &Actions()}});
+  registry.AddVocabulary(
+      {"posts", "hello-module: the next post's bearing, the front PSD", {&Monitors().schema(), &Actions()}});
   registry.AddModule({"visit_posts", "visit the red, the green and the blue post, in that order", "posts", "",
-                      [](const mbl::ModuleContext& c) { return std::make_unique<VisitPosts>(c); }});
+                      [](const mbl::ModuleContext& c) {
+                        return std::make_unique<VisitPosts>(c, std::vector{kRed, kGreen, kBlue});
+                      }});
+  registry.AddModule({"return_to_red", "go back to the red post", "posts", "",
+                      [](const mbl::ModuleContext& c) { return std::make_unique<VisitPosts>(c, std::vector{kRed}); }});
 }
 
 }  // namespace hello

@@ -32,7 +32,8 @@ std::unique_ptr<GoalModule> MakeNavigation(const ModuleContext& c, NavGoal::Kind
 }  // namespace
 
 void RegisterNavigation(Registry& registry) {
-  registry.AddVocabulary({"navigation", "the navigation goal-module's monitors and actions (A1)", NavigationVocabulary()});
+  registry.AddVocabulary(
+      {"navigation", "the navigation goal-module's monitors and actions (A1)", NavigationVocabulary()});
   registry.AddModule({"find_goal", "find the red goal in a maze never seen before, by vision (A1)", "navigation",
                       "builtin:tables/navigation.mbt",
                       [](const ModuleContext& c) { return MakeNavigation(c, NavGoal::Kind::kRedGoal); }});

@@ -8,13 +8,14 @@
 namespace mbl::app {
 
 void AddCheckCommand(CLI::App& app) {
-  auto* cmd =
-      app.add_subcommand("check", "Validate a behaviour table (.mbt) against a registered vocabulary of monitors and actions");
+  auto* cmd = app.add_subcommand(
+      "check", "Validate a behaviour table (.mbt) against a registered vocabulary of monitors and actions");
   auto file = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "The .mbt table")->required();
   auto vocabulary = AddVocabularyOption(*cmd);
   auto module = std::make_shared<std::string>();
-  cmd->add_option("--module", *module, "Check against this goal-module's vocabulary: " + CurrentRegistry().ModuleNames());
+  cmd->add_option("--module", *module,
+                  "Check against this goal-module's vocabulary: " + CurrentRegistry().ModuleNames());
   cmd->callback([file, vocabulary, module] {
     const std::string& name = module->empty() ? *vocabulary : FindModuleType(*module).vocabulary;
     const RuleTable table = RuleTable::Load(*file, BuiltinVocabulary(name));  // throws TableError -> exit 2

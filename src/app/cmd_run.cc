@@ -128,8 +128,9 @@ void AddRunCommand(CLI::App& app) {
       std::cout << StatusName(r.status)
                 << (r.reason == FailReason::kNone ? "" : std::string(" (") + ReasonName(r.reason) + ")") << " after "
                 << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length << " m, "
-                << r.collisions << " collisions, " << r.decisions << " decisions, true distance to goal "
-                << r.goal_distance << " m\n";
+                << r.collisions << " collisions, " << r.decisions << " decisions";
+      if (r.goal_distance >= 0) std::cout << ", true distance to goal " << r.goal_distance << " m";
+      std::cout << "\n";
     }
     ExitCode() = r.status == ModuleStatus::kSucceeded ? 0 : 1;
   });

@@ -21,7 +21,8 @@ void PrintSummary(const WorldModel& w) {
   std::cout << "scene " << w.name << " (" << (w.files.empty() ? "" : w.files.front()) << ")\n"
             << "  walls:   " << w.walls.size() << " segments, " << TotalWallLength(w) << " m in total\n"
             << "  extent:  (" << b.min.x << ", " << b.min.y << ") to (" << b.max.x << ", " << b.max.y << ") m\n"
-            << "  objects: " << cans << " cans, " << w.objects.size() - cans - posts << " boxes, " << posts << " posts\n"
+            << "  objects: " << cans << " cans, " << w.objects.size() - cans - posts << " boxes, " << posts
+            << " posts\n"
             << "  goals:  ";
   if (w.goals.empty()) std::cout << " none";
   for (const Vec2& g : w.goals) std::cout << " (" << g.x << ", " << g.y << ")";

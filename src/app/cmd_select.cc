@@ -48,8 +48,8 @@ MonitorValues ParseSituation(const std::string& spec, const RuleTable& table) {
     if (!id) throw InputError({where, 0, column}, "unknown monitor '" + name + "' (see `mbl monitors`)");
     const MonitorInfo& info = schema.info(*id);
     if (!info.definition.empty()) {
-      throw InputError({where, 0, column}, "'" + name + "' is defined in the table (" + info.definition +
-                                               "): set the monitors it reads");
+      throw InputError({where, 0, column},
+                       "'" + name + "' is defined in the table (" + info.definition + "): set the monitors it reads");
     }
     if (info.kind == MonitorKind::kBool) {
       if (eq != std::string::npos) {
@@ -119,7 +119,8 @@ void RunSelect(const SelectOptions& o) {
     return;
   }
   for (const auto& [name, value] : TableMonitorValues(table, values).items()) {
-    std::cout << "monitor " << name << " = " << value.dump() << "  (" << table.schema().info(*table.schema().Find(name)).definition << ")\n";
+    std::cout << "monitor " << name << " = " << value.dump() << "  ("
+              << table.schema().info(*table.schema().Find(name)).definition << ")\n";
   }
   std::cout << std::left << std::setw(4) << "#" << std::setw(8) << "action" << std::setw(7) << "level" << std::setw(10)
             << "weight" << std::setw(16) << "status" << std::setw(9) << "prob";

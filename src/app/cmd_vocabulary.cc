@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
-#include "app/commands.h"
 #include "app/builtins.h"
+#include "app/commands.h"
 #include "app/vocabulary.h"
 #include "core/example_vocabulary.h"
 #include "nav/navigation_module.h"
@@ -47,7 +47,8 @@ void AddMonitorsCommand(CLI::App& app) {
       const MonitorInfo& m = schema.info(i);
       std::string kind = m.kind == MonitorKind::kBool ? "bool" : "scalar";
       if (!m.unit.empty()) kind += " [" + m.unit + "]";
-      std::cout << std::left << std::setw(static_cast<int>(width) + 2) << m.name << std::setw(18) << kind << m.description;
+      std::cout << std::left << std::setw(static_cast<int>(width) + 2) << m.name << std::setw(18) << kind
+                << m.description;
       if (!m.definition.empty() && m.definition != m.description) std::cout << "  = " << m.definition;
       if (!m.definition.empty()) {
         std::cout << "  (table)\n";
@@ -81,13 +82,15 @@ void AddActionsCommand(CLI::App& app) {
 }
 
 void AddModulesCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("modules", "List every registered goal-module type: name, vocabulary, table, description");
+  auto* cmd =
+      app.add_subcommand("modules", "List every registered goal-module type: name, vocabulary, table, description");
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Print JSON");
   cmd->callback([json] {
     nlohmann::json out = nlohmann::json::array();
     for (const ModuleType& m : CurrentRegistry().modules()) {
-      out.push_back({{"name", m.name}, {"vocabulary", m.vocabulary}, {"rules", m.rules}, {"description", m.description}});
+      out.push_back(
+          {{"name", m.name}, {"vocabulary", m.vocabulary}, {"rules", m.rules}, {"description", m.description}});
     }
     if (*json) {
       std::cout << out.dump(2) << "\n";

@@ -53,7 +53,8 @@ std::unique_ptr<Driver> MakeDriver(const RunOptions& options) { return MakeDrive
 
 std::unique_ptr<Driver> MakeDriver(const std::string& driver, const std::string& qtable) {
   if (driver == "cautious") {
-    if (!qtable.empty()) throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
+    if (!qtable.empty())
+      throw InputError({"--qtable", 0, 0}, "the cautious driver uses no Q-table: give --driver learned");
     return nullptr;  // the module's default
   }
   if (driver != "learned") throw InputError({"--driver", 0, 0}, "expected learned or cautious, got '" + driver + "'");
@@ -65,8 +66,8 @@ const ModuleType& RunModuleType(const RunOptions& options) {
   const Recipe recipe = LoadRecipe(options.recipe);
   if (recipe.steps.empty()) throw InputError({options.recipe, 0, 0}, "the recipe has no steps");
   const RecipeStep& first = recipe.steps.front();
-  return FindModuleType(first.module, options.recipe + ":" + std::to_string(first.line) + ":" +
-                                          std::to_string(first.column));
+  return FindModuleType(first.module,
+                        options.recipe + ":" + std::to_string(first.line) + ":" + std::to_string(first.column));
 }
 
 RuleTable LoadModuleTable(const ModuleType& type, const std::string& path) {

@@ -31,13 +31,13 @@ struct RunOptions {
   double speed = std::numeric_limits<double>::infinity();  ///< sim seconds per wall second
   bool progress = false;                                   ///< a progress line on stderr
   std::string controller = "rules";                        ///< rules | wall-follower | random-walk
-  std::string driver = "learned";   ///< trajectory driver of the rules controller: learned | cautious
-  std::string qtable;               ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
-  double camera_latency = 0;        ///< s from taking a camera frame to its arrival (SimRobotOptions)
-  std::string noise = "realistic";  ///< sensor and actuator profile (sim/noise.h): ideal | realistic | harsh
-  double noise_scale = 1;           ///< every figure of the profile times this
+  std::string driver = "learned";    ///< trajectory driver of the rules controller: learned | cautious
+  std::string qtable;                ///< qtable.q file of the learned driver; "" = the shipped tables/driver.q
+  double camera_latency = 0;         ///< s from taking a camera frame to its arrival (SimRobotOptions)
+  std::string noise = "realistic";   ///< sensor and actuator profile (sim/noise.h): ideal | realistic | harsh
+  double noise_scale = 1;            ///< every figure of the profile times this
   std::string module = "find_goal";  ///< the registered goal-module type a run without a recipe runs
-  std::string recipe;               ///< plan recipe (.yaml) of goal-modules; "" = one `module`
+  std::string recipe;                ///< plan recipe (.yaml) of goal-modules; "" = one `module`
   /// Overrides the navigation config's correct_drift (a replay of a recording made before the
   /// Localizer existed runs without it).
   std::optional<bool> correct_drift;

@@ -95,7 +95,8 @@ class ExpressionParser {
       }
       token_.kind = Token::Kind::kNumber;
       token_.text = line_.substr(start, pos_ - start);
-      const auto [ptr, ec] = std::from_chars(token_.text.data(), token_.text.data() + token_.text.size(), token_.number);
+      const auto [ptr, ec] =
+          std::from_chars(token_.text.data(), token_.text.data() + token_.text.size(), token_.number);
       if (ec != std::errc() || ptr != token_.text.data() + token_.text.size() || !std::isfinite(token_.number)) {
         Fail(token_.column, "expected a finite number, got '" + std::string(token_.text) + "'");
       }
@@ -173,9 +174,8 @@ class ExpressionParser {
   }
   int Comparison() {
     const int left = Sum();
-    static constexpr std::pair<std::string_view, Code> kOps[] = {{"<", Code::kLt},  {"<=", Code::kLe},
-                                                                 {">", Code::kGt},  {">=", Code::kGe},
-                                                                 {"==", Code::kEq}, {"!=", Code::kNe}};
+    static constexpr std::pair<std::string_view, Code> kOps[] = {
+        {"<", Code::kLt}, {"<=", Code::kLe}, {">", Code::kGt}, {">=", Code::kGe}, {"==", Code::kEq}, {"!=", Code::kNe}};
     for (const auto& [text, code] : kOps) {
       if (!failed_ && IsOp(text)) {
         const int column = token_.column;
@@ -235,8 +235,7 @@ class ExpressionParser {
       const int inner = Or();
       --depth_;
       if (failed_) return -1;
-      if (!IsOp(")")) return Fail(token_.column, "expected ')' to close the '(' at column " +
-                                                                 std::to_string(t.column));
+      if (!IsOp(")")) return Fail(token_.column, "expected ')' to close the '(' at column " + std::to_string(t.column));
       Next();
       nodes_[inner].start = t.column;
       return inner;
@@ -336,8 +335,8 @@ void TableMonitorSet::ParseLine(std::string_view line, const std::string& file, 
   }
   if (i >= end) return error(i, "expected an expression after '='");
   size_t expression_end = end;
-  const int root = ExpressionParser(line, i, end, file, line_number, nodes_, errors)
-                       .Parse(m.hold, m.hold_text, expression_end);
+  const int root =
+      ExpressionParser(line, i, end, file, line_number, nodes_, errors).Parse(m.hold, m.hold_text, expression_end);
   if (root < 0) return;
   std::string_view expression = line.substr(i, expression_end - i);
   while (!expression.empty() && IsBlank(expression.back())) expression.remove_suffix(1);
@@ -390,8 +389,8 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
     Type t = type_of_node(i, roots_[i]);
     const TableMonitor& m = monitors_[i];
     if (t == Type::kScalar && m.hold > 0) {
-      error(m, m.where.column, "'for " + m.hold_text + "' needs a boolean expression; '" + m.expression +
-                                   "' is a scalar");
+      error(m, m.where.column,
+            "'for " + m.hold_text + "' needs a boolean expression; '" + m.expression + "' is a scalar");
       t = Type::kError;
     }
     stack.pop_back();
@@ -407,8 +406,7 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
   type_of_node = [&](int m, int n) -> Type {
     const Node& node = nodes_[n];
     switch (node.kind) {
-      case Node::Kind::kNumber:
-        return Type::kScalar;
+      case Node::Kind::kNumber: return Type::kScalar;
       case Node::Kind::kName: {
         if (std::find(monitors_[m].reads.begin(), monitors_[m].reads.end(), node.name) == monitors_[m].reads.end()) {
           monitors_[m].reads.push_back(node.name);
@@ -436,8 +434,8 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
             result = Type::kError;
           } else if (t != want) {
             error(monitors_[m], nodes_[operand].start,
-                  "'" + node.name + "' needs " + TypeName(want) + (node.kind == Node::Kind::kUnary ? "" : " on each side") +
-                      "; " + describe(operand, t));
+                  "'" + node.name + "' needs " + TypeName(want) +
+                      (node.kind == Node::Kind::kUnary ? "" : " on each side") + "; " + describe(operand, t));
             result = Type::kError;
           }
         }
@@ -465,7 +463,8 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
   for (size_t i = 0; i < monitors_.size(); ++i) {
     TableMonitor& m = monitors_[i];
     if (base.Find(m.name) || schema->Find(m.name)) continue;
-    m.kind = type[i] == Type::kError ? intended(roots_[i]) : (type[i] == Type::kBool ? MonitorKind::kBool : MonitorKind::kScalar);
+    m.kind = type[i] == Type::kError ? intended(roots_[i])
+                                     : (type[i] == Type::kBool ? MonitorKind::kBool : MonitorKind::kScalar);
     MonitorInfo info;
     info.name = m.name;
     info.kind = m.kind;
@@ -547,22 +546,64 @@ void TableMonitorEvaluator::Evaluate(double time, MonitorValues& values) {
         case Code::kNeg: top[-1] = -b; break;
         case Code::kNot: top[-1] = b == 0.0 ? 1.0 : 0.0; break;
         case Code::kAbs: top[-1] = std::fabs(b); break;
-        case Code::kAdd: a += b; --top; break;
-        case Code::kSub: a -= b; --top; break;
-        case Code::kMul: a *= b; --top; break;
-        case Code::kDiv: a /= b; --top; break;
+        case Code::kAdd:
+          a += b;
+          --top;
+          break;
+        case Code::kSub:
+          a -= b;
+          --top;
+          break;
+        case Code::kMul:
+          a *= b;
+          --top;
+          break;
+        case Code::kDiv:
+          a /= b;
+          --top;
+          break;
         // min/max with an unknown (NaN) value is unknown (a NaN sum).
-        case Code::kMin: a = a != a || b != b ? a + b : std::min(a, b); --top; break;
-        case Code::kMax: a = a != a || b != b ? a + b : std::max(a, b); --top; break;
+        case Code::kMin:
+          a = a != a || b != b ? a + b : std::min(a, b);
+          --top;
+          break;
+        case Code::kMax:
+          a = a != a || b != b ? a + b : std::max(a, b);
+          --top;
+          break;
         // Every comparison with NaN is false, != included (IEEE would make it true).
-        case Code::kLt: a = a < b ? 1.0 : 0.0; --top; break;
-        case Code::kLe: a = a <= b ? 1.0 : 0.0; --top; break;
-        case Code::kGt: a = a > b ? 1.0 : 0.0; --top; break;
-        case Code::kGe: a = a >= b ? 1.0 : 0.0; --top; break;
-        case Code::kEq: a = a == b ? 1.0 : 0.0; --top; break;
-        case Code::kNe: a = a < b || a > b ? 1.0 : 0.0; --top; break;
-        case Code::kAnd: a = a != 0.0 && b != 0.0 ? 1.0 : 0.0; --top; break;
-        case Code::kOr: a = a != 0.0 || b != 0.0 ? 1.0 : 0.0; --top; break;
+        case Code::kLt:
+          a = a < b ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kLe:
+          a = a <= b ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kGt:
+          a = a > b ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kGe:
+          a = a >= b ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kEq:
+          a = a == b ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kNe:
+          a = a < b || a > b ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kAnd:
+          a = a != 0.0 && b != 0.0 ? 1.0 : 0.0;
+          --top;
+          break;
+        case Code::kOr:
+          a = a != 0.0 || b != 0.0 ? 1.0 : 0.0;
+          --top;
+          break;
       }
     }
     const double result = top[-1];

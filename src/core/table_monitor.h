@@ -40,10 +40,26 @@ inline constexpr size_t kMaxMonitorExpression = 1000;
 /// One step of a compiled expression, run on a small stack of doubles.
 struct MonitorOp {
   enum class Code : uint8_t {
-    kNumber, kBool, kScalar,  // push value / the boolean at slot / the scalar at slot
-    kNeg, kNot, kAbs,
-    kAdd, kSub, kMul, kDiv, kMin, kMax,
-    kLt, kLe, kGt, kGe, kEq, kNe, kAnd, kOr,
+    kNumber,
+    kBool,
+    kScalar,  // push value / the boolean at slot / the scalar at slot
+    kNeg,
+    kNot,
+    kAbs,
+    kAdd,
+    kSub,
+    kMul,
+    kDiv,
+    kMin,
+    kMax,
+    kLt,
+    kLe,
+    kGt,
+    kGe,
+    kEq,
+    kNe,
+    kAnd,
+    kOr,
   };
   Code code = Code::kNumber;
   int slot = 0;
@@ -89,7 +105,7 @@ class TableMonitorSet {
     enum class Kind : uint8_t { kNumber, kName, kUnary, kBinary } kind = Kind::kNumber;
     MonitorOp::Code op = MonitorOp::Code::kNumber;
     double value = 0;
-    std::string name;  // kName; the operator's text otherwise
+    std::string name;    // kName; the operator's text otherwise
     int column = 0;      // of the operator, number or name
     int a = -1, b = -1;  // operands (node indices)
     int start = 0;       // of the sub-expression's first character (for messages)

@@ -26,13 +26,13 @@ namespace mbl {
 
 /// What a goal-module type's factory gets to make one module.
 struct ModuleContext {
-  const std::string& name;     ///< the module's name: --module's, or the plan step's
-  const RobotSpec& robot;      ///< the robot it drives (sensors, mounting, limits)
-  const RuleTable& table;      ///< its rules, validated against its type's vocabulary
-  Rng& rng;                    ///< the run's one random generator; outlives the module
+  const std::string& name;           ///< the module's name: --module's, or the plan step's
+  const RobotSpec& robot;            ///< the robot it drives (sensors, mounting, limits)
+  const RuleTable& table;            ///< its rules, validated against its type's vocabulary
+  Rng& rng;                          ///< the run's one random generator; outlives the module
   std::optional<double> time_limit;  ///< s, simulated (kTimedOut after it); nullopt = the module's own
-  const PlanMemory* plan;      ///< what the plan's modules share; nullptr outside a plan
-  const std::string& settings; ///< the module's settings file (--config); "" = its own default
+  const PlanMemory* plan;            ///< what the plan's modules share; nullptr outside a plan
+  const std::string& settings;       ///< the module's settings file (--config); "" = its own default
   /// Named run options (`--driver`, `--qtable`, ...) for the modules that read them.
   const std::map<std::string, std::string>& options;
 };

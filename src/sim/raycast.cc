@@ -68,8 +68,7 @@ bool HitCircle(Vec2 c, double radius, Vec2 o, Vec2 d, RayHit& hit) {
 }
 
 bool HitObject(const WorldObject& obj, Vec2 o, Vec2 d, RayHit& hit) {
-  return IsRound(obj.kind) ? HitCircle(obj.pose.Position(), obj.radius, o, d, hit)
-                                      : HitRect(BoxRect(obj), o, d, hit);
+  return IsRound(obj.kind) ? HitCircle(obj.pose.Position(), obj.radius, o, d, hit) : HitRect(BoxRect(obj), o, d, hit);
 }
 
 // The hits found so far, sorted by entry distance. Holds more than kMaxRayHits so that hits found
@@ -277,8 +276,7 @@ int RayCaster::Cast(Vec2 o, Vec2 d, const CastLimits& lim, std::span<const World
 double RayCaster::Clearance(Vec2 p, double max_radius, std::span<const WorldObject> objects) const {
   double best = max_radius;
   for (const WorldObject& o : objects)
-    best = std::min(best,
-                    IsRound(o.kind) ? Norm(p - o.pose.Position()) - o.radius : RectDistance(BoxRect(o), p));
+    best = std::min(best, IsRound(o.kind) ? Norm(p - o.pose.Position()) - o.radius : RectDistance(BoxRect(o), p));
   if (nx_ == 0) return best;
   auto cell = [&](double v, double origin, int n) {
     return std::clamp(static_cast<int>(std::floor((v - origin) * inv_cell_)), 0, n - 1);

@@ -135,7 +135,8 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
       if (l.tokens.size() != 6) throw InputError(l.Where(3), "expected post x y R G B (mm, colour 0..255)");
       auto channel = [&](size_t i) {
         const double v = l.Number(i, "a colour channel 0..255");
-        if (!(v >= 0 && v <= 255 && v == std::floor(v))) throw InputError(l.Where(i), "expected a colour channel 0..255");
+        if (!(v >= 0 && v <= 255 && v == std::floor(v)))
+          throw InputError(l.Where(i), "expected a colour channel 0..255");
         return static_cast<uint8_t>(v);
       };
       const Vec2 at{l.Number(1, "post x in mm") * kMm, l.Number(2, "post y in mm") * kMm};

@@ -132,7 +132,8 @@ TEST(TableMonitor, HeldForADuration) {
 }
 
 TEST(TableMonitor, UnknownValuesMakeComparisonsFalse) {
-  const RuleTable t = Parse("monitor LT = X < 1\nmonitor NE = X != 1\nmonitor NOT_LT = !(X < 1)\nmonitor M = min(X, 3)\n");
+  const RuleTable t =
+      Parse("monitor LT = X < 1\nmonitor NE = X != 1\nmonitor NOT_LT = !(X < 1)\nmonitor M = min(X, 3)\n");
   Situation s(t);
   s.Set("X", std::numeric_limits<double>::quiet_NaN()).Tick(0);
   EXPECT_EQ(s.Get("LT"), 0);
@@ -178,7 +179,8 @@ TEST(TableMonitor, ErrorsNameLineColumnAndWhatWasExpected) {
   EXPECT_EQ(ErrorsOf("monitor N = min(X)\n"), "1:18: expected ',' and a second argument of min\n");
   EXPECT_EQ(ErrorsOf("monitor N = X < \n"), "1:17: expected a number, a monitor name or '(' here\n");
   EXPECT_EQ(ErrorsOf("monitor N = X < 3 B\n"), "1:19: unexpected 'B' after the expression\n");
-  EXPECT_EQ(ErrorsOf("monitor near = A\n"), "1:9: expected monitor NAME = EXPRESSION, the name in capitals (A-Z, 0-9, _)\n");
+  EXPECT_EQ(ErrorsOf("monitor near = A\n"),
+            "1:9: expected monitor NAME = EXPRESSION, the name in capitals (A-Z, 0-9, _)\n");
   EXPECT_EQ(ErrorsOf("monitor N A\n"), "1:11: expected '=' after the monitor's name\n");
   EXPECT_EQ(ErrorsOf("monitor A = B\n"), "1:9: 'A' is already a built-in monitor (see `mbl monitors`)\n");
   EXPECT_EQ(ErrorsOf("monitor N = A\nmonitor N = B\n"), "2:9: monitor 'N' is already defined on line 1\n");
