@@ -24,6 +24,11 @@ set_tests_properties(module_listed PROPERTIES PASS_REGULAR_EXPRESSION "visit_pos
 # A two-step plan of the module's goal-modules succeeds.
 add_test(NAME tour_plan COMMAND hello-mbl plan ${CMAKE_CURRENT_SOURCE_DIR}/tour.yaml ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim
                                 --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt)
+# Without the blue post the module fails, with a reason of its own.
+add_test(NAME reports_its_own_failure
+         COMMAND hello-mbl run ${CMAKE_CURRENT_SOURCE_DIR}/posts-no-blue.sim --module visit_posts
+                 --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt --json)
+set_tests_properties(reports_its_own_failure PROPERTIES PASS_REGULAR_EXPRESSION "\"reason\": \"post_not_found\"")
 # The robot visits the three posts in order: it says so, and the recording's ground truth agrees.
 add_test(NAME visits_the_posts_in_order
          COMMAND ${CMAKE_COMMAND} -DMBL=$<TARGET_FILE:hello-mbl> -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}

@@ -97,19 +97,22 @@ class VisitPosts final : public mbl::GoalModule {
   const std::string& Name() const override { return name_; }
   mbl::ModuleStatus Status() const override { return status_; }
   mbl::FailReason Reason() const override { return reason_; }
-  void Abort() override { Fail(mbl::FailReason::kAborted); }
+  std::string ReasonText() const override { return reason_text_; }
+  void Abort() override { Fail(mbl::FailReason::kAborted, "aborted"); }
   void Describe(mbl::record::Frame& frame) const override { engine_.Describe(frame); }
   int64_t Decisions() const override { return decisions_; }
 
   mbl::Command Tick(const mbl::SensorData& data) override {
     if (status_ != mbl::ModuleStatus::kRunning) return {};
-    if (data.time >= time_limit_) Fail(mbl::FailReason::kTimedOut);
+    if (data.time >= time_limit_) return Fail(mbl::FailReason::kTimedOut, "timed_out");
     const int action = engine_.Decide(Sight{data, robot_, order_[visited_]}, data.time, rng_);
     if (action != kContinue) {
       action_ = action;
       ++decisions_;
     }
     const double bearing = mbl::DegToRad(engine_.Scalar(bearing_));
+    if (!std::isnan(bearing)) last_seen_ = data.time;
+    if (data.time - last_seen_ > kGiveUp) return Fail(mbl::FailReason::kOther, "post_not_found");  // its own reason
     mbl::Command command;
     switch (action_) {
       case kSearch: command.omega = 1.5; break;
@@ -117,6 +120,7 @@ class VisitPosts final : public mbl::GoalModule {
       case kGo: command = {0.25, std::clamp(3 * bearing, -1.0, 1.0), {}}; break;
       case kAvoid: command = {-0.1, 1.5, {}}; break;
       case kTouch:
+        last_seen_ = data.time;
         if (++visited_ == order_.size()) status_ = mbl::ModuleStatus::kSucceeded;
         action_ = kSearch;
         break;
@@ -125,9 +129,11 @@ class VisitPosts final : public mbl::GoalModule {
   }
 
  private:
-  void Fail(mbl::FailReason reason) {
+  mbl::Command Fail(mbl::FailReason reason, std::string text) {
     status_ = mbl::ModuleStatus::kFailed;
     reason_ = reason;
+    reason_text_ = std::move(text);
+    return {};
   }
 
   std::vector<Post> order_;
@@ -138,10 +144,13 @@ class VisitPosts final : public mbl::GoalModule {
   mbl::RuleEngine<Sight> engine_;
   mbl::MonitorRef bearing_;
   size_t visited_ = 0;
+  static constexpr double kGiveUp = 30;  // s without seeing the next post
+  double last_seen_ = 0;
   int action_ = kSearch;
   int64_t decisions_ = 0;
   mbl::ModuleStatus status_ = mbl::ModuleStatus::kRunning;
   mbl::FailReason reason_ = mbl::FailReason::kNone;
+  std::string reason_text_;
 };
 
 void Register(mbl::Registry& registry) {

@@ -82,7 +82,7 @@ Summary Summarise(const std::vector<RunResult>& runs) {
 nlohmann::json RunJson(const RunResult& r) {
   return {{"seed", r.seed},
           {"status", StatusName(r.status)},
-          {"reason", ReasonName(r.reason)},
+          {"reason", r.reason_text},
           {"success", TrueSuccess(r)},
           {"false_success", FalseSuccess(r)},
           {"sim_time_s", r.sim_time},

@@ -64,7 +64,7 @@ void AddPlanCommand(CLI::App& app) {
         out["steps"].push_back({{"module", s.module},
                                 {"attempt", s.attempt},
                                 {"status", StatusName(s.status)},
-                                {"reason", ReasonName(s.reason)},
+                                {"reason", s.reason_text},
                                 {"start_time_s", s.start_time},
                                 {"end_time_s", s.end_time}});
       }
@@ -72,7 +72,7 @@ void AddPlanCommand(CLI::App& app) {
     } else {
       for (const StepOutcome& s : result.outcomes) {
         std::printf("%-16s attempt %d: %s%s%s at %.1f s (took %.1f s)\n", s.module.c_str(), s.attempt,
-                    StatusName(s.status), s.reason == FailReason::kNone ? "" : " ", ReasonName(s.reason), s.end_time,
+                    StatusName(s.status), s.reason_text.empty() ? "" : " ", s.reason_text.c_str(), s.end_time,
                     s.end_time - s.start_time);
       }
       std::printf(

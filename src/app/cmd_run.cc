@@ -59,7 +59,7 @@ void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions&
 
 nlohmann::json RunResultJson(const RunResult& r) {
   return {{"status", StatusName(r.status)},
-          {"reason", ReasonName(r.reason)},
+          {"reason", r.reason_text},
           {"sim_time_s", r.sim_time},
           {"wall_time_s", r.wall_time},
           {"real_time_factor", r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0},
@@ -126,7 +126,7 @@ void AddRunCommand(CLI::App& app) {
       std::cout << RunResultJson(r).dump(2) << "\n";
     } else {
       std::cout << StatusName(r.status)
-                << (r.reason == FailReason::kNone ? "" : std::string(" (") + ReasonName(r.reason) + ")") << " after "
+                << (r.reason_text.empty() ? "" : " (" + r.reason_text + ")") << " after "
                 << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length << " m, "
                 << r.collisions << " collisions, " << r.decisions << " decisions";
       if (r.goal_distance >= 0) std::cout << ", true distance to goal " << r.goal_distance << " m";

@@ -302,7 +302,7 @@ class LiveSession {
     if (nav_->Status() != ModuleStatus::kRunning) {
       mode_.Finish();
       echo_.Add(std::string("run ") + StatusName(nav_->Status()) +
-                (nav_->Reason() == FailReason::kNone ? "" : std::string(" (") + ReasonName(nav_->Reason()) + ")") +
+                (nav_->Reason() == FailReason::kNone ? "" : " (" + nav_->ReasonText() + ")") +
                 " at t=" + Fixed(f.time) + " s (reset to run again)");
       state_dirty_ = true;
       Display();

@@ -214,6 +214,7 @@ RunResult SceneRun::Result() const {
   RunResult result;
   result.status = s.status;
   result.reason = s.reason;
+  result.reason_text = s.reason_text;
   result.sim_time = s.sim_time;
   result.wall_time = s.wall_time;
   result.path_length = s.path_length;

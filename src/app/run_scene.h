@@ -54,6 +54,7 @@ NoiseModel RunNoise(const std::string& profile, double scale, const std::optiona
 struct RunResult {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
+  std::string reason_text;  ///< GoalModule::ReasonText (a module's own reasons too)
   double sim_time = 0;     ///< s
   double wall_time = 0;    ///< s
   double path_length = 0;  ///< m, true path

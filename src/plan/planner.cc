@@ -85,7 +85,7 @@ Command Planner::Tick(const SensorData& data) {
   }
   if (!current_) {
     current_ = factory_(recipe_.steps[step_], memory_);
-    outcome_ = {recipe_.steps[step_].module, attempt_, ModuleStatus::kRunning, FailReason::kNone, data.time, data.time};
+    outcome_ = {recipe_.steps[step_].module, attempt_, ModuleStatus::kRunning, FailReason::kNone, "", data.time, data.time};
   }
   last_.reset();
   Command command = current_->Tick(data);
@@ -100,6 +100,7 @@ Command Planner::Tick(const SensorData& data) {
 void Planner::EndAttempt(const GoalModule& module, double time) {
   outcome_.status = module.Status();
   outcome_.reason = module.Reason();
+  outcome_.reason_text = module.ReasonText();
   outcome_.end_time = time;
   result_.outcomes.push_back(outcome_);
   decisions_ += module.Decisions();
@@ -113,6 +114,7 @@ void Planner::EndAttempt(const GoalModule& module, double time) {
     result_.succeeded = false;
     status_ = ModuleStatus::kFailed;
     reason_ = module.Reason();
+    reason_text_ = module.ReasonText();
     return;
   }
   attempt_ = 1;
@@ -124,6 +126,7 @@ void Planner::Abort() {
   if (current_) current_->Abort();
   status_ = ModuleStatus::kFailed;
   reason_ = FailReason::kAborted;
+  reason_text_ = ReasonName(reason_);
   result_.succeeded = false;
 }
 

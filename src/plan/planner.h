@@ -46,6 +46,7 @@ struct StepOutcome {
   int attempt = 1;  ///< 1-based
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
+  std::string reason_text;  ///< GoalModule::ReasonText
   double start_time = 0;  ///< s, simulated
   double end_time = 0;    ///< s
 };
@@ -76,6 +77,8 @@ class Planner final : public GoalModule {
   Command Tick(const SensorData& data) override;
   ModuleStatus Status() const override { return status_; }
   FailReason Reason() const override { return reason_; }
+  /// The failing step's own reason.
+  std::string ReasonText() const override { return reason_text_; }
   void Abort() override;
   /// The frame as the module in control describes it.
   void Describe(record::Frame& frame) const override;
@@ -101,6 +104,7 @@ class Planner final : public GoalModule {
   std::unique_ptr<GoalModule> current_, last_;
   ModuleStatus status_ = ModuleStatus::kRunning;
   FailReason reason_ = FailReason::kNone;
+  std::string reason_text_;
   PlanResult result_;
   int64_t decisions_ = 0;  // of the modules that ended
 };

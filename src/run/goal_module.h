@@ -17,6 +17,7 @@ enum class FailReason : uint8_t {
   kStuck,     ///< no progress for a configurable time while commanding motion
   kTimedOut,  ///< the module's time limit passed
   kAborted,   ///< stopped from outside
+  kOther,     ///< the module's own reason: GoalModule::ReasonText says which (e.g. "box_lost")
 };
 const char* StatusName(ModuleStatus status);
 const char* ReasonName(FailReason reason);
@@ -29,6 +30,9 @@ class GoalModule {
   virtual Command Tick(const SensorData& data) = 0;
   virtual ModuleStatus Status() const = 0;
   virtual FailReason Reason() const = 0;
+  /// The reason as the planner, recordings and `--json` name it: ReasonName(Reason()) unless the
+  /// module has reasons of its own (kOther: e.g. "post_lost"; lower case, words joined by '_').
+  virtual std::string ReasonText() const { return ReasonName(Reason()); }
   virtual void Abort() = 0;
   /// Ticks so far on which a rule other than "-" (continue) was chosen.
   virtual int64_t Decisions() const { return 0; }

@@ -19,6 +19,7 @@ const char* ReasonName(FailReason reason) {
     case FailReason::kStuck: return "stuck";
     case FailReason::kTimedOut: return "timed_out";
     case FailReason::kAborted: return "aborted";
+    case FailReason::kOther: return "other";
   }
   return "?";
 }
@@ -51,7 +52,7 @@ void Runner::Capture(const Command& command) {
   module_.Describe(f);
   f.command = command;
   f.status = StatusName(module_.Status());
-  f.reason = ReasonName(module_.Reason());
+  f.reason = module_.ReasonText();
 }
 
 bool Runner::Step() {
@@ -88,6 +89,7 @@ RunSummary Runner::Summary() const {
   RunSummary s;
   s.status = module_.Status();
   s.reason = module_.Reason();
+  s.reason_text = module_.ReasonText();
   s.sim_time = data_.time;
   s.wall_time = wall_time_;
   s.ticks = ticks_;

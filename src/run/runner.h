@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "record/frame.h"
@@ -26,6 +27,7 @@ using FrameObserver = std::function<void(const record::Frame&)>;
 struct RunSummary {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
+  std::string reason_text;     ///< GoalModule::ReasonText
   double sim_time = 0;         ///< s, of the last tick
   double wall_time = 0;        ///< s, spent in Run()
   uint64_t ticks = 0;          ///< control ticks run
