@@ -101,6 +101,19 @@ TEST(RecordCli, PathDrawsTheRun) {
   EXPECT_NE(text.find("<line"), std::string::npos) << "walls";
 }
 
+// One version everywhere: `mbl --version`, the recording's metadata (the CMake package's is
+// checked by examples/hello-module's version_agrees test).
+TEST(RecordCli, TheRecordingNamesTheVersionAndTheModule) {
+  using namespace mbl;
+  const mcap::McapReader r = mcap::McapReader::Open(Recording());
+  const auto meta = r.FindMetadata(record::kRunMetadata);
+  ASSERT_TRUE(meta);
+  std::string version = Mbl("--version").out;
+  version.erase(version.find_last_not_of("\n") + 1);
+  EXPECT_EQ(meta->metadata.at("mbl_version"), version);
+  EXPECT_EQ(meta->metadata.at("module"), "find_goal");
+}
+
 // Every frame of a real run reads back (record::FrameFromJson) and writes again to the same bytes,
 // its map too.
 TEST(RecordCli, EveryRecordedFrameReadsBackBitForBit) {
