@@ -24,6 +24,10 @@ set_tests_properties(module_listed PROPERTIES PASS_REGULAR_EXPRESSION "visit_pos
 # A two-step plan of the module's goal-modules succeeds.
 add_test(NAME tour_plan COMMAND hello-mbl plan ${CMAKE_CURRENT_SOURCE_DIR}/tour.yaml ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim
                                 --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt)
+# The live console runs the module (a second, then it stops).
+add_test(NAME console_runs COMMAND hello-mbl console ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim --module visit_posts
+                                   --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt --speed max --exit-after 1 --port 0)
+set_tests_properties(console_runs PROPERTIES PASS_REGULAR_EXPRESSION "run succeeded")
 # Without the blue post the module fails, with a reason of its own.
 add_test(NAME reports_its_own_failure
          COMMAND hello-mbl run ${CMAKE_CURRENT_SOURCE_DIR}/posts-no-blue.sim --module visit_posts

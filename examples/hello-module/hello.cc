@@ -101,6 +101,10 @@ class VisitPosts final : public mbl::GoalModule {
   void Abort() override { Fail(mbl::FailReason::kAborted, "aborted"); }
   void Describe(mbl::record::Frame& frame) const override { engine_.Describe(frame); }
   int64_t Decisions() const override { return decisions_; }
+  bool SetTable(const mbl::RuleTable& table) override {  // the console's rule edits
+    engine_.SetTable(table);
+    return true;
+  }
 
   mbl::Command Tick(const mbl::SensorData& data) override {
     if (status_ != mbl::ModuleStatus::kRunning) return {};

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/builtins.h"
 #include "app/commands.h"
 #include "app/console_session.h"
 #include "app/record_run.h"
@@ -35,8 +36,12 @@ void AddConsoleCommand(CLI::App& app) {
   auto exit_after = std::make_shared<double>(0);
   auto display_hz = std::make_shared<double>(10);
   server->web_dir = MBL_WEB_DIST;
+  cmd->add_option("--module", o->module,
+                  "The goal-module to run: " + CurrentRegistry().ModuleNames() +
+                      " (manual driving, actions and learning are the navigation module's)")
+      ->capture_default_str();
   cmd->add_option("--rules", o->rules,
-                  "Behaviour table (.mbt); default: the shipped tables/navigation.mbt (save needs a file then)");
+                  "Behaviour table (.mbt); default: the module's own, tables/navigation.mbt (save needs a file then)");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before the goal-module times out")
@@ -97,9 +102,10 @@ void AddConsoleCommand(CLI::App& app) {
         RunReplayConsole(web, *replay, settings, stop);
       } else {
         if (settings.learn) {
-          if (!scene->scene.empty() || !o->rules.empty() || driver->count() > 0) {
-            throw InputError({"--learn", 0, 0},
-                             "learning runs tables/learning.mbt in an empty world: give no SCENE, --rules or --driver");
+          if (!scene->scene.empty() || !o->rules.empty() || driver->count() > 0 || o->module != "find_goal") {
+            throw InputError(
+                {"--learn", 0, 0},
+                "learning runs tables/learning.mbt in an empty world: give no SCENE, --rules, --driver or --module");
           }
           if (o->qtable.empty()) o->qtable = "learned.q";
         }

@@ -125,8 +125,7 @@ void AddRunCommand(CLI::App& app) {
     if (*json) {
       std::cout << RunResultJson(r).dump(2) << "\n";
     } else {
-      std::cout << StatusName(r.status)
-                << (r.reason_text.empty() ? "" : " (" + r.reason_text + ")") << " after "
+      std::cout << StatusName(r.status) << (r.reason_text.empty() ? "" : " (" + r.reason_text + ")") << " after "
                 << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length << " m, "
                 << r.collisions << " collisions, " << r.decisions << " decisions";
       if (r.goal_distance >= 0) std::cout << ", true distance to goal " << r.goal_distance << " m";

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
+#include "app/builtins.h"
 #include "app/console_mode.h"
 #include "app/console_qwindow.h"
 #include "app/console_session.h"
@@ -149,11 +151,15 @@ class LiveSession {
         world_(world),
         options_(options),
         settings_(settings),
-        table_(settings.learn ? LearningTable() : LoadNavigationTable(options.rules)),
-        config_(settings.learn ? LearningConfig() : LoadNavigationConfig(options.config)),
+        type_(&FindModuleType(options.module)),
+        navigation_(settings.learn || options.module == "find_goal"),
+        table_(settings.learn ? LearningTable() : LoadModuleTable(*type_, options.rules)),
+        config_(settings.learn ? LearningConfig()
+                : navigation_  ? LoadNavigationConfig(options.config)
+                               : NavConfig{}),
         monitors_(MonitorsToJson(table_.schema())),
         world_json_(WorldJson(world)),
-        actions_(ActionsToJson(NavigationActions())) {
+        actions_(ActionsToJson(*table_.vocabulary().actions)) {
     config_.time_limit = options.time_limit;
     channels_ = console::AddConsoleChannels(server_, false);
     server_.OnClientMessage([this](const console::ClientMessage& m) { mailbox_.Post(m); });
@@ -166,7 +172,7 @@ class LiveSession {
       learn::LearnParams params;
       params.replay = 8;
       learner_ = std::make_unique<learn::QLearner>(learn::DefaultProblem(world_.robot), params, options_.seed);
-    } else if (options_.driver == "learned") {
+    } else if (options_.driver == "learned" && navigation_) {
       qtable_ = LoadDriverTable(options_.qtable);
     }
     Restart();
@@ -208,27 +214,43 @@ class LiveSession {
   }
 
  private:
-  std::string RulesName() const {
+  // The table's file: --rules, or the module's own (builtin:... for the shipped ones).
+  std::string RulesFile() const {
     if (!options_.rules.empty()) return options_.rules;
-    return learner_ ? "built-in tables/learning.mbt" : "built-in tables/navigation.mbt";
+    return learner_ ? std::string(kBuiltinPrefix) + "tables/learning.mbt" : type_->rules;
+  }
+  std::string RulesName() const {
+    const std::string file = RulesFile();
+    return file.rfind(kBuiltinPrefix, 0) == 0 ? "built-in " + file.substr(std::string_view(kBuiltinPrefix).size())
+                                              : file;
   }
 
   void Restart() {
     runner_.reset();  // it refers to the robot and module below
     rng_ = std::make_unique<Rng>(options_.seed);
     robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_, world_), *rng_);
-    std::unique_ptr<Driver> driver;
+    nav_ = nullptr;
+    module_.reset();
     learning_driver_ = nullptr;
-    if (learner_) {  // the learner (and what it learnt) outlives a reset
-      auto d = std::make_unique<learn::LearningDriver>(*learner_, Id(NavAction::kLearn));
-      learning_driver_ = d.get();
-      driver = std::move(d);
-    } else {
-      driver = MakeDriver(options_);
+    if (navigation_) {
+      std::unique_ptr<Driver> driver;
+      if (learner_) {  // the learner (and what it learnt) outlives a reset
+        auto d = std::make_unique<learn::LearningDriver>(*learner_, Id(NavAction::kLearn));
+        learning_driver_ = d.get();
+        driver = std::move(d);
+      } else {
+        driver = MakeDriver(options_);
+      }
+      auto nav = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_,
+                                                    NavGoal{}, *rng_, std::move(driver));
+      nav_ = nav.get();
+      module_ = std::move(nav);
+    } else {  // another registered goal-module, made by its type as `mbl run --module` makes it
+      const std::map<std::string, std::string> module_options{{"driver", options_.driver}, {"qtable", options_.qtable}};
+      module_ = type_->make({options_.module, world_.robot, table_, *rng_, options_.time_limit, nullptr,
+                             options_.config, module_options});
     }
-    nav_ = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_,
-                                              NavGoal{}, *rng_, std::move(driver));
-    runner_ = std::make_unique<Runner>(*robot_, *nav_);
+    runner_ = std::make_unique<Runner>(*robot_, *module_);
     runner_->AddObserver([this](const record::Frame& f) { OnFrame(f); });
     path_.Clear();
     mode_.Reset();
@@ -247,6 +269,14 @@ class LiveSession {
   }
 
   void Tick() {
+    if (!nav_) {  // a module without the navigation's live hooks: paused, it waits (step: one tick)
+      stepped_ = step_;
+      executes_ = true;
+      step_ = false;
+      if (!mode_.Executes() && !stepped_) return;
+      runner_->Step();
+      return;
+    }
     const bool execute = mode_.Executes();
     nav_->SetExecute(execute);
     nav_->SetManualCommand(
@@ -299,11 +329,13 @@ class LiveSession {
       echo_.Add("step: no rule chosen at t=" + Fixed(f.time));
       state_dirty_ = true;
     }
-    if (nav_->Status() != ModuleStatus::kRunning) {
+    if (module_->Status() != ModuleStatus::kRunning) {
       mode_.Finish();
-      echo_.Add(std::string("run ") + StatusName(nav_->Status()) +
-                (nav_->Reason() == FailReason::kNone ? "" : " (" + nav_->ReasonText() + ")") +
-                " at t=" + Fixed(f.time) + " s (reset to run again)");
+      const std::string outcome = std::string("run ") + StatusName(module_->Status()) +
+                                  (module_->Reason() == FailReason::kNone ? "" : " (" + module_->ReasonText() + ")") +
+                                  " at t=" + Fixed(f.time) + " s";
+      std::cout << "mbl console: " << outcome << std::endl;  // (the terminal hears it too)
+      echo_.Add(outcome + " (reset to run again)");
       state_dirty_ = true;
       Display();
     }
@@ -311,7 +343,7 @@ class LiveSession {
 
   /// While recording in manual mode, driving towards a point interim goal: demonstrations.
   void Demonstrate(const record::Frame& f) {
-    if (!demos_) return;
+    if (!demos_ || !nav_) return;
     const InterimGoal& g = nav_->State().goal;
     const bool driving = mode_.Manual() && manual_drive_ && g.kind == GoalKind::kPoint;
     demos_->Observe(f.time, driving ? std::optional<Vec2>(f.odometry.ToLocal(g.point)) : std::nullopt,
@@ -324,6 +356,11 @@ class LiveSession {
     if (decisions_.size() >= kMaxNotedDecisions) {
       decisions_.erase(decisions_.begin());
       ++decisions_dropped_;
+    }
+    if (!nav_) {
+      decisions_.push_back({time, rule, table_.rule(rule).action, executed});
+      if (executed && table_.rule(rule).action != "-") last_executed_ = decisions_.back();
+      return;
     }
     const int action = nav_->GetSelector().ActionId(rule);
     decisions_.push_back({time, rule, std::string(ActionName(action)), executed});
@@ -343,7 +380,7 @@ class LiveSession {
       decisions.push_back({{"time", n.time}, {"rule", n.rule}, {"action", n.action}, {"executed", n.executed}});
     }
     nlohmann::json in_control = nullptr;
-    const InterimGoal& g = nav_->State().goal;
+    const InterimGoal g = nav_ ? nav_->State().goal : InterimGoal{};
     const bool running = goal_setter_ && g.kind != GoalKind::kNone && g.set_time == goal_setter_->time;
     if (const auto& n = running ? goal_setter_ : last_executed_) {
       in_control = {{"rule", n->rule}, {"action", n->action}, {"since", n->time}, {"running", running}};
@@ -407,9 +444,7 @@ class LiveSession {
         {"recorded_frames", recorded_frames_},
         {"record_file", record_file_},
         {"unsaved", unsaved_},
-        {"rules_file", options_.rules.empty()
-                           ? std::string(kBuiltinPrefix) + (learner_ ? "tables/learning.mbt" : "tables/navigation.mbt")
-                           : options_.rules},
+        {"rules_file", RulesFile()},
         {"monitors", monitors_},
         {"rules", console::RulesJson(table_)},
         {"actions", actions_},
@@ -417,7 +452,7 @@ class LiveSession {
         {"frame_count", runner_->Ticks()},
         {"time", runner_->Data().time},
         {"speed", std::isfinite(options_.speed) ? nlohmann::json(options_.speed) : nlohmann::json("max")},
-        {"status", StatusName(nav_->Status())},
+        {"status", StatusName(module_->Status())},
         {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
         {"qtable", QTableJson()},
         {"robot", RobotJson(world_.robot)},
@@ -444,8 +479,13 @@ class LiveSession {
     return static_cast<int>(i);
   }
 
-  void TableChanged() {
-    nav_->SetTable(table_);
+  // An edited copy of the table becomes the module's and the console's, or neither's (a module
+  // that cannot take a new table while it runs: GoalModule::SetTable).
+  void Apply(RuleTable edited) {
+    if (!module_->SetTable(edited)) {
+      throw std::invalid_argument("goal-module '" + options_.module + "' cannot take rule edits while it runs");
+    }
+    table_ = std::move(edited);
     unsaved_ = true;
   }
 
@@ -462,6 +502,9 @@ class LiveSession {
   }
 
   std::string CmdManual(const console::CommandArgs& a) {
+    if (!nav_ && a.Bool("on")) {
+      throw std::invalid_argument("manual driving is the navigation module's (goal-module '" + options_.module + "')");
+    }
     mode_.SetManual(a.Bool("on"));
     manual_v_ = manual_omega_ = 0;
     manual_drive_ = mode_.Manual();
@@ -549,8 +592,9 @@ class LiveSession {
 
   std::string CmdRuleAdd(const console::CommandArgs& a) {
     const Rule rule = RuleTable::ParseCommand(a.String("text"), a.Support(), table_.vocabulary());
-    const int index = table_.Add(rule);
-    TableChanged();
+    RuleTable edited = table_;
+    const int index = edited.Add(rule);
+    Apply(std::move(edited));
     return "added rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
   }
 
@@ -561,8 +605,9 @@ class LiveSession {
         a.Has("weight") && a.String("weight").size() ? a.String("weight") : FormatWeight(table_.rule(index).weight);
     const Rule parsed = RuleTable::ParseCommand(table_.rule(index).action + " " + std::to_string(level) + " " + weight,
                                                 {}, table_.vocabulary());
-    table_.SetLevelAndWeight(index, parsed.level, parsed.weight);
-    TableChanged();
+    RuleTable edited = table_;
+    edited.SetLevelAndWeight(index, parsed.level, parsed.weight);
+    Apply(std::move(edited));
     return "rule #" + std::to_string(index) + ": " + FormatRule(table_.rule(index));
   }
 
@@ -570,8 +615,9 @@ class LiveSession {
     const int index = RuleIndex(a);
     const int64_t delta = a.Int("delta");
     if (delta != -1 && delta != 1) throw std::invalid_argument("delta must be -1 (up) or +1 (down)");
-    const int to = table_.Move(index, static_cast<int>(delta));
-    TableChanged();
+    RuleTable edited = table_;
+    const int to = edited.Move(index, static_cast<int>(delta));
+    Apply(std::move(edited));
     return "rule #" + std::to_string(index) + " is now #" + std::to_string(to);
   }
 
@@ -640,12 +686,14 @@ class LiveSession {
   const WorldModel& world_;
   RunOptions options_;
   ConsoleSettings settings_;
+  const ModuleType* type_;
+  bool navigation_;  // the navigation module (find_goal, or learning): every live hook
   RuleTable table_;
   NavConfig config_;
   nlohmann::json monitors_, world_json_, actions_;
   std::optional<learn::QTable> qtable_;
   std::unique_ptr<learn::QLearner> learner_;          // learning mode
-  learn::LearningDriver* learning_driver_ = nullptr;  // owned by nav_
+  learn::LearningDriver* learning_driver_ = nullptr;  // owned by module_
   Clock::time_point last_q_;
   mutable nlohmann::json qtable_json_;  // built once (while learning: about once a second)
   console::Channels channels_;
@@ -654,7 +702,8 @@ class LiveSession {
 
   std::unique_ptr<Rng> rng_;
   std::unique_ptr<SimRobot> robot_;
-  std::unique_ptr<NavigationModule> nav_;
+  std::unique_ptr<GoalModule> module_;
+  NavigationModule* nav_ = nullptr;  // module_, when it is the navigation module
   std::unique_ptr<Runner> runner_;
   record::Frame frame_;                      // the last tick's
   bool executes_ = false, stepped_ = false;  // the tick running executes its decision / was a step

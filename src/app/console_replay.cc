@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/builtins.h"
 #include "app/console_session.h"
 #include "app/record_run.h"
 #include "core/jpeg.h"
@@ -63,14 +64,22 @@ class ReplaySession {
       throw InputError({path, 0, 0},
                        "the recording has no indexed frames (a recording cut off before its first chunk?)");
     }
-    // The recorded table's own monitors are part of the vocabulary its rules were written in.
+    // The vocabulary of the recorded module (by its registered type; navigation before modules
+    // were named), with the recorded table's own monitors, is what its rules were written in.
+    const ModuleType* type = nullptr;
+    if (const auto m = reader_.FindMetadata(record::kRunMetadata)) {
+      const auto it = m->metadata.find("module");
+      type = CurrentRegistry().FindModule(it == m->metadata.end() ? "find_goal" : it->second);
+    }
+    const VocabularyType* vocabulary = type ? CurrentRegistry().FindVocabulary(type->vocabulary) : nullptr;
+    const Vocabulary base = vocabulary ? vocabulary->vocabulary : NavigationVocabulary();
     std::optional<RuleTable> recorded;
     if (const auto a = reader_.FindAttachment(kRulesAttachment)) {
       try {
-        recorded = RuleTable::Parse(a->data, kRulesAttachment, NavigationVocabulary());
+        recorded = RuleTable::Parse(a->data, kRulesAttachment, base);
       } catch (const InputError&) {}
     }
-    const Vocabulary vocab = recorded ? recorded->vocabulary() : NavigationVocabulary();
+    const Vocabulary vocab = recorded ? recorded->vocabulary() : base;
     if (const auto a = reader_.FindAttachment(kRulesJsonAttachment)) {
       rules_ = console::RulesJsonFromRecording(nlohmann::json::parse(a->data, nullptr, false), vocab);
     } else {
@@ -80,9 +89,9 @@ class ReplaySession {
       monitors_ = nlohmann::json::parse(a->data, nullptr, false);
       if (monitors_.is_discarded()) monitors_ = nlohmann::json::array();
     } else {
-      monitors_ = MonitorsToJson(NavigationMonitors().schema());
+      monitors_ = MonitorsToJson(*vocab.monitors);
     }
-    actions_ = ActionsToJson(NavigationActions());
+    actions_ = ActionsToJson(*base.actions);
     if (const auto m = reader_.FindMetadata(record::kRunMetadata)) {
       for (const auto& [k, v] : m->metadata) metadata_[k] = v;
     }

@@ -55,9 +55,9 @@ struct RunResult {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
   std::string reason_text;  ///< GoalModule::ReasonText (a module's own reasons too)
-  double sim_time = 0;     ///< s
-  double wall_time = 0;    ///< s
-  double path_length = 0;  ///< m, true path
+  double sim_time = 0;      ///< s
+  double wall_time = 0;     ///< s
+  double path_length = 0;   ///< m, true path
   int64_t collisions = 0;
   int64_t decisions = 0;  ///< ticks on which a rule other than "-" was chosen
   uint64_t seed = 0;

@@ -164,8 +164,9 @@ void NavigationModule::Describe(record::Frame& f) const {
   }
 }
 
-void NavigationModule::SetTable(const RuleTable& table) {
+bool NavigationModule::SetTable(const RuleTable& table) {
   engine_.SetTable(table);  // (the last decision's rule indices belonged to the old table)
+  return true;
 }
 
 bool NavigationModule::PerformAction(int action) {

@@ -68,7 +68,7 @@ class NavigationModule final : public GoalModule {
   // Live control (the operator console). None of these is used by a plain run.
   /// Replaces the rule table (validated against NavigationVocabulary()); the next tick selects
   /// with it. The last decision is cleared (its rule indices belonged to the old table).
-  void SetTable(const RuleTable& table);
+  bool SetTable(const RuleTable& table) override;
   /// false: rules are evaluated and shown (LastDecision) but their actions are not executed
   /// (pause, manual mode); the driver keeps pursuing the current interim goal. Default true.
   void SetExecute(bool execute) { execute_ = execute; }

@@ -85,7 +85,8 @@ Command Planner::Tick(const SensorData& data) {
   }
   if (!current_) {
     current_ = factory_(recipe_.steps[step_], memory_);
-    outcome_ = {recipe_.steps[step_].module, attempt_, ModuleStatus::kRunning, FailReason::kNone, "", data.time, data.time};
+    outcome_ = {
+        recipe_.steps[step_].module, attempt_, ModuleStatus::kRunning, FailReason::kNone, "", data.time, data.time};
   }
   last_.reset();
   Command command = current_->Tick(data);

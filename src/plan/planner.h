@@ -47,8 +47,8 @@ struct StepOutcome {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
   std::string reason_text;  ///< GoalModule::ReasonText
-  double start_time = 0;  ///< s, simulated
-  double end_time = 0;    ///< s
+  double start_time = 0;    ///< s, simulated
+  double end_time = 0;      ///< s
 };
 
 struct PlanResult {

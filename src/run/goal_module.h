@@ -11,6 +11,8 @@
 
 namespace mbl {
 
+class RuleTable;
+
 enum class ModuleStatus : uint8_t { kRunning, kSucceeded, kFailed };
 enum class FailReason : uint8_t {
   kNone,
@@ -43,6 +45,9 @@ class GoalModule {
   /// values, decision, interim goal, edge image. Called only when someone observes the run, so
   /// an unobserved run pays nothing for it. The default writes nothing.
   virtual void Describe(record::Frame& /*frame*/) const {}
+  /// Live control (the operator console's rule edits): takes a new table, validated against the
+  /// module's vocabulary, from the next tick on. Returns false when the module cannot (default).
+  virtual bool SetTable(const RuleTable& /*table*/) { return false; }
 };
 
 }  // namespace mbl
