@@ -100,6 +100,24 @@ TEST(Cli, TableMonitorsAreListedCheckedAndSelectedWith) {
   EXPECT_NE(r.out.find("'WALL_NEAR' is defined in the table"), std::string::npos) << r.out;
 }
 
+// Goal-modules by name from the registry: listed, chosen with --module, unknown ones refused.
+TEST(Cli, GoalModulesAreRegisteredByName) {
+  const auto modules = nlohmann::json::parse(Mbl("modules --json").out);
+  ASSERT_EQ(modules.size(), 2u);
+  EXPECT_EQ(modules[0]["name"], "find_goal");
+  EXPECT_EQ(modules[0]["vocabulary"], "navigation");
+  EXPECT_EQ(modules[1]["name"], "return_to_start");
+  EXPECT_EQ(Mbl("check --module find_goal " + std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt").code, 0);
+  Result r = Mbl("run --module nope");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("unknown goal-module 'nope' (expected find_goal | return_to_start"), std::string::npos) << r.out;
+  r = Mbl("run --module return_to_start");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("run it in a plan"), std::string::npos) << r.out;
+  const auto run = nlohmann::json::parse(Mbl("run --module find_goal --time-limit 5 --json").out);
+  EXPECT_EQ(run["reason"], "timed_out");
+}
+
 TEST(Cli, SelectPrintsEveryRuleAndCountsDraws) {
   const Result r = Mbl("select --vocabulary example " + kExample +
                        " --set 'BLOCKED_AHEAD,OPEN_LEFT,OPEN_RIGHT,DIST_AHEAD=0.05' --draws 20000 --seed 3 --json");

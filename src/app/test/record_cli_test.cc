@@ -109,7 +109,7 @@ TEST(RecordCli, TheRecordingNamesTheVersionAndTheModule) {
   const auto meta = r.FindMetadata(record::kRunMetadata);
   ASSERT_TRUE(meta);
   std::string version = Mbl("--version").out;
-  version.erase(version.find_last_not_of("\n") + 1);
+  version.erase(version.find_last_not_of('\n') + 1);
   EXPECT_EQ(meta->metadata.at("mbl_version"), version);
   EXPECT_EQ(meta->metadata.at("module"), "find_goal");
 }
