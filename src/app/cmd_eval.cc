@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/builtins.h"
 #include "app/commands.h"
 #include "app/run_scene.h"
 #include "app/scene_args.h"
@@ -353,7 +354,7 @@ void AddEvalCommand(CLI::App& app) {
       worlds.push_back(LoadScene(a));
       if (worlds.back().goals.empty()) throw InputError({file, 0, 0}, "scene has no goal to find");
     }
-    LoadNavigationTable(o->rules);
+    LoadModuleTable(FindModuleType("find_goal"), o->rules);
     LoadNavigationConfig(o->config);
     for (const Line& line : lines)
       if (line.options.controller == "rules") MakeDriver(line.options);  // validates --driver / --qtable

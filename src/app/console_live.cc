@@ -246,7 +246,7 @@ class LiveSession {
       nav_ = nav.get();
       module_ = std::move(nav);
     } else {  // another registered goal-module, made by its type as `mbl run --module` makes it
-      const std::map<std::string, std::string> module_options{{"driver", options_.driver}, {"qtable", options_.qtable}};
+      const std::map<std::string, std::string> module_options = ModuleOptions(options_);
       module_ = type_->make({options_.module, world_.robot, table_, *rng_, options_.time_limit, nullptr,
                              options_.config, module_options});
     }

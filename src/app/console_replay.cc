@@ -67,10 +67,8 @@ class ReplaySession {
     // The vocabulary of the recorded module (by its registered type; navigation before modules
     // were named), with the recorded table's own monitors, is what its rules were written in.
     const ModuleType* type = nullptr;
-    if (const auto m = reader_.FindMetadata(record::kRunMetadata)) {
-      const auto it = m->metadata.find("module");
-      type = CurrentRegistry().FindModule(it == m->metadata.end() ? "find_goal" : it->second);
-    }
+    if (const auto m = reader_.FindMetadata(record::kRunMetadata))
+      type = CurrentRegistry().FindModule(RecordedModule(m->metadata));
     const VocabularyType* vocabulary = type ? CurrentRegistry().FindVocabulary(type->vocabulary) : nullptr;
     const Vocabulary base = vocabulary ? vocabulary->vocabulary : NavigationVocabulary();
     std::optional<RuleTable> recorded;

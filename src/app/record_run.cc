@@ -37,9 +37,8 @@ double ParseExact(const mcap::KeyValues& meta, const std::string& key, const std
 
 /// A file's text: built-in files by their path after "builtin:", others from disk.
 std::optional<std::string> ReadRunFile(const std::string& name) {
-  if (name.rfind(kBuiltinPrefix, 0) == 0) {
-    const auto text = BuiltinFile(std::string_view(name).substr(kBuiltinPrefix.size()));
-    if (text) return std::string(*text);
+  if (name.starts_with(kBuiltinPrefix)) {
+    if (const auto text = BuiltinFileNamed(name)) return std::string(*text);
     return std::nullopt;
   }
   std::ifstream in(name, std::ios::binary);
@@ -199,6 +198,11 @@ WorldModel LoadRecordedWorld(const mcap::McapReader& reader) {
   return world;
 }
 
+std::string RecordedModule(const mcap::KeyValues& run_metadata) {
+  const auto it = run_metadata.find("module");
+  return it == run_metadata.end() ? "find_goal" : it->second;
+}
+
 RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& work_dir) {
   const std::string& file = reader.Name();
   std::optional<mcap::Metadata> storage;
@@ -223,7 +227,7 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   o.correct_drift = drift == "true";
   if (m.count("noise_scale")) o.noise_scale = ParseExact(m, "noise_scale", file);
   (void)RunNoise(o.noise, o.noise_scale, {}, file + " (metadata mbl.run noise)");
-  o.module = m.count("module") ? m.at("module") : "find_goal";  // (find_goal before modules were named)
+  o.module = RecordedModule(m);
   const ModuleType& type = FindModuleType(o.module, file + " (metadata mbl.run module)");
   std::vector<std::pair<const char*, std::string*>> files = {{kRulesAttachment, &o.rules}};
   if (!m.count("config") || !m.at("config").empty()) files.emplace_back(kConfigAttachment, &o.config);

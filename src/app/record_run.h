@@ -47,6 +47,8 @@ std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, c
 
 /// The world of a recording, from its attached scene files and scene options.
 WorldModel LoadRecordedWorld(const mcap::McapReader& reader);
+/// The goal-module a recording's run metadata names (find_goal before modules were named).
+std::string RecordedModule(const mcap::KeyValues& run_metadata);
 
 /// A run re-created from a recording: its world and options (rules and config written to files
 /// in `work_dir`, which must exist).

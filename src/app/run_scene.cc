@@ -23,12 +23,6 @@
 
 namespace mbl::app {
 
-RuleTable LoadNavigationTable(const std::string& path) {
-  if (!path.empty()) return RuleTable::Load(path, NavigationVocabulary());
-  const std::string shipped = "tables/navigation.mbt";
-  return RuleTable::Parse(*BuiltinFile(shipped), std::string(kBuiltinPrefix) + shipped, NavigationVocabulary());
-}
-
 NavConfig LoadNavigationConfig(const std::string& path) {
   if (!path.empty()) return LoadNavConfig(path);
   const std::string shipped = "tables/navigation.yaml";
@@ -61,6 +55,12 @@ std::unique_ptr<Driver> MakeDriver(const std::string& driver, const std::string&
   return std::make_unique<learn::LearnedDriver>(LoadDriverTable(qtable));
 }
 
+std::map<std::string, std::string> ModuleOptions(const RunOptions& options) {
+  return {{"driver", options.driver},
+          {"qtable", options.qtable},
+          {"correct_drift", options.correct_drift ? (*options.correct_drift ? "true" : "false") : ""}};
+}
+
 const ModuleType& RunModuleType(const RunOptions& options) {
   if (options.recipe.empty()) return FindModuleType(options.module);
   const Recipe recipe = LoadRecipe(options.recipe);
@@ -76,9 +76,8 @@ RuleTable LoadModuleTable(const ModuleType& type, const std::string& path) {
   if (file.empty()) {
     throw InputError({"--rules", 0, 0}, "goal-module '" + type.name + "' has no table of its own: give --rules FILE");
   }
-  if (file.rfind(kBuiltinPrefix, 0) == 0) {
-    const std::string shipped = file.substr(std::string_view(kBuiltinPrefix).size());
-    const auto text = BuiltinFile(shipped);
+  if (file.starts_with(kBuiltinPrefix)) {
+    const auto text = BuiltinFileNamed(file);
     if (!text) throw InputError({file, 0, 0}, "no such built-in file");
     return RuleTable::Parse(*text, file, vocabulary);
   }
@@ -141,9 +140,7 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       rng_(options.seed),
       type_(&RunModuleType(options)),
       table_(LoadModuleTable(*type_, options.rules)),
-      module_options_{{"driver", options.driver},
-                      {"qtable", options.qtable},
-                      {"correct_drift", options.correct_drift ? (*options.correct_drift ? "true" : "false") : ""}} {
+      module_options_(ModuleOptions(options)) {
   robot_ = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
   if (!options.recipe.empty()) {
     if (options.controller != "rules")

@@ -66,13 +66,16 @@ struct RunResult {
   double belief_error = -1;    ///< m, the same for the position the controller believes
 };
 
-/// The rule table and navigation config of `options`, validated (InputError on bad input).
-RuleTable LoadNavigationTable(const std::string& path);
+/// The named options a run's goal-modules get (ModuleContext::options): driver, qtable,
+/// correct_drift ("" when not overridden).
+std::map<std::string, std::string> ModuleOptions(const RunOptions& options);
 /// The goal-module type a run runs: its recipe's first step's, or --module's (InputError).
 const ModuleType& RunModuleType(const RunOptions& options);
 /// A module type's table: `path`, or the type's own (a file or builtin:...), validated against
 /// its vocabulary (InputError; also when neither is given).
 RuleTable LoadModuleTable(const ModuleType& type, const std::string& path);
+/// The navigation settings in `path` ("" = the shipped tables/navigation.yaml), validated
+/// (InputError on bad input).
 NavConfig LoadNavigationConfig(const std::string& path);
 
 /// The Q-table file of the learned driver: `options.qtable`, or the shipped "builtin:tables/driver.q".

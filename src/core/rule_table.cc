@@ -236,6 +236,7 @@ RuleTable RuleTable::Parse(std::string_view text, const std::string& filename, c
   table.final_newline_ = !empty && text.back() == '\n';
   if (table.final_newline_) text.remove_suffix(1);
   // Monitor definitions first: rules may use monitors defined further down.
+  std::vector<int> rule_lines;  // 0-based indices of the lines to parse as rules
   int line_number = 0;
   for (size_t pos = 0; !empty;) {
     size_t end = text.find('\n', pos);
@@ -247,6 +248,8 @@ RuleTable RuleTable::Parse(std::string_view text, const std::string& filename, c
                         "unexpected NUL byte; a table is a text file"});
     } else if (TableMonitorSet::IsDefinition(line)) {
       table.monitors_.ParseLine(line, filename, line_number, errors);
+    } else if (!IsCommentOrBlank(line)) {
+      rule_lines.push_back(line_number - 1);
     }
     table.lines_.push_back({std::string(line), std::nullopt});
     if (end == text.size()) break;
@@ -256,13 +259,9 @@ RuleTable RuleTable::Parse(std::string_view text, const std::string& filename, c
     table.schema_ = table.monitors_.Resolve(*vocab.monitors, errors);
     table.vocab_.monitors = table.schema_.get();
   }
-  for (size_t i = 0; i < table.lines_.size(); ++i) {
+  for (const int i : rule_lines) {
     Line& entry = table.lines_[i];
-    if (IsCommentOrBlank(entry.text) || TableMonitorSet::IsDefinition(entry.text) ||
-        entry.text.find('\0') != std::string::npos) {
-      continue;
-    }
-    entry.rule = RuleParser(table.vocab_, filename, static_cast<int>(i) + 1, errors).Parse(entry.text, 1);
+    entry.rule = RuleParser(table.vocab_, filename, i + 1, errors).Parse(entry.text, 1);
   }
   std::stable_sort(errors.begin(), errors.end(), [](const Diagnostic& a, const Diagnostic& b) {
     return a.where.line != b.where.line ? a.where.line < b.where.line : a.where.column < b.where.column;

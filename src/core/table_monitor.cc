@@ -285,6 +285,11 @@ class ExpressionParser {
 
 enum class Type : uint8_t { kBool, kScalar, kError };
 
+// & | ! take booleans; every other operator scalars.
+bool TakesBooleans(Code op) { return op == Code::kNot || op == Code::kAnd || op == Code::kOr; }
+// Logic and comparisons make booleans; arithmetic scalars.
+bool MakesBoolean(Code op) { return TakesBooleans(op) || (op >= Code::kLt && op <= Code::kNe); }
+
 const char* TypeName(Type t) { return t == Type::kBool ? "a boolean" : "a scalar"; }
 
 }  // namespace
@@ -424,9 +429,8 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
       }
       case Node::Kind::kUnary:
       case Node::Kind::kBinary: {
-        const bool logical = node.op == Code::kNot || node.op == Code::kAnd || node.op == Code::kOr;
-        const Type want = logical ? Type::kBool : Type::kScalar;
-        Type result = logical || (node.op >= Code::kLt && node.op <= Code::kNe) ? Type::kBool : Type::kScalar;
+        const Type want = TakesBooleans(node.op) ? Type::kBool : Type::kScalar;
+        Type result = MakesBoolean(node.op) ? Type::kBool : Type::kScalar;
         for (const int operand : {node.a, node.b}) {
           if (operand < 0) continue;
           const Type t = type_of_node(m, operand);
@@ -454,12 +458,9 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
       if (const auto id = base.Find(node.name)) return base.info(*id).kind;
       return MonitorKind::kBool;  // (a table monitor, unknown or in error; its own message says so)
     }
-    const bool boolean = node.op == Code::kNot || node.op == Code::kAnd || node.op == Code::kOr ||
-                         (node.op >= Code::kLt && node.op <= Code::kNe);
-    return boolean ? MonitorKind::kBool : MonitorKind::kScalar;
+    return MakesBoolean(node.op) ? MonitorKind::kBool : MonitorKind::kScalar;
   };
   auto schema = std::make_shared<MonitorSchema>(base);
-  std::vector<bool> added(monitors_.size(), false);
   for (size_t i = 0; i < monitors_.size(); ++i) {
     TableMonitor& m = monitors_[i];
     if (base.Find(m.name) || schema->Find(m.name)) continue;
@@ -511,8 +512,31 @@ std::shared_ptr<const MonitorSchema> TableMonitorSet::Resolve(const MonitorSchem
   return schema;
 }
 
-// Two unused slots below the stack: every op reads its operands before the switch, a push too.
-constexpr int kGuard = 2;
+namespace {
+
+// A binary operator's value. Every comparison with NaN is false, != included (IEEE would make it
+// true); min/max with an unknown (NaN) value is unknown (a NaN sum).
+double Apply(Code op, double a, double b) {
+  switch (op) {
+    case Code::kAdd: return a + b;
+    case Code::kSub: return a - b;
+    case Code::kMul: return a * b;
+    case Code::kDiv: return a / b;
+    case Code::kMin: return a != a || b != b ? a + b : std::min(a, b);
+    case Code::kMax: return a != a || b != b ? a + b : std::max(a, b);
+    case Code::kLt: return a < b ? 1.0 : 0.0;
+    case Code::kLe: return a <= b ? 1.0 : 0.0;
+    case Code::kGt: return a > b ? 1.0 : 0.0;
+    case Code::kGe: return a >= b ? 1.0 : 0.0;
+    case Code::kEq: return a == b ? 1.0 : 0.0;
+    case Code::kNe: return a < b || a > b ? 1.0 : 0.0;
+    case Code::kAnd: return a != 0.0 && b != 0.0 ? 1.0 : 0.0;
+    case Code::kOr: return a != 0.0 || b != 0.0 ? 1.0 : 0.0;
+    default: return a;  // (not a binary operator: the compiler emits none here)
+  }
+}
+
+}  // namespace
 
 TableMonitorEvaluator::TableMonitorEvaluator(const TableMonitorSet& set) {
   int deepest = 0;
@@ -523,7 +547,7 @@ TableMonitorEvaluator::TableMonitorEvaluator(const TableMonitorSet& set) {
     ops_.insert(ops_.end(), m.program.begin(), m.program.end());
     deepest = std::max(deepest, m.stack);
   }
-  stack_.assign(static_cast<size_t>(deepest) + kGuard, 0.0);
+  stack_.assign(static_cast<size_t>(deepest), 0.0);
 }
 
 void TableMonitorEvaluator::Reset() {
@@ -531,77 +555,20 @@ void TableMonitorEvaluator::Reset() {
 }
 
 void TableMonitorEvaluator::Evaluate(double time, MonitorValues& values) {
-  double* const stack = stack_.data() + kGuard;
   for (Entry& e : entries_) {
-    double* top = stack;  // one past the last value pushed
+    double* top = stack_.data();  // one past the last value pushed
     const MonitorOp* op = ops_.data() + e.first_op;
     const MonitorOp* const end = op + e.op_count;
     for (; op != end; ++op) {
-      double& a = top[-2];  // the binary operators' left operand (unused by the others)
-      const double b = top[-1];
       switch (op->code) {
         case Code::kNumber: *top++ = op->value; break;
         case Code::kBool: *top++ = values.Bool(op->slot) ? 1.0 : 0.0; break;
         case Code::kScalar: *top++ = values.Scalar(op->slot); break;
-        case Code::kNeg: top[-1] = -b; break;
-        case Code::kNot: top[-1] = b == 0.0 ? 1.0 : 0.0; break;
-        case Code::kAbs: top[-1] = std::fabs(b); break;
-        case Code::kAdd:
-          a += b;
-          --top;
-          break;
-        case Code::kSub:
-          a -= b;
-          --top;
-          break;
-        case Code::kMul:
-          a *= b;
-          --top;
-          break;
-        case Code::kDiv:
-          a /= b;
-          --top;
-          break;
-        // min/max with an unknown (NaN) value is unknown (a NaN sum).
-        case Code::kMin:
-          a = a != a || b != b ? a + b : std::min(a, b);
-          --top;
-          break;
-        case Code::kMax:
-          a = a != a || b != b ? a + b : std::max(a, b);
-          --top;
-          break;
-        // Every comparison with NaN is false, != included (IEEE would make it true).
-        case Code::kLt:
-          a = a < b ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kLe:
-          a = a <= b ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kGt:
-          a = a > b ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kGe:
-          a = a >= b ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kEq:
-          a = a == b ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kNe:
-          a = a < b || a > b ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kAnd:
-          a = a != 0.0 && b != 0.0 ? 1.0 : 0.0;
-          --top;
-          break;
-        case Code::kOr:
-          a = a != 0.0 || b != 0.0 ? 1.0 : 0.0;
+        case Code::kNeg: top[-1] = -top[-1]; break;
+        case Code::kNot: top[-1] = top[-1] == 0.0 ? 1.0 : 0.0; break;
+        case Code::kAbs: top[-1] = std::fabs(top[-1]); break;
+        default:
+          top[-2] = Apply(op->code, top[-2], top[-1]);
           --top;
           break;
       }

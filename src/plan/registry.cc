@@ -3,6 +3,24 @@
 #include <stdexcept>
 
 namespace mbl {
+namespace {
+
+template <class Type>
+const Type* FindByName(const std::vector<Type>& all, std::string_view name) {
+  for (const Type& t : all) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+template <class Type>
+std::string Names(const std::vector<Type>& all) {
+  std::string names;
+  for (const Type& t : all) names += (names.empty() ? "" : " | ") + t.name;
+  return names;
+}
+
+}  // namespace
 
 void Registry::AddVocabulary(VocabularyType vocabulary) {
   if (vocabulary.name.empty()) throw std::logic_error("a vocabulary needs a name");
@@ -24,30 +42,9 @@ void Registry::AddModule(ModuleType module) {
   modules_.push_back(std::move(module));
 }
 
-const VocabularyType* Registry::FindVocabulary(std::string_view name) const {
-  for (const VocabularyType& v : vocabularies_) {
-    if (v.name == name) return &v;
-  }
-  return nullptr;
-}
-
-const ModuleType* Registry::FindModule(std::string_view name) const {
-  for (const ModuleType& m : modules_) {
-    if (m.name == name) return &m;
-  }
-  return nullptr;
-}
-
-std::string Registry::VocabularyNames() const {
-  std::string names;
-  for (const VocabularyType& v : vocabularies_) names += (names.empty() ? "" : " | ") + v.name;
-  return names;
-}
-
-std::string Registry::ModuleNames() const {
-  std::string names;
-  for (const ModuleType& m : modules_) names += (names.empty() ? "" : " | ") + m.name;
-  return names;
-}
+const VocabularyType* Registry::FindVocabulary(std::string_view name) const { return FindByName(vocabularies_, name); }
+const ModuleType* Registry::FindModule(std::string_view name) const { return FindByName(modules_, name); }
+std::string Registry::VocabularyNames() const { return Names(vocabularies_); }
+std::string Registry::ModuleNames() const { return Names(modules_); }
 
 }  // namespace mbl

@@ -27,6 +27,11 @@ std::optional<std::string_view> BuiltinFile(std::string_view path) {
   return std::nullopt;
 }
 
+std::optional<std::string_view> BuiltinFileNamed(std::string_view name) {
+  if (!name.starts_with(kBuiltinPrefix)) return std::nullopt;
+  return BuiltinFile(name.substr(kBuiltinPrefix.size()));
+}
+
 std::vector<std::string_view> BuiltinFilePaths() {
   std::vector<std::string_view> paths;
   for (const BuiltinEntry& e : kBuiltinFiles) paths.push_back(e.path);

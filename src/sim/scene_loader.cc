@@ -22,8 +22,7 @@ std::string Lower(std::string s) {
 
 // Reads "builtin:PATH" names from the compiled-in files and nothing else.
 std::optional<std::string> ReadBuiltin(const std::string& path) {
-  if (!path.starts_with(kBuiltinPrefix)) return std::nullopt;
-  if (auto text = BuiltinFile(std::string_view(path).substr(kBuiltinPrefix.size()))) return std::string(*text);
+  if (auto text = BuiltinFileNamed(path)) return std::string(*text);
   return std::nullopt;
 }
 
