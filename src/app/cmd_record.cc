@@ -197,6 +197,12 @@ void Path(const std::string& file, const std::string& svg_path) {
     overlay += "<circle cx='" + Fixed(turn.at.x) + "' cy='" + Fixed(turn.at.y) + "' r='" + Fixed(radius) +
                "' fill='none' stroke='" + (turn.turned > 0 ? "#2e8b57" : "#b22222") + "' stroke-width='0.012'/>\n";
   }
+  for (const std::vector<Vec2>& track : path.objects) {
+    if (track.size() < 2) continue;  // (it did not move)
+    overlay += "<polyline fill='none' stroke='#4169e1' stroke-width='0.015' stroke-dasharray='0.04 0.02' points='";
+    for (const Vec2& p : track) overlay += Fixed(p.x) + "," + Fixed(p.y) + " ";
+    overlay += "'/>\n";
+  }
   SvgOptions options;
   options.overlay = overlay;
   WriteFileAtomically(svg_path, WorldToSvg(world, options), "SVG");
@@ -363,7 +369,7 @@ void AddWhyCommand(CLI::App& app) {
 
 void AddPathCommand(CLI::App& app) {
   auto* cmd =
-      app.add_subcommand("path", "Draw a recorded run's path: rotations, thread colours, walls, start and goal");
+      app.add_subcommand("path", "Draw a recorded run's path: rotations, thread colours, walls, start and goal, pushed objects");
   auto file = std::make_shared<std::string>();
   auto svg = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "Recording (.mcap)")->required();

@@ -131,6 +131,14 @@ void FrameToJson(const Frame& f, std::string& out) {
   AppendPose(out, f.odometry);
   out += ",\"belief\":";
   AppendPose(out, f.belief);
+  if (!f.objects.empty()) {  // (absent in scenes without movable objects, and in older recordings)
+    out += ",\"objects\":[";
+    for (size_t i = 0; i < f.objects.size(); ++i) {
+      if (i) out += ',';
+      AppendPose(out, f.objects[i]);
+    }
+    out += ']';
+  }
   out += ",\"psd\":[";
   for (size_t i = 0; i < f.psd.size(); ++i) {
     if (i) out += ',';
@@ -413,6 +421,10 @@ std::string FrameJsonSchema() {
         {"true_pose", pose},
         {"odometry", pose},
         {"belief", pose},
+        {"objects",
+         {{"type", "array"},
+          {"items", pose},
+          {"description", "true poses of the movable objects (cans, boxes) in the scene's order; absent when none"}}},
         {"psd", {{"type", "array"}, {"description", "[time s, distance m or null]"}}},
         {"camera_pan", number},
         {"ticks", {{"type", "array"}, {"description", "encoder ticks left, right"}}},

@@ -437,6 +437,12 @@ RecordedPath ExtractPath(const mcap::McapReader& reader) {
       piece.points.push_back({p.x, p.y});
       last = {p.x, p.y};
     }
+    if (path.objects.size() < f.objects.size()) path.objects.resize(f.objects.size());
+    for (size_t k = 0; k < f.objects.size(); ++k) {
+      std::vector<Vec2>& track = path.objects[k];
+      const Vec2 at = f.objects[k].Position();
+      if (track.empty() || Norm(at - track.back()) >= 0.01) track.push_back(at);
+    }
     return true;
   });
   flush_piece();

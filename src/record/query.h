@@ -168,6 +168,9 @@ struct RecordedPath {
   };
   std::vector<Piece> pieces;
   std::vector<Rotation> rotations;
+  /// Each movable object's true path (Frame::objects, in the scene's order), points at least
+  /// 1 cm apart: a pushed box's track.
+  std::vector<std::vector<Vec2>> objects;
 };
 RecordedPath ExtractPath(const mcap::McapReader& reader);
 

@@ -32,7 +32,10 @@ void Runner::Capture(const Command& command) {
   const SensorData& data = data_;
   f.index = ticks_;
   f.time = data.time;
-  if (truth_) f.true_pose = truth_->pose;  // as sensed: acting does not move the robot
+  if (truth_) {  // as sensed: acting does not move the robot
+    f.true_pose = truth_->pose;
+    f.objects = truth_->objects;
+  }
   f.odometry = data.odometry;
   f.belief = module_.Belief().value_or(data.odometry);
   f.psd = data.psd;

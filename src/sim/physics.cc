@@ -3,6 +3,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mbl {
@@ -39,6 +40,8 @@ struct Simulation::Box2d : b2ContactListener {
   b2World world;
   b2Body* robot = nullptr;
   std::vector<b2Body*> objects;
+  std::vector<b2FrictionJoint*> ground;  // per object: its friction with the floor (nullptr: a post)
+  std::vector<std::array<double, 2>> ground_limits;  // per object: mu m g and its torque limit (Box2D units)
   int wall_contacts = 0;             // robot-wall contacts touching now
   std::vector<int> object_contacts;  // robot-object contacts touching now, per object
 };
@@ -106,13 +109,19 @@ Simulation::Simulation(const WorldModel& model, std::unique_ptr<mbl::Rng> own, c
     fd.friction = static_cast<float>(options_.body_friction);
     fd.userData.pointer = kObjectTag0 + k;
     body->CreateFixture(&fd);
+    b2_->objects.push_back(body);
+    if (o.kind == ObjectKind::kPost) {
+      b2_->ground.push_back(nullptr);
+      b2_->ground_limits.push_back({0, 0});
+      continue;
+    }
     b2FrictionJointDef jd;
     jd.Initialize(ground, body, body->GetWorldCenter());
     const double force = o.friction * o.mass * kGravity;
-    jd.maxForce = static_cast<float>(force * kScale);
-    jd.maxTorque = static_cast<float>(force * (2.0 / 3.0) * o.radius * kScale * kScale);
-    world.CreateJoint(&jd);
-    b2_->objects.push_back(body);
+    b2_->ground_limits.push_back({force * kScale, force * (2.0 / 3.0) * o.radius * kScale * kScale});
+    jd.maxForce = static_cast<float>(b2_->ground_limits.back()[0]);
+    jd.maxTorque = static_cast<float>(b2_->ground_limits.back()[1]);
+    b2_->ground.push_back(static_cast<b2FrictionJoint*>(world.CreateJoint(&jd)));
   }
 
   const RobotSpec& spec = model_.robot;
@@ -207,6 +216,7 @@ void Simulation::Step() {
     }
     body->ApplyLinearImpulseToCenter(ToB2(impulse), true);
     body->ApplyAngularImpulse(static_cast<float>(turn_impulse * kScale * kScale), true);
+    SetGroundFriction();
     b2_->world.Step(static_cast<float>(dt), options_.velocity_iterations, options_.position_iterations);
     ++box2d_steps_;
   }
@@ -253,6 +263,27 @@ void Simulation::Step() {
     if (!ob->IsAwake()) continue;
     const b2Vec2 p = ob->GetPosition();
     objects_[k].pose = {p.x / kScale, p.y / kScale, ob->GetAngle()};
+  }
+}
+
+void Simulation::SetGroundFriction() {
+  // The floor's friction on a sliding object is one wrench (force, torque) opposing its motion
+  // (v, omega), on an ellipse of limits F = mu m g and T = (2/3) r F (Howe and Cutkosky's
+  // ellipsoidal limit surface; c = T / F): F v / k and T c |omega| / k, k = |(v, c omega)|. A
+  // friction joint caps force and torque each on their own: a box pushed off its centre by less
+  // than c would slide without turning. So the caps follow the last step's motion; at rest
+  // both hold in full (static friction).
+  for (size_t k = 0; k < b2_->objects.size(); ++k) {
+    b2FrictionJoint* joint = b2_->ground[k];
+    const b2Body* body = b2_->objects[k];
+    if (!joint || !body->IsAwake()) continue;
+    const auto [force, torque] = b2_->ground_limits[k];
+    const double c = torque / force;
+    const double v = body->GetLinearVelocity().Length(), w = c * std::abs(body->GetAngularVelocity());
+    const double norm = std::hypot(v, w);
+    constexpr double kRest = 1e-4;  // Box2D units per second: a tenth of a millimetre a second
+    joint->SetMaxForce(static_cast<float>(norm < kRest ? force : force * v / norm));
+    joint->SetMaxTorque(static_cast<float>(norm < kRest ? torque : torque * w / norm));
   }
 }
 

@@ -11,8 +11,9 @@
 //   within the acceleration limits, and each step the wheels push the body towards the set-point
 //   (forward) and towards no sideways slip, with at most the traction force grip * m * g. In free
 //   space the body follows the set-point exactly; against a wall or a heavy box the contact wins.
-// - cans and boxes are dynamic bodies held by ground friction (a b2FrictionJoint to the floor:
-//   force mu * m * g, torque mu * m * g * 2r/3) so a pushed object slides and stops.
+// - cans and boxes are dynamic bodies held by ground friction (a b2FrictionJoint to the floor, its
+//   force and torque limits coupled each step on an ellipse of mu * m * g and mu * m * g * 2r/3,
+//   so that an off-centre push turns a box as real pushing does) so a pushed object slides and stops.
 // - wheel encoders count the wheels' actual rolling: each step the body's motion is split into
 //   left and right wheel travel (no-slip wheels), optionally with seeded noise, then quantised into
 //   ticks. What the robot believes (odometry) is built from these ticks by SimRobot.
@@ -99,6 +100,7 @@ class Simulation {
   struct Box2d;
   int64_t FreeFlightSteps() const;  // steps the robot surely cannot touch anything in
   bool Touching() const;            // the robot touches a wall or an object now
+  void SetGroundFriction();         // each object's floor friction for the coming step
 
   WorldModel model_;
   PhysicsOptions options_;

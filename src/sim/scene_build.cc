@@ -159,6 +159,17 @@ bool Overlap(const WorldObject& a, const WorldObject& b) {
   return Norm(a.pose.Position() - b.pose.Position()) < a.radius + b.radius - 1e-9;
 }
 
+// How far an object reaches into a wall, m (<= 0: not at all): its circle (a box's is its half
+// side) against the wall's rectangle about its middle line.
+double WallOverlap(const WorldObject& o, const Wall& w, double* centre_depth = nullptr) {
+  const Vec2 ab = w.b - w.a, p = o.pose.Position();
+  const double len2 = Dot(ab, ab);
+  const double t = len2 > 0 ? std::clamp(Dot(p - w.a, ab) / len2, 0.0, 1.0) : 0.0;
+  const double d = Norm(p - (w.a + t * ab));
+  if (centre_depth) *centre_depth = w.thickness / 2 - d;
+  return o.radius + w.thickness / 2 - d;
+}
+
 std::string Mm(Vec2 p) {
   return std::to_string(std::lround(p.x * 1000)) + " " + std::to_string(std::lround(p.y * 1000)) + " mm";
 }
@@ -174,6 +185,23 @@ void FinishScene(WorldModel& world, const std::string& file) {
   size_t left_out = 0;
   std::string first;
   for (const WorldObject& o : world.objects) {
+    // Its centre in a wall: nothing can free it. Reaching into one: the physics pushes it out.
+    double deepest = 0, centre = -1;
+    const Wall* wall = nullptr;
+    for (const Wall& w : world.walls) {
+      double c = 0;
+      if (const double d = WallOverlap(o, w, &c); d > deepest) std::tie(deepest, centre, wall) = std::tuple(d, c, &w);
+    }
+    const std::string what = "the " + std::string(ObjectKindName(o.kind)) + " at " + Mm(o.pose.Position());
+    if (wall && centre >= 0) {
+      Warn(world, file, 0, 0, what + " stands in the wall from " + Mm(wall->a) + " to " + Mm(wall->b) + " and is left out");
+      if (o.kind == ObjectKind::kCan) std::erase(world.goals, o.pose.Position());
+      continue;
+    }
+    if (wall && deepest > 0.002 && o.kind != ObjectKind::kPost) {
+      Warn(world, file, 0, 0, what + " reaches " + std::to_string(std::lround(deepest * 1000)) +
+                                  " mm into a wall; the physics pushes it out at the start");
+    }
     const auto other = std::find_if(kept.begin(), kept.end(), [&](const WorldObject& k) { return Overlap(o, k); });
     if (other == kept.end()) {
       kept.push_back(o);
@@ -193,6 +221,10 @@ void FinishScene(WorldModel& world, const std::string& file) {
                       : "; it and " + std::to_string(left_out - 1) + " more objects that overlap others are left out"));
   }
   world.objects = std::move(kept);
+  const auto marks_target = [&](const WorldObject& o) {
+    return o.kind == ObjectKind::kPost && o.pose.Position() == world.target->centre;
+  };
+  if (world.target && std::none_of(world.objects.begin(), world.objects.end(), marks_target)) world.target.reset();
   if (world.walls.size() > kMaxWalls) {
     throw InputError({file, 0, 0}, "the scene has " + std::to_string(world.walls.size()) + " walls; at most " +
                                        std::to_string(kMaxWalls) + " are supported");

@@ -89,6 +89,7 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
                     const FileReader& read) {
   std::optional<WorldModel> world;
   std::vector<WorldObject> objects;
+  std::optional<TargetZone> target;
   std::optional<RobotSpec> robot;
   std::optional<Pose2> robot_pose;
   std::optional<NoiseModel> robot_noise, scene_noise;
@@ -144,6 +145,31 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
         throw InputError(l.Where(1), "coordinates beyond 10 km");
       }
       objects.push_back(MakePost(at, {channel(3), channel(4), channel(5)}));
+    } else if (key == "box") {
+      // box x y phi [side]: the blue box to push (an MBL extension; A2).
+      if (l.tokens.size() > 5) throw InputError(l.Where(5), "expected box x y phi [side] (mm, degrees, mm)");
+      WorldObject box = MakeBox(l.Pose(1, "box position"), "push-box");
+      box.radius = 0.075;  // 15 cm: wider than half the robot, so a push at its face stays on it
+      if (l.tokens.size() == 5) {
+        const double side = l.Number(4, "box side in mm") * kMm;
+        if (!(side >= 0.02 && side <= 1)) throw InputError(l.Where(4), "box side must be 20..1000 mm");
+        box.radius = side / 2;
+      }
+      box.colour = kPushBoxColour;
+      objects.push_back(box);
+    } else if (key == "target") {
+      // target x y [radius]: where the box is to go, marked by a green post (an MBL extension; A2).
+      if (l.tokens.size() < 3 || l.tokens.size() > 4)
+        throw InputError(l.Where(l.tokens.size() < 3 ? l.tokens.size() : 4), "expected target x y [radius] (mm)");
+      if (target) throw InputError(l.Where(0), "a second target (a scene has one target zone)");
+      const Pose2 at = l.Pose(1, "target position", true);
+      TargetZone zone{at.Position()};
+      if (l.tokens.size() == 4) {
+        zone.radius = l.Number(3, "target radius in mm") * kMm;
+        if (!(zone.radius >= 0.1 && zone.radius <= 5)) throw InputError(l.Where(3), "target radius must be 100..5000 mm");
+      }
+      target = zone;
+      objects.push_back(MakePost(zone.centre, kTargetColour));
     } else if (key == "can") {
       objects.push_back(MakeCan(l.Pose(1, "can position", true)));
     } else if (key == "robi" || key == "robot") {
@@ -184,6 +210,7 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
     if (o.kind == ObjectKind::kCan) out.goals.push_back(o.pose.Position());
     out.objects.push_back(std::move(o));
   }
+  out.target = target;
   if (robot) out.robot = std::move(*robot);
   out.noise = scene_noise ? scene_noise : robot_noise;
   if (robot_pose) out.start = *robot_pose;

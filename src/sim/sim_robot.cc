@@ -217,4 +217,11 @@ uint64_t HashSensorData(const SensorData& data, uint64_t h) {
   return f.h;
 }
 
+std::optional<GroundTruth> SimRobot::Truth() const {
+  GroundTruth truth{TruePose(), sim_.Collisions().Total(), {}};
+  for (const WorldObject& o : sim_.Objects())
+    if (o.kind != ObjectKind::kPost) truth.objects.push_back(o.pose);
+  return truth;
+}
+
 }  // namespace mbl

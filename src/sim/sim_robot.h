@@ -68,7 +68,7 @@ class SimRobot final : public Robot {
 
   /// Ground truth, for evaluation and display only: never part of SensorData.
   Pose2 TruePose() const { return sim_.RobotPose(); }
-  std::optional<GroundTruth> Truth() const override { return GroundTruth{TruePose(), sim_.Collisions().Total()}; }
+  std::optional<GroundTruth> Truth() const override;
   const Simulation& Sim() const { return sim_; }
   const RobotSpec& Spec() const { return sim_.Model().robot; }
   double Time() const { return sim_.Time(); }  ///< s, simulated

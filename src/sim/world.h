@@ -59,11 +59,25 @@ struct LoadWarning {
   std::string message;
 };
 
+/// The box a robot is to push (A2, the `.sim` line `box x y phi [side]`) has this colour; no other
+/// object may (a second box would make "the box" ambiguous).
+inline constexpr Rgb kPushBoxColour{40, 70, 200};
+/// The post that marks a target zone (the `.sim` line `target x y [radius]`).
+inline constexpr Rgb kTargetColour{30, 170, 60};
+
+/// Where the box is to be pushed: a disc on the floor, marked by a green post at its centre (a
+/// floor patch would put the sharp floor edges the vision reads as walls into the image).
+struct TargetZone {
+  Vec2 centre;          ///< m
+  double radius = 0.3;  ///< m: the box is inside when its centre is this near the centre
+};
+
 struct WorldModel {
   std::string name;
   std::vector<Wall> walls;
   std::vector<WorldObject> objects;
   std::vector<Vec2> goals;  ///< m; red cans also appear here
+  std::optional<TargetZone> target;  ///< where the push box is to go (A2); nullopt: none
   RobotSpec robot;
   Pose2 start;        ///< m, rad
   double width = 0;   ///< m, declared or derived extent (0 = unknown)

@@ -123,6 +123,10 @@ nlohmann::json WorldToJson(const WorldModel& world) {
       {"walls", walls},
       {"objects", objects},
       {"goals", goals},
+      {"target", world.target ? nlohmann::json{{"x", Round(world.target->centre.x)},
+                                               {"y", Round(world.target->centre.y)},
+                                               {"radius_m", Round(world.target->radius)}}
+                              : nlohmann::json(nullptr)},
       {"start", {{"x", Round(world.start.x)}, {"y", Round(world.start.y)}, {"heading_deg", Deg(world.start.theta)}}},
       {"robot", RobotToJson(world.robot)},
       {"warnings", warnings}};

@@ -161,9 +161,10 @@ nlohmann::json Properties(const nlohmann::json& schema) {
   return out;
 }
 
-// A frame with every optional part present (the camera, the goal's distance, a camera command).
+// A frame with every optional part present (objects, the camera, the goal's distance, a camera command).
 Frame Full() {
   Frame f;
+  f.objects = {{1, 2, 0.5}};
   f.psd = {{0.1, 0.5}};
   f.camera = FrameCamera{0.1, 1, 0, 0, 160, 120};
   f.goal.distance = 1;

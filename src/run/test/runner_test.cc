@@ -31,7 +31,7 @@ class LineRobot final : public Robot {
     acts.push_back(c);
   }
   std::optional<GroundTruth> Truth() const override {
-    return truth ? std::optional<GroundTruth>({{x_, 0, 0}, bumped_ ? 1 : 0}) : std::nullopt;
+    return truth ? std::optional<GroundTruth>({{x_, 0, 0}, bumped_ ? 1 : 0, {}}) : std::nullopt;
   }
 
   bool truth = true;

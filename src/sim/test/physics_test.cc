@@ -122,6 +122,55 @@ TEST(Physics, HeavyBoxStallsTheRobot) {
   EXPECT_LT(sim.RobotPose().x, 0.4 - 0.1 - 0.093 + 0.003);
 }
 
+// Pushing (A2) against the analytic cases of quasi-static pushing (Mason's voting theorem): a push
+// whose line passes through the box's centre of friction translates it without turning; a push
+// along a line off the centre turns it, the way the line passes the centre says. The robot here is
+// a disc pushing a 15 cm box along +x.
+Pose2 PushBox(double offset, double distance) {
+  WorldModel world = test::Room(4);
+  world.objects = {test::MakeObject(ObjectKind::kBox, {0.4, offset, 0}, 0.075, 0.3)};
+  Simulation sim(world, 1);
+  sim.SetDrive(0.2, 0);
+  while (sim.RobotPose().x < distance && sim.Time() < 20) sim.Step();
+  return sim.Objects()[0].pose;
+}
+
+TEST(Physics, APushAtTheCentreOfAFaceGoesStraight) {
+  const Pose2 box = PushBox(0, 0.8);
+  EXPECT_GT(box.x, 0.8 + 0.093 + 0.075 - 0.01);  // in front of the robot all the way
+  EXPECT_NEAR(box.y, 0, 0.003);
+  EXPECT_NEAR(box.theta, 0, DegToRad(1));
+}
+
+TEST(Physics, APushOffTheCentreTurnsTheBoxTheWayTheTheoremSays) {
+  // Box centre 4 cm to the robot's left: the contact is below the centre, the push line passes to
+  // the right of it, the torque about the centre is anticlockwise: the box turns left, and the
+  // further off centre the faster.
+  const Pose2 near = PushBox(0.02, 0.5), far = PushBox(0.04, 0.5);
+  EXPECT_GT(near.theta, DegToRad(3));
+  EXPECT_GT(far.theta, near.theta);
+  EXPECT_GT(far.y, 0.04);  // turned away, it slides off to the side it was on
+  const Pose2 mirrored = PushBox(-0.04, 0.5);
+  EXPECT_NEAR(mirrored.theta, -far.theta, DegToRad(0.5));
+  EXPECT_NEAR(mirrored.y, -far.y, 0.002);
+}
+
+TEST(Physics, TheRobotPushesWhatItsTractionCanMoveAndStallsBeyond) {
+  // Ground friction mu m g against the wheels' traction grip M g: the box moves while mu m < grip M.
+  const auto pushed = [](double mass) {
+    WorldModel world = test::Room(4);
+    world.objects = {test::MakeObject(ObjectKind::kBox, {0.4, 0, 0}, 0.075, mass)};
+    const double limit = PhysicsOptions{}.wheel_grip * world.robot.mass / world.objects[0].friction;
+    world.objects[0].mass = mass * limit;
+    Simulation sim(world, 1);
+    sim.SetDrive(0.2, 0);
+    Advance(sim, 3);
+    return sim.Objects()[0].pose.x - 0.4;
+  };
+  EXPECT_GT(pushed(0.6), 0.2);
+  EXPECT_LT(pushed(1.3), 0.01);
+}
+
 TEST(Physics, SameSeedSameRun) {
   WorldModel world = test::Room(1);
   world.objects = {test::MakeObject(ObjectKind::kCan, {0.5, 0.05, 0})};
