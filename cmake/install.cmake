@@ -13,7 +13,7 @@ add_library(mbl_sdk INTERFACE)
 set_target_properties(mbl_sdk PROPERTIES EXPORT_NAME mbl)
 target_link_libraries(mbl_sdk INTERFACE mbl_app)
 
-set(MBL_LIBRARIES mbl_core mbl_robot mbl_sim mbl_perception mbl_record mbl_run mbl_plan mbl_nav mbl_learn
+set(MBL_LIBRARIES mbl_core mbl_robot mbl_sim mbl_perception mbl_record mbl_run mbl_plan mbl_nav mbl_push mbl_learn
     mbl_console mbl_app mbl_sdk)
 install(TARGETS ${MBL_LIBRARIES} EXPORT mblTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mbl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,7 +9,7 @@ add_library(mbl_app STATIC
   console_live.cc console_qwindow.cc console_replay.cc
 )
 find_package(Threads REQUIRED)
-target_link_libraries(mbl_app PUBLIC mbl_run mbl_plan mbl_nav mbl_sim mbl_learn mbl_record mbl_perception
+target_link_libraries(mbl_app PUBLIC mbl_run mbl_plan mbl_nav mbl_push mbl_sim mbl_learn mbl_record mbl_perception
                       mbl_console mbl_core CLI11::CLI11 Threads::Threads mbl::opencv)
 # Recordings and --version name the version; the console serves the built page.
 target_compile_definitions(mbl_app PRIVATE MBL_VERSION="${PROJECT_VERSION}" MBL_WEB_DIST="${MBL_WEB_DIST}")

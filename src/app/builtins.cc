@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "core/example_vocabulary.h"
 #include "nav/navigation_module.h"
+#include "push/push.h"
 
 namespace mbl {
 namespace {
@@ -36,7 +37,8 @@ void RegisterNavigation(Registry& registry) {
       {"navigation", "the navigation goal-module's monitors and actions (A1)", NavigationVocabulary()});
   registry.AddModule({"find_goal", "find the red goal in a maze never seen before, by vision (A1)", "navigation",
                       "builtin:tables/navigation.mbt",
-                      [](const ModuleContext& c) { return MakeNavigation(c, NavGoal::Kind::kRedGoal); }});
+                      [](const ModuleContext& c) { return MakeNavigation(c, NavGoal::Kind::kRedGoal); },
+                      SuccessTruth::kRobotAtGoal});
   registry.AddModule({"return_to_start", "drive back to where the plan started, by odometry and the explorer's map",
                       "navigation", "builtin:tables/navigation.mbt",
                       [](const ModuleContext& c) { return MakeNavigation(c, NavGoal::Kind::kPoint); }});
@@ -45,6 +47,7 @@ void RegisterNavigation(Registry& registry) {
 Registry Builtins() {
   Registry registry;
   RegisterNavigation(registry);
+  push::Register(registry);  // A2, on the public SDK like any extension
   registry.AddVocabulary({"example", "tables/example.mbt's hand-set situation (select, check)", ExampleVocabulary()});
   return registry;
 }

@@ -1,6 +1,7 @@
 // `mbl eval SCENE... [--seeds N]`: runs the goal-module (or a baseline) on every scene x seed
-// and scores it with ground truth: a success is the module's own success report AND the robot
-// truly within kSuccessRadius of a goal; a reported success further away is a false success.
+// and scores it with ground truth: a success is the module's own success report AND what its
+// type's SuccessTruth checks (find_goal: the robot truly within kGoalRadius of a goal; push_box:
+// the box truly inside the target zone); a reported success the truth denies is a false success.
 // Exit 0 after a complete evaluation, 2 on bad input.
 #include <algorithm>
 #include <atomic>
@@ -22,7 +23,6 @@
 namespace mbl::app {
 namespace {
 
-constexpr double kSuccessRadius = 0.5;  // m, from the definition of success
 
 struct SceneScore {
   std::string name;
@@ -30,9 +30,7 @@ struct SceneScore {
   std::vector<RunResult> runs;  // by seed, 1..N
 };
 
-bool TrueSuccess(const RunResult& r) {
-  return r.status == ModuleStatus::kSucceeded && r.goal_distance >= 0 && r.goal_distance <= kSuccessRadius;
-}
+bool TrueSuccess(const RunResult& r) { return r.status == ModuleStatus::kSucceeded && r.truly_done.value_or(false); }
 bool FalseSuccess(const RunResult& r) { return r.status == ModuleStatus::kSucceeded && !TrueSuccess(r); }
 
 // Median of `v`; NaN (null in JSON) when empty.
@@ -94,7 +92,9 @@ nlohmann::json RunJson(const RunResult& r) {
           {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
           {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
           {"ground_truth_goal_distance_m",
-           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
+           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
+          {"ground_truth_box_target_distance_m",
+           r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)}};
 }
 
 nlohmann::json SummaryJson(const Summary& s) {
@@ -120,9 +120,20 @@ std::string Cell(double x, const char* format) {
   return buf;
 }
 
+// What a success is, for the table's heading and the JSON.
+std::string SuccessMeaning(const RunOptions& o) {
+  if (o.controller == "rules" && RunModuleType(o).truth == SuccessTruth::kBoxAtTarget) {
+    return "reported AND the box truly inside the target zone";
+  }
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "reported AND truly within %.1f m of the goal", kGoalRadius);
+  return buf;
+}
+
 void PrintTable(const std::vector<SceneScore>& scenes, const Summary& overall, const RunOptions& o, int seeds) {
-  std::printf("controller %s, %d seeds, time limit %.0f s; success = reported AND truly within %.1f m of the goal\n",
-              o.controller.c_str(), seeds, o.time_limit, kSuccessRadius);
+  std::printf("%s %s, %d seeds, time limit %.0f s; success = %s\n", o.controller == "rules" ? "module" : "controller",
+              o.controller == "rules" ? o.module.c_str() : o.controller.c_str(), seeds, o.time_limit,
+              SuccessMeaning(o).c_str());
   std::printf("pose_err / odo_err: median m from the believed / odometry position to the true one at the end\n");
   std::printf("%-24s %8s %6s %6s %6s %9s %9s %10s %9s %9s\n", "scene", "success", "false", "stuck", "t/out", "median_t",
               "median_m", "coll/run", "pose_err", "odo_err");
@@ -314,6 +325,9 @@ void AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)")
       ->capture_default_str();
+  cmd->add_option("--module,--goal-module", o->module,
+                  "The goal-module to score (find_goal: the robot at the can; push_box: the box in the target zone)")
+      ->capture_default_str();
   AddRunOptions(*cmd, *o);
   // eval takes a list of scales: a degradation table with a row per scale.
   cmd->remove_option(cmd->get_option("--noise-scale"));
@@ -327,7 +341,7 @@ void AddEvalCommand(CLI::App& app) {
                   "controller's drivers), wall-follower, random-walk; default: --controller / --driver")
       ->delimiter(',');
   cmd->add_option("--plot", *plot, "Write the degradation table as an SVG plot (success rate, median time)");
-  cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
+  cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the module's own (tables/navigation.mbt)");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--cell-size", args->cell_size, "Micromouse cell size in metres")->capture_default_str();
   cmd->add_option("--sim-root", args->sim_root, "Directory that %sim% in .sim files stands for");
@@ -347,14 +361,23 @@ void AddEvalCommand(CLI::App& app) {
     for (const std::string& name : *compare) lines.push_back(MakeLine(name, *o));
     if (lines.empty()) lines.push_back({LineName(*o), *o});
     // Load everything before running anything, so bad input fails fast (exit 2).
+    const ModuleType& type = RunModuleType(*o);
+    const SuccessTruth truth = o->controller == "rules" ? type.truth : SuccessTruth::kRobotAtGoal;
+    if (truth == SuccessTruth::kNone) {
+      throw InputError({"--module", 0, 0}, "goal-module '" + type.name + "' has no ground-truth test: eval cannot score it");
+    }
     std::vector<WorldModel> worlds;
     for (const std::string& file : *scenes) {
       SceneArgs a = *args;
       a.scene = file;
-      worlds.push_back(LoadScene(a));
-      if (worlds.back().goals.empty()) throw InputError({file, 0, 0}, "scene has no goal to find");
+      const WorldModel& w = worlds.emplace_back(LoadScene(a));
+      if (truth == SuccessTruth::kRobotAtGoal && w.goals.empty()) throw InputError({file, 0, 0}, "scene has no goal to find");
+      if (truth == SuccessTruth::kBoxAtTarget) {
+        if (PushBoxIndex(w, file) < 0) throw InputError({file, 0, 0}, "scene has no box to push (a `box x y phi` line)");
+        if (!w.target) throw InputError({file, 0, 0}, "scene has no target zone (a `target x y` line)");
+      }
     }
-    LoadModuleTable(FindModuleType("find_goal"), o->rules);
+    LoadModuleTable(type, o->rules);
     LoadNavigationConfig(o->config);
     for (const Line& line : lines)
       if (line.options.controller == "rules") MakeDriver(line.options);  // validates --driver / --qtable
@@ -380,12 +403,14 @@ void AddEvalCommand(CLI::App& app) {
         }
         if (*json) {
           nlohmann::json out = {{"controller", options.controller},
+                                {"module", options.controller == "rules" ? nlohmann::json(options.module) : nullptr},
+                                {"success", SuccessMeaning(options)},
                                 {"seeds", *seeds},
                                 {"time_limit_s", options.time_limit},
                                 {"camera_latency_s", options.camera_latency},
                                 {"noise", options.noise},
                                 {"noise_scale", options.noise_scale},
-                                {"success_radius_m", kSuccessRadius}};
+                                {"success_radius_m", kGoalRadius}};
           out["scenes"] = nlohmann::json::array();
           for (const SceneScore& s : scores) {
             nlohmann::json j = SummaryJson(Summarise(s.runs));
@@ -410,7 +435,7 @@ void AddEvalCommand(CLI::App& app) {
                                     {"seeds", *seeds},
                                     {"time_limit_s", o->time_limit},
                                     {"scenes", *scenes},
-                                    {"success_radius_m", kSuccessRadius},
+                                    {"success_radius_m", kGoalRadius},
                                     {"degradation", degradation}}
                          .dump(2)
                   << "\n";

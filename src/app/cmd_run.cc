@@ -70,7 +70,10 @@ nlohmann::json RunResultJson(const RunResult& r) {
           {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
           {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
           {"ground_truth_goal_distance_m",
-           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)}};
+           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
+          {"ground_truth_box_target_distance_m",
+           r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)},
+          {"ground_truth_success", r.truly_done ? nlohmann::json(*r.truly_done) : nlohmann::json(nullptr)}};
 }
 
 void AddRunCommand(CLI::App& app) {
@@ -129,6 +132,7 @@ void AddRunCommand(CLI::App& app) {
                 << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length << " m, "
                 << r.collisions << " collisions, " << r.decisions << " decisions";
       if (r.goal_distance >= 0) std::cout << ", true distance to goal " << r.goal_distance << " m";
+      if (r.box_target_distance >= 0) std::cout << ", box " << r.box_target_distance << " m from the target";
       std::cout << "\n";
     }
     ExitCode() = r.status == ModuleStatus::kSucceeded ? 0 : 1;

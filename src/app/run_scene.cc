@@ -224,6 +224,15 @@ RunResult SceneRun::Result() const {
     const double d = Norm(goal - robot_->TruePose().Position());
     if (result.goal_distance < 0 || d < result.goal_distance) result.goal_distance = d;
   }
+  if (const int box = PushBoxIndex(world_, world_.name); box >= 0 && world_.target) {
+    result.box_target_distance = Norm(robot_->Sim().Objects()[box].pose.Position() - world_.target->centre);
+  }
+  const SuccessTruth truth = options_.controller == "rules" ? type_->truth : SuccessTruth::kRobotAtGoal;
+  if (truth == SuccessTruth::kRobotAtGoal && result.goal_distance >= 0) {
+    result.truly_done = result.goal_distance <= kGoalRadius;
+  } else if (truth == SuccessTruth::kBoxAtTarget && result.box_target_distance >= 0) {
+    result.truly_done = result.box_target_distance <= world_.target->radius;
+  }
   return result;
 }
 

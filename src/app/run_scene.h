@@ -51,6 +51,9 @@ SimRobotOptions SimOptions(const RunOptions& options, const WorldModel& world);
 NoiseModel RunNoise(const std::string& profile, double scale, const std::optional<NoiseModel>& realistic = {},
                     const std::string& where = "--noise");
 
+/// m: find_goal's success is the robot truly this near a red goal can.
+inline constexpr double kGoalRadius = 0.5;
+
 struct RunResult {
   ModuleStatus status = ModuleStatus::kRunning;
   FailReason reason = FailReason::kNone;
@@ -62,6 +65,10 @@ struct RunResult {
   int64_t decisions = 0;  ///< ticks on which a rule other than "-" was chosen
   uint64_t seed = 0;
   double goal_distance = -1;   ///< m, true distance from the robot to the nearest goal (-1: none)
+  double box_target_distance = -1;  ///< m, true distance from the push box's centre to the target's (-1: none)
+  /// What the ground truth says of the module's goal (its type's SuccessTruth): reached or not;
+  /// nullopt when the module has no such test or the scene lacks what it needs.
+  std::optional<bool> truly_done;
   double odometry_error = -1;  ///< m from the odometry's position to the true one at the end
   double belief_error = -1;    ///< m, the same for the position the controller believes
 };

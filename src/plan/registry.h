@@ -37,6 +37,14 @@ struct ModuleContext {
   const std::map<std::string, std::string>& options;
 };
 
+/// What `mbl eval` checks against the simulator's ground truth when a goal-module reports success
+/// (a reported success the truth denies is a false success).
+enum class SuccessTruth : uint8_t {
+  kNone,         ///< nothing: eval cannot score the module
+  kRobotAtGoal,  ///< the robot within 0.5 m of a red goal can (find_goal)
+  kBoxAtTarget,  ///< the push box's centre inside the scene's target zone (push_box)
+};
+
 struct ModuleType {
   std::string name;         ///< e.g. "find_goal"; what --module and a recipe's `module:` name
   std::string description;  ///< one line (`mbl modules`)
@@ -44,6 +52,7 @@ struct ModuleType {
   std::string rules;        ///< its table when none is given (a path, or builtin:...); "" = --rules required
   /// Makes a module; throws InputError for bad settings.
   std::function<std::unique_ptr<GoalModule>(const ModuleContext&)> make;
+  SuccessTruth truth = SuccessTruth::kNone;  ///< how `mbl eval` scores it
 };
 
 struct VocabularyType {

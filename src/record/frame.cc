@@ -131,7 +131,7 @@ void FrameToJson(const Frame& f, std::string& out) {
   AppendPose(out, f.odometry);
   out += ",\"belief\":";
   AppendPose(out, f.belief);
-  if (!f.objects.empty()) {  // (absent in scenes without movable objects, and in older recordings)
+  if (!f.objects.empty()) {  // (absent in scenes without objects, and in older recordings)
     out += ",\"objects\":[";
     for (size_t i = 0; i < f.objects.size(); ++i) {
       if (i) out += ',';
@@ -424,7 +424,7 @@ std::string FrameJsonSchema() {
         {"objects",
          {{"type", "array"},
           {"items", pose},
-          {"description", "true poses of the movable objects (cans, boxes) in the scene's order; absent when none"}}},
+          {"description", "true poses of the scene's objects (cans, boxes, posts) in its order; absent when none"}}},
         {"psd", {{"type", "array"}, {"description", "[time s, distance m or null]"}}},
         {"camera_pan", number},
         {"ticks", {{"type", "array"}, {"description", "encoder ticks left, right"}}},

@@ -68,7 +68,7 @@ struct Frame {
   Pose2 odometry;                     ///< m, rad: the wheel odometry (SensorData::odometry)
   Pose2 belief;                       ///< m, rad: the pose the controller believes (odometry corrected
                                       ///< against its map; the odometry when it corrects nothing)
-  std::vector<Pose2> objects;         ///< m, rad: the true poses of the movable objects (GroundTruth)
+  std::vector<Pose2> objects;         ///< m, rad: the true poses of the scene's objects, in its order (GroundTruth)
   std::vector<PsdReading> psd;        ///< as sensed
   double camera_pan = 0;              ///< rad, servo angle
   int64_t ticks_left = 0;             ///< encoder ticks

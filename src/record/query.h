@@ -168,8 +168,8 @@ struct RecordedPath {
   };
   std::vector<Piece> pieces;
   std::vector<Rotation> rotations;
-  /// Each movable object's true path (Frame::objects, in the scene's order), points at least
-  /// 1 cm apart: a pushed box's track.
+  /// Each object's true path (Frame::objects, in the scene's order), points at least 1 cm
+  /// apart: a pushed box's track (one point for what did not move).
   std::vector<std::vector<Vec2>> objects;
 };
 RecordedPath ExtractPath(const mcap::McapReader& reader);

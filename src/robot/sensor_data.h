@@ -56,7 +56,7 @@ struct Command {
 struct GroundTruth {
   Pose2 pose;              ///< m, rad, world frame
   int64_t collisions = 0;  ///< contacts begun with walls and objects since start
-  std::vector<Pose2> objects;  ///< m, rad, world frame: every movable object (cans, boxes), in the scene's order
+  std::vector<Pose2> objects;  ///< m, rad, world frame: every object of the scene, in its order
 };
 
 /// The robot interface: the controller only ever senses and acts through this.

@@ -17,7 +17,8 @@ target_sources(mbl_sim PRIVATE
 )
 # Shipped files compiled in (builtin_files.h); regenerated when one of them changes.
 set(MBL_BUILTIN_FILES worlds/default.sim worlds/warehouse.maz robots/s4y.robi
-    tables/navigation.mbt tables/navigation.yaml tables/driver.q tables/learning.mbt tables/learning.yaml)
+    tables/navigation.mbt tables/navigation.yaml tables/driver.q tables/learning.mbt tables/learning.yaml
+    tables/push.mbt tables/push-naive.mbt)
 set(_builtin_entries "")
 foreach(_file IN LISTS MBL_BUILTIN_FILES)
   file(READ ${PROJECT_SOURCE_DIR}/${_file} _text)

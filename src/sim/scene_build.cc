@@ -235,4 +235,18 @@ void FinishScene(WorldModel& world, const std::string& file) {
   }
 }
 
+int PushBoxIndex(const WorldModel& world, const std::string& file) {
+  int found = -1;
+  for (int k = 0; k < static_cast<int>(world.objects.size()); ++k) {
+    const WorldObject& o = world.objects[k];
+    if (o.kind != ObjectKind::kBox || o.colour != kPushBoxColour) continue;
+    if (found >= 0) {
+      throw InputError({file, 0, 0}, "two boxes of the push box's colour, at " + Mm(world.objects[found].pose.Position()) +
+                                         " and " + Mm(o.pose.Position()) + ": which one is to be pushed?");
+    }
+    found = k;
+  }
+  return found;
+}
+
 }  // namespace mbl

@@ -219,8 +219,8 @@ uint64_t HashSensorData(const SensorData& data, uint64_t h) {
 
 std::optional<GroundTruth> SimRobot::Truth() const {
   GroundTruth truth{TruePose(), sim_.Collisions().Total(), {}};
-  for (const WorldObject& o : sim_.Objects())
-    if (o.kind != ObjectKind::kPost) truth.objects.push_back(o.pose);
+  truth.objects.reserve(sim_.Objects().size());
+  for (const WorldObject& o : sim_.Objects()) truth.objects.push_back(o.pose);
   return truth;
 }
 

@@ -90,4 +90,8 @@ struct WorldModel {
   std::optional<NoiseModel> noise;
 };
 
+/// The index in `world.objects` of the push box (the box of kPushBoxColour), or -1 when there is
+/// none; InputError naming `file` when two boxes have its colour ("the box" would be ambiguous).
+int PushBoxIndex(const WorldModel& world, const std::string& file);
+
 }  // namespace mbl

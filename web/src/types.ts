@@ -39,7 +39,7 @@ export interface Frame {
   true_pose: Pose;
   odometry: Pose;
   belief: Pose; // odometry corrected against the robot's map (the map's frame)
-  objects?: Pose[]; // true poses of the movable objects (cans, boxes), scene order; absent when none
+  objects?: Pose[]; // true poses of the scene's objects (cans, boxes, posts), in its order; absent when none
   psd: [number, number | null][];
   camera_pan: number | null;
   ticks: [number, number];
