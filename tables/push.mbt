@@ -7,14 +7,13 @@ monitor BOX_AHEAD = abs(BOX_VIEW_BEARING) < 15          ; the box is in the midd
 monitor ON_LINE = abs(PUSH_ANGLE) < 20                  ; the robot is behind the box, seen from the target
 monitor OFF_LINE = abs(PUSH_ANGLE) > 45                 ; pushing now would take the box elsewhere
 monitor NEAR_BOX = BOX_DISTANCE < 450                   ; within reach of the box
-monitor AT_TARGET = BOX_TARGET_DISTANCE < 200           ; the box is (believed) at the target
+monitor AT_TARGET = BOX_TARGET_GAP < 220 for 200ms      ; the box is at the target, both in view (no odometry in it)
 monitor BLOCKED = PSD_FRONT < 90 & !BOX_CLOSE & !BOX_AHEAD ; a wall, not the box, right in front
 monitor STUCK = STALLED for 1s                          ; pushing and getting nowhere
 monitor KNOW_BOTH = BOX_KNOWN & TARGET_KNOWN
-monitor LOOKED = !KNOW_BOTH for 8s                      ; turned round and still miss one of them
 
 # --- Level 200: done --------------------------------------------------------------------------
-DONE 200 1 AT_TARGET BOX_SEEN ; the box is at the target and in view: report success
+DONE 200 1 AT_TARGET ; the box is at the target: report success
 
 # --- Level 150: recover -----------------------------------------------------------------------
 BACK_OFF 150 1 STUCK ; the box does not move: back off, to come at it again
@@ -30,5 +29,5 @@ FACE_BOX 80 1 KNOW_BOTH ON_LINE !BOX_AHEAD ; behind the box: face it
 GO_BEHIND 80 1 KNOW_BOTH !ON_LINE ; round the box to its far side from the target
 
 # --- Level 50: find the box and the target ---------------------------------------------------------
-SEARCH 50 1 !KNOW_BOTH !LOOKED ; turn on the spot and look
-WANDER 50 1 !KNOW_BOTH LOOKED ; not all found from here: move on and look again
+SEARCH 50 1 !KNOW_BOTH !LOOKED_AROUND ; turn on the spot and look
+WANDER 50 1 !KNOW_BOTH LOOKED_AROUND ; not all found from here: move on and look again

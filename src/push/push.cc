@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct World {
   double front = kNaN, left = kNaN, right = kNaN;  // m, the PSDs (+infinity: nothing in range)
   bool stalled = false;            // pushing, and the robot does not get on
   bool backed_off = false;         // the last BACK_OFF has run its course
+  bool looked_around = false;      // SEARCH turned a full circle since WANDER last ran a while
 
   double Bearing(Vec2 p) const {
     const Vec2 d = p - pose.Position();
@@ -74,6 +76,10 @@ const MonitorRegistry<Input>& Monitors() {
            [](const World& w) { return w.target ? Deg(w.Bearing(*w.target)) : kNaN; });
     scalar("BOX_TARGET_DISTANCE", "mm", "The remembered box's centre to the target's post",
            [](const World& w) { return w.box && w.target ? 1000 * Norm(*w.target - *w.box) : kNaN; });
+    scalar("BOX_TARGET_GAP", "mm", "The box's centre to the target's post, both in the latest frame (NaN: not both)",
+           [](const World& w) {
+             return w.box_view && w.target_view ? 1000 * Norm(w.target_view->at - w.box_view->at) : kNaN;
+           });
     scalar("PUSH_ANGLE", "deg", "At the box, from the way robot-box to the way box-target (0: right behind it)",
            [](const World& w) { return Deg(w.PushAngle()); });
     scalar("PSD_FRONT", "mm", "Front PSD distance (2000: nothing in range)", [](const World& w) { return Mm(w.front); });
@@ -82,6 +88,8 @@ const MonitorRegistry<Input>& Monitors() {
     flag("STALLED", "Pushing, and the robot got less than a third of the way it drove for over the last second",
          [](const World& w) { return w.stalled; });
     flag("BACKED_OFF", "The last back-off has run its course", [](const World& w) { return w.backed_off; });
+    flag("LOOKED_AROUND", "Turned a full circle on the spot since it last wandered on",
+         [](const World& w) { return w.looked_around; });
     return r;
   }();
   return registry;
@@ -155,8 +163,8 @@ class PushBox final : public GoalModule {
     if (status_ != ModuleStatus::kRunning) return {};
     Sense(data);
     if (data.time >= time_limit_) return Fail(FailReason::kTimedOut, "timed_out");
-    if (!w_.box && data.time > 240) return Fail(FailReason::kOther, "box_not_found");
-    if (!w_.target && data.time > 240) return Fail(FailReason::kOther, "target_not_found");
+    if (!w_.box && data.time > kFindTime) return Fail(FailReason::kOther, "box_not_found");
+    if (!w_.target && data.time > kFindTime) return Fail(FailReason::kOther, "target_not_found");
     if (w_.box && data.time - w_.box_seen > 60) return Fail(FailReason::kOther, "box_lost");
 
     const int action = engine_.Decide(w_, data.time, rng_);
@@ -172,7 +180,9 @@ class PushBox final : public GoalModule {
       status_ = ModuleStatus::kSucceeded;
       return {};
     }
-    if (jams_ >= 4) return Fail(FailReason::kOther, "box_jammed");
+    // Jammed: pushes that got the box no nearer the target, or no way round it to push it.
+    if (action_ == kPush || !w_.box || !w_.target) last_push_ = data.time;
+    if (jams_ >= 4 || data.time - last_push_ > kNoWayRound) return Fail(FailReason::kOther, "box_jammed");
     const Command command = Drive(data.time);
     commanded_.push_back({data.time, command.v});
     return command;
@@ -188,7 +198,7 @@ class PushBox final : public GoalModule {
     w_.right = psd(right_);
     if (data.camera) {
       w_.box_view = SeeBox(*data.camera, robot_, kBoxSide);
-      w_.target_view = SeeTarget(*data.camera, robot_, kPostHeight);
+      w_.target_view = SeeTarget(*data.camera, robot_, kPostHeight, kPostDiameter);
       // The frame was taken at the pose of its time; at 10 Hz and these speeds, the current one.
       if (w_.box_view) {
         const Vec2 at = w_.pose.ToWorld(w_.box_view->at);
@@ -214,6 +224,31 @@ class PushBox final : public GoalModule {
     const double got = Norm(odometry_.back().second - odometry_.front().second);
     w_.stalled = action_ == kPush && data.time - action_since_ > 1.0 && wanted > 0.05 && got < wanted / 3;
     w_.backed_off = action_ == kBackOff && data.time - action_since_ > kBackOffTime;
+    // Looking round: a full turn of SEARCH; wandering on for a while makes it worth another.
+    if (action_ == kSearch) {
+      turned_ += std::abs(WrapAngle(w_.pose.theta - last_theta_));
+      LookOut();
+    }
+    ++visits_[Cell(w_.pose.Position())];
+    if (action_ == kWander && data.time - action_since_ > kWanderTime) turned_ = 0;
+    last_theta_ = w_.pose.theta;
+    w_.looked_around = turned_ >= 2 * kPi;
+  }
+
+  // Where to wander next: while turning round, the heading whose front PSD sees furthest into
+  // the places visited least.
+  static std::pair<int, int> Cell(Vec2 p) {
+    return {static_cast<int>(std::floor(p.x / kCell)), static_cast<int>(std::floor(p.y / kCell))};
+  }
+  void LookOut() {
+    const double reach = std::isnan(w_.front) ? 0.0 : std::min(w_.front, 2.0);
+    const Vec2 end = w_.pose.ToWorld({std::max(reach - 0.3, 0.0), 0});
+    const auto it = visits_.find(Cell(end));
+    const double score = reach - 0.02 * (it == visits_.end() ? 0 : it->second);  // (50 ticks in a cell: -1 m)
+    if (turned_ < 0.3 || score > wander_score_) {  // (a new turn forgets the last one's choice)
+      wander_score_ = score;
+      wander_heading_ = w_.pose.theta;
+    }
   }
 
   // A back-off after a stall: a jam when the box has not come nearer the target since the last one.
@@ -235,10 +270,13 @@ class PushBox final : public GoalModule {
   Command Drive(double time) {
     switch (action_) {
       case kSearch: return {0, 1.2, {}};
-      case kWander: {
+      case kWander: {  // the chosen heading, turning away from walls
         const double left = std::isnan(w_.left) ? 2 : w_.left, right = std::isnan(w_.right) ? 2 : w_.right;
         if (w_.front < 0.25) return {0, left > right ? 1.5 : -1.5, {}};
-        return {0.2, std::clamp(1.5 * (std::min(left, 0.6) - std::min(right, 0.6)), -1.0, 1.0), {}};
+        const double e = WrapAngle(wander_heading_ - w_.pose.theta);
+        if (std::abs(e) > 0.5) return {0, std::copysign(1.5, e), {}};
+        const double walls = std::min(left, 0.4) - std::min(right, 0.4);
+        return {0.2, std::clamp(2 * e + 2 * walls, -1.0, 1.0), {}};
       }
       case kAvoid: {
         const double left = std::isnan(w_.left) ? 2 : w_.left, right = std::isnan(w_.right) ? 2 : w_.right;
@@ -289,7 +327,10 @@ class PushBox final : public GoalModule {
     return {};
   }
 
+  static constexpr double kFindTime = 400;     // s to find the box and the target
   static constexpr double kBackOffTime = 1.5;  // s
+  static constexpr double kWanderTime = 6;     // s of wandering between looks round
+  static constexpr double kNoWayRound = 45;    // s of trying to get behind the box without a push
   std::string name_;
   const RobotSpec& robot_;
   Rng& rng_;
@@ -302,6 +343,12 @@ class PushBox final : public GoalModule {
   Vec2 waypoint_;
   std::vector<std::pair<double, Vec2>> odometry_;     // the last second's positions
   std::vector<std::pair<double, double>> commanded_;  // the last second's commanded speeds
+  double turned_ = 0;  // rad turned while searching
+  static constexpr double kCell = 0.5;  // m, of the visit counts
+  std::map<std::pair<int, int>, int> visits_;  // ticks spent per cell (odometry frame)
+  double wander_score_ = 0, wander_heading_ = 0;
+  double last_theta_ = 0;
+  double last_push_ = 0;  // s: the last tick pushing (or not knowing where to push)
   int jams_ = 0;
   double best_distance_ = std::numeric_limits<double>::infinity();
   int64_t decisions_ = 0;

@@ -15,6 +15,7 @@ struct Blob {
   int pixels = 0;
   double column_sum = 0;
   int top = -1;                // topmost row with a pixel
+  int widest = 0;              // the most pixels in one row
   std::vector<int> bottom;     // per column: the lowest row with a pixel, -1 for none
   bool touches_bottom = false;  // a pixel in the last row
   double Column() const { return column_sum / pixels; }
@@ -26,8 +27,10 @@ Blob Find(const Image& im, Is is) {
   b.bottom.assign(im.width, -1);
   for (int row = 0; row < im.height; ++row) {
     const uint8_t* p = &im.rgb[static_cast<size_t>(row) * im.width * 3];
+    int in_row = 0;
     for (int col = 0; col < im.width; ++col, p += 3) {
       if (!is(p)) continue;
+      b.widest = std::max(b.widest, ++in_row);
       ++b.pixels;
       b.column_sum += col;
       if (b.top < 0) b.top = row;
@@ -85,7 +88,8 @@ std::optional<Sighting> SeeBox(const CameraFrame& frame, const RobotSpec& robot,
   return s;
 }
 
-std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& robot, double height) {
+std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& robot, double height,
+                                  double diameter) {
   if (!robot.camera || frame.image.width <= 0) return std::nullopt;
   const Blob blob = Find(frame.image, Green);
   if (blob.pixels < 6) return std::nullopt;
@@ -100,18 +104,14 @@ std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& rob
     const Vec3 o = camera.Origin();
     if (ray.z > 1e-6) {
       const double t = (height - o.z) / ray.z;
-      s.at = {o.x + t * ray.x, o.y + t * ray.y};
+      const Vec2 rim{o.x + t * ray.x, o.y + t * ray.y};  // the top's near edge
+      s.at = rim + Along(std::atan2(rim.y, rim.x), diameter / 2);
       return s;
     }
   }
-  const int col = std::clamp(static_cast<int>(column), 0, frame.image.width - 1);
-  if (!blob.touches_bottom && blob.bottom[col] >= 0) {
-    if (const auto p = camera.FloorPoint(column + 0.5, blob.bottom[col] + 1.0)) {
-      s.at = *p;
-      return s;
-    }
-  }
-  s.at = Along(s.bearing, robot.diameter / 2 + 0.1);  // it fills the view: right in front
+  // Too near for its top to show (and its foot may be behind the box): its width in the image.
+  const double distance = camera.Focal() * diameter / std::max(blob.widest, 1);
+  s.at = camera.Origin().x * Vec2{1, 0} + Along(s.bearing, distance);
   return s;
 }
 

@@ -23,9 +23,9 @@ struct Sighting {
 /// box is too near for its foot to show (`close`), it is taken to touch the robot's front.
 std::optional<Sighting> SeeBox(const CameraFrame& frame, const RobotSpec& robot, double side);
 
-/// The target's post: a green cylinder of `height` (m). Its distance comes from where its top
-/// shows (above the walls and above the box being pushed towards it, whose foot it hides), or
-/// from its foot when the top is out of the image.
-std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& robot, double height);
+/// The target's post: a green cylinder of `height` and `diameter` (m). Its distance comes from
+/// where its top shows (above the walls, and above the box being pushed towards it, which hides
+/// its foot), or, near enough for the top to leave the image, from its width.
+std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& robot, double height, double diameter);
 
 }  // namespace mbl::push

@@ -150,6 +150,7 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
       if (l.tokens.size() > 5) throw InputError(l.Where(5), "expected box x y phi [side] (mm, degrees, mm)");
       WorldObject box = MakeBox(l.Pose(1, "box position"), "push-box");
       box.radius = 0.075;  // 15 cm: wider than half the robot, so a push at its face stays on it
+      box.height = 0.06;   // lower than the camera (7 cm), which sees over it while pushing
       if (l.tokens.size() == 5) {
         const double side = l.Number(4, "box side in mm") * kMm;
         if (!(side >= 0.02 && side <= 1)) throw InputError(l.Where(4), "box side must be 20..1000 mm");

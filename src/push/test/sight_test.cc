@@ -36,6 +36,7 @@ CameraFrame FirstFrame(std::vector<WorldObject> objects, const std::string& nois
 WorldObject Box(Vec2 at, double turn = 0) {
   WorldObject box = MakeBox({at.x, at.y, turn}, "push-box");
   box.radius = kBoxSide / 2;
+  box.height = 0.06;
   box.colour = kPushBoxColour;
   return box;
 }
@@ -73,7 +74,7 @@ TEST(PushSight, ABoxAgainstTheFrontIsClose) {
 TEST(PushSight, PutsTheTargetsPostWhereItStands) {
   for (const std::string noise : {"ideal", "realistic"}) {
     for (const Vec2 at : {Vec2{0.8, 0.1}, Vec2{1.5, -0.3}, Vec2{2.5, 0.5}}) {
-      const auto s = SeeTarget(FirstFrame({MakePost(at, kTargetColour)}, noise), test::TestRobot(), kPostHeight);
+      const auto s = SeeTarget(FirstFrame({MakePost(at, kTargetColour)}, noise), test::TestRobot(), kPostHeight, kPostDiameter);
       ASSERT_TRUE(s) << noise << " " << at.x;
       EXPECT_LT(Norm(s->at - at), 0.03 + 0.04 * Norm(at)) << noise << " at " << at.x << "," << at.y;
     }
@@ -83,16 +84,25 @@ TEST(PushSight, PutsTheTargetsPostWhereItStands) {
 TEST(PushSight, TheBoxBeforeThePostHidesOnlyItsFoot) {
   // Pushing towards the target, the box hides the post's foot: the top still places it.
   const Vec2 post{1.4, 0};
-  const auto s = SeeTarget(FirstFrame({Box({0.5, 0}), MakePost(post, kTargetColour)}), test::TestRobot(), kPostHeight);
+  const auto s = SeeTarget(FirstFrame({Box({0.5, 0}), MakePost(post, kTargetColour)}), test::TestRobot(), kPostHeight, kPostDiameter);
   ASSERT_TRUE(s);
   EXPECT_LT(Norm(s->at - post), 0.08);
+}
+
+TEST(PushSight, APostTooNearForItsTopIsPlacedByItsWidth) {
+  // Pushing the box against the post, the post's top is out of the image and the box hides its foot.
+  const Vec2 post{0.093 + kBoxSide + 0.03 + 0.01, 0.02};
+  const auto s = SeeTarget(FirstFrame({Box({0.093 + kBoxSide / 2 + 0.005, 0}), MakePost(post, kTargetColour)}),
+                           test::TestRobot(), kPostHeight, kPostDiameter);
+  ASSERT_TRUE(s);
+  EXPECT_LT(Norm(s->at - post), 0.03);
 }
 
 TEST(PushSight, NothingOfTheirColoursIsNothing) {
   WorldObject can = MakeCan({0.8, 0, 0});
   const CameraFrame frame = FirstFrame({can, MakePost({1.2, 0.3}, {220, 30, 30})});
   EXPECT_FALSE(SeeBox(frame, test::TestRobot(), kBoxSide));
-  EXPECT_FALSE(SeeTarget(frame, test::TestRobot(), kPostHeight));
+  EXPECT_FALSE(SeeTarget(frame, test::TestRobot(), kPostHeight, kPostDiameter));
 }
 
 }  // namespace
