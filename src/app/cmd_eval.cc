@@ -373,7 +373,12 @@ void AddEvalCommand(CLI::App& app) {
       const WorldModel& w = worlds.emplace_back(LoadScene(a));
       if (truth == SuccessTruth::kRobotAtGoal && w.goals.empty()) throw InputError({file, 0, 0}, "scene has no goal to find");
       if (truth == SuccessTruth::kBoxAtTarget) {
-        if (PushBoxIndex(w, file) < 0) throw InputError({file, 0, 0}, "scene has no box to push (a `box x y phi` line)");
+        if (PushBoxIndex(w) < 0) {
+          std::string why = "scene has no box to push (a `box x y phi` line)";
+          for (const LoadWarning& warning : w.warnings)
+            if (warning.message.starts_with("the box")) why += "; " + warning.message;
+          throw InputError({file, 0, 0}, why);
+        }
         if (!w.target) throw InputError({file, 0, 0}, "scene has no target zone (a `target x y` line)");
       }
     }

@@ -224,7 +224,7 @@ RunResult SceneRun::Result() const {
     const double d = Norm(goal - robot_->TruePose().Position());
     if (result.goal_distance < 0 || d < result.goal_distance) result.goal_distance = d;
   }
-  if (const int box = PushBoxIndex(world_, world_.name); box >= 0 && world_.target) {
+  if (const int box = PushBoxIndex(world_); box >= 0 && world_.target) {
     result.box_target_distance = Norm(robot_->Sim().Objects()[box].pose.Position() - world_.target->centre);
   }
   const SuccessTruth truth = options_.controller == "rules" ? type_->truth : SuccessTruth::kRobotAtGoal;

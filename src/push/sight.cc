@@ -18,6 +18,7 @@ struct Blob {
   int widest = 0;              // the most pixels in one row
   std::vector<int> bottom;     // per column: the lowest row with a pixel, -1 for none
   bool touches_bottom = false;  // a pixel in the last row
+  bool touches_side = false;    // a pixel in the first or the last column
   double Column() const { return column_sum / pixels; }
 };
 
@@ -38,6 +39,7 @@ Blob Find(const Image& im, Is is) {
     }
   }
   b.touches_bottom = std::any_of(b.bottom.begin(), b.bottom.end(), [&](int r) { return r == im.height - 1; });
+  b.touches_side = im.width > 0 && (b.bottom.front() >= 0 || b.bottom.back() >= 0);
   return b;
 }
 
@@ -92,7 +94,9 @@ std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& rob
                                   double diameter) {
   if (!robot.camera || frame.image.width <= 0) return std::nullopt;
   const Blob blob = Find(frame.image, Green);
-  if (blob.pixels < 6) return std::nullopt;
+  // Cut by the image's side, a post shows its grazed edge, which the renderer (like a real lens's
+  // edge) gets wrong: only a whole post is placed.
+  if (blob.pixels < 6 || blob.touches_side) return std::nullopt;
   const CameraModel camera(*robot.camera, frame.pan, frame.tilt);
   Sighting s;
   s.pixels = blob.pixels;

@@ -225,6 +225,13 @@ void FinishScene(WorldModel& world, const std::string& file) {
     return o.kind == ObjectKind::kPost && o.pose.Position() == world.target->centre;
   };
   if (world.target && std::none_of(world.objects.begin(), world.objects.end(), marks_target)) world.target.reset();
+  const auto push_box = [](const WorldObject& o) { return o.kind == ObjectKind::kBox && o.colour == kPushBoxColour; };
+  if (std::count_if(world.objects.begin(), world.objects.end(), push_box) > 1) {
+    const auto one = std::find_if(world.objects.begin(), world.objects.end(), push_box);
+    const auto two = std::find_if(one + 1, world.objects.end(), push_box);
+    throw InputError({file, 0, 0}, "two boxes of the push box's colour, at " + Mm(one->pose.Position()) + " and " +
+                                       Mm(two->pose.Position()) + ": which one is to be pushed?");
+  }
   if (world.walls.size() > kMaxWalls) {
     throw InputError({file, 0, 0}, "the scene has " + std::to_string(world.walls.size()) + " walls; at most " +
                                        std::to_string(kMaxWalls) + " are supported");
@@ -235,18 +242,12 @@ void FinishScene(WorldModel& world, const std::string& file) {
   }
 }
 
-int PushBoxIndex(const WorldModel& world, const std::string& file) {
-  int found = -1;
+int PushBoxIndex(const WorldModel& world) {
   for (int k = 0; k < static_cast<int>(world.objects.size()); ++k) {
     const WorldObject& o = world.objects[k];
-    if (o.kind != ObjectKind::kBox || o.colour != kPushBoxColour) continue;
-    if (found >= 0) {
-      throw InputError({file, 0, 0}, "two boxes of the push box's colour, at " + Mm(world.objects[found].pose.Position()) +
-                                         " and " + Mm(o.pose.Position()) + ": which one is to be pushed?");
-    }
-    found = k;
+    if (o.kind == ObjectKind::kBox && o.colour == kPushBoxColour) return k;
   }
-  return found;
+  return -1;
 }
 
 }  // namespace mbl

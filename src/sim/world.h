@@ -90,8 +90,8 @@ struct WorldModel {
   std::optional<NoiseModel> noise;
 };
 
-/// The index in `world.objects` of the push box (the box of kPushBoxColour), or -1 when there is
-/// none; InputError naming `file` when two boxes have its colour ("the box" would be ambiguous).
-int PushBoxIndex(const WorldModel& world, const std::string& file);
+/// The index in `world.objects` of the push box (the box of kPushBoxColour; a loaded scene has at
+/// most one), or -1 when there is none.
+int PushBoxIndex(const WorldModel& world);
 
 }  // namespace mbl
