@@ -24,10 +24,11 @@ set_tests_properties(module_listed PROPERTIES PASS_REGULAR_EXPRESSION "visit_pos
 # A two-step plan of the module's goal-modules succeeds.
 add_test(NAME tour_plan COMMAND hello-mbl plan ${CMAKE_CURRENT_SOURCE_DIR}/tour.yaml ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim
                                 --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt)
-# A plan's steps share one table: a step in another vocabulary is refused at its line.
-add_test(NAME mixed_plan_refused COMMAND hello-mbl plan ${CMAKE_CURRENT_SOURCE_DIR}/mixed.yaml
-                                         ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt)
-set_tests_properties(mixed_plan_refused PROPERTIES PASS_REGULAR_EXPRESSION "mixed.yaml:4:.*share one table")
+# A plan's steps in two vocabularies: --rules is the first step's table, the navigation step
+# runs on its own (and starts from the world memory the first step left).
+add_test(NAME mixed_plan COMMAND hello-mbl plan ${CMAKE_CURRENT_SOURCE_DIR}/mixed.yaml
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt)
+set_tests_properties(mixed_plan PROPERTIES PASS_REGULAR_EXPRESSION "return_to_start[^\n]*succeeded")
 # The live console runs the module (a second, then it stops).
 add_test(NAME console_runs COMMAND hello-mbl console ${CMAKE_CURRENT_SOURCE_DIR}/posts.sim --module visit_posts
                                    --rules ${CMAKE_CURRENT_SOURCE_DIR}/posts.mbt --speed max --exit-after 1 --port 0)

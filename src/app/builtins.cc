@@ -27,7 +27,7 @@ std::unique_ptr<GoalModule> MakeNavigation(const ModuleContext& c, NavGoal::Kind
     return it == c.options.end() ? std::string() : it->second;
   };
   return std::make_unique<NavigationModule>(c.name, c.robot, c.table, config, goal, c.rng,
-                                            app::MakeDriver(option("driver"), option("qtable")));
+                                            app::MakeDriver(option("driver"), option("qtable")), c.memory);
 }
 
 }  // namespace

@@ -23,7 +23,6 @@
 namespace mbl::app {
 namespace {
 
-
 struct SceneScore {
   std::string name;
   std::string file;
@@ -79,22 +78,22 @@ Summary Summarise(const std::vector<RunResult>& runs) {
 }
 
 nlohmann::json RunJson(const RunResult& r) {
-  return {{"seed", r.seed},
-          {"status", StatusName(r.status)},
-          {"reason", r.reason_text},
-          {"success", TrueSuccess(r)},
-          {"false_success", FalseSuccess(r)},
-          {"sim_time_s", r.sim_time},
-          {"wall_time_s", r.wall_time},
-          {"path_length_m", r.path_length},
-          {"collisions", r.collisions},
-          {"decisions", r.decisions},
-          {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
-          {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
-          {"ground_truth_goal_distance_m",
-           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
-          {"ground_truth_box_target_distance_m",
-           r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)}};
+  return {
+      {"seed", r.seed},
+      {"status", StatusName(r.status)},
+      {"reason", r.reason_text},
+      {"success", TrueSuccess(r)},
+      {"false_success", FalseSuccess(r)},
+      {"sim_time_s", r.sim_time},
+      {"wall_time_s", r.wall_time},
+      {"path_length_m", r.path_length},
+      {"collisions", r.collisions},
+      {"decisions", r.decisions},
+      {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
+      {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
+      {"ground_truth_goal_distance_m", r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
+      {"ground_truth_box_target_distance_m",
+       r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)}};
 }
 
 nlohmann::json SummaryJson(const Summary& s) {
@@ -364,14 +363,16 @@ void AddEvalCommand(CLI::App& app) {
     const ModuleType& type = RunModuleType(*o);
     const SuccessTruth truth = o->controller == "rules" ? type.truth : SuccessTruth::kRobotAtGoal;
     if (truth == SuccessTruth::kNone) {
-      throw InputError({"--module", 0, 0}, "goal-module '" + type.name + "' has no ground-truth test: eval cannot score it");
+      throw InputError({"--module", 0, 0},
+                       "goal-module '" + type.name + "' has no ground-truth test: eval cannot score it");
     }
     std::vector<WorldModel> worlds;
     for (const std::string& file : *scenes) {
       SceneArgs a = *args;
       a.scene = file;
       const WorldModel& w = worlds.emplace_back(LoadScene(a));
-      if (truth == SuccessTruth::kRobotAtGoal && w.goals.empty()) throw InputError({file, 0, 0}, "scene has no goal to find");
+      if (truth == SuccessTruth::kRobotAtGoal && w.goals.empty())
+        throw InputError({file, 0, 0}, "scene has no goal to find");
       if (truth == SuccessTruth::kBoxAtTarget) {
         if (PushBoxIndex(w) < 0) {
           std::string why = "scene has no box to push (a `box x y phi` line)";

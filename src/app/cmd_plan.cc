@@ -17,8 +17,8 @@
 namespace mbl::app {
 
 void AddPlanCommand(CLI::App& app) {
-  auto* cmd =
-      app.add_subcommand("plan", "Run a recipe of goal-modules (find_goal, return_to_start) and print each outcome");
+  auto* cmd = app.add_subcommand(
+      "plan", "Run a recipe of goal-modules (find_goal, push_box, return_to_start, ...) and print each outcome");
   auto recipe_file = std::make_shared<std::string>();
   cmd->add_option("RECIPE", *recipe_file, "Recipe (.yaml): steps of module / on_failure / retries / time_limit_s")
       ->required();
@@ -31,6 +31,11 @@ void AddPlanCommand(CLI::App& app) {
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the shipped tables/navigation.mbt");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--seed", o->seed, "Seed of the run's random generator");
+  cmd->add_option("--map-in", o->map_in, "Start from this world memory (map_server .yaml: the explorer's map, places)");
+  cmd->add_option("--map-out", o->map_out, "Save the world memory at the end (map_server .yaml and .pgm)");
+  cmd->add_flag(
+      "--no-memory", [o](int64_t) { o->share_memory = false; },
+      "Every step starts knowing nothing of the steps before (as before world memory: for comparison)");
   AddRunOptions(*cmd, *o);
   AddRecordOptions(*cmd, *record, *record_options);
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");

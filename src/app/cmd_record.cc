@@ -368,8 +368,8 @@ void AddWhyCommand(CLI::App& app) {
 }
 
 void AddPathCommand(CLI::App& app) {
-  auto* cmd =
-      app.add_subcommand("path", "Draw a recorded run's path: rotations, thread colours, walls, start and goal, pushed objects");
+  auto* cmd = app.add_subcommand(
+      "path", "Draw a recorded run's path: rotations, thread colours, walls, start and goal, pushed objects");
   auto file = std::make_shared<std::string>();
   auto svg = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "Recording (.mcap)")->required();

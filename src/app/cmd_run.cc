@@ -58,22 +58,22 @@ void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions&
 }
 
 nlohmann::json RunResultJson(const RunResult& r) {
-  return {{"status", StatusName(r.status)},
-          {"reason", r.reason_text},
-          {"sim_time_s", r.sim_time},
-          {"wall_time_s", r.wall_time},
-          {"real_time_factor", r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0},
-          {"path_length_m", r.path_length},
-          {"collisions", r.collisions},
-          {"decisions", r.decisions},
-          {"seed", r.seed},
-          {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
-          {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
-          {"ground_truth_goal_distance_m",
-           r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
-          {"ground_truth_box_target_distance_m",
-           r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)},
-          {"ground_truth_success", r.truly_done ? nlohmann::json(*r.truly_done) : nlohmann::json(nullptr)}};
+  return {
+      {"status", StatusName(r.status)},
+      {"reason", r.reason_text},
+      {"sim_time_s", r.sim_time},
+      {"wall_time_s", r.wall_time},
+      {"real_time_factor", r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0},
+      {"path_length_m", r.path_length},
+      {"collisions", r.collisions},
+      {"decisions", r.decisions},
+      {"seed", r.seed},
+      {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
+      {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
+      {"ground_truth_goal_distance_m", r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
+      {"ground_truth_box_target_distance_m",
+       r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)},
+      {"ground_truth_success", r.truly_done ? nlohmann::json(*r.truly_done) : nlohmann::json(nullptr)}};
 }
 
 void AddRunCommand(CLI::App& app) {
@@ -93,6 +93,8 @@ void AddRunCommand(CLI::App& app) {
       "--explore-map", *explore_png,
       "Write the explorer's remembered map (MX) at the end of the run to this PNG file (and under the path in --svg)");
   cmd->add_option("--svg", *svg, "Write the world with the true path driven to this SVG file");
+  cmd->add_option("--map-in", o->map_in, "Start from this world memory (map_server .yaml: the explorer's map, places)");
+  cmd->add_option("--map-out", o->map_out, "Save the world memory at the end (map_server .yaml and .pgm)");
   cmd->add_option("--module", o->module, "The goal-module to run: " + CurrentRegistry().ModuleNames())
       ->capture_default_str();
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the module's own (tables/navigation.mbt)");

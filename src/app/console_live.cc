@@ -247,7 +247,7 @@ class LiveSession {
       module_ = std::move(nav);
     } else {  // another registered goal-module, made by its type as `mbl run --module` makes it
       const std::map<std::string, std::string> module_options = ModuleOptions(options_);
-      module_ = type_->make({options_.module, world_.robot, table_, *rng_, options_.time_limit, nullptr,
+      module_ = type_->make({options_.module, world_.robot, table_, *rng_, options_.time_limit, nullptr, nullptr,
                              options_.config, module_options});
     }
     runner_ = std::make_unique<Runner>(*robot_, *module_);

@@ -64,6 +64,20 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
               throw InputError({"--record", 0, 0},
                                "only the rules controller is recorded (got --controller " + options.controller + ")");
             }
+            // Replays and `why` read one table and start from nothing: not yet more.
+            if (!options.map_in.empty())
+              throw InputError({"--record", 0, 0}, "a run that starts from --map-in is not recorded yet");
+            if (!options.recipe.empty()) {
+              const std::string& vocabulary = RunModuleType(options).vocabulary;
+              for (const RecipeStep& step : LoadRecipe(options.recipe).steps) {
+                const ModuleType* type = CurrentRegistry().FindModule(step.module);
+                if (type && type->vocabulary != vocabulary) {
+                  throw InputError({"--record", 0, 0}, "the plan's steps read tables of two vocabularies (" +
+                                                           vocabulary + ", " + type->vocabulary +
+                                                           "): such a plan is not recorded yet");
+                }
+              }
+            }
             return path;
           }(),
           recorder) {

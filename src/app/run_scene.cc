@@ -1,6 +1,7 @@
 #include "app/run_scene.h"
 
 #include "app/builtins.h"
+#include "plan/map_file.h"
 
 #include <unistd.h>
 
@@ -142,24 +143,22 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       table_(LoadModuleTable(*type_, options.rules)),
       module_options_(ModuleOptions(options)) {
   robot_ = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
+  if (!options.map_in.empty()) map_in_ = LoadWorldMemory(options.map_in);
   if (!options.recipe.empty()) {
     if (options.controller != "rules")
       throw InputError({"--controller", 0, 0}, "a plan runs the rules controller's goal-modules");
     Recipe recipe = LoadRecipe(options.recipe);
     for (const RecipeStep& step : recipe.steps) {
-      const ModuleType* type = CurrentRegistry().FindModule(step.module);
-      if (type && type->vocabulary != type_->vocabulary) {
-        throw InputError({recipe.source, step.line, step.column},
-                         "goal-module '" + step.module + "' reads tables in vocabulary '" + type->vocabulary +
-                             "', the plan's first step in '" + type_->vocabulary + "': a plan's steps share one table");
-      }
+      if (const ModuleType* type = CurrentRegistry().FindModule(step.module)) TableFor(*type);  // bad tables fail now
     }
     auto plan = std::make_unique<Planner>(
-        std::move(recipe), [this](const RecipeStep& step, const PlanMemory& memory) -> std::unique_ptr<GoalModule> {
+        std::move(recipe),
+        [this](const RecipeStep& step, const PlanMemory& memory) -> std::unique_ptr<GoalModule> {
           const ModuleType* type = CurrentRegistry().FindModule(step.module);
           if (!type) return nullptr;
           return MakeModule(*type, step.module, step.time_limit, &memory);
-        });
+        },
+        map_in_, options.share_memory);
     plan_ = plan.get();
     module_ = std::move(plan);
   } else if (options.controller == "rules") {
@@ -179,10 +178,25 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
 
 std::unique_ptr<GoalModule> SceneRun::MakeModule(const ModuleType& type, const std::string& name,
                                                  std::optional<double> time_limit, const PlanMemory* plan) {
-  const ModuleContext context{name, world_.robot, table_, rng_, time_limit, plan, options_.config, module_options_};
+  const WorldMemory* memory = plan ? &plan->world : map_in_.empty() ? nullptr : &map_in_;
+  const ModuleContext context{name, world_.robot, TableFor(type),  rng_,           time_limit,
+                              plan, memory,       options_.config, module_options_};
   std::unique_ptr<GoalModule> module = type.make(context);
   if (!module) throw std::logic_error("goal-module type '" + type.name + "' made no module");
   return module;
+}
+
+const RuleTable& SceneRun::TableFor(const ModuleType& type) {
+  if (type.vocabulary == type_->vocabulary) return table_;
+  auto it = other_tables_.find(type.vocabulary);
+  if (it == other_tables_.end()) it = other_tables_.emplace(type.vocabulary, LoadModuleTable(type, "")).first;
+  return it->second;
+}
+
+WorldMemory SceneRun::Memory() const {
+  WorldMemory memory = map_in_;
+  module_->Remember(memory);
+  return memory;
 }
 
 const NavigationModule* SceneRun::Nav() const {
@@ -203,6 +217,7 @@ RunResult SceneRun::Run() {
   }
   runner_->Run();
   if (progress) std::fprintf(stderr, "\r%60s\r", "");
+  if (!options_.map_out.empty()) SaveWorldMemory(Memory(), options_.map_out);
   return Result();
 }
 

@@ -38,6 +38,9 @@ struct RunOptions {
   double noise_scale = 1;            ///< every figure of the profile times this
   std::string module = "find_goal";  ///< the registered goal-module type a run without a recipe runs
   std::string recipe;                ///< plan recipe (.yaml) of goal-modules; "" = one `module`
+  std::string map_in;                ///< world memory to start with (map_server .yaml; "" = none)
+  std::string map_out;               ///< where to save the world memory at the end ("" = nowhere)
+  bool share_memory = true;          ///< a plan's steps start with what the steps before knew
   /// Overrides the navigation config's correct_drift (a replay of a recording made before the
   /// Localizer existed runs without it).
   std::optional<bool> correct_drift;
@@ -64,7 +67,7 @@ struct RunResult {
   int64_t collisions = 0;
   int64_t decisions = 0;  ///< ticks on which a rule other than "-" was chosen
   uint64_t seed = 0;
-  double goal_distance = -1;   ///< m, true distance from the robot to the nearest goal (-1: none)
+  double goal_distance = -1;        ///< m, true distance from the robot to the nearest goal (-1: none)
   double box_target_distance = -1;  ///< m, true distance from the push box's centre to the target's (-1: none)
   /// What the ground truth says of the module's goal (its type's SuccessTruth): reached or not;
   /// nullopt when the module has no such test or the scene lacks what it needs.
@@ -139,20 +142,27 @@ class SceneRun {
   /// The plan, when the options name a recipe.
   const Planner* Plan() const { return plan_; }
 
-  /// Ticks to the end (with a progress line on a terminal when asked) and scores the run.
+  /// Ticks to the end (with a progress line on a terminal when asked), saves the world memory
+  /// (--map-out) and scores the run.
   RunResult Run();
+  /// What the run's modules know of the world now (over --map-in's).
+  WorldMemory Memory() const;
   /// The result so far, scored against the world's ground truth.
   RunResult Result() const;
 
  private:
   std::unique_ptr<GoalModule> MakeModule(const ModuleType& type, const std::string& name,
                                          std::optional<double> time_limit, const PlanMemory* plan);
+  /// The table a module of `type` runs: --rules for the run's own vocabulary, else the type's own.
+  const RuleTable& TableFor(const ModuleType& type);
 
   const WorldModel& world_;
   RunOptions options_;
   Rng rng_;
   const ModuleType* type_;
   RuleTable table_;
+  std::map<std::string, RuleTable> other_tables_;  // a plan's steps in other vocabularies: their types' own
+  WorldMemory map_in_;
   std::map<std::string, std::string> module_options_;
   std::unique_ptr<SimRobot> robot_;
   std::unique_ptr<GoalModule> module_;

@@ -75,7 +75,7 @@ std::string EscapeInvalidUtf8(std::string_view text) {
   return out;
 }
 
-std::string ReadInputFile(const std::string& path, const std::string& what, const SourceLocation& where) {
+std::string ReadInputBytes(const std::string& path, const std::string& what, const SourceLocation& where) {
   SourceLocation at = where;
   if (at.file.empty()) at = {path, 0, 0};
   // Named after `where` (e.g. the scene line that includes it), a message names the file too.
@@ -101,6 +101,11 @@ std::string ReadInputFile(const std::string& path, const std::string& what, cons
     }
   }
   if (in.bad()) throw InputError(at, "cannot read " + named);
+  return text;
+}
+
+std::string ReadInputFile(const std::string& path, const std::string& what, const SourceLocation& where) {
+  std::string text = ReadInputBytes(path, what, where);
   if (const auto bad = FindInvalidUtf8(text)) {
     throw InputError({path, bad->line, bad->column},
                      "invalid UTF-8 in " + what + " (the files MBL reads are UTF-8 text)");

@@ -28,6 +28,9 @@ std::string EscapeInvalidUtf8(std::string_view text);
 /// column); `what` names the kind of file in the message, e.g. "rule table".
 std::string ReadInputFile(const std::string& path, const std::string& what = "file", const SourceLocation& where = {});
 
+/// The same checks but UTF-8's, for binary inputs (a map's PGM image).
+std::string ReadInputBytes(const std::string& path, const std::string& what = "file", const SourceLocation& where = {});
+
 /// Throws InputError naming `path` and `what` (e.g. "rule table") when it cannot.
 void WriteFileAtomically(const std::string& path, std::string_view text, const std::string& what);
 

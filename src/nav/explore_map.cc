@@ -22,6 +22,7 @@ constexpr double kBodyRadius = 0.08;   // m around the robot's centre: no wall t
 constexpr int kWallEvidence = 3;       // a boundary point in the cell
 constexpr int kFloorEvidence = 1;      // floor seen through the cell
 constexpr int kMaxEvidence = 12;
+constexpr double kTargetReach = 0.15;  // m: a way to the target ends this near it
 constexpr double kVisitRadius = 0.12;  // m around the robot: visited
 constexpr double kGiveUpRadius = 0.2;  // m around a frontier given up: no frontiers
 constexpr int kSweepReach = 4;         // cells: a sweep goes where no visited cell is this near (square)
@@ -354,10 +355,15 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   if (!changed_ && *start == planned_from_) return path_;
   planned_from_ = *start;
   path_.clear();
-  aim_ = Aim::kFrontier;
+  int found = -1;
+  if (target_) {
+    aim_ = Aim::kTarget;
+    found = Search(*start);
+  }
+  if (found < 0) aim_ = Aim::kFrontier;
   // (With no frontier cell anywhere, a search for one would settle every reachable cell in
   // vain: once the maze is explored, that was most of a run's time.)
-  int found = frontiers_ > 0 ? Search(*start) : -1;
+  if (found < 0) found = frontiers_ > 0 ? Search(*start) : -1;
   // (Ways are tried again only for a frontier: with none left, clearing them each plan undid
   // every Avoid at once, and a sweep stood re-avoiding the same way every tick.)
   while (found < 0 && (!given_up_.empty() || (!avoided_.empty() && frontiers_ > 0))) {
@@ -402,7 +408,14 @@ const std::vector<Vec2>& ExploreMap::Plan(Vec2 from) {
   return path_;
 }
 
+void ExploreMap::SetTarget(std::optional<Vec2> target) {
+  target_ = target;
+  failed_[static_cast<size_t>(Aim::kTarget)].valid = false;
+  changed_ = true;
+}
+
 int ExploreMap::AimAt(int index) const {
+  if (aim_ == Aim::kTarget) return Norm(Centre(index) - *target_) <= kTargetReach ? index : -1;
   return aim_ == Aim::kSweep  ? (FarFromTrail(index) ? index : -1)
          : aim_ == Aim::kLook ? TargetNear(index, kUnlooked, block_unlooked_)
                               : TargetNear(index, kFrontier, block_frontiers_);
@@ -516,6 +529,49 @@ int ExploreMap::SearchFrom(int start) {
     bucket.clear();
   }
   return found;
+}
+
+OccupancyGrid ExploreMap::Export() const {
+  int x0 = kN, y0 = kN, x1 = -1, y1 = -1;
+  for (int i = 0; i < kN * kN; ++i) {
+    if ((cells_[static_cast<size_t>(i)] & (kSeen | kWall)) == 0) continue;
+    x0 = std::min(x0, i % kN), x1 = std::max(x1, i % kN), y0 = std::min(y0, i / kN), y1 = std::max(y1, i / kN);
+  }
+  OccupancyGrid grid;
+  grid.resolution = kCell;
+  if (x1 < 0) return grid;
+  grid.width = x1 - x0 + 1;
+  grid.height = y1 - y0 + 1;
+  grid.origin = Centre(y0 * kN + x0) - Vec2{kCell / 2, kCell / 2};
+  grid.cells.assign(static_cast<size_t>(grid.width) * grid.height, OccupancyGrid::kUnknown);
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const uint16_t c = cells_[static_cast<size_t>(y * kN + x)];
+      grid.cells[static_cast<size_t>((y - y0) * grid.width + (x - x0))] = (c & kWall)   ? OccupancyGrid::kOccupied
+                                                                          : (c & kSeen) ? OccupancyGrid::kFree
+                                                                                        : OccupancyGrid::kUnknown;
+    }
+  }
+  return grid;
+}
+
+void ExploreMap::Import(const OccupancyGrid& grid) {
+  if (grid.empty()) return;
+  const auto cell = [](double v) { return std::clamp(CellOf(v), 0, kN - 1); };
+  const Vec2 far = grid.origin + Vec2{grid.width * grid.resolution, grid.height * grid.resolution};
+  for (int y = cell(grid.origin.y); y <= cell(far.y); ++y) {
+    for (int x = cell(grid.origin.x); x <= cell(far.x); ++x) {
+      const int i = y * kN + x;
+      const int8_t v = grid.At(Centre(i));
+      if (v == OccupancyGrid::kFree) {
+        AddEvidence(i, -kMaxEvidence);
+        Set(i, kSeen | kCameraSeen);
+      } else if (v == OccupancyGrid::kOccupied) {
+        AddEvidence(i, kMaxEvidence);
+        Set(i, kCameraSeen);
+      }
+    }
+  }
 }
 
 ExploreMap::Image ExploreMap::Picture(int scale) const {

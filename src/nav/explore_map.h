@@ -26,6 +26,7 @@
 
 #include "perception/spatial_map.h"
 #include "robot/geometry.h"
+#include "run/world_memory.h"
 
 namespace mbl {
 
@@ -50,8 +51,12 @@ class ExploreMap {
   /// cell). Empty when none is reachable. Replans only when the map changed or the robot
   /// entered another cell since the last call.
   const std::vector<Vec2>& Plan(Vec2 from);
-  /// The frontier (or floor to look at, or sweep cell) the way leads to (meaningful when Path is
-  /// not empty).
+  /// A place to go to before any frontier (a point goal: return_to_start's start): while set,
+  /// Plan first looks for a way through traversable cells to within 0.15 m of it; only without
+  /// one does it explore. nullopt: none.
+  void SetTarget(std::optional<Vec2> target);
+  /// The frontier (or floor to look at, or sweep cell, or the target) the way leads to
+  /// (meaningful when Path is not empty).
   Vec2 PathFrontier() const { return frontier_; }
   /// The way Plan found last (empty when none).
   const std::vector<Vec2>& Path() const { return path_; }
@@ -82,6 +87,13 @@ class ExploreMap {
   /// Every wall cell's centre, and every visited cell's (map-quality reports and tests).
   std::vector<Vec2> WallCells() const { return CellsWith(kWall); }
   std::vector<Vec2> VisitedCells() const { return CellsWith(kVisited); }
+
+  /// The map as an occupancy grid (WorldMemory): walls occupied, seen floor free, the rest
+  /// unknown; cropped to what is known.
+  OccupancyGrid Export() const;
+  /// Adds a grid's walls and floor (as the camera's, with full evidence) to the map: the map
+  /// an earlier module made, or a loaded one. Sampled at this map's cell centres.
+  void Import(const OccupancyGrid& grid);
 
   /// A picture of the map for people (`scale` pixels per cell, +y up, cropped to what is known):
   /// unknown transparent, seen floor grey, traversable lighter (tan where only a PSD saw it),
@@ -165,7 +177,7 @@ class ExploreMap {
   Vec2 frontier_;  // the frontier (floor to look at, sweep place) the last plan leads to
   // What the last plan leads to: a frontier, else a cell to look at (kUnlooked), else a place
   // far from the trail.
-  enum class Aim : uint8_t { kFrontier, kLook, kSweep };
+  enum class Aim : uint8_t { kFrontier, kLook, kSweep, kTarget };
   Aim aim_ = Aim::kFrontier;
   // Scratch for Plan: the cost of each reached cell (-1: not reached) and the cell it was reached
   // from, the cells reached, the queue's buckets (one per cost modulo the dearest step + 1).
@@ -188,12 +200,13 @@ class ExploreMap {
     std::vector<int32_t> cells;
     std::vector<int32_t> loosened;  // cells loosened within reach of the box since
   };
-  static constexpr unsigned kAllAims = 7;
+  static constexpr unsigned kAllAims = 15;
   static constexpr size_t kMaxLoosened = 64;  // more, and searching again is cheaper than checking
   void Loosen(int index, unsigned aims);      // notes a loosening change (bit per aim) at index
   bool StillFails(const FailedSearch& failed, uint8_t bit) const;
   int AimAt(int index) const;  // the target a search for aim_ ends with from index, or -1
-  std::array<FailedSearch, 3> failed_;
+  std::array<FailedSearch, 4> failed_;
+  std::optional<Vec2> target_;
   std::vector<uint8_t> failed_cells_;
 };
 

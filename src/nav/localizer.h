@@ -43,6 +43,8 @@ class Localizer {
 
   /// The correction: belief = correction composed with odometry.
   const Pose2& Correction() const { return correction_; }
+  /// Starts from a correction an earlier module arrived at (WorldMemory::correction).
+  void SetCorrection(const Pose2& correction) { correction_ = correction; }
   /// Standard deviations of the belief (m, m, rad).
   std::array<double, 3> Sigma() const;
   int64_t Matches() const { return matches_; }  ///< frames that corrected the belief

@@ -11,7 +11,8 @@ namespace mbl {
 Vocabulary NavigationVocabulary() { return {&NavigationMonitors().schema(), &NavigationActions()}; }
 
 NavigationModule::NavigationModule(std::string name, const RobotSpec& robot, const RuleTable& table,
-                                   const NavConfig& config, NavGoal goal, Rng& rng, std::unique_ptr<Driver> driver)
+                                   const NavConfig& config, NavGoal goal, Rng& rng, std::unique_ptr<Driver> driver,
+                                   const WorldMemory* memory)
     : name_(std::move(name)),
       config_(config),
       goal_(goal),
@@ -19,7 +20,18 @@ NavigationModule::NavigationModule(std::string name, const RobotSpec& robot, con
       perception_(robot),
       engine_(NavigationMonitors(), NavigationActions(), table),
       driver_(driver ? std::move(driver) : std::make_unique<CautiousDriver>(config)),
-      progress_(config) {}
+      progress_(config) {
+  if (goal_.kind == NavGoal::Kind::kPoint) state_.explore.SetTarget(goal_.point);  // MX heads there when it can
+  if (memory) {
+    state_.explore.Import(memory->grid);
+    localizer_.SetCorrection(memory->correction);
+  }
+}
+
+void NavigationModule::Remember(WorldMemory& memory) const {
+  memory.grid = state_.explore.Export();
+  memory.correction = localizer_.Correction();
+}
 
 void NavigationModule::Abort() {
   if (status_ != ModuleStatus::kRunning) return;

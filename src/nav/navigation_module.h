@@ -48,8 +48,11 @@ class NavigationModule final : public GoalModule {
   /// `table` must have been validated against NavigationVocabulary() (the monitors it defines
   /// itself are evaluated after the built-in ones). `rng` is the run's one
   /// generator (selection and random actions); it must outlive the module.
+  /// `memory`: what modules before it knew (the explorer's map, the belief's correction); it
+  /// starts from there.
   NavigationModule(std::string name, const RobotSpec& robot, const RuleTable& table, const NavConfig& config,
-                   NavGoal goal, Rng& rng, std::unique_ptr<Driver> driver = nullptr);
+                   NavGoal goal, Rng& rng, std::unique_ptr<Driver> driver = nullptr,
+                   const WorldMemory* memory = nullptr);
 
   const std::string& Name() const override { return name_; }
   Command Tick(const SensorData& data) override;
@@ -57,6 +60,8 @@ class NavigationModule final : public GoalModule {
   FailReason Reason() const override { return reason_; }
   void Abort() override;
   void Describe(record::Frame& frame) const override;
+  /// The explorer's map and the belief's correction.
+  void Remember(WorldMemory& memory) const override;
 
   const NavState& State() const { return state_; }
   const Decision& LastDecision() const { return engine_.LastDecision(); }

@@ -69,7 +69,9 @@ Recipe ParseRecipe(const std::string& text, const std::string& filename) {
 
 Recipe LoadRecipe(const std::string& path) { return ParseRecipe(ReadInputFile(path, "recipe"), path); }
 
-Planner::Planner(Recipe recipe, Factory factory) : recipe_(std::move(recipe)), factory_(std::move(factory)) {
+Planner::Planner(Recipe recipe, Factory factory, WorldMemory memory, bool share)
+    : recipe_(std::move(recipe)), factory_(std::move(factory)), known_(memory), share_(share) {
+  memory_.world = std::move(memory);
   for (const RecipeStep& step : recipe_.steps) {
     if (!factory_(step, memory_))
       throw InputError({recipe_.source, step.line, step.column}, "unknown goal-module '" + step.module + "'");
@@ -81,7 +83,8 @@ Command Planner::Tick(const SensorData& data) {
   if (status_ != ModuleStatus::kRunning) return Command{};
   if (!started_) {
     started_ = true;
-    memory_ = {data.odometry, data.time};
+    memory_.start = data.odometry;
+    memory_.start_time = data.time;
   }
   if (!current_) {
     current_ = factory_(recipe_.steps[step_], memory_);
@@ -99,6 +102,8 @@ Command Planner::Tick(const SensorData& data) {
 }
 
 void Planner::EndAttempt(const GoalModule& module, double time) {
+  module.Remember(known_);
+  if (share_) memory_.world = known_;
   outcome_.status = module.Status();
   outcome_.reason = module.Reason();
   outcome_.reason_text = module.ReasonText();

@@ -56,10 +56,11 @@ struct PlanResult {
   std::vector<StepOutcome> outcomes;
 };
 
-/// What the plan's goal-modules share: where the plan started.
+/// What the plan's goal-modules share: where the plan started, and what the steps before knew.
 struct PlanMemory {
   Pose2 start;            ///< odometry pose at the plan's first tick
   double start_time = 0;  ///< s
+  WorldMemory world;      ///< what the steps that ended knew (GoalModule::Remember), over `--map-in`'s
 };
 
 /// The planner is a goal-module: it runs its recipe's modules one after the other, each from
@@ -71,7 +72,9 @@ class Planner final : public GoalModule {
   using Factory = std::function<std::unique_ptr<GoalModule>(const RecipeStep&, const PlanMemory&)>;
 
   /// InputError when the factory knows no module of a step (reported before anything runs).
-  Planner(Recipe recipe, Factory factory);
+  /// `memory`: what the first step starts with (a loaded map); `share`: false makes every step
+  /// start with just that (each explores afresh: for comparison).
+  Planner(Recipe recipe, Factory factory, WorldMemory memory = {}, bool share = true);
 
   const std::string& Name() const override { return name_; }
   Command Tick(const SensorData& data) override;
@@ -86,6 +89,9 @@ class Planner final : public GoalModule {
   /// The decisions of every module the plan ran.
   int64_t Decisions() const override { return decisions_ + (current_ ? current_->Decisions() : 0); }
 
+  /// What the plan's steps knew at their ends (whether or not they shared it).
+  void Remember(WorldMemory& memory) const override { memory = known_; }
+
   const PlanResult& Result() const { return result_; }
   /// The module in control (on the tick a module ends: that module); nullptr before the first tick.
   const GoalModule* Current() const { return current_ ? current_.get() : last_.get(); }
@@ -97,6 +103,8 @@ class Planner final : public GoalModule {
   Recipe recipe_;
   Factory factory_;
   PlanMemory memory_;
+  WorldMemory known_;  // what the steps that ended knew
+  bool share_ = true;
   bool started_ = false;
   size_t step_ = 0;
   int attempt_ = 1;

@@ -31,8 +31,10 @@ struct ModuleContext {
   const RuleTable& table;            ///< its rules, validated against its type's vocabulary
   Rng& rng;                          ///< the run's one random generator; outlives the module
   std::optional<double> time_limit;  ///< s, simulated (kTimedOut after it); nullopt = the module's own
-  const PlanMemory* plan;            ///< what the plan's modules share; nullptr outside a plan
-  const std::string& settings;       ///< the module's settings file (--config); "" = its own default
+  const PlanMemory* plan;            ///< where the plan started; nullptr outside a plan
+  /// What the modules before it knew (a plan's earlier steps, or `--map-in`); nullptr: nothing.
+  const WorldMemory* memory;
+  const std::string& settings;  ///< the module's settings file (--config); "" = its own default
   /// Named run options (`--driver`, `--qtable`, ...) for the modules that read them.
   const std::map<std::string, std::string>& options;
 };

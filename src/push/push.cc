@@ -17,17 +17,17 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // What the module believes of the world, in the odometry frame (m, rad).
 struct World {
   double time = 0;
-  Pose2 pose;                      // the robot (odometry)
-  std::optional<Vec2> box;         // the box's centre
-  std::optional<Vec2> target;      // the target's post
-  double box_seen = -1e9;          // s, when the box was last in view
-  double target_seen = -1e9;       // s
-  std::optional<Sighting> box_view;     // in the latest camera frame (robot frame)
-  std::optional<Sighting> target_view;  // in the latest camera frame
+  Pose2 pose;                                      // the robot (odometry)
+  std::optional<Vec2> box;                         // the box's centre
+  std::optional<Vec2> target;                      // the target's post
+  double box_seen = -1e9;                          // s, when the box was last in view
+  double target_seen = -1e9;                       // s
+  std::optional<Sighting> box_view;                // in the latest camera frame (robot frame)
+  std::optional<Sighting> target_view;             // in the latest camera frame
   double front = kNaN, left = kNaN, right = kNaN;  // m, the PSDs (+infinity: nothing in range)
-  bool stalled = false;            // pushing, and the robot does not get on
-  bool backed_off = false;         // the last BACK_OFF has run its course
-  bool looked_around = false;      // SEARCH turned a full circle since WANDER last ran a while
+  bool stalled = false;                            // pushing, and the robot does not get on
+  bool backed_off = false;                         // the last BACK_OFF has run its course
+  bool looked_around = false;                      // SEARCH turned a full circle since WANDER last ran a while
 
   double Bearing(Vec2 p) const {
     const Vec2 d = p - pose.Position();
@@ -82,7 +82,8 @@ const MonitorRegistry<Input>& Monitors() {
            });
     scalar("PUSH_ANGLE", "deg", "At the box, from the way robot-box to the way box-target (0: right behind it)",
            [](const World& w) { return Deg(w.PushAngle()); });
-    scalar("PSD_FRONT", "mm", "Front PSD distance (2000: nothing in range)", [](const World& w) { return Mm(w.front); });
+    scalar("PSD_FRONT", "mm", "Front PSD distance (2000: nothing in range)",
+           [](const World& w) { return Mm(w.front); });
     scalar("PSD_LEFT", "mm", "Left PSD distance", [](const World& w) { return Mm(w.left); });
     scalar("PSD_RIGHT", "mm", "Right PSD distance", [](const World& w) { return Mm(w.right); });
     flag("STALLED", "Pushing, and the robot got less than a third of the way it drove for over the last second",
@@ -125,8 +126,10 @@ int PsdNear(const RobotSpec& robot, double angle) {
 
 class PushBox final : public GoalModule {
  public:
-  explicit PushBox(const ModuleContext& c)
-      : name_(c.name),
+  /// `find_only`: succeed as soon as the box and the target have been seen (find_box).
+  PushBox(const ModuleContext& c, bool find_only)
+      : find_only_(find_only),
+        name_(c.name),
         robot_(c.robot),
         rng_(c.rng),
         time_limit_(c.time_limit.value_or(600)),
@@ -135,6 +138,13 @@ class PushBox final : public GoalModule {
         left_(PsdNear(c.robot, kPi / 2)),
         right_(PsdNear(c.robot, -kPi / 2)) {
     if (!c.settings.empty()) throw InputError({c.settings, 0, 0}, "push_box takes no settings file");
+    if (c.memory) {  // where the modules before it saw the box and the target
+      if (const auto it = c.memory->places.find("box"); it != c.memory->places.end()) {
+        w_.box = c.memory->ToOdometry(it->second);
+      }
+      if (const auto it = c.memory->places.find("target"); it != c.memory->places.end())
+        w_.target = c.memory->ToOdometry(it->second);
+    }
     if (!robot_.camera || front_ < 0) throw InputError({"--module", 0, 0}, "push_box needs a camera and a PSD");
   }
 
@@ -159,12 +169,27 @@ class PushBox final : public GoalModule {
     }
   }
 
+  void Remember(WorldMemory& memory) const override {
+    if (w_.box) memory.places["box"] = memory.FromOdometry(*w_.box);
+    if (w_.target) memory.places["target"] = memory.FromOdometry(*w_.target);
+  }
+
   Command Tick(const SensorData& data) override {
     if (status_ != ModuleStatus::kRunning) return {};
     Sense(data);
-    if (data.time >= time_limit_) return Fail(FailReason::kTimedOut, "timed_out");
-    if (!w_.box && data.time > kFindTime) return Fail(FailReason::kOther, "box_not_found");
-    if (!w_.target && data.time > kFindTime) return Fail(FailReason::kOther, "target_not_found");
+    if (!start_) {  // times count from the module's first tick (in a plan, a later step's)
+      start_ = data.time;
+      last_push_ = action_since_ = data.time;
+      if (w_.box) w_.box_seen = data.time;  // (remembered: as good as just seen)
+    }
+    const double elapsed = data.time - *start_;
+    if (elapsed >= time_limit_) return Fail(FailReason::kTimedOut, "timed_out");
+    if (find_only_ && w_.box && w_.target && data.time - w_.box_seen < 1) {
+      status_ = ModuleStatus::kSucceeded;
+      return {};
+    }
+    if (!w_.box && elapsed > kFindTime) return Fail(FailReason::kOther, "box_not_found");
+    if (!w_.target && elapsed > kFindTime) return Fail(FailReason::kOther, "target_not_found");
     if (w_.box && data.time - w_.box_seen > 60) return Fail(FailReason::kOther, "box_lost");
 
     const int action = engine_.Decide(w_, data.time, rng_);
@@ -192,7 +217,9 @@ class PushBox final : public GoalModule {
   void Sense(const SensorData& data) {
     w_.time = data.time;
     w_.pose = data.odometry;
-    const auto psd = [&](int i) { return i >= 0 && i < static_cast<int>(data.psd.size()) ? data.psd[i].distance : kNaN; };
+    const auto psd = [&](int i) {
+      return i >= 0 && i < static_cast<int>(data.psd.size()) ? data.psd[i].distance : kNaN;
+    };
     w_.front = psd(front_);
     w_.left = psd(left_);
     w_.right = psd(right_);
@@ -255,8 +282,10 @@ class PushBox final : public GoalModule {
   void OnBackOff() {
     if (!w_.box || !w_.target) return;
     const double d = Norm(*w_.target - *w_.box);
-    if (d > best_distance_ - 0.05) ++jams_;
-    else jams_ = 0;
+    if (d > best_distance_ - 0.05)
+      ++jams_;
+    else
+      jams_ = 0;
     best_distance_ = std::min(best_distance_, d);
   }
 
@@ -327,7 +356,9 @@ class PushBox final : public GoalModule {
     return {};
   }
 
-  static constexpr double kFindTime = 400;     // s to find the box and the target
+  static constexpr double kFindTime = 400;  // s to find the box and the target
+  bool find_only_;
+  std::optional<double> start_;                // s, the first tick's time
   static constexpr double kBackOffTime = 1.5;  // s
   static constexpr double kWanderTime = 6;     // s of wandering between looks round
   static constexpr double kNoWayRound = 45;    // s of trying to get behind the box without a push
@@ -343,9 +374,9 @@ class PushBox final : public GoalModule {
   Vec2 waypoint_;
   std::vector<std::pair<double, Vec2>> odometry_;     // the last second's positions
   std::vector<std::pair<double, double>> commanded_;  // the last second's commanded speeds
-  double turned_ = 0;  // rad turned while searching
-  static constexpr double kCell = 0.5;  // m, of the visit counts
-  std::map<std::pair<int, int>, int> visits_;  // ticks spent per cell (odometry frame)
+  double turned_ = 0;                                 // rad turned while searching
+  static constexpr double kCell = 0.5;                // m, of the visit counts
+  std::map<std::pair<int, int>, int> visits_;         // ticks spent per cell (odometry frame)
   double wander_score_ = 0, wander_heading_ = 0;
   double last_theta_ = 0;
   double last_push_ = 0;  // s: the last tick pushing (or not knowing where to push)
@@ -360,11 +391,16 @@ class PushBox final : public GoalModule {
 }  // namespace
 
 void Register(Registry& registry) {
-  registry.AddVocabulary({"push", "A2: the box and the target as seen and remembered, the PSDs, pushing progress",
+  registry.AddVocabulary({"push",
+                          "A2: the box and the target as seen and remembered, the PSDs, pushing progress",
                           {&Monitors().schema(), &Actions()}});
   registry.AddModule({"push_box", "push the blue box into the target zone that the green post marks", "push",
                       "builtin:tables/push.mbt",
-                      [](const ModuleContext& c) { return std::make_unique<PushBox>(c); }, SuccessTruth::kBoxAtTarget});
+                      [](const ModuleContext& c) { return std::make_unique<PushBox>(c, false); },
+                      SuccessTruth::kBoxAtTarget});
+  registry.AddModule({"find_box", "look for the blue box and the green target post until both are seen", "push",
+                      "builtin:tables/push.mbt",
+                      [](const ModuleContext& c) { return std::make_unique<PushBox>(c, true); }});
 }
 
 }  // namespace mbl::push

@@ -8,14 +8,15 @@
 
 namespace mbl::push {
 
-/// Adds the "push" vocabulary and the goal-module `push_box` (table: builtin:tables/push.mbt).
+/// Adds the "push" vocabulary and the goal-modules `push_box` and `find_box` (which only looks
+/// until it has seen both; its memory tells push_box where they are). Table: builtin:tables/push.mbt.
 void Register(Registry& registry);
 
 /// What the module knows of the box and target it is built for (the `.sim` lines `box` and
 /// `target`; sim/world.h has the same figures for the simulator).
-inline constexpr double kBoxSide = 0.15;      ///< m (6 cm tall: the camera sees over it)
-inline constexpr double kPostHeight = 0.25;   ///< m, the target's post
-inline constexpr double kPostDiameter = 0.06; ///< m
-inline constexpr double kAtTarget = 0.2;      ///< m from the target's post to the box's centre: done
+inline constexpr double kBoxSide = 0.15;       ///< m (6 cm tall: the camera sees over it)
+inline constexpr double kPostHeight = 0.25;    ///< m, the target's post
+inline constexpr double kPostDiameter = 0.06;  ///< m
+inline constexpr double kAtTarget = 0.2;       ///< m from the target's post to the box's centre: done
 
 }  // namespace mbl::push

@@ -14,9 +14,9 @@ bool Green(const uint8_t* p) { return p[1] > p[0] + 40 && p[1] > p[2] + 40; }
 struct Blob {
   int pixels = 0;
   double column_sum = 0;
-  int top = -1;                // topmost row with a pixel
-  int widest = 0;              // the most pixels in one row
-  std::vector<int> bottom;     // per column: the lowest row with a pixel, -1 for none
+  int top = -1;                 // topmost row with a pixel
+  int widest = 0;               // the most pixels in one row
+  std::vector<int> bottom;      // per column: the lowest row with a pixel, -1 for none
   bool touches_bottom = false;  // a pixel in the last row
   bool touches_side = false;    // a pixel in the first or the last column
   double Column() const { return column_sum / pixels; }
@@ -90,8 +90,7 @@ std::optional<Sighting> SeeBox(const CameraFrame& frame, const RobotSpec& robot,
   return s;
 }
 
-std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& robot, double height,
-                                  double diameter) {
+std::optional<Sighting> SeeTarget(const CameraFrame& frame, const RobotSpec& robot, double height, double diameter) {
   if (!robot.camera || frame.image.width <= 0) return std::nullopt;
   const Blob blob = Find(frame.image, Green);
   // Cut by the image's side, a post shows its grazed edge, which the renderer (like a real lens's

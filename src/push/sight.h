@@ -11,11 +11,11 @@ namespace mbl::push {
 
 /// Where a coloured thing stands, from one camera frame; robot frame (x ahead, y left), m.
 struct Sighting {
-  Vec2 at;               ///< its centre on the floor
-  double bearing = 0;    ///< rad of the pixels' centre column, anticlockwise from ahead
-  int pixels = 0;        ///< how many pixels of its colour
-  bool close = false;    ///< it reaches the image's bottom row: too near to see where it stands
-  double face = 0;       ///< rad: the visible face's direction against the line of sight (0 = square on)
+  Vec2 at;             ///< its centre on the floor
+  double bearing = 0;  ///< rad of the pixels' centre column, anticlockwise from ahead
+  int pixels = 0;      ///< how many pixels of its colour
+  bool close = false;  ///< it reaches the image's bottom row: too near to see where it stands
+  double face = 0;     ///< rad: the visible face's direction against the line of sight (0 = square on)
 };
 
 /// The box: a square of side `side` (m) in blue. Its centre lies half a side beyond the face the

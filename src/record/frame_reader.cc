@@ -545,9 +545,8 @@ void ReadFrame(std::string_view text, Frame& f) {
   Cursor c(text, "/frame");
   thread_local std::vector<WeightEntry> weights;  // kept between frames: no allocation per frame
   static constexpr std::array<std::string_view, 20> kNames = {
-      "frame",  "t",       "true_pose", "odometry", "psd",     "camera_pan", "ticks",
-      "camera", "interest", "goal",     "bools",    "scalars", "decision",   "interim",
-      "command", "status", "reason",    "module",   "belief",  "objects"};
+      "frame", "t",       "true_pose", "odometry", "psd",     "camera_pan", "ticks",  "camera", "interest", "goal",
+      "bools", "scalars", "decision",  "interim",  "command", "status",     "reason", "module", "belief",   "objects"};
   f.module.clear();     // recordings from before it was kept
   f.objects.clear();    // scenes without movable objects
   bool belief = false;  // (recordings from before the Localizer: the belief was the odometry)
@@ -587,9 +586,7 @@ void ReadFrame(std::string_view text, Frame& f) {
             ReadPose(c, f.belief);
             belief = true;
             break;
-          case 19:
-            c.Array([&](size_t) { ReadPose(c, f.objects.emplace_back()); });
-            break;
+          case 19: c.Array([&](size_t) { ReadPose(c, f.objects.emplace_back()); }); break;
         }
       },
       (1u << 17) | (1u << 18) | (1u << 19));

@@ -54,8 +54,8 @@ struct Command {
 /// What only a simulator (or a motion-capture system) knows: for scoring and display, never
 /// for control.
 struct GroundTruth {
-  Pose2 pose;              ///< m, rad, world frame
-  int64_t collisions = 0;  ///< contacts begun with walls and objects since start
+  Pose2 pose;                  ///< m, rad, world frame
+  int64_t collisions = 0;      ///< contacts begun with walls and objects since start
   std::vector<Pose2> objects;  ///< m, rad, world frame: every object of the scene, in its order
 };
 

@@ -8,6 +8,7 @@
 
 #include "record/frame.h"
 #include "robot/sensor_data.h"
+#include "run/world_memory.h"
 
 namespace mbl {
 
@@ -48,6 +49,10 @@ class GoalModule {
   /// Live control (the operator console's rule edits): takes a new table, validated against the
   /// module's vocabulary, from the next tick on. Returns false when the module cannot (default).
   virtual bool SetTable(const RuleTable& /*table*/) { return false; }
+  /// Adds what it knows of the world to `memory` for the modules after it (a plan calls it when
+  /// the module ends; `--map-out` at the end of a run). Modules read the memory they start with
+  /// from ModuleContext::memory.
+  virtual void Remember(WorldMemory& /*memory*/) const {}
 };
 
 }  // namespace mbl

@@ -40,10 +40,10 @@ struct Simulation::Box2d : b2ContactListener {
   b2World world;
   b2Body* robot = nullptr;
   std::vector<b2Body*> objects;
-  std::vector<b2FrictionJoint*> ground;  // per object: its friction with the floor (nullptr: a post)
+  std::vector<b2FrictionJoint*> ground;              // per object: its friction with the floor (nullptr: a post)
   std::vector<std::array<double, 2>> ground_limits;  // per object: mu m g and its torque limit (Box2D units)
-  int wall_contacts = 0;             // robot-wall contacts touching now
-  std::vector<int> object_contacts;  // robot-object contacts touching now, per object
+  int wall_contacts = 0;                             // robot-wall contacts touching now
+  std::vector<int> object_contacts;                  // robot-object contacts touching now, per object
 };
 
 Simulation::Simulation(const WorldModel& model, uint64_t seed, const PhysicsOptions& options,

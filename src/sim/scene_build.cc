@@ -194,13 +194,15 @@ void FinishScene(WorldModel& world, const std::string& file) {
     }
     const std::string what = "the " + std::string(ObjectKindName(o.kind)) + " at " + Mm(o.pose.Position());
     if (wall && centre >= 0) {
-      Warn(world, file, 0, 0, what + " stands in the wall from " + Mm(wall->a) + " to " + Mm(wall->b) + " and is left out");
+      Warn(world, file, 0, 0,
+           what + " stands in the wall from " + Mm(wall->a) + " to " + Mm(wall->b) + " and is left out");
       if (o.kind == ObjectKind::kCan) std::erase(world.goals, o.pose.Position());
       continue;
     }
     if (wall && deepest > 0.002 && o.kind != ObjectKind::kPost) {
-      Warn(world, file, 0, 0, what + " reaches " + std::to_string(std::lround(deepest * 1000)) +
-                                  " mm into a wall; the physics pushes it out at the start");
+      Warn(world, file, 0, 0,
+           what + " reaches " + std::to_string(std::lround(deepest * 1000)) +
+               " mm into a wall; the physics pushes it out at the start");
     }
     const auto other = std::find_if(kept.begin(), kept.end(), [&](const WorldObject& k) { return Overlap(o, k); });
     if (other == kept.end()) {

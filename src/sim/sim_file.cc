@@ -167,7 +167,8 @@ WorldModel ParseSim(std::string_view text, const std::string& filename, const Sc
       TargetZone zone{at.Position()};
       if (l.tokens.size() == 4) {
         zone.radius = l.Number(3, "target radius in mm") * kMm;
-        if (!(zone.radius >= 0.1 && zone.radius <= 5)) throw InputError(l.Where(3), "target radius must be 100..5000 mm");
+        if (!(zone.radius >= 0.1 && zone.radius <= 5))
+          throw InputError(l.Where(3), "target radius must be 100..5000 mm");
       }
       target = zone;
       objects.push_back(MakePost(zone.centre, kTargetColour));

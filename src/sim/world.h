@@ -76,7 +76,7 @@ struct WorldModel {
   std::string name;
   std::vector<Wall> walls;
   std::vector<WorldObject> objects;
-  std::vector<Vec2> goals;  ///< m; red cans also appear here
+  std::vector<Vec2> goals;           ///< m; red cans also appear here
   std::optional<TargetZone> target;  ///< where the push box is to go (A2); nullopt: none
   RobotSpec robot;
   Pose2 start;        ///< m, rad

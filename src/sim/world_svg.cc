@@ -62,8 +62,8 @@ std::string WorldToSvg(const WorldModel& world, const SvgOptions& options) {
     }
   }
   if (world.target) {  // the target zone: a green dashed ring of its radius
-    svg += "<circle cx=" + Q(world.target->centre.x) + " cy=" + Q(world.target->centre.y) + " r=" +
-           Q(world.target->radius) +
+    svg += "<circle cx=" + Q(world.target->centre.x) + " cy=" + Q(world.target->centre.y) +
+           " r=" + Q(world.target->radius) +
            " fill=\"rgba(30,170,60,0.12)\" stroke=\"rgb(30,170,60)\" stroke-width=\"0.01\" "
            "stroke-dasharray=\"0.03 0.02\"/>\n";
   }

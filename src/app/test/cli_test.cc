@@ -103,17 +103,20 @@ TEST(Cli, TableMonitorsAreListedCheckedAndSelectedWith) {
 // Goal-modules by name from the registry: listed, chosen with --module, unknown ones refused.
 TEST(Cli, GoalModulesAreRegisteredByName) {
   const auto modules = nlohmann::json::parse(Mbl("modules --json").out);
-  ASSERT_EQ(modules.size(), 3u);
+  ASSERT_EQ(modules.size(), 4u);
   EXPECT_EQ(modules[0]["name"], "find_goal");
   EXPECT_EQ(modules[0]["vocabulary"], "navigation");
   EXPECT_EQ(modules[1]["name"], "return_to_start");
   EXPECT_EQ(modules[2]["name"], "push_box");
   EXPECT_EQ(modules[2]["vocabulary"], "push");
+  EXPECT_EQ(modules[3]["name"], "find_box");
   EXPECT_EQ(Mbl("check --module push_box " + std::string(MBL_SOURCE_DIR) + "/tables/push.mbt").code, 0);
   EXPECT_EQ(Mbl("check --module find_goal " + std::string(MBL_SOURCE_DIR) + "/tables/navigation.mbt").code, 0);
   Result r = Mbl("run --module nope");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("unknown goal-module 'nope' (expected find_goal | return_to_start | push_box"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unknown goal-module 'nope' (expected find_goal | return_to_start | push_box | find_box"),
+            std::string::npos)
+      << r.out;
   r = Mbl("run --module return_to_start");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("run it in a plan"), std::string::npos) << r.out;

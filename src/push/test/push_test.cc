@@ -2,14 +2,18 @@
 // ground truth), fails clearly where it cannot, and stays within the public SDK.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
 
+#include <unistd.h>
+
 #include "app/run_scene.h"
 #include "app/scene_args.h"
 #include "core/error.h"
+#include "plan/planner.h"
 #include "record/frame.h"
 #include "sim/world.h"
 
@@ -130,6 +134,58 @@ TEST(PushScene, ABoxInAWallIsLeftOutWithAWarning) {
       << world.warnings.back().message;
 }
 
+// A plan's steps share what they know: push_box starts where find_box saw the box, and
+// return_to_start finds its way on find_goal's map.
+TEST(PlanMemory, TheRecipeFindsPushesAndReturns) {
+  const WorldModel world = Scene("worlds/push/two-rooms.sim");
+  app::RunOptions options;
+  options.recipe = kSource + "/tables/find-box-and-push.yaml";
+  app::SceneRun run(world, options);
+  run.Run();
+  const PlanResult& plan = run.Plan()->Result();
+  ASSERT_EQ(plan.outcomes.size(), 3u);
+  EXPECT_TRUE(plan.succeeded) << plan.outcomes.back().module << " " << plan.outcomes.back().reason_text;
+  EXPECT_LE(run.Result().box_target_distance, world.target->radius);
+  EXPECT_LT(Norm(run.Robot().TruePose().Position() - world.start.Position()), 0.5);
+  const WorldMemory memory = run.Memory();
+  EXPECT_TRUE(memory.places.count("box") && memory.places.count("target"));
+  EXPECT_LT(Norm(memory.places.at("target") - world.target->centre), 0.3);  // (odometry: start = world frame)
+}
+
+TEST(PlanMemory, ReturnToStartIsQuickerOnTheMapFindGoalMade) {
+  const WorldModel world = Scene("worlds/default.sim");
+  const auto return_time = [&](bool share) {
+    app::RunOptions options;
+    options.recipe = kSource + "/tables/find-and-return.yaml";
+    options.share_memory = share;
+    app::SceneRun run(world, options);
+    run.Run();
+    const PlanResult& plan = run.Plan()->Result();
+    EXPECT_TRUE(plan.succeeded);
+    return plan.outcomes.back().end_time - plan.outcomes.back().start_time;
+  };
+  const double shared = return_time(true), fresh = return_time(false);
+  EXPECT_LT(shared, 0.6 * fresh) << shared << " s with the map, " << fresh << " s without";
+}
+
+TEST(PlanMemory, AMapSavedIsAMapToStartFrom) {
+  const WorldModel world = Scene("worlds/default.sim");
+  const std::string dir = std::filesystem::temp_directory_path() / ("mbl_push_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  app::RunOptions options;
+  options.map_out = dir + "/warehouse.yaml";
+  const app::RunResult first = app::RunScene(world, options);
+  ASSERT_EQ(first.status, ModuleStatus::kSucceeded);
+  options.map_out.clear();
+  options.map_in = dir + "/warehouse.yaml";
+  app::SceneRun again(world, options);
+  const WorldMemory loaded = again.Memory();
+  ASSERT_FALSE(loaded.grid.empty());
+  const auto occupied = std::count(loaded.grid.cells.begin(), loaded.grid.cells.end(), OccupancyGrid::kOccupied);
+  EXPECT_GT(occupied, 100);  // the walls it saw
+  EXPECT_EQ(again.Run().status, ModuleStatus::kSucceeded);
+}
+
 // A2 is written as a user would write it: against the installed SDK's headers only.
 TEST(PushSdk, UsesOnlyThePublicHeaders) {
   const std::regex include(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
@@ -145,7 +201,8 @@ TEST(PushSdk, UsesOnlyThePublicHeaders) {
       std::smatch m;
       if (!std::regex_search(line, m, include)) continue;
       const std::string header = m[1];
-      const bool ok = header.starts_with("mbl/") || header.starts_with("push/") || header.find('.') == std::string::npos;
+      const bool ok =
+          header.starts_with("mbl/") || header.starts_with("push/") || header.find('.') == std::string::npos;
       EXPECT_TRUE(ok) << entry.path().filename() << " includes " << header << ": not the SDK's";
     }
   }

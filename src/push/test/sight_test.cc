@@ -74,7 +74,8 @@ TEST(PushSight, ABoxAgainstTheFrontIsClose) {
 TEST(PushSight, PutsTheTargetsPostWhereItStands) {
   for (const std::string noise : {"ideal", "realistic"}) {
     for (const Vec2 at : {Vec2{0.8, 0.1}, Vec2{1.5, -0.3}, Vec2{2.5, 0.5}}) {
-      const auto s = SeeTarget(FirstFrame({MakePost(at, kTargetColour)}, noise), test::TestRobot(), kPostHeight, kPostDiameter);
+      const auto s =
+          SeeTarget(FirstFrame({MakePost(at, kTargetColour)}, noise), test::TestRobot(), kPostHeight, kPostDiameter);
       ASSERT_TRUE(s) << noise << " " << at.x;
       EXPECT_LT(Norm(s->at - at), 0.03 + 0.04 * Norm(at)) << noise << " at " << at.x << "," << at.y;
     }
@@ -84,7 +85,8 @@ TEST(PushSight, PutsTheTargetsPostWhereItStands) {
 TEST(PushSight, TheBoxBeforeThePostHidesOnlyItsFoot) {
   // Pushing towards the target, the box hides the post's foot: the top still places it.
   const Vec2 post{1.4, 0};
-  const auto s = SeeTarget(FirstFrame({Box({0.5, 0}), MakePost(post, kTargetColour)}), test::TestRobot(), kPostHeight, kPostDiameter);
+  const auto s = SeeTarget(FirstFrame({Box({0.5, 0}), MakePost(post, kTargetColour)}), test::TestRobot(), kPostHeight,
+                           kPostDiameter);
   ASSERT_TRUE(s);
   EXPECT_LT(Norm(s->at - post), 0.08);
 }
