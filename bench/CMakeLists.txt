@@ -25,3 +25,8 @@ target_compile_definitions(mbl_bench_nav PRIVATE MBL_THIRD_PARTY_DIR="${MBL_THIR
 add_executable(mbl_bench_record bench_record.cc)
 target_link_libraries(mbl_bench_record PRIVATE mbl_app benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(mbl_bench_record PRIVATE MBL_THIRD_PARTY_DIR="${MBL_THIRD_PARTY_DIR}")
+
+# A2: a 10-minute push run at --speed max (issue target: under 2 s of wall time).
+add_executable(mbl_bench_push bench_push.cc)
+target_link_libraries(mbl_bench_push PRIVATE mbl_app benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(mbl_bench_push PRIVATE MBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -9,14 +9,14 @@ monitor OFF_LINE = abs(PUSH_ANGLE) > 45                 ; pushing now would take
 monitor NEAR_BOX = BOX_DISTANCE < 450                   ; within reach of the box
 monitor AT_TARGET = BOX_TARGET_GAP < 220 for 200ms      ; the box is at the target, both in view (no odometry in it)
 monitor BLOCKED = PSD_FRONT < 90 & !BOX_CLOSE & !BOX_AHEAD ; a wall, not the box, right in front
-monitor STUCK = STALLED for 1s                          ; pushing and getting nowhere
+monitor STUCK = STALLED for 1s                          ; driving and getting nowhere
 monitor KNOW_BOTH = BOX_KNOWN & TARGET_KNOWN
 
 # --- Level 200: done --------------------------------------------------------------------------
 DONE 200 1 AT_TARGET ; the box is at the target: report success
 
 # --- Level 150: recover -----------------------------------------------------------------------
-BACK_OFF 150 1 STUCK ; the box does not move: back off, to come at it again
+BACK_OFF 150 1 STUCK ; the box (or a wall too low for the PSDs) does not give: back off, to come again
 BACK_OFF 150 1 BOX_CLOSE OFF_LINE KNOW_BOTH ; touching the box on the wrong side: get clear of it first
 AVOID 140 1 BLOCKED ; a wall in the way: turn away
 

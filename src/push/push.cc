@@ -25,7 +25,7 @@ struct World {
   std::optional<Sighting> box_view;                // in the latest camera frame (robot frame)
   std::optional<Sighting> target_view;             // in the latest camera frame
   double front = kNaN, left = kNaN, right = kNaN;  // m, the PSDs (+infinity: nothing in range)
-  bool stalled = false;                            // pushing, and the robot does not get on
+  bool stalled = false;                            // driving on, and the robot does not get on
   bool backed_off = false;                         // the last BACK_OFF has run its course
   bool looked_around = false;                      // SEARCH turned a full circle since WANDER last ran a while
 
@@ -86,7 +86,7 @@ const MonitorRegistry<Input>& Monitors() {
            [](const World& w) { return Mm(w.front); });
     scalar("PSD_LEFT", "mm", "Left PSD distance", [](const World& w) { return Mm(w.left); });
     scalar("PSD_RIGHT", "mm", "Right PSD distance", [](const World& w) { return Mm(w.right); });
-    flag("STALLED", "Pushing, and the robot got less than a third of the way it drove for over the last second",
+    flag("STALLED", "Driving on, and the robot got less than a third of the way it drove for over the last second",
          [](const World& w) { return w.stalled; });
     flag("BACKED_OFF", "The last back-off has run its course", [](const World& w) { return w.backed_off; });
     flag("LOOKED_AROUND", "Turned a full circle on the spot since it last wandered on",
@@ -196,9 +196,13 @@ class PushBox final : public GoalModule {
     if (action != kContinue && action >= 0) {
       ++decisions_;
       if (action != action_) {
+        if (action == kBackOff && action_ == kPush) OnBackOff();
+        // Stalled on the way: go round the box the other way, wander off another way.
+        if (action == kBackOff && w_.stalled && action_ == kGoBehind) other_way_ = !other_way_;
+        if (action == kBackOff && w_.stalled && action_ == kWander)
+          wander_heading_ = WrapAngle(wander_heading_ + kPi / 2);
         action_ = action;
         action_since_ = data.time;
-        if (action == kBackOff) OnBackOff();
       }
     }
     if (action_ == kDone) {
@@ -249,7 +253,10 @@ class PushBox final : public GoalModule {
       wanted += std::max(commanded_[k].second, 0.0) * (next - commanded_[k].first);
     }
     const double got = Norm(odometry_.back().second - odometry_.front().second);
-    w_.stalled = action_ == kPush && data.time - action_since_ > 1.0 && wanted > 0.05 && got < wanted / 3;
+    // (Walls lower than the PSDs' beams, which only the camera sees, stop the robot unseen.)
+    // Pushing, a third of the way is a stall (the box jams); otherwise only standing still is.
+    const double part = action_ == kPush ? 1.0 / 3 : action_ == kGoBehind || action_ == kWander ? 0.1 : 0.0;
+    w_.stalled = data.time - action_since_ > 1.0 && wanted > 0.05 && got < wanted * part;
     w_.backed_off = action_ == kBackOff && data.time - action_since_ > kBackOffTime;
     // Looking round: a full turn of SEARCH; wandering on for a while makes it worth another.
     if (action_ == kSearch) {
@@ -278,7 +285,7 @@ class PushBox final : public GoalModule {
     }
   }
 
-  // A back-off after a stall: a jam when the box has not come nearer the target since the last one.
+  // A back-off from a push: a jam when the box has not come nearer the target since the last one.
   void OnBackOff() {
     if (!w_.box || !w_.target) return;
     const double d = Norm(*w_.target - *w_.box);
@@ -331,7 +338,7 @@ class PushBox final : public GoalModule {
     const double off = WrapAngle(behind - at);
     constexpr double kBehind = 0.093 + kBoxSide / 2 + 0.12, kRound = 0.36;
     if (std::abs(off) > DegToRad(25)) {
-      const double step = std::copysign(std::min(std::abs(off), DegToRad(60)), off);
+      const double step = std::copysign(std::min(std::abs(off), DegToRad(60)), other_way_ ? -off : off);
       waypoint_ = box + Vec2{kRound * std::cos(at + step), kRound * std::sin(at + step)};
     } else {
       waypoint_ = box + Vec2{kBehind * std::cos(behind), kBehind * std::sin(behind)};
@@ -379,6 +386,7 @@ class PushBox final : public GoalModule {
   std::map<std::pair<int, int>, int> visits_;         // ticks spent per cell (odometry frame)
   double wander_score_ = 0, wander_heading_ = 0;
   double last_theta_ = 0;
+  bool other_way_ = false;  // round the box the long way (the short one was blocked)
   double last_push_ = 0;  // s: the last tick pushing (or not knowing where to push)
   int jams_ = 0;
   double best_distance_ = std::numeric_limits<double>::infinity();
