@@ -33,7 +33,11 @@ void BM_PushRun10MinNaive(benchmark::State& state) {
   }
   state.counters["rtf"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PushRun10MinNaive)->Name("BM_PushRun10Min/naive_room")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_PushRun10MinNaive)
+    ->Name("BM_PushRun10Min/naive_room")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 void BM_PushScenes(benchmark::State& state) {
   std::vector<WorldModel> worlds;
@@ -49,7 +53,11 @@ void BM_PushScenes(benchmark::State& state) {
   state.counters["rtf"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
   state.counters["sim_s"] = sim_time / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_PushScenes)->Name("BM_PushRun10Min/push_scenes")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_PushScenes)
+    ->Name("BM_PushRun10Min/push_scenes")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace mbl

@@ -131,6 +131,9 @@ nlohmann::json WorldJson(const WorldModel& w) {
           {"height", w.height},
           {"walls", walls},
           {"objects", objects},
+          {"target",
+           w.target ? nlohmann::json{{"x", w.target->centre.x}, {"y", w.target->centre.y}, {"radius", w.target->radius}}
+                    : nlohmann::json(nullptr)},
           {"start", {w.start.x, w.start.y, w.start.theta}}};
 }
 
@@ -386,13 +389,10 @@ class LiveSession {
       in_control = {{"rule", n->rule}, {"action", n->action}, {"since", n->time}, {"running", running}};
     }
     const CollisionCounts& c = robot_->Sim().Collisions();
-    nlohmann::json objects = nlohmann::json::array();
-    for (const WorldObject& o : robot_->Sim().Objects()) objects.push_back({o.pose.x, o.pose.y, o.pose.theta});
     const nlohmann::json extras = {{"in_control", in_control},
                                    {"decisions", decisions},
                                    {"decisions_dropped", decisions_dropped_},
-                                   {"collisions", {{"walls", c.walls}, {"objects", c.objects}}},
-                                   {"true_objects", objects}};
+                                   {"collisions", {{"walls", c.walls}, {"objects", c.objects}}}};
     decisions_.clear();
     decisions_dropped_ = 0;
     return extras.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -40,7 +40,8 @@ std::vector<uint8_t> ReadPgm(const std::string& text, const std::string& path, i
     char* end = nullptr;
     const long v = std::strtol(t.c_str(), &end, 10);
     if (t.empty() || *end != '\0' || v < 1 || v > max)
-      throw InputError({path, 0, 0}, std::string("expected the PGM's ") + what + " (1.." + std::to_string(max) + "), got '" + t + "'");
+      throw InputError({path, 0, 0}, std::string("expected the PGM's ") + what + " (1.." + std::to_string(max) +
+                                         "), got '" + t + "'");
     return static_cast<int>(v);
   };
   if (token() != "P5") throw InputError({path, 0, 0}, "expected a binary PGM image (P5)");
@@ -79,8 +80,7 @@ WorldMemory LoadWorldMemory(const std::string& path) {
     try {
       const double v = node.as<double>();
       if (std::isfinite(v)) return v;
-    } catch (const YAML::Exception&) {
-    }
+    } catch (const YAML::Exception&) {}
     throw error(node.Mark(), std::string("expected ") + what + " (a number)");
   };
   const auto point = [&](const YAML::Node& node, size_t n, const char* what) {
@@ -93,22 +93,25 @@ WorldMemory LoadWorldMemory(const std::string& path) {
     return v;
   };
   for (const auto& item : root) {
-    static const std::vector<std::string> kKeys = {"image",        "mode",       "resolution",     "origin",
-                                                   "negate",       "occupied_thresh", "free_thresh", "mbl_correction",
-                                                   "mbl_places"};
+    static const std::vector<std::string> kKeys = {"image",       "mode",           "resolution",
+                                                   "origin",      "negate",         "occupied_thresh",
+                                                   "free_thresh", "mbl_correction", "mbl_places"};
     const std::string key = item.first.as<std::string>("");
-    if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) throw error(item.first.Mark(), "unknown key '" + key + "'");
+    if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end())
+      throw error(item.first.Mark(), "unknown key '" + key + "'");
   }
   WorldMemory memory;
   OccupancyGrid& grid = memory.grid;
   grid.resolution = real(get("resolution"), "resolution in m per pixel");
-  if (!(grid.resolution >= 0.001 && grid.resolution <= 10)) throw error(get("resolution").Mark(), "expected a resolution of 0.001..10 m");
+  if (!(grid.resolution >= 0.001 && grid.resolution <= 10))
+    throw error(get("resolution").Mark(), "expected a resolution of 0.001..10 m");
   const std::vector<double> origin = point(get("origin"), 3, "origin");
   if (origin[2] != 0) throw error(get("origin").Mark(), "a rotated map (origin yaw not 0) is not supported");
   grid.origin = {origin[0], origin[1]};
   const double occupied = root["occupied_thresh"] ? real(root["occupied_thresh"], "occupied_thresh") : 0.65;
   const double free = root["free_thresh"] ? real(root["free_thresh"], "free_thresh") : 0.25;
-  if (!(free >= 0 && free < occupied && occupied <= 1)) throw error(root.Mark(), "expected 0 <= free_thresh < occupied_thresh <= 1");
+  if (!(free >= 0 && free < occupied && occupied <= 1))
+    throw error(root.Mark(), "expected 0 <= free_thresh < occupied_thresh <= 1");
   const bool negate = root["negate"] && real(root["negate"], "negate") != 0;
   if (root["mode"] && root["mode"].as<std::string>("") != "trinary")
     throw error(root["mode"].Mark(), "expected mode: trinary (scale and raw maps are not supported)");
@@ -134,8 +137,9 @@ WorldMemory LoadWorldMemory(const std::string& path) {
     for (int x = 0; x < grid.width; ++x) {
       const double value = pixels[static_cast<size_t>(row) * grid.width + x];
       const double p = negate ? value / 255 : (255 - value) / 255;
-      grid.cells[static_cast<size_t>(grid.height - 1 - row) * grid.width + x] =
-          p > occupied ? OccupancyGrid::kOccupied : p < free ? OccupancyGrid::kFree : OccupancyGrid::kUnknown;
+      grid.cells[static_cast<size_t>(grid.height - 1 - row) * grid.width + x] = p > occupied ? OccupancyGrid::kOccupied
+                                                                                : p < free   ? OccupancyGrid::kFree
+                                                                                             : OccupancyGrid::kUnknown;
     }
   }
   return memory;
@@ -159,7 +163,8 @@ void SaveWorldMemory(const WorldMemory& memory, const std::string& path) {
   }
   std::string yaml = "# MBL world memory: ROS map_server format (docs/file-formats.md)\n";
   yaml += "image: " + pgm.filename().string() + "\nmode: trinary\nresolution: " + Number(g.resolution) + "\norigin: [" +
-          Number(g.origin.x) + ", " + Number(g.origin.y) + ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";  // (205, unknown, is 0.196: not below)
+          Number(g.origin.x) + ", " + Number(g.origin.y) +
+          ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";  // (205, unknown, is 0.196: not below)
   const Pose2& c = memory.correction;
   yaml += "mbl_correction: [" + Number(c.x) + ", " + Number(c.y) + ", " + Number(c.theta) + "]\n";
   if (!memory.places.empty()) {

@@ -387,7 +387,7 @@ class PushBox final : public GoalModule {
   double wander_score_ = 0, wander_heading_ = 0;
   double last_theta_ = 0;
   bool other_way_ = false;  // round the box the long way (the short one was blocked)
-  double last_push_ = 0;  // s: the last tick pushing (or not knowing where to push)
+  double last_push_ = 0;    // s: the last tick pushing (or not knowing where to push)
   int jams_ = 0;
   double best_distance_ = std::numeric_limits<double>::infinity();
   int64_t decisions_ = 0;

@@ -60,7 +60,6 @@ export interface Frame {
   decisions?: DecisionMsg[];
   decisions_dropped?: number;
   collisions?: { walls: number; objects: number };
-  true_objects?: Pose[]; // the objects' poses now (they are pushed), as the state's world.objects
 }
 
 /** The last executed chosen rule whose action is still running (its interim goal not reached). */
@@ -85,6 +84,7 @@ export interface WorldMsg {
   height: number;
   walls: [number, number, number, number][]; // [ax, ay, bx, by]
   objects: { kind: "can" | "box" | string; x: number; y: number; phi: number; radius: number; colour: string }[];
+  target?: { x: number; y: number; radius: number } | null; // where the box is to go (A2)
   start: Pose;
 }
 

@@ -3,7 +3,7 @@
 // (the frames' `true_pose`), where odometry says it is (a hollow orange triangle: odometry starts
 // at the true start pose, so the two drift apart in the same frame), where the controller believes
 // it is (odometry corrected against its map: hollow green) and the camera's field of view.
-// Objects are drawn where the frame's `true_objects` says they are now (they can be pushed),
+// Objects are drawn where the frame's `objects` says they are now (they can be pushed),
 // else as placed.
 // North (+y) is up. Without a world (replay) the true path is drawn on its own.
 import { robot } from "./robot";
@@ -119,8 +119,18 @@ export class WorldView {
         ctx.lineTo(v.x(bx), v.y(by));
       }
       ctx.stroke();
+      if (world.target) {
+        // the target zone (A2): a dashed green ring of its radius
+        ctx.strokeStyle = "#1eaa3c";
+        ctx.lineWidth = 2;
+        ctx.setLineDash([6, 4]);
+        ctx.beginPath();
+        ctx.arc(v.x(world.target.x), v.y(world.target.y), world.target.radius * v.scale, 0, 2 * Math.PI);
+        ctx.stroke();
+        ctx.setLineDash([]);
+      }
       (world.objects ?? []).forEach((placed, i) => {
-        const now = frame?.true_objects?.[i];
+        const now = frame?.objects?.[i];
         const o = now ? { ...placed, x: now[0], y: now[1], phi: now[2] } : placed;
         const r = Math.max(3, o.radius * v.scale);
         ctx.fillStyle = /^#[0-9a-f]{6}$/i.test(o.colour) ? o.colour : "#e01414";

@@ -124,16 +124,16 @@ setInterval(() => {
   const chosen = lastDecision, nr = state.rules.length;
   const status = Array.from({ length: nr }, (_, i) => (i === chosen ? "C" : chooseable.includes(i) || i === 0 ? (chosen >= 0 ? "c" : "a") : i % 4 === 0 ? "a" : "n")).join("");
   const weights = [...status].flatMap((c, i) => (c === "n" ? [] : [[i, 2, c === "C" ? 0.5 : c === "c" ? 0.25 : 0]]));
-  const frame = { frame: n, t, true_pose: [x, y, th], odometry: odo, psd: [], camera_pan: 0.3 * Math.sin(t), ticks: [0, 0], camera: null, interest: n % 40 < 20,
+  const frame = { frame: n, t, true_pose: [x, y, th], odometry: odo, objects: (state.world?.objects ?? []).map((o) => [o.x, o.y, o.phi]), psd: [], camera_pan: 0.3 * Math.sin(t), ticks: [0, 0], camera: null, interest: n % 40 < 20,
     goal: { visible: true, side: "ahead", bearing: 0.4, width: 0.1, pixels: 300, distance: n % 20 < 10 ? 1.2 : null, time: t }, bools, scalars: [n % 15],
     decision: { draw: 0.3, chosen, action: chosen >= 0 ? state.rules[chosen].action : "-", level: chosen >= 0 ? state.rules[chosen].level : null, competing: 3, total_weight: 8, status, weights },
     interim: pursuit ? { kind: pursuit.rule === 2 ? "heading" : "point", heading: odo[2] + 0.5, point: [odo[0] + 0.8, odo[1] + 0.3], action: pursuit.action, set_time: pursuit.since, speed: 1 }
       : { kind: "none", heading: 0, point: [0, 0], action: "", set_time: 0, speed: 0 },
     command: drive, status: "running", reason: "none",
     in_control: pursuit ? { rule: pursuit.rule, action: pursuit.action, since: pursuit.since, running: true } : null,
-    decisions, decisions_dropped: dropped, collisions, true_objects: (state.world?.objects ?? []).map((o) => [o.x, o.y, o.phi]) };
+    decisions, decisions_dropped: dropped, collisions };
   decisions = []; dropped = 0;
-  if (replay) for (const k of ["in_control", "decisions", "decisions_dropped", "collisions", "true_objects"]) delete frame[k];
+  if (replay) for (const k of ["in_control", "decisions", "decisions_dropped", "collisions"]) delete frame[k];
   const ang = (i) => (i * Math.PI) / 180;
   const ranges = Array.from({ length: 360 }, (_, i) => 1 + 0.5 * Math.abs(Math.sin(ang(i) * 2 + t * 0.1)));
   const map = { frame: n, start_angle: 0, end_angle: ang(359), ranges, intensities: ranges.map((_, i) => (i % 3) + 1),

@@ -52,7 +52,8 @@ TEST(MapFile, ReadsAMapServerMapWithItsOwnThresholds) {
   const std::string dir = Dir();
   Write(dir + "/ros.pgm", std::string("P5\n# CREATOR: map_saver\n2 2\n255\n") + '\x00' + '\xfe' + '\xcd' + '\xf0');
   Write(dir + "/ros.yaml",
-        "image: ros.pgm\nresolution: 0.1\norigin: [-1.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+        "image: ros.pgm\nresolution: 0.1\norigin: [-1.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: "
+        "0.196\n");
   const WorldMemory m = LoadWorldMemory(dir + "/ros.yaml");
   // Row 0 of the image is the top: the grid's second row.
   EXPECT_EQ(m.grid.cells, (std::vector<int8_t>{-1, 0, 100, 0}));
@@ -76,8 +77,9 @@ TEST(MapFile, BadFilesNameTheFileAndLine) {
   EXPECT_NE(error("image: ok.pgm\nresolution: fine\norigin: [0, 0, 0]\n").find("bad.yaml:2:13: expected resolution"),
             std::string::npos);
   EXPECT_NE(error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 1]\n").find("rotated"), std::string::npos);
-  EXPECT_NE(error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\ncolour: red\n").find("bad.yaml:4:1: unknown key"),
-            std::string::npos);
+  EXPECT_NE(
+      error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\ncolour: red\n").find("bad.yaml:4:1: unknown key"),
+      std::string::npos);
   EXPECT_NE(error("image: none.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n").find("none.pgm"), std::string::npos);
   Write(dir + "/short.pgm", "P5 4 4 255\nab");
   EXPECT_NE(error("image: short.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n").find("expected 16"), std::string::npos);
