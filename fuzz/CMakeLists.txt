@@ -34,3 +34,6 @@ mbl_fuzz_target(fuzz_frame fuzz_frame.cc mbl_record)
 
 # The console's operator commands (/command payloads, rule_add text and support).
 mbl_fuzz_target(fuzz_console_command fuzz_console_command.cc mbl_console mbl_core)
+
+# World memory files (`--map-in`: map_server YAML + PGM).
+mbl_fuzz_target(fuzz_map fuzz_map.cc mbl_plan)

@@ -60,7 +60,12 @@ std::vector<uint8_t> ReadPgm(const std::string& text, const std::string& path, i
 }  // namespace
 
 WorldMemory LoadWorldMemory(const std::string& path) {
-  const std::string text = ReadInputFile(path, "map");
+  return ParseWorldMemory(ReadInputFile(path, "map"), path,
+                          [](const std::string& image) { return ReadInputBytes(image, "map image"); });
+}
+
+WorldMemory ParseWorldMemory(const std::string& text, const std::string& path,
+                             const std::function<std::string(const std::string&)>& read_image) {
   const auto error = [&](const YAML::Mark& m, const std::string& message) {
     return InputError({path, m.line + 1, m.column + 1}, message);
   };
@@ -131,7 +136,7 @@ WorldMemory LoadWorldMemory(const std::string& path) {
   if (image_path.empty()) throw error(image.Mark(), "expected the image's file name");
   if (image_path.is_relative()) image_path = std::filesystem::path(path).parent_path() / image_path;
   const std::string pgm_path = image_path.lexically_normal().string();
-  const std::vector<uint8_t> pixels = ReadPgm(ReadInputBytes(pgm_path, "map image"), pgm_path, grid.width, grid.height);
+  const std::vector<uint8_t> pixels = ReadPgm(read_image(pgm_path), pgm_path, grid.width, grid.height);
   grid.cells.resize(pixels.size());
   for (int row = 0; row < grid.height; ++row) {  // image row 0 is the top: the grid's last row
     for (int x = 0; x < grid.width; ++x) {

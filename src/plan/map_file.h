@@ -11,6 +11,7 @@
 //   free_thresh: 0.196      # below this, free (so 205, at 0.196, is unknown)
 //   mbl_correction: [x, y, theta]  # MBL's: the believed frame against the odometry (omitted: none)
 //   mbl_places: {box: [x, y], target: [x, y], goal: [x, y]}  # MBL's: places seen (m)
+#include <functional>
 #include <string>
 
 #include "run/world_memory.h"
@@ -22,6 +23,10 @@ inline constexpr int kMaxMapCells = 4000;
 
 /// Reads FILE.yaml and its image; InputError naming the file (and line) for anything unexpected.
 WorldMemory LoadWorldMemory(const std::string& yaml_path);
+/// The same from the YAML's text; `read_image(path)` gives the bytes of the image it names (the
+/// path made relative to `yaml_path`'s directory) or throws InputError.
+WorldMemory ParseWorldMemory(const std::string& yaml_text, const std::string& yaml_path,
+                             const std::function<std::string(const std::string&)>& read_image);
 /// Writes FILE.yaml and FILE.pgm beside it (each atomically); InputError when it cannot.
 void SaveWorldMemory(const WorldMemory& memory, const std::string& yaml_path);
 

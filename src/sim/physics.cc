@@ -278,6 +278,7 @@ void Simulation::SetGroundFriction() {
     const b2Body* body = b2_->objects[k];
     if (!joint || !body->IsAwake()) continue;
     const auto [force, torque] = b2_->ground_limits[k];
+    if (!(force > 0)) continue;  // (a frictionless floor: nothing to share out)
     const double c = torque / force;
     const double v = body->GetLinearVelocity().Length(), w = c * std::abs(body->GetAngularVelocity());
     const double norm = std::hypot(v, w);

@@ -171,6 +171,21 @@ TEST(Physics, TheRobotPushesWhatItsTractionCanMoveAndStallsBeyond) {
   EXPECT_LT(pushed(1.3), 0.01);
 }
 
+TEST(Physics, AFrictionlessBoxSlidesOn) {
+  // (Sharing out no friction once divided by zero and Box2D aborted on the NaN: found by fuzz_sim.)
+  WorldModel world = test::Room(4);
+  world.objects = {test::MakeObject(ObjectKind::kBox, {0.4, 0, 0}, 0.075, 0.3)};
+  world.objects[0].friction = 0;
+  Simulation sim(world, 1);
+  sim.SetDrive(0.2, 0);
+  Advance(sim, 2);
+  sim.SetDrive(0, 0);
+  Advance(sim, 1);
+  const double x = sim.Objects()[0].pose.x;
+  Advance(sim, 1);
+  EXPECT_GT(sim.Objects()[0].pose.x, x + 0.05);  // nothing holds it
+}
+
 TEST(Physics, SameSeedSameRun) {
   WorldModel world = test::Room(1);
   world.objects = {test::MakeObject(ObjectKind::kCan, {0.5, 0.05, 0})};
