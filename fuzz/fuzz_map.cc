@@ -14,8 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string yaml = input.substr(0, nul);
   const std::string image = nul == std::string::npos ? std::string() : input.substr(nul + 1);
   try {
-    const mbl::WorldMemory m =
-        mbl::ParseWorldMemory(yaml, "fuzz/map.yaml", [&](const std::string&) { return image; });
+    const mbl::WorldMemory m = mbl::ParseWorldMemory(yaml, "fuzz/map.yaml", [&](const std::string&) { return image; });
     const mbl::OccupancyGrid& g = m.grid;
     if (g.cells.size() != static_cast<size_t>(g.width) * g.height) std::abort();
     for (int8_t c : g.cells)
