@@ -78,22 +78,10 @@ Summary Summarise(const std::vector<RunResult>& runs) {
 }
 
 nlohmann::json RunJson(const RunResult& r) {
-  return {
-      {"seed", r.seed},
-      {"status", StatusName(r.status)},
-      {"reason", r.reason_text},
-      {"success", TrueSuccess(r)},
-      {"false_success", FalseSuccess(r)},
-      {"sim_time_s", r.sim_time},
-      {"wall_time_s", r.wall_time},
-      {"path_length_m", r.path_length},
-      {"collisions", r.collisions},
-      {"decisions", r.decisions},
-      {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
-      {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
-      {"ground_truth_goal_distance_m", r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
-      {"ground_truth_box_target_distance_m",
-       r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)}};
+  nlohmann::json j = RunResultFields(r);
+  j["success"] = TrueSuccess(r);
+  j["false_success"] = FalseSuccess(r);
+  return j;
 }
 
 nlohmann::json SummaryJson(const Summary& s) {

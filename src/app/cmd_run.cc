@@ -57,24 +57,32 @@ void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions&
       ->default_str("jpeg");
 }
 
-nlohmann::json RunResultJson(const RunResult& r) {
-  return {
-      {"status", StatusName(r.status)},
-      {"reason", r.reason_text},
-      {"sim_time_s", r.sim_time},
-      {"wall_time_s", r.wall_time},
-      {"real_time_factor", r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0},
-      {"path_length_m", r.path_length},
-      {"collisions", r.collisions},
-      {"decisions", r.decisions},
-      {"seed", r.seed},
-      {"odometry_error_m", r.odometry_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.odometry_error)},
-      {"belief_error_m", r.belief_error < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.belief_error)},
-      {"ground_truth_goal_distance_m", r.goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.goal_distance)},
-      {"ground_truth_box_target_distance_m",
-       r.box_target_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.box_target_distance)},
-      {"ground_truth_success", r.truly_done ? nlohmann::json(*r.truly_done) : nlohmann::json(nullptr)}};
+nlohmann::json RunResultFields(const RunResult& r) {
+  const auto metres = [](double m) { return m < 0 ? nlohmann::json(nullptr) : nlohmann::json(m); };  // (-1: none)
+  return {{"status", StatusName(r.status)},
+          {"reason", r.reason_text},
+          {"seed", r.seed},
+          {"sim_time_s", r.sim_time},
+          {"wall_time_s", r.wall_time},
+          {"path_length_m", r.path_length},
+          {"collisions", r.collisions},
+          {"decisions", r.decisions},
+          {"odometry_error_m", metres(r.odometry_error)},
+          {"belief_error_m", metres(r.belief_error)},
+          {"ground_truth_goal_distance_m", metres(r.goal_distance)},
+          {"ground_truth_box_target_distance_m", metres(r.box_target_distance)}};
 }
+
+namespace {
+
+nlohmann::json RunResultJson(const RunResult& r) {
+  nlohmann::json j = RunResultFields(r);
+  j["real_time_factor"] = r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0;
+  j["ground_truth_success"] = r.truly_done ? nlohmann::json(*r.truly_done) : nlohmann::json(nullptr);
+  return j;
+}
+
+}  // namespace
 
 void AddRunCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(

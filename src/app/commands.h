@@ -3,6 +3,7 @@
 // A command's callback throws mbl::InputError for bad input (exit 2) or returns its exit code
 // through `ExitCode`.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 namespace mbl::record {
 struct RecorderOptions;
@@ -11,6 +12,7 @@ struct RecorderOptions;
 namespace mbl::app {
 
 struct RunOptions;
+struct RunResult;
 
 /// Where a subcommand's callback leaves the process exit code.
 int& ExitCode();
@@ -34,6 +36,11 @@ void AddPerceiveCommand(CLI::App& app);
 void AddLearnCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddConsoleCommand(CLI::App& app);
+
+/// A run's result as `run --json` and `eval --json`'s runs_detail have it in common (status,
+/// reason, times, path, collisions, decisions, seed, pose errors, ground-truth distances; null
+/// for what the run has none of).
+nlohmann::json RunResultFields(const RunResult& result);
 
 /// The options of the commands that run the navigation goal-module: --driver and --qtable (the
 /// rules controller's trajectory driver) and --camera-latency, into `options`; returns --driver.

@@ -64,20 +64,9 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
               throw InputError({"--record", 0, 0},
                                "only the rules controller is recorded (got --controller " + options.controller + ")");
             }
-            // Replays and `why` read one table and start from nothing: not yet more.
+            // Replays start from nothing: not yet from a loaded map.
             if (!options.map_in.empty())
               throw InputError({"--record", 0, 0}, "a run that starts from --map-in is not recorded yet");
-            if (!options.recipe.empty()) {
-              const std::string& vocabulary = RunModuleType(options).vocabulary;
-              for (const RecipeStep& step : LoadRecipe(options.recipe).steps) {
-                const ModuleType* type = CurrentRegistry().FindModule(step.module);
-                if (type && type->vocabulary != vocabulary) {
-                  throw InputError({"--record", 0, 0}, "the plan's steps read tables of two vocabularies (" +
-                                                           vocabulary + ", " + type->vocabulary +
-                                                           "): such a plan is not recorded yet");
-                }
-              }
-            }
             return path;
           }(),
           recorder) {
@@ -163,6 +152,12 @@ std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, c
                                        const WorldModel& world, const RunOptions& options,
                                        const record::RecorderOptions& recorder_options) {
   if (path.empty()) return nullptr;
+  // `why` and replays read one table.
+  if (const std::vector<std::string> others = run.OtherVocabularies(); !others.empty()) {
+    throw InputError({"--record", 0, 0}, "the plan's steps read tables of two vocabularies (" +
+                                             RunModuleType(options).vocabulary + ", " + others.front() +
+                                             "): such a plan is not recorded yet");
+  }
   auto recorder = std::make_unique<RunRecorder>(path, scene, world, options, recorder_options);
   run.GetRunner().AddObserver(recorder->Observer());
   return recorder;

@@ -193,6 +193,12 @@ const RuleTable& SceneRun::TableFor(const ModuleType& type) {
   return it->second;
 }
 
+std::vector<std::string> SceneRun::OtherVocabularies() const {
+  std::vector<std::string> names;
+  for (const auto& [name, table] : other_tables_) names.push_back(name);
+  return names;
+}
+
 WorldMemory SceneRun::Memory() const {
   WorldMemory memory = map_in_;
   module_->Remember(memory);

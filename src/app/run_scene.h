@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/rule.h"
 #include "learn/qtable.h"
@@ -141,6 +142,9 @@ class SceneRun {
   NavigationModule* Nav();
   /// The plan, when the options name a recipe.
   const Planner* Plan() const { return plan_; }
+  /// The vocabularies of a plan's steps other than the first step's (their tables are their
+  /// types' own); empty outside a plan or when all steps share one.
+  std::vector<std::string> OtherVocabularies() const;
 
   /// Ticks to the end (with a progress line on a terminal when asked), saves the world memory
   /// (--map-out) and scores the run.

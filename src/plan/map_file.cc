@@ -2,21 +2,18 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/rule.h"
 
 namespace mbl {
 namespace {
-
-std::string Number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 // A binary PGM's pixels (P5, 8 bits): the header's tokens, comments skipped.
 std::vector<uint8_t> ReadPgm(const std::string& text, const std::string& path, int& width, int& height) {
@@ -167,14 +164,15 @@ void SaveWorldMemory(const WorldMemory& memory, const std::string& path) {
     }
   }
   std::string yaml = "# MBL world memory: ROS map_server format (docs/file-formats.md)\n";
-  yaml += "image: " + pgm.filename().string() + "\nmode: trinary\nresolution: " + Number(g.resolution) + "\norigin: [" +
-          Number(g.origin.x) + ", " + Number(g.origin.y) +
+  yaml += "image: " + pgm.filename().string() + "\nmode: trinary\nresolution: " + FormatNumber(g.resolution) +
+          "\norigin: [" + FormatNumber(g.origin.x) + ", " + FormatNumber(g.origin.y) +
           ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";  // (205, unknown, is 0.196: not below)
   const Pose2& c = memory.correction;
-  yaml += "mbl_correction: [" + Number(c.x) + ", " + Number(c.y) + ", " + Number(c.theta) + "]\n";
+  yaml += "mbl_correction: [" + FormatNumber(c.x) + ", " + FormatNumber(c.y) + ", " + FormatNumber(c.theta) + "]\n";
   if (!memory.places.empty()) {
     yaml += "mbl_places:\n";
-    for (const auto& [name, p] : memory.places) yaml += "  " + name + ": [" + Number(p.x) + ", " + Number(p.y) + "]\n";
+    for (const auto& [name, p] : memory.places)
+      yaml += "  " + name + ": [" + FormatNumber(p.x) + ", " + FormatNumber(p.y) + "]\n";
   }
   WriteFileAtomically(pgm.string(), image, "map image");
   WriteFileAtomically(path, yaml, "map");

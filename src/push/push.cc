@@ -21,7 +21,6 @@ struct World {
   std::optional<Vec2> box;                         // the box's centre
   std::optional<Vec2> target;                      // the target's post
   double box_seen = -1e9;                          // s, when the box was last in view
-  double target_seen = -1e9;                       // s
   std::optional<Sighting> box_view;                // in the latest camera frame (robot frame)
   std::optional<Sighting> target_view;             // in the latest camera frame
   double front = kNaN, left = kNaN, right = kNaN;  // m, the PSDs (+infinity: nothing in range)
@@ -240,7 +239,6 @@ class PushBox final : public GoalModule {
         const Vec2 at = w_.pose.ToWorld(w_.target_view->at);
         // Far off, the post's top is a pixel or two: later, nearer views count for more.
         w_.target = w_.target && Norm(*w_.target - at) < 0.5 ? *w_.target + 0.3 * (at - *w_.target) : at;
-        w_.target_seen = data.time;
       }
     }
     // Stalled: over the last second of pushing the robot got less than a third of the way it drove for.

@@ -17,6 +17,5 @@ void Register(Registry& registry);
 inline constexpr double kBoxSide = 0.15;       ///< m (6 cm tall: the camera sees over it)
 inline constexpr double kPostHeight = 0.25;    ///< m, the target's post
 inline constexpr double kPostDiameter = 0.06;  ///< m
-inline constexpr double kAtTarget = 0.2;       ///< m from the target's post to the box's centre: done
 
 }  // namespace mbl::push

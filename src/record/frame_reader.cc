@@ -548,7 +548,7 @@ void ReadFrame(std::string_view text, Frame& f) {
       "frame", "t",       "true_pose", "odometry", "psd",     "camera_pan", "ticks",  "camera", "interest", "goal",
       "bools", "scalars", "decision",  "interim",  "command", "status",     "reason", "module", "belief",   "objects"};
   f.module.clear();     // recordings from before it was kept
-  f.objects.clear();    // scenes without movable objects
+  f.objects.clear();    // scenes without objects, and recordings from before they were kept
   bool belief = false;  // (recordings from before the Localizer: the belief was the odometry)
   c.Object(
       kNames,

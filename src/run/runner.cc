@@ -1,6 +1,7 @@
 #include "run/runner.h"
 
 #include <chrono>
+#include <utility>
 
 namespace mbl {
 
@@ -73,9 +74,9 @@ bool Runner::Step() {
     pacer_.WaitUntil(data_.time);
     robot_.Recycle(std::move(data_));
     data_ = robot_.Sense();
-    if (const auto truth = robot_.Truth()) {
+    if (auto truth = robot_.Truth()) {
       if (truth_) path_length_ += Norm(truth->pose.Position() - truth_->pose.Position());
-      truth_ = truth;
+      truth_ = std::move(truth);  // (the objects' poses: no copy each tick)
     }
   }
   return !finished_;

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "sim/raycast.h"
 
 namespace mbl {
 
@@ -159,15 +160,16 @@ bool Overlap(const WorldObject& a, const WorldObject& b) {
   return Norm(a.pose.Position() - b.pose.Position()) < a.radius + b.radius - 1e-9;
 }
 
-// How far an object reaches into a wall, m (<= 0: not at all): its circle (a box's is its half
-// side) against the wall's rectangle about its middle line.
-double WallOverlap(const WorldObject& o, const Wall& w, double* centre_depth = nullptr) {
-  const Vec2 ab = w.b - w.a, p = o.pose.Position();
-  const double len2 = Dot(ab, ab);
-  const double t = len2 > 0 ? std::clamp(Dot(p - w.a, ab) / len2, 0.0, 1.0) : 0.0;
-  const double d = Norm(p - (w.a + t * ab));
-  if (centre_depth) *centre_depth = w.thickness / 2 - d;
-  return o.radius + w.thickness / 2 - d;
+// How far an object's circle (a box's is its half side) reaches into a wall's footprint (the
+// rectangle the physics and the sensors use), m: <= 0 not at all. `centre_inside`: its centre
+// is within the footprint.
+double WallOverlap(const WorldObject& o, const Wall& w, bool& centre_inside) {
+  const Rect r = WallRect(w);
+  const Vec2 d = o.pose.Position() - r.centre;
+  const double along = std::abs(Dot(d, r.axis)) - r.half_length;
+  const double across = std::abs(r.axis.x * d.y - r.axis.y * d.x) - r.half_width;
+  centre_inside = along <= 0 && across <= 0;
+  return o.radius - (centre_inside ? std::max(along, across) : std::hypot(std::max(along, 0.0), std::max(across, 0.0)));
 }
 
 std::string Mm(Vec2 p) {
@@ -186,14 +188,16 @@ void FinishScene(WorldModel& world, const std::string& file) {
   std::string first;
   for (const WorldObject& o : world.objects) {
     // Its centre in a wall: nothing can free it. Reaching into one: the physics pushes it out.
-    double deepest = 0, centre = -1;
+    double deepest = 0;
+    bool centre_inside = false;
     const Wall* wall = nullptr;
     for (const Wall& w : world.walls) {
-      double c = 0;
-      if (const double d = WallOverlap(o, w, &c); d > deepest) std::tie(deepest, centre, wall) = std::tuple(d, c, &w);
+      bool inside = false;
+      if (const double d = WallOverlap(o, w, inside); d > deepest)
+        std::tie(deepest, centre_inside, wall) = std::tuple(d, inside, &w);
     }
     const std::string what = "the " + std::string(ObjectKindName(o.kind)) + " at " + Mm(o.pose.Position());
-    if (wall && centre >= 0) {
+    if (wall && centre_inside) {
       Warn(world, file, 0, 0,
            what + " stands in the wall from " + Mm(wall->a) + " to " + Mm(wall->b) + " and is left out");
       if (o.kind == ObjectKind::kCan) std::erase(world.goals, o.pose.Position());
@@ -227,10 +231,9 @@ void FinishScene(WorldModel& world, const std::string& file) {
     return o.kind == ObjectKind::kPost && o.pose.Position() == world.target->centre;
   };
   if (world.target && std::none_of(world.objects.begin(), world.objects.end(), marks_target)) world.target.reset();
-  const auto push_box = [](const WorldObject& o) { return o.kind == ObjectKind::kBox && o.colour == kPushBoxColour; };
-  if (std::count_if(world.objects.begin(), world.objects.end(), push_box) > 1) {
-    const auto one = std::find_if(world.objects.begin(), world.objects.end(), push_box);
-    const auto two = std::find_if(one + 1, world.objects.end(), push_box);
+  const auto one = std::find_if(world.objects.begin(), world.objects.end(), IsPushBox);
+  if (const auto two = one == world.objects.end() ? one : std::find_if(one + 1, world.objects.end(), IsPushBox);
+      two != world.objects.end()) {
     throw InputError({file, 0, 0}, "two boxes of the push box's colour, at " + Mm(one->pose.Position()) + " and " +
                                        Mm(two->pose.Position()) + ": which one is to be pushed?");
   }
@@ -245,11 +248,8 @@ void FinishScene(WorldModel& world, const std::string& file) {
 }
 
 int PushBoxIndex(const WorldModel& world) {
-  for (int k = 0; k < static_cast<int>(world.objects.size()); ++k) {
-    const WorldObject& o = world.objects[k];
-    if (o.kind == ObjectKind::kBox && o.colour == kPushBoxColour) return k;
-  }
-  return -1;
+  const auto it = std::find_if(world.objects.begin(), world.objects.end(), IsPushBox);
+  return it == world.objects.end() ? -1 : static_cast<int>(it - world.objects.begin());
 }
 
 }  // namespace mbl

@@ -90,8 +90,10 @@ struct WorldModel {
   std::optional<NoiseModel> noise;
 };
 
-/// The index in `world.objects` of the push box (the box of kPushBoxColour; a loaded scene has at
-/// most one), or -1 when there is none.
+/// The push box: a box of kPushBoxColour.
+inline bool IsPushBox(const WorldObject& o) { return o.kind == ObjectKind::kBox && o.colour == kPushBoxColour; }
+/// The index in `world.objects` of the push box (a loaded scene has at most one), or -1 when
+/// there is none.
 int PushBoxIndex(const WorldModel& world);
 
 }  // namespace mbl

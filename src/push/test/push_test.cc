@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "app/record_run.h"
 #include "app/run_scene.h"
 #include "app/scene_args.h"
 #include "core/error.h"
@@ -184,6 +185,36 @@ TEST(PlanMemory, AMapSavedIsAMapToStartFrom) {
   const auto occupied = std::count(loaded.grid.cells.begin(), loaded.grid.cells.end(), OccupancyGrid::kOccupied);
   EXPECT_GT(occupied, 100);  // the walls it saw
   EXPECT_EQ(again.Run().status, ModuleStatus::kSucceeded);
+}
+
+// What recordings cannot hold yet is refused before a file is made: a plan of two tables (`why`
+// reads one), a run from a loaded map (a replay starts from nothing).
+TEST(PlanMemory, WhatCannotBeReplayedIsNotRecorded) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("mbl_push_rec_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto refusal = [&](const app::RunOptions& options, const std::string& scene) {
+    app::SceneArgs args;
+    args.scene = kSource + "/" + scene;
+    const WorldModel world = app::LoadScene(args);
+    try {
+      app::SceneRun run(world, options);
+      app::RecordRun(run, dir + "/x.mcap", args, world, options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("recorded");
+  };
+  app::RunOptions plan;
+  plan.recipe = kSource + "/tables/find-box-and-push.yaml";
+  EXPECT_NE(refusal(plan, "worlds/push/room-open.sim").find("two vocabularies (push, navigation)"), std::string::npos)
+      << refusal(plan, "worlds/push/room-open.sim");
+  app::RunOptions saved;
+  saved.map_out = dir + "/m.yaml";
+  app::RunScene(Scene("worlds/default.sim"), saved);
+  app::RunOptions loaded;
+  loaded.map_in = dir + "/m.yaml";
+  EXPECT_NE(refusal(loaded, "worlds/default.sim").find("--map-in is not recorded yet"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.mcap"));
 }
 
 // A2 is written as a user would write it: against the installed SDK's headers only.
