@@ -111,7 +111,8 @@ WorldMemory ParseWorldMemory(const std::string& text, const std::string& path,
   if (origin[2] != 0) throw error(get("origin").Mark(), "a rotated map (origin yaw not 0) is not supported");
   grid.origin = {origin[0], origin[1]};
   const double occupied = root["occupied_thresh"] ? real(root["occupied_thresh"], "occupied_thresh") : 0.65;
-  const double free = root["free_thresh"] ? real(root["free_thresh"], "free_thresh") : 0.25;
+  // (Without them, ROS 1 map_saver's thresholds: 205, unknown, at 0.196, is not below free.)
+  const double free = root["free_thresh"] ? real(root["free_thresh"], "free_thresh") : 0.196;
   if (!(free >= 0 && free < occupied && occupied <= 1))
     throw error(root.Mark(), "expected 0 <= free_thresh < occupied_thresh <= 1");
   const bool negate = root["negate"] && real(root["negate"], "negate") != 0;
@@ -124,8 +125,14 @@ WorldMemory ParseWorldMemory(const std::string& text, const std::string& path,
   if (const YAML::Node places = root["mbl_places"]) {
     if (!places.IsMap()) throw error(places.Mark(), "expected mbl_places: {name: [x, y], ...}");
     for (const auto& item : places) {
+      const std::string name = item.first.as<std::string>("");
+      // (Names are written back as plain YAML keys.)
+      const bool word = !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+      });
+      if (!word) throw error(item.first.Mark(), "expected a place name of letters, digits and '_'");
       const std::vector<double> p = point(item.second, 2, "a place");
-      memory.places[item.first.as<std::string>("")] = {p[0], p[1]};
+      memory.places[name] = {p[0], p[1]};
     }
   }
   const YAML::Node image = get("image");

@@ -10,7 +10,9 @@
 //   occupied_thresh: 0.65   # a pixel whose occupancy (255 - value) / 255 exceeds this is occupied
 //   free_thresh: 0.196      # below this, free (so 205, at 0.196, is unknown)
 //   mbl_correction: [x, y, theta]  # MBL's: the believed frame against the odometry (omitted: none)
-//   mbl_places: {box: [x, y], target: [x, y], goal: [x, y]}  # MBL's: places seen (m)
+//   mbl_places: {box: [x, y], target: [x, y], goal: [x, y]}  # MBL's: places seen (m; names of
+//                                                            # letters, digits and '_')
+// Without occupied_thresh and free_thresh: 0.65 and 0.196.
 #include <functional>
 #include <string>
 

@@ -87,6 +87,17 @@ TEST(MapFile, BadFilesNameTheFileAndLine) {
   EXPECT_NE(error("image: huge.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n").find("width (1..4000)"), std::string::npos);
   EXPECT_NE(error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmbl_places: {box: [1]}\n").find("[x, y]"),
             std::string::npos);
+  EXPECT_NE(error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmbl_places: {\"a: b\": [1, 2]}\n")
+                .find("bad.yaml:4:14: expected a place name"),
+            std::string::npos)
+      << error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmbl_places: {\"a: b\": [1, 2]}\n");
+}
+
+TEST(MapFile, WithoutThresholdsUnknownStaysUnknown) {
+  const std::string dir = Dir();
+  Write(dir + "/plain.pgm", std::string("P5 3 1 255\n") + '\x00' + '\xfe' + '\xcd');
+  Write(dir + "/plain.yaml", "image: plain.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(LoadWorldMemory(dir + "/plain.yaml").grid.cells, (std::vector<int8_t>{100, 0, -1}));
 }
 
 }  // namespace
