@@ -20,8 +20,8 @@ if(MBL_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${MBL_CCACHE})
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-                    -Wconversion -Wno-sign-conversion)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>
+                    $<$<COMPILE_LANGUAGE:CXX>:-Wold-style-cast> -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports -Wrestrict and -Wmaybe-uninitialized false positives inside std::string at
   # -O3 (GCC bugs 105329, 107138); clang builds (fuzz preset) keep the equivalent checks.
@@ -78,6 +78,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/perception)
 add_subdirectory(src/record)
 add_subdirectory(src/run)
+add_subdirectory(src/ros2)
 add_subdirectory(src/plan)
 add_subdirectory(src/nav)
 add_subdirectory(src/learn)

@@ -17,6 +17,7 @@ PACKAGES=(
   nodejs                              # @mcap/core conformance check (tools/mcap-check; npm ci in scripts/test.sh)
   gnuplot-nox                         # mbl learn experiment plots
   libcivetweb-dev                     # mbl console: HTTP + WebSocket server (src/console)
+  cyclonedds-dev cyclonedds-tools     # ROS 2 over DDS: mbl run --robot ros2, mbl serve --ros2 (src/ros2)
   chromium                            # the console page's end-to-end test (web/test/e2e.mjs)
 )
 

@@ -5,12 +5,12 @@ add_library(mbl_app STATIC
   main.cc
   run_scene.cc record_run.cc scene_args.cc sim_training.cc
   cmd_check.cc cmd_select.cc cmd_vocabulary.cc cmd_scene.cc cmd_draw.cc cmd_render.cc cmd_drive.cc
-  cmd_perceive.cc cmd_run.cc cmd_eval.cc cmd_plan.cc cmd_learn.cc cmd_record.cc cmd_console.cc
+  cmd_perceive.cc cmd_run.cc cmd_eval.cc cmd_plan.cc cmd_learn.cc cmd_record.cc cmd_console.cc cmd_serve.cc
   console_live.cc console_qwindow.cc console_replay.cc
 )
 find_package(Threads REQUIRED)
 target_link_libraries(mbl_app PUBLIC mbl_run mbl_plan mbl_nav mbl_push mbl_sim mbl_learn mbl_record mbl_perception
-                      mbl_console mbl_core CLI11::CLI11 Threads::Threads mbl::opencv)
+                      mbl_console mbl_core CLI11::CLI11 Threads::Threads mbl::opencv PRIVATE mbl_ros2)
 # Recordings and --version name the version; the console serves the built page.
 target_compile_definitions(mbl_app PRIVATE MBL_VERSION="${PROJECT_VERSION}" MBL_WEB_DIST="${MBL_WEB_DIST}")
 

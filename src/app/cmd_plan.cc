@@ -49,7 +49,7 @@ void AddPlanCommand(CLI::App& app) {
     run.Run();
     if (recorder) recorder->Close();
     const PlanResult& result = run.Plan()->Result();
-    const SimRobot& robot = run.Robot();
+    const SimRobot& robot = *run.Sim();
 
     const Vec2 at = robot.TruePose().Position();
     double goal_distance = -1;

@@ -1,7 +1,9 @@
 // `mbl run [SCENE]`: the navigation goal-module finds the red goal in a scene it has never seen.
 // Exit 0 when the goal-module succeeded, 1 when it failed, 2 on bad input.
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "app/builtins.h"
@@ -10,6 +12,7 @@
 #include "app/run_scene.h"
 #include "app/scene_args.h"
 #include "core/png.h"
+#include "ros2/ros2_robot.h"
 #include "run/pacer.h"
 #include "sim/noise.h"
 #include "sim/world_svg.h"
@@ -41,6 +44,33 @@ void AddNoiseOptions(CLI::App& cmd, std::string& profile, double& scale) {
   cmd.add_option("--noise-scale", scale, "Every figure of the noise profile times this")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+}
+
+void AddDdsOptions(CLI::App& cmd, uint32_t& domain, std::string& interface) {
+  cmd.add_option("--domain", domain, "DDS domain (ROS_DOMAIN_ID; default: that variable's value, else 0)")
+      ->check(CLI::Range(0, 232));
+  cmd.add_option("--dds-interface", interface,
+                 "Network interface (name or address) for DDS; default: loopback only, unless CYCLONEDDS_URI "
+                 "gives Cyclone's configuration");
+}
+
+void AddRobotOptions(CLI::App& cmd, RunOptions& options) {
+  cmd.add_option("--robot", options.robot,
+                 "The robot: sim (the scene's, simulated) | ros2[:PROFILE] (a ROS 2 robot over DDS, profile "
+                 "default robots/s4y-ros2.yaml; the scene then only scores the run; docs/ros2.md)")
+      ->default_str("sim");
+  AddDdsOptions(cmd, options.dds_domain, options.dds_interface);
+}
+
+uint32_t DomainFromEnvironment(const CLI::App& cmd, uint32_t domain) {
+  if (cmd.count("--domain") > 0) return domain;
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  if (!env || !*env) return domain;
+  char* end = nullptr;
+  const long id = std::strtol(env, &end, 10);
+  if (*end != '\0' || id < 0 || id > 232)
+    throw InputError({"ROS_DOMAIN_ID", 0, 0}, std::string("expected a domain 0..232, got '") + env + "'");
+  return static_cast<uint32_t>(id);
 }
 
 void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options) {
@@ -113,14 +143,23 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max'");
   cmd->add_option("--controller", o->controller, "rules | wall-follower | random-walk (baselines)");
   AddRunOptions(*cmd, *o);
+  AddRobotOptions(*cmd, *o);
   cmd->add_flag("--json", *json, "Print the result as JSON");
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
-  cmd->callback([scene, o, speed, json, svg, record, record_options, trace, explore_png] {
+  cmd->callback([cmd, scene, o, speed, json, svg, record, record_options, trace, explore_png] {
     if (!explore_png->empty() && o->controller != "rules") {
       throw InputError({"--explore-map", 0, 0}, "the baselines keep no explorer's map: use it with --controller rules");
     }
-    const WorldModel world = LoadScene(*scene);
-    o->speed = ParseSpeed(*speed);
+    const bool ros2 = !o->robot.empty() && o->robot != "sim";
+    o->dds_domain = DomainFromEnvironment(*cmd, o->dds_domain);
+    if (ros2 && cmd->count("--speed") > 0) {
+      throw InputError({"--speed", 0, 0},
+                       "a ROS 2 robot runs in its own time (mbl serve --speed sets the simulator's)");
+    }
+    if (ros2) ros2::StopOnSignals();  // Ctrl-C stops the robot, then the run
+    // Over ROS 2 the scene only scores the run (its goals against ground_truth/odom): none unless named.
+    const WorldModel world = ros2 && scene->scene.empty() ? WorldModel{} : LoadScene(*scene);
+    o->speed = ros2 ? std::numeric_limits<double>::infinity() : ParseSpeed(*speed);
     o->progress = !*json;
     SceneRun run(world, *o);
     const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o, *record_options);
@@ -129,6 +168,14 @@ void AddRunCommand(CLI::App& app) {
     if (!svg->empty()) run.GetRunner().AddObserver(path.Observer());
     const RunResult r = run.Run();
     if (recorder) recorder->Close();
+    std::optional<ros2::LatencyStats> latency;
+    if (run.Ros2()) {
+      run.Ros2()->Stop();
+      latency = run.Ros2()->Latency();
+      std::cerr << "ros2: camera frame to cmd_vel: median " << latency->median_ms << " ms, p95 " << latency->p95_ms
+                << " ms over " << latency->frames << " frames; " << run.Ros2()->Rejected()
+                << " messages dropped as invalid\n";
+    }
     ExploreMap::Image grid;  // the explorer's map at the end of the run
     if (!explore_png->empty() && run.Nav()) {
       grid = run.Nav()->State().explore.Picture();
@@ -136,7 +183,14 @@ void AddRunCommand(CLI::App& app) {
     }
     if (!svg->empty()) WritePathSvg(world, path.Points(), *svg, &grid);
     if (*json) {
-      std::cout << RunResultJson(r).dump(2) << "\n";
+      nlohmann::json j = RunResultJson(r);
+      if (latency) {
+        j["ros2"] = {{"camera_to_cmd_vel_median_ms", latency->median_ms},
+                     {"camera_to_cmd_vel_p95_ms", latency->p95_ms},
+                     {"camera_frames", latency->frames},
+                     {"rejected_messages", run.Ros2()->Rejected()}};
+      }
+      std::cout << j.dump(2) << "\n";
     } else {
       std::cout << StatusName(r.status) << (r.reason_text.empty() ? "" : " (" + r.reason_text + ")") << " after "
                 << r.sim_time << " s simulated (" << r.wall_time << " s wall), path " << r.path_length << " m, "

@@ -36,6 +36,7 @@ void AddPerceiveCommand(CLI::App& app);
 void AddLearnCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddConsoleCommand(CLI::App& app);
+void AddServeCommand(CLI::App& app);
 
 /// A run's result as `run --json` and `eval --json`'s runs_detail have it in common (status,
 /// reason, times, path, collisions, decisions, seed, pose errors, ground-truth distances; null
@@ -47,6 +48,12 @@ nlohmann::json RunResultFields(const RunResult& result);
 CLI::Option* AddRunOptions(CLI::App& cmd, RunOptions& options);
 /// --noise PROFILE and --noise-scale K (run, eval, plan, console: through AddRunOptions; learn --sim).
 void AddNoiseOptions(CLI::App& cmd, std::string& profile, double& scale);
+/// --robot sim|ros2[:PROFILE], --domain D and --dds-interface IF (run): into `options`.
+void AddRobotOptions(CLI::App& cmd, RunOptions& options);
+/// --domain and --dds-interface alone (serve), into their places.
+void AddDdsOptions(CLI::App& cmd, uint32_t& domain, std::string& interface);
+/// ROS_DOMAIN_ID's domain when --domain was not given (InputError when it is not 0..232).
+uint32_t DomainFromEnvironment(const CLI::App& cmd, uint32_t domain);
 /// --record FILE and --record-camera jpeg|raw (run, plan).
 void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options);
 

@@ -84,6 +84,7 @@ int mbl::Main(int argc, char** argv, const Registry& registry) {
   mbl::app::AddLearnCommand(app);
   mbl::app::AddDemoCommand(app);
   mbl::app::AddConsoleCommand(app);
+  mbl::app::AddServeCommand(app);
   mbl::app::RequireMeaningfulValues(app);
   try {
     app.parse(argc, argv);

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <ostream>
 
 #include "core/file.h"
@@ -18,6 +19,7 @@
 #include "nav/baselines.h"
 #include "record/frame.h"
 #include "record/trace.h"
+#include "ros2/ros2_robot.h"
 #include "run/pacer.h"
 #include "sim/builtin_files.h"
 #include "sim/world_svg.h"
@@ -135,6 +137,29 @@ SimRobotOptions SimOptions(const RunOptions& options, const WorldModel& world) {
   return sim;
 }
 
+namespace {
+
+std::unique_ptr<ros2::Ros2Robot> MakeRos2Robot(const RunOptions& options) {
+  std::string profile = ros2::kDefaultProfile;
+  if (options.robot.starts_with("ros2:")) {
+    profile = options.robot.substr(5);
+  } else if (options.robot != "ros2") {
+    throw InputError({"--robot", 0, 0}, "expected sim, ros2 or ros2:PROFILE, got '" + options.robot + "'");
+  }
+  if (profile.empty()) throw InputError({"--robot", 0, 0}, "ros2: needs a robot profile after the colon");
+  const ros2::Ros2Profile loaded = ros2::LoadRos2Profile(profile);
+  ros2::DdsOptions dds;
+  dds.domain = options.dds_domain;
+  dds.interface = options.dds_interface;
+  try {
+    return std::make_unique<ros2::Ros2Robot>(loaded, dds, std::cerr);
+  } catch (const std::runtime_error& e) {  // DDS could not start (a bad interface, no network)
+    throw InputError({"--robot", 0, 0}, std::string("ros2: ") + e.what());
+  }
+}
+
+}  // namespace
+
 SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
     : world_(world),
       options_(options),
@@ -142,7 +167,17 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       type_(&RunModuleType(options)),
       table_(LoadModuleTable(*type_, options.rules)),
       module_options_(ModuleOptions(options)) {
-  robot_ = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
+  if (options.robot.empty() || options.robot == "sim") {
+    auto sim = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
+    sim_ = sim.get();
+    spec_ = &world.robot;
+    robot_ = std::move(sim);
+  } else {
+    auto robot = MakeRos2Robot(options);
+    ros2_ = robot.get();
+    spec_ = &robot->Spec();
+    robot_ = std::move(robot);
+  }
   if (!options.map_in.empty()) map_in_ = LoadWorldMemory(options.map_in);
   if (!options.recipe.empty()) {
     if (options.controller != "rules")
@@ -168,19 +203,22 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
     NavConfig config = LoadNavigationConfig(options.config);
     if (options.correct_drift) config.correct_drift = *options.correct_drift;
     config.time_limit = options.time_limit;
-    module_ = MakeBaseline(options.controller, world.robot, config, rng_);
+    module_ = MakeBaseline(options.controller, *spec_, config, rng_);
     if (!module_)
       throw InputError({"--controller", 0, 0},
                        "expected rules, wall-follower or random-walk, got '" + options.controller + "'");
   }
+  if (ros2_) ros2_->WaitForTopics();
   runner_ = std::make_unique<Runner>(*robot_, *module_, options.speed);
 }
+
+SceneRun::~SceneRun() = default;
 
 std::unique_ptr<GoalModule> SceneRun::MakeModule(const ModuleType& type, const std::string& name,
                                                  std::optional<double> time_limit, const PlanMemory* plan) {
   const WorldMemory* memory = plan ? &plan->world : map_in_.empty() ? nullptr : &map_in_;
-  const ModuleContext context{name, world_.robot, TableFor(type),  rng_,           time_limit,
-                              plan, memory,       options_.config, module_options_};
+  const ModuleContext context{name, *spec_, TableFor(type),  rng_,           time_limit,
+                              plan, memory, options_.config, module_options_};
   std::unique_ptr<GoalModule> module = type.make(context);
   if (!module) throw std::logic_error("goal-module type '" + type.name + "' made no module");
   return module;
@@ -241,12 +279,15 @@ RunResult SceneRun::Result() const {
   result.belief_error = s.belief_error;
   result.seed = options_.seed;
   result.decisions = module_->Decisions();
+  const std::optional<GroundTruth> truth_now = robot_->Truth();
   for (const Vec2& goal : world_.goals) {
-    const double d = Norm(goal - robot_->TruePose().Position());
+    if (!truth_now) break;
+    const double d = Norm(goal - truth_now->pose.Position());
     if (result.goal_distance < 0 || d < result.goal_distance) result.goal_distance = d;
   }
-  if (const int box = PushBoxIndex(world_); box >= 0 && world_.target) {
-    result.box_target_distance = Norm(robot_->Sim().Objects()[box].pose.Position() - world_.target->centre);
+  if (const int box = PushBoxIndex(world_);
+      box >= 0 && world_.target && truth_now && static_cast<size_t>(box) < truth_now->objects.size()) {
+    result.box_target_distance = Norm(truth_now->objects[box].Position() - world_.target->centre);
   }
   const SuccessTruth truth = options_.controller == "rules" ? type_->truth : SuccessTruth::kRobotAtGoal;
   if (truth == SuccessTruth::kRobotAtGoal && result.goal_distance >= 0) {

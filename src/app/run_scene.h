@@ -22,6 +22,10 @@
 #include "sim/sim_robot.h"
 #include "sim/world.h"
 
+namespace mbl::ros2 {
+class Ros2Robot;
+}
+
 namespace mbl::app {
 
 struct RunOptions {
@@ -42,6 +46,11 @@ struct RunOptions {
   std::string map_in;                ///< world memory to start with (map_server .yaml; "" = none)
   std::string map_out;               ///< where to save the world memory at the end ("" = nowhere)
   bool share_memory = true;          ///< a plan's steps start with what the steps before knew
+  /// The robot: "" = the simulator in the scene; "ros2[:PROFILE]" = a ROS 2 robot over DDS
+  /// (src/ros2; PROFILE a robot profile .yaml, default the shipped S4Y one).
+  std::string robot;
+  uint32_t dds_domain = 0;    ///< DDS domain (ROS_DOMAIN_ID) of a ROS 2 robot
+  std::string dds_interface;  ///< network interface for DDS; "" = loopback (or CYCLONEDDS_URI's)
   /// Overrides the navigation config's correct_drift (a replay of a recording made before the
   /// Localizer existed runs without it).
   std::optional<bool> correct_drift;
@@ -133,8 +142,14 @@ class SceneRun {
   SceneRun(const SceneRun&) = delete;
   SceneRun& operator=(const SceneRun&) = delete;
 
+  ~SceneRun();
   Runner& GetRunner() { return *runner_; }
-  SimRobot& Robot() { return *robot_; }
+  /// The simulated robot (nullptr when the run drives a ROS 2 robot).
+  SimRobot* Sim() { return sim_; }
+  /// The ROS 2 robot (nullptr in the simulator).
+  ros2::Ros2Robot* Ros2() { return ros2_; }
+  /// The robot the modules are built for: the scene's, or the ROS 2 profile's.
+  const RobotSpec& Spec() const { return *spec_; }
   GoalModule& Module() { return *module_; }
   /// The navigation module in control: the run's, or the plan's current one (nullptr for the
   /// baselines, and before a plan's first tick).
@@ -168,7 +183,10 @@ class SceneRun {
   std::map<std::string, RuleTable> other_tables_;  // a plan's steps in other vocabularies: their types' own
   WorldMemory map_in_;
   std::map<std::string, std::string> module_options_;
-  std::unique_ptr<SimRobot> robot_;
+  std::unique_ptr<Robot> robot_;
+  SimRobot* sim_ = nullptr;
+  ros2::Ros2Robot* ros2_ = nullptr;
+  const RobotSpec* spec_ = nullptr;
   std::unique_ptr<GoalModule> module_;
   NavigationModule* nav_ = nullptr;
   Planner* plan_ = nullptr;

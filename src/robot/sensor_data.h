@@ -3,6 +3,7 @@
 // to a real robot). Plain data, each reading with its own timestamp.
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "robot/geometry.h"
@@ -59,6 +60,13 @@ struct GroundTruth {
   std::vector<Pose2> objects;  ///< m, rad, world frame: every object of the scene, in its order
 };
 
+/// Why a robot cannot go on (a sensor stream stopped, a second publisher of its commands, an
+/// interrupt): the run ends with its goal-module failed for `reason`.
+struct RobotFault {
+  std::string reason;   ///< as run results name it, e.g. "sensor_timeout"
+  std::string message;  ///< what happened, for people
+};
+
 /// The robot interface: the controller only ever senses and acts through this.
 class Robot {
  public:
@@ -72,6 +80,8 @@ class Robot {
   virtual void Recycle(SensorData&& /*data*/) {}
   /// Ground truth where there is any (a simulator); nullopt on a robot without it.
   virtual std::optional<GroundTruth> Truth() const { return std::nullopt; }
+  /// Set once the robot cannot go on (a simulator never faults); the runner then stops.
+  virtual std::optional<RobotFault> Fault() const { return std::nullopt; }
 };
 
 }  // namespace mbl

@@ -26,7 +26,17 @@ const char* ReasonName(FailReason reason) {
 }
 
 Runner::Runner(Robot& robot, GoalModule& module, double speed)
-    : robot_(robot), module_(module), pacer_(speed), data_(robot.Sense()), truth_(robot.Truth()) {}
+    : robot_(robot),
+      module_(module),
+      pacer_(speed),
+      data_(robot.Sense()),
+      truth_(robot.Truth()),
+      fault_(robot.Fault()) {
+  if (fault_) {
+    module_.Abort();
+    finished_ = true;
+  }
+}
 
 void Runner::Capture(const Command& command) {
   record::Frame& f = frame_;
@@ -74,6 +84,11 @@ bool Runner::Step() {
     pacer_.WaitUntil(data_.time);
     robot_.Recycle(std::move(data_));
     data_ = robot_.Sense();
+    if (auto fault = robot_.Fault()) {
+      fault_ = std::move(fault);
+      module_.Abort();
+      finished_ = true;
+    }
     if (auto truth = robot_.Truth()) {
       if (truth_) path_length_ += Norm(truth->pose.Position() - truth_->pose.Position());
       truth_ = std::move(truth);  // (the objects' poses: no copy each tick)
@@ -94,6 +109,11 @@ RunSummary Runner::Summary() const {
   s.status = module_.Status();
   s.reason = module_.Reason();
   s.reason_text = module_.ReasonText();
+  if (fault_) {
+    s.status = ModuleStatus::kFailed;
+    s.reason = FailReason::kAborted;
+    s.reason_text = fault_->reason;
+  }
   s.sim_time = data_.time;
   s.wall_time = wall_time_;
   s.ticks = ticks_;

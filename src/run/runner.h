@@ -71,6 +71,7 @@ class Runner {
   double path_length_ = 0;
   double wall_time_ = 0;
   std::optional<GroundTruth> truth_;
+  std::optional<RobotFault> fault_;  // the robot's, which ended the run
 };
 
 }  // namespace mbl

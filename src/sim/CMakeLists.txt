@@ -16,7 +16,7 @@ target_sources(mbl_sim PRIVATE
   world_svg.cc
 )
 # Shipped files compiled in (builtin_files.h); regenerated when one of them changes.
-set(MBL_BUILTIN_FILES worlds/default.sim worlds/warehouse.maz robots/s4y.robi
+set(MBL_BUILTIN_FILES worlds/default.sim worlds/warehouse.maz robots/s4y.robi robots/s4y-ros2.yaml
     tables/navigation.mbt tables/navigation.yaml tables/driver.q tables/learning.mbt tables/learning.yaml
     tables/push.mbt tables/push-naive.mbt)
 set(_builtin_entries "")

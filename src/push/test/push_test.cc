@@ -147,7 +147,7 @@ TEST(PlanMemory, TheRecipeFindsPushesAndReturns) {
   ASSERT_EQ(plan.outcomes.size(), 3u);
   EXPECT_TRUE(plan.succeeded) << plan.outcomes.back().module << " " << plan.outcomes.back().reason_text;
   EXPECT_LE(run.Result().box_target_distance, world.target->radius);
-  EXPECT_LT(Norm(run.Robot().TruePose().Position() - world.start.Position()), 0.5);
+  EXPECT_LT(Norm(run.Sim()->TruePose().Position() - world.start.Position()), 0.5);
   const WorldMemory memory = run.Memory();
   EXPECT_TRUE(memory.places.count("box") && memory.places.count("target"));
   EXPECT_LT(Norm(memory.places.at("target") - world.target->centre), 0.3);  // (odometry: start = world frame)
