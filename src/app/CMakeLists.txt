@@ -5,7 +5,7 @@ add_library(mbl_app STATIC
   main.cc
   run_scene.cc record_run.cc scene_args.cc sim_training.cc
   cmd_check.cc cmd_select.cc cmd_vocabulary.cc cmd_scene.cc cmd_draw.cc cmd_render.cc cmd_drive.cc
-  cmd_perceive.cc cmd_run.cc cmd_eval.cc cmd_plan.cc cmd_learn.cc cmd_record.cc cmd_console.cc cmd_serve.cc
+  cmd_perceive.cc cmd_run.cc cmd_eval.cc cmd_plan.cc cmd_learn.cc cmd_record.cc cmd_console.cc cmd_serve.cc cmd_calibrate.cc
   console_live.cc console_qwindow.cc console_replay.cc
 )
 find_package(Threads REQUIRED)

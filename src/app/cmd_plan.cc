@@ -37,33 +37,34 @@ void AddPlanCommand(CLI::App& app) {
       "--no-memory", [o](int64_t) { o->share_memory = false; },
       "Every step starts knowing nothing of the steps before (as before world memory: for comparison)");
   AddRunOptions(*cmd, *o);
+  AddRobotOptions(*cmd, *o);
   AddRecordOptions(*cmd, *record, *record_options);
   cmd->add_flag("--trace", *trace, "Print every decision (time, odometry pose, rule, action, interim goal) on stderr");
   cmd->add_flag("--json", *json, "Print the outcomes as JSON");
-  cmd->callback([recipe_file, scene, o, json, record, record_options, trace] {
+  cmd->callback([cmd, recipe_file, scene, o, json, record, record_options, trace] {
     o->recipe = *recipe_file;
-    const WorldModel world = LoadScene(*scene);
+    const WorldModel world = RobotRunWorld(*cmd, *scene, *o, "max");
     SceneRun run(world, *o);
     const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o, *record_options);
     if (*trace) run.GetRunner().AddObserver(TraceTo(std::cerr));
     run.Run();
     if (recorder) recorder->Close();
     const PlanResult& result = run.Plan()->Result();
-    const SimRobot& robot = *run.Sim();
-
-    const Vec2 at = robot.TruePose().Position();
-    double goal_distance = -1;
-    for (const Vec2& g : world.goals) {
-      if (goal_distance < 0 || Norm(g - at) < goal_distance) goal_distance = Norm(g - at);
-    }
-    const double start_distance = Norm(world.start.Position() - at);
+    nlohmann::json ros2;
+    ReportRos2(run, &ros2);
+    // Ground truth where the robot has it (the simulator; a served one's ground_truth/odom).
+    const RunResult scored = run.Result();
+    const std::optional<GroundTruth> truth = run.GetRunner().Truth();
+    const double goal_distance = scored.goal_distance;
+    const double start_distance = truth ? Norm(world.start.Position() - truth->pose.Position()) : -1;
+    const auto metres = [](double m) { return m < 0 ? nlohmann::json(nullptr) : nlohmann::json(m); };
     if (*json) {
-      nlohmann::json out = {
-          {"succeeded", result.succeeded},
-          {"seed", o->seed},
-          {"collisions", robot.Sim().Collisions().Total()},
-          {"ground_truth_goal_distance_m", goal_distance < 0 ? nlohmann::json(nullptr) : nlohmann::json(goal_distance)},
-          {"ground_truth_start_distance_m", start_distance}};
+      nlohmann::json out = {{"succeeded", result.succeeded},
+                            {"seed", o->seed},
+                            {"collisions", scored.collisions},
+                            {"ground_truth_goal_distance_m", metres(goal_distance)},
+                            {"ground_truth_start_distance_m", metres(start_distance)}};
+      if (run.Ros2()) out["ros2"] = ros2["ros2"];
       out["steps"] = nlohmann::json::array();
       for (const StepOutcome& s : result.outcomes) {
         out["steps"].push_back({{"module", s.module},
@@ -80,9 +81,10 @@ void AddPlanCommand(CLI::App& app) {
                     StatusName(s.status), s.reason_text.empty() ? "" : " ", s.reason_text.c_str(), s.end_time,
                     s.end_time - s.start_time);
       }
-      std::printf(
-          "plan %s; robot truly %.2f m from the start%s\n", result.succeeded ? "succeeded" : "failed", start_distance,
-          goal_distance < 0 ? "" : (", " + std::to_string(goal_distance).substr(0, 4) + " m from the goal").c_str());
+      std::printf("plan %s", result.succeeded ? "succeeded" : "failed");
+      if (start_distance >= 0) std::printf("; robot truly %.2f m from the start", start_distance);
+      if (goal_distance >= 0) std::printf(", %.2f m from the goal", goal_distance);
+      std::printf("\n");
     }
     ExitCode() = result.succeeded ? 0 : 1;
   });

@@ -73,6 +73,33 @@ uint32_t DomainFromEnvironment(const CLI::App& cmd, uint32_t domain) {
   return static_cast<uint32_t>(id);
 }
 
+WorldModel RobotRunWorld(const CLI::App& cmd, const SceneArgs& scene, RunOptions& options, const std::string& speed) {
+  const bool ros2 = !options.robot.empty() && options.robot != "sim";
+  options.dds_domain = DomainFromEnvironment(cmd, options.dds_domain);
+  if (ros2 && cmd.count("--speed") > 0) {
+    throw InputError({"--speed", 0, 0}, "a ROS 2 robot runs in its own time (mbl serve --speed sets the simulator's)");
+  }
+  options.speed = ros2 ? std::numeric_limits<double>::infinity() : ParseSpeed(speed);
+  if (ros2) ros2::StopOnSignals();  // Ctrl-C stops the robot, then the run
+  // Over ROS 2 the scene only scores the run (its goals against ground_truth/odom): none unless named.
+  return ros2 && scene.scene.empty() ? WorldModel{} : LoadScene(scene);
+}
+
+void ReportRos2(SceneRun& run, nlohmann::json* json) {
+  ros2::Ros2Robot* robot = run.Ros2();
+  if (!robot) return;
+  robot->Stop();
+  const ros2::LatencyStats latency = robot->Latency();
+  std::cerr << "ros2: camera frame to cmd_vel: median " << latency.median_ms << " ms, p95 " << latency.p95_ms
+            << " ms over " << latency.frames << " frames; " << robot->Rejected() << " messages dropped as invalid\n";
+  if (json) {
+    (*json)["ros2"] = {{"camera_to_cmd_vel_median_ms", latency.median_ms},
+                       {"camera_to_cmd_vel_p95_ms", latency.p95_ms},
+                       {"camera_frames", latency.frames},
+                       {"rejected_messages", robot->Rejected()}};
+  }
+}
+
 void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options) {
   cmd.add_option("--record", path,
                  "Record every tick (frames, map, camera) to this MCAP file (mbl why/path/replay read it)");
@@ -150,16 +177,7 @@ void AddRunCommand(CLI::App& app) {
     if (!explore_png->empty() && o->controller != "rules") {
       throw InputError({"--explore-map", 0, 0}, "the baselines keep no explorer's map: use it with --controller rules");
     }
-    const bool ros2 = !o->robot.empty() && o->robot != "sim";
-    o->dds_domain = DomainFromEnvironment(*cmd, o->dds_domain);
-    if (ros2 && cmd->count("--speed") > 0) {
-      throw InputError({"--speed", 0, 0},
-                       "a ROS 2 robot runs in its own time (mbl serve --speed sets the simulator's)");
-    }
-    if (ros2) ros2::StopOnSignals();  // Ctrl-C stops the robot, then the run
-    // Over ROS 2 the scene only scores the run (its goals against ground_truth/odom): none unless named.
-    const WorldModel world = ros2 && scene->scene.empty() ? WorldModel{} : LoadScene(*scene);
-    o->speed = ros2 ? std::numeric_limits<double>::infinity() : ParseSpeed(*speed);
+    const WorldModel world = RobotRunWorld(*cmd, *scene, *o, *speed);
     o->progress = !*json;
     SceneRun run(world, *o);
     const std::unique_ptr<RunRecorder> recorder = RecordRun(run, *record, *scene, world, *o, *record_options);
@@ -168,14 +186,8 @@ void AddRunCommand(CLI::App& app) {
     if (!svg->empty()) run.GetRunner().AddObserver(path.Observer());
     const RunResult r = run.Run();
     if (recorder) recorder->Close();
-    std::optional<ros2::LatencyStats> latency;
-    if (run.Ros2()) {
-      run.Ros2()->Stop();
-      latency = run.Ros2()->Latency();
-      std::cerr << "ros2: camera frame to cmd_vel: median " << latency->median_ms << " ms, p95 " << latency->p95_ms
-                << " ms over " << latency->frames << " frames; " << run.Ros2()->Rejected()
-                << " messages dropped as invalid\n";
-    }
+    nlohmann::json j = RunResultJson(r);
+    ReportRos2(run, *json ? &j : nullptr);
     ExploreMap::Image grid;  // the explorer's map at the end of the run
     if (!explore_png->empty() && run.Nav()) {
       grid = run.Nav()->State().explore.Picture();
@@ -183,13 +195,6 @@ void AddRunCommand(CLI::App& app) {
     }
     if (!svg->empty()) WritePathSvg(world, path.Points(), *svg, &grid);
     if (*json) {
-      nlohmann::json j = RunResultJson(r);
-      if (latency) {
-        j["ros2"] = {{"camera_to_cmd_vel_median_ms", latency->median_ms},
-                     {"camera_to_cmd_vel_p95_ms", latency->p95_ms},
-                     {"camera_frames", latency->frames},
-                     {"rejected_messages", run.Ros2()->Rejected()}};
-      }
       std::cout << j.dump(2) << "\n";
     } else {
       std::cout << StatusName(r.status) << (r.reason_text.empty() ? "" : " (" + r.reason_text + ")") << " after "

@@ -27,7 +27,9 @@ void AddServeCommand(CLI::App& app) {
   cmd->add_flag("--ros2", *ros2, "Speak ROS 2 (over Cyclone DDS, as rmw_cyclonedds does)")->required();
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number (the clock topic follows it)")
       ->capture_default_str();
-  cmd->add_option("--profile", *profile, "Robot profile naming the topics (.yaml)")->capture_default_str();
+  cmd->add_option("--profile", *profile,
+                  "Robot profile naming the topics (.yaml); its calibration, when it has one, sets the dynamics")
+      ->capture_default_str();
   cmd->add_option("--duration", serve->duration, "Simulated seconds to serve (default: until Ctrl-C)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Seed of the simulator's noise")->capture_default_str();
@@ -39,15 +41,25 @@ void AddServeCommand(CLI::App& app) {
     serve->speed = ParseSpeed(*speed);
     if (!(serve->speed < std::numeric_limits<double>::infinity()))
       throw InputError({"--speed", 0, 0}, "a served robot keeps to a clock: give a number, not max");
-    const WorldModel world = LoadScene(*scene);
+    WorldModel world = LoadScene(*scene);
     const ros2::Ros2Profile p = ros2::LoadRos2Profile(*profile);
+    SimRobotOptions sim = SimOptions(*o, world);
+    if (p.calibration) {  // the robot's measured dynamics (mbl calibrate)
+      const ros2::Calibration& c = *p.calibration;
+      if (c.max_accel > 0) world.robot.max_accel = c.max_accel;
+      if (c.max_turn_accel > 0) world.robot.max_turn_accel = c.max_turn_accel;
+      sim.physics.wheels.motor_lag = c.motor_lag;
+      sim.physics.wheels.deadband = c.deadband;
+      if (cmd->count("--camera-latency") == 0) sim.camera_latency = c.camera_latency;
+      std::cerr << "serve: dynamics of " << p.source << "'s calibration\n";
+    }
     ros2::DdsOptions dds;
     dds.domain = DomainFromEnvironment(*cmd, o->dds_domain);
     dds.interface = o->dds_interface;
     ros2::StopOnSignals();
     std::unique_ptr<ros2::SimServer> server;
     try {
-      server = std::make_unique<ros2::SimServer>(world, SimOptions(*o, world), p, dds, std::cerr);
+      server = std::make_unique<ros2::SimServer>(world, sim, p, dds, std::cerr);
     } catch (const InputError&) {
       throw;
     } catch (const std::runtime_error& e) {

@@ -5,6 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json_fwd.hpp>
 
+namespace mbl {
+struct WorldModel;
+}
+
 namespace mbl::record {
 struct RecorderOptions;
 }  // namespace mbl::record
@@ -13,6 +17,8 @@ namespace mbl::app {
 
 struct RunOptions;
 struct RunResult;
+struct SceneArgs;
+class SceneRun;
 
 /// Where a subcommand's callback leaves the process exit code.
 int& ExitCode();
@@ -37,6 +43,7 @@ void AddLearnCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddConsoleCommand(CLI::App& app);
 void AddServeCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
 
 /// A run's result as `run --json` and `eval --json`'s runs_detail have it in common (status,
 /// reason, times, path, collisions, decisions, seed, pose errors, ground-truth distances; null
@@ -54,6 +61,12 @@ void AddRobotOptions(CLI::App& cmd, RunOptions& options);
 void AddDdsOptions(CLI::App& cmd, uint32_t& domain, std::string& interface);
 /// ROS_DOMAIN_ID's domain when --domain was not given (InputError when it is not 0..232).
 uint32_t DomainFromEnvironment(const CLI::App& cmd, uint32_t domain);
+/// The world of a run on `options.robot`: the scene's; over ROS 2 an empty one unless a scene is
+/// named (it then only scores the run). Sets the speed (refused over ROS 2), the domain (from
+/// ROS_DOMAIN_ID) and, over ROS 2, Ctrl-C's handler (it stops the robot).
+WorldModel RobotRunWorld(const CLI::App& cmd, const SceneArgs& scene, RunOptions& options, const std::string& speed);
+/// After a run over ROS 2: stops the robot, prints the command latency, and adds it to `json`.
+void ReportRos2(SceneRun& run, nlohmann::json* json);
 /// --record FILE and --record-camera jpeg|raw (run, plan).
 void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options);
 

@@ -85,6 +85,7 @@ int mbl::Main(int argc, char** argv, const Registry& registry) {
   mbl::app::AddDemoCommand(app);
   mbl::app::AddConsoleCommand(app);
   mbl::app::AddServeCommand(app);
+  mbl::app::AddCalibrateCommand(app);
   mbl::app::RequireMeaningfulValues(app);
   try {
     app.parse(argc, argv);

@@ -11,6 +11,7 @@
 #include "learn/qtable.h"
 #include "nav/nav_config.h"
 #include "nav/nav_monitors.h"
+#include "robot/robot_file.h"
 #include "sim/builtin_files.h"
 #include "sim/scene_build.h"
 #include "sim/scene_loader.h"
@@ -134,7 +135,9 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
                                                      {"goal", scene.goal},
                                                      {"rules", rules_name},
                                                      {"config", config_name},
-                                                     {"recipe", options.recipe}});
+                                                     {"recipe", options.recipe},
+                                                     {"robot", options.robot.empty() ? "sim" : options.robot},
+                                                     {"robot_file", world.robot.source}});
 }
 
 void RunRecorder::Observe(const record::Frame& frame) {
@@ -158,7 +161,14 @@ std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, c
                                              RunModuleType(options).vocabulary + ", " + others.front() +
                                              "): such a plan is not recorded yet");
   }
-  auto recorder = std::make_unique<RunRecorder>(path, scene, world, options, recorder_options);
+  // Over ROS 2 the robot is the profile's (its .robi is attached), whatever the scene's.
+  WorldModel ros2_world;
+  if (run.Ros2()) {
+    ros2_world = world;
+    ros2_world.robot = run.Spec();
+  }
+  auto recorder =
+      std::make_unique<RunRecorder>(path, scene, run.Ros2() ? ros2_world : world, options, recorder_options);
   run.GetRunner().AddObserver(recorder->Observer());
   return recorder;
 }
@@ -197,6 +207,16 @@ WorldModel LoadRecordedWorld(const mcap::McapReader& reader) {
   scene.goal = Get(m, "goal", file);
   const SceneOptions options = ToSceneOptions(scene);
   const std::string scene_name = Get(m, "scene", file);
+  if (scene_name.empty() && m.count("robot") && m.at("robot") != "sim") {
+    // A ROS 2 robot's run without a scene: no walls, the robot of its profile.
+    WorldModel world;
+    world.name = m.at("robot");
+    const std::string robot_file = m.count("robot_file") ? m.at("robot_file") : "";
+    const auto robi = read(robot_file);
+    if (!robi) throw InputError({file, 0, 0}, "the robot file '" + robot_file + "' is not attached");
+    world.robot = ParseRobi(*robi, robot_file);
+    return world;
+  }
   const auto text = read(scene_name);
   if (!text) throw InputError({file, 0, 0}, "the scene file '" + scene_name + "' is not attached");
   // As mbl::LoadScene does after parsing (keep in step with sim/scene_loader.cc).
@@ -216,6 +236,10 @@ RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& w
   const std::string& file = reader.Name();
   std::optional<mcap::Metadata> storage;
   const mcap::KeyValues& m = RunMetadata(reader, storage);
+  if (m.count("robot") && m.at("robot") != "sim") {
+    throw InputError({file, 0, 0}, "recorded on a ROS 2 robot (" + m.at("robot") +
+                                       "): there is nothing to simulate again; mbl why and mbl path read it");
+  }
   RecordedRun run;
   run.world = LoadRecordedWorld(reader);
   RunOptions& o = run.options;

@@ -20,11 +20,11 @@ target_link_libraries(mbl_ros2_messages PUBLIC CycloneDDS::ddsc)
 target_compile_options(mbl_ros2_messages PRIVATE -w)
 set_target_properties(mbl_ros2_messages PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(mbl_ros2 dds.cc profile.cc ros2_robot.cc sim_server.cc)
+add_library(mbl_ros2 calibrate.cc dds.cc profile.cc ros2_robot.cc sim_server.cc)
 target_include_directories(mbl_ros2 PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(mbl_ros2 PUBLIC mbl_robot mbl_ros2_messages PRIVATE mbl_sim mbl_run yaml-cpp)
 
-mbl_test(ros2_test SOURCES test/dds_test.cc test/profile_test.cc test/ros2_robot_test.cc LIBS mbl_ros2 mbl_sim)
+mbl_test(ros2_test SOURCES test/calibrate_test.cc test/dds_test.cc test/profile_test.cc test/ros2_robot_test.cc LIBS mbl_ros2 mbl_sim)
 target_include_directories(ros2_test PRIVATE ${_idl_out})
 
 # mbl serve and mbl run --robot ros2 end to end, as processes (runs the mbl binary).

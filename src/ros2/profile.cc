@@ -94,7 +94,8 @@ Ros2Profile ParseRos2Profile(const std::string& text, const std::string& filenam
   std::map<std::string, std::pair<std::string, YAML::Node>> psd_topics;  // PSD name -> topic, where named
   YAML::Node robot_node, psds_node;
   bool has_robot = false, has_psds = false;
-  p.Each(root, "profile", {"name", "robot", "namespace", "topics", "pan_joint", "psds", "scan", "timeouts"},
+  p.Each(root, "profile",
+         {"name", "robot", "namespace", "topics", "pan_joint", "psds", "scan", "timeouts", "calibration"},
          [&](const std::string& key, const YAML::Node& v, const YAML::Node&) {
            if (key == "name") {
              p.Text(v, key);
@@ -129,6 +130,19 @@ Ros2Profile ParseRos2Profile(const std::string& text, const std::string& filenam
                if (k == "topic") profile.scan = p.Topic(t, k);
                if (k == "sector_deg") profile.scan_sector = DegToRad(p.Number(t, k, 0.1, 180));
              });
+           } else if (key == "calibration") {
+             Calibration c;
+             p.Each(v, key,
+                    {"max_accel", "max_turn_accel_deg", "motor_lag", "deadband", "odometry_scale", "camera_latency"},
+                    [&](const std::string& k, const YAML::Node& t, const YAML::Node&) {
+                      if (k == "max_accel") c.max_accel = p.Number(t, k, 0.01, 100);
+                      if (k == "max_turn_accel_deg") c.max_turn_accel = DegToRad(p.Number(t, k, 1, 100000));
+                      if (k == "motor_lag") c.motor_lag = p.Number(t, k, 0, 2);
+                      if (k == "deadband") c.deadband = p.Number(t, k, 0, 1);
+                      if (k == "odometry_scale") c.odometry_scale = p.Number(t, k, 0.5, 2);
+                      if (k == "camera_latency") c.camera_latency = p.Number(t, k, 0, 0.09);
+                    });
+             profile.calibration = c;
            } else if (key == "timeouts") {
              p.Each(v, key, {"start", "odom", "psd", "camera", "joint_states", "cmd_vel"},
                     [&](const std::string& k, const YAML::Node& t, const YAML::Node&) {
@@ -147,6 +161,10 @@ Ros2Profile ParseRos2Profile(const std::string& text, const std::string& filenam
     profile.robot = LoadProfileRobot(p.Text(robot_node, "robot"), filename);
   } catch (const InputError& e) {
     p.Fail(robot_node, "robot file: " + std::string(e.what()));
+  }
+  if (profile.calibration) {
+    if (profile.calibration->max_accel > 0) profile.robot.max_accel = profile.calibration->max_accel;
+    if (profile.calibration->max_turn_accel > 0) profile.robot.max_turn_accel = profile.calibration->max_turn_accel;
   }
   if (!profile.robot.camera) profile.camera.clear();
   if (profile.robot.camera && profile.camera.empty())

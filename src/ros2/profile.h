@@ -2,12 +2,23 @@
 // A robot profile (YAML): which robot it is (an EyeSim .robi: geometry, sensors, limits) and how
 // it speaks ROS 2 (namespace, topic names, the pan joint, how long each stream may be silent).
 // The same file names the simulator's topics in `mbl serve`.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "robot/robot_spec.h"
 
 namespace mbl::ros2 {
+
+/// What `mbl calibrate` fitted (section `calibration:`): the robot's dynamics as measured.
+struct Calibration {
+  double max_accel = 0;       ///< m/s^2 (also RobotSpec::max_accel)
+  double max_turn_accel = 0;  ///< rad/s^2 (also RobotSpec::max_turn_accel)
+  double motor_lag = 0;       ///< s, first-order time constant of the wheels' speed
+  double deadband = 0;        ///< m/s, a wheel commanded slower does not turn
+  double odometry_scale = 1;  ///< true distance per odometry distance (1: not measured)
+  double camera_latency = 0;  ///< s from a frame's stamp to its arrival
+};
 
 struct Ros2Profile {
   std::string source;  ///< the file it was read from
@@ -32,6 +43,9 @@ struct Ros2Profile {
   double camera_timeout = 1.0;  ///< s, the same for the camera
   double joint_timeout = 0.5;   ///< s, the same for joint_states (robots with a pan servo)
   double cmd_timeout = 0.5;     ///< s without cmd_vel after which `mbl serve` stops its robot
+  /// The fitted dynamics, when the profile has them: the controller drives within its limits and
+  /// scales odometry by it; `mbl serve --profile` simulates these dynamics.
+  std::optional<Calibration> calibration;
 };
 
 /// Reads a profile; "builtin:robots/s4y-ros2.yaml" for the shipped one. InputError with

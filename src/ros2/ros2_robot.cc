@@ -127,7 +127,11 @@ void Ros2Robot::Drain() {
     if (have_odom_ && t < odom_stamp_) return Reject(s_->odom.Topic(), "a stamp earlier than the one before");
     odom_stamp_ = t;
     data_.time = t;
-    data_.odometry = {pose.position.x, pose.position.y, yaw};
+    // A calibrated odometry scale stretches the way travelled from the first pose.
+    if (!odom_origin_) odom_origin_ = Vec2{pose.position.x, pose.position.y};
+    const double k = profile_.calibration ? profile_.calibration->odometry_scale : 1.0;
+    data_.odometry = {odom_origin_->x + k * (pose.position.x - odom_origin_->x),
+                      odom_origin_->y + k * (pose.position.y - odom_origin_->y), yaw};
     have_odom_ = new_odom_ = true;
   });
   const auto psd_value = [](double r, const PsdSpec& spec) {

@@ -68,8 +68,9 @@ class Ros2Robot : public Robot {
   std::optional<RobotFault> fault_;
   SensorData data_;  // what is known now, in robot time
   bool have_odom_ = false, new_odom_ = false;
-  std::optional<double> t0_;  // the first odometry stamp (s)
-  double odom_stamp_ = 0;     // s, of the latest odometry, robot time
+  std::optional<double> t0_;         // the first stamp seen (s)
+  std::optional<Vec2> odom_origin_;  // the first odometry position
+  double odom_stamp_ = 0;            // s, of the latest odometry, robot time
   std::vector<double> psd_stamp_;
   double camera_stamp_ = -1, joint_stamp_ = -1;
   std::optional<CameraFrame> frame_;  // the newest image not yet handed over

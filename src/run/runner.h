@@ -53,6 +53,8 @@ class Runner {
   /// The packet the next tick acts on.
   const SensorData& Data() const { return data_; }
   bool Finished() const { return finished_; }
+  /// The robot's ground truth as of the last sense (nullopt on a robot without it).
+  const std::optional<GroundTruth>& Truth() const { return truth_; }
   uint64_t Ticks() const { return ticks_; }
   /// Restarts pacing from now (after a pause the console does not race to catch up).
   void ResetPacing() { pacer_ = Pacer(pacer_.Speed()); }

@@ -53,8 +53,8 @@ TEST(Ros2Profile, BadProfilesSayWhereAndWhat) {
   const std::string robot = "robot: builtin:robots/s4y.robi\n";
   const std::string psds = "psds: {PSD_FRONT: f, PSD_LEFT: l, PSD_RIGHT: r}\n";
   EXPECT_EQ(Error(robot + psds + "topic: {}\n"),
-            "p.yaml:3:1: unknown key 'topic' in 'profile' (expected name, namespace, pan_joint, psds, robot, scan, "
-            "timeouts, topics)");
+            "p.yaml:3:1: unknown key 'topic' in 'profile' (expected calibration, name, namespace, pan_joint, psds, "
+            "robot, scan, timeouts, topics)");
   EXPECT_EQ(Error(robot + "psds: {PSD_FRONT: f, PSD_LEFT: l}\n"),
             "p.yaml:2:7: no topic for the robot's PSD_RIGHT (under 'psds:', or give 'scan:')");
   EXPECT_EQ(Error(robot + psds + "topics: {odom: 'odom topic'}\n"),
@@ -68,6 +68,21 @@ TEST(Ros2Profile, BadProfilesSayWhereAndWhat) {
             "p.yaml:1:1: expected a robot profile: a map with robot, namespace, topics, psds, timeouts");
   EXPECT_NE(Error("robot: nowhere.robi\n").find("p.yaml:1:8: robot file: "), std::string::npos);
   EXPECT_EQ(Error(robot + psds + "topics: {odom: }\n"), "p.yaml:3:16: 'odom' needs a topic");
+}
+
+TEST(Ros2Profile, ACalibrationSetsTheRobotsLimits) {
+  const Ros2Profile p = ParseRos2Profile(
+      "robot: builtin:robots/s4y.robi\npsds: {PSD_FRONT: f, PSD_LEFT: l, PSD_RIGHT: r}\n"
+      "calibration: {max_accel: 0.8, max_turn_accel_deg: 500, motor_lag: 0.08, deadband: 0.03, odometry_scale: 0.98}\n",
+      "p.yaml");
+  ASSERT_TRUE(p.calibration);
+  EXPECT_DOUBLE_EQ(p.robot.max_accel, 0.8);
+  EXPECT_DOUBLE_EQ(p.robot.max_turn_accel, DegToRad(500));
+  EXPECT_DOUBLE_EQ(p.calibration->motor_lag, 0.08);
+  EXPECT_DOUBLE_EQ(p.calibration->odometry_scale, 0.98);
+  EXPECT_EQ(Error("robot: builtin:robots/s4y.robi\npsds: {PSD_FRONT: f, PSD_LEFT: l, PSD_RIGHT: r}\n"
+                  "calibration: {odometry_scale: 3}\n"),
+            "p.yaml:3:31: expected a number from 0.5 to 2 for 'odometry_scale'");
 }
 
 }  // namespace

@@ -154,6 +154,72 @@ TEST(Ros2Cli, NoRobotMeansExitTwoNamingTheSilentTopics) {
       << r.out;
 }
 
+// 3.6.1's calibration against a served robot whose dynamics differ from the defaults (S4Y's
+// 1.5 m/s^2, 1200 deg/s^2, no lag, no deadband): the fit recovers them within 10 % (the
+// accelerations), 10 ms (lag, camera latency) and 5 mm/s (deadband), and the profile it writes
+// loads.
+TEST(Ros2Cli, CalibrationRecoversTheServedRobotsDynamics) {
+  const std::string truth = mbl::test::TempPath("truth.yaml");
+  std::ofstream(truth) << "robot: builtin:robots/s4y.robi\n"
+                          "psds: {PSD_FRONT: psd/front, PSD_LEFT: psd/left, PSD_RIGHT: psd/right}\n"
+                          "calibration: {max_accel: 0.8, max_turn_accel_deg: 500, motor_lag: 0.08, deadband: 0.03, "
+                          "camera_latency: 0.04}\n";
+  const std::string log = mbl::test::TempPath("serve175.log");
+  const pid_t serve = Spawn("serve " MBL_SOURCE_DIR
+                            "/src/ros2/test/scenes/calibration.sim --ros2 --domain 175 --speed 4 "
+                            "--noise ideal --profile " +
+                                truth,
+                            log);
+  const std::string out = mbl::test::TempPath("calibrated.yaml");
+  const auto r = RunMbl("calibrate --robot ros2 --domain 175 --json -o " + out, false);
+  kill(serve, SIGINT);
+  Wait(serve);
+  ASSERT_EQ(r.code, 0) << r.out << Read(log);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["max_accel_m_s2"].get<double>(), 0.8, 0.08);
+  EXPECT_NEAR(j["max_turn_accel_deg_s2"].get<double>(), 500, 50);
+  EXPECT_NEAR(j["motor_lag_s"].get<double>(), 0.08, 0.01);
+  EXPECT_NEAR(j["deadband_m_s"].get<double>(), 0.03, 0.005);
+  EXPECT_NEAR(j["camera_latency_s"].get<double>(), 0.04, 0.01);
+  EXPECT_NEAR(j["odometry_scale"].get<double>(), 1, 0.02);  // ideal encoders, measured against the wall
+  const std::string text = Read(out);
+  EXPECT_NE(text.find("robot: builtin:robots/s4y.robi"), std::string::npos) << text;
+  EXPECT_NE(text.find("calibration:"), std::string::npos) << text;
+  EXPECT_EQ(RunMbl("serve --ros2 --duration 0.05 --domain 176 --profile " + out).code, 0);
+}
+
+TEST(Ros2Cli, CalibrationStopsWhenAWallIsTooNear) {
+  const std::string log = mbl::test::TempPath("serve177.log");
+  // The robot faces a wall 1 m ahead: the first step forward brings it within 0.85 m.
+  const pid_t serve =
+      Spawn("serve " MBL_SOURCE_DIR "/src/ros2/test/scenes/calibration.sim --ros2 --domain 177 --speed 4", log);
+  const auto r =
+      RunMbl("calibrate --robot ros2 --domain 177 --min-distance 0.85 -o " + mbl::test::TempPath("never.yaml"));
+  kill(serve, SIGINT);
+  Wait(serve);
+  EXPECT_EQ(r.code, 1) << r.out << Read(log);
+  EXPECT_NE(r.out.find("stopped early: PSD_FRONT reads"), std::string::npos) << r.out;
+}
+
+TEST(Ros2Cli, ARunOverRos2IsRecordedForWhyAndPathButNotReplayed) {
+  const std::string log = mbl::test::TempPath("serve178.log");
+  const pid_t serve = Spawn("serve --ros2 --domain 178 --speed 4 --duration 300", log);
+  const std::string rec = mbl::test::TempPath("ros2.mcap");
+  const auto r = RunMbl("run --robot ros2 --domain 178 --time-limit 20 --record " + rec);
+  kill(serve, SIGINT);
+  Wait(serve);
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  const auto why = RunMbl("why " + rec + " --time 5");
+  EXPECT_EQ(why.code, 0) << why.out;
+  const std::string svg = mbl::test::TempPath("ros2-path.svg");
+  const auto path = RunMbl("path " + rec + " -o " + svg);
+  EXPECT_EQ(path.code, 0) << path.out;
+  const auto replay = RunMbl("replay " + rec + " --verify");
+  EXPECT_EQ(replay.code, 2);
+  EXPECT_NE(replay.out.find("recorded on a ROS 2 robot (ros2): there is nothing to simulate again"), std::string::npos)
+      << replay.out;
+}
+
 TEST(Ros2Cli, BadServeAndRobotOptionsAreRefused) {
   EXPECT_EQ(RunMbl("serve").code, 2);  // which transport?
   auto r = RunMbl("serve --ros2 --speed max");
