@@ -14,7 +14,8 @@ add_custom_command(
   DEPENDS ${_idl}
   COMMENT "idlc: ROS 2 messages")
 add_library(mbl_ros2_messages STATIC ${_idl_out}/ros2_messages.c)
-target_include_directories(mbl_ros2_messages PUBLIC $<BUILD_INTERFACE:${_idl_out}>)
+# SYSTEM: its names (ROS 2's, with double underscores) are not ours to lint.
+target_include_directories(mbl_ros2_messages SYSTEM PUBLIC $<BUILD_INTERFACE:${_idl_out}>)
 target_link_libraries(mbl_ros2_messages PUBLIC CycloneDDS::ddsc)
 # Generated C: the project's C++ warning flags do not apply to it.
 target_compile_options(mbl_ros2_messages PRIVATE -w)
@@ -25,7 +26,7 @@ target_include_directories(mbl_ros2 PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 target_link_libraries(mbl_ros2 PUBLIC mbl_robot mbl_ros2_messages PRIVATE mbl_sim mbl_run yaml-cpp)
 
 mbl_test(ros2_test SOURCES test/calibrate_test.cc test/dds_test.cc test/profile_test.cc test/ros2_robot_test.cc LIBS mbl_ros2 mbl_sim)
-target_include_directories(ros2_test PRIVATE ${_idl_out})
+target_include_directories(ros2_test SYSTEM PRIVATE ${_idl_out})
 
 # mbl serve and mbl run --robot ros2 end to end, as processes (runs the mbl binary).
 mbl_test(ros2_cli_test SOURCES test/ros2_cli_test.cc LIBS mbl_ros2_messages nlohmann_json::nlohmann_json)
