@@ -6,6 +6,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "app/builtins.h"
 #include "app/commands.h"
@@ -48,6 +49,7 @@ void AddConsoleCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--speed", *speed, "Simulated seconds per wall second: a number or 'max' (default 1: real time)");
   CLI::Option* driver = AddRunOptions(*cmd, *o);
+  AddRobotOptions(*cmd, *o);
   cmd->add_option("--port", server->port, "TCP port (0: any free port; the URL printed says which)")
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--bind", server->bind,
@@ -70,8 +72,15 @@ void AddConsoleCommand(CLI::App& app) {
       "shows the table as it learns, Save Q table writes it (--qtable, default learned.q)");
   cmd->add_option("--exit-after", *exit_after, "Stop after this many wall-clock seconds (for tests)")
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([scene, o, speed, server, replay, exit_after, display_hz, learn_mode, driver, out_dir] {
-    o->speed = ParseSpeed(*speed);
+  cmd->callback([cmd, scene, o, speed, server, replay, exit_after, display_hz, learn_mode, driver, out_dir] {
+    const bool ros2 = OnRos2(*o);
+    if (ros2 && cmd->count("--speed") > 0)
+      throw InputError({"--speed", 0, 0},
+                       "a ROS 2 robot runs in its own time (mbl serve --speed sets the simulator's)");
+    if (ros2 && (*learn_mode || !replay->empty()))
+      throw InputError({"--robot", 0, 0}, "a ROS 2 robot is driven live: not with --learn or --replay");
+    o->speed = ros2 ? std::numeric_limits<double>::infinity() : ParseSpeed(*speed);
+    o->dds_domain = DomainFromEnvironment(*cmd, o->dds_domain);
     console::CheckBindAddress(server->bind);
     ConsoleSettings settings;
     settings.out_dir = *out_dir;
@@ -109,7 +118,10 @@ void AddConsoleCommand(CLI::App& app) {
           }
           if (o->qtable.empty()) o->qtable = "learned.q";
         }
-        const WorldModel world = settings.learn ? LearningWorld(LoadRobot("S4Y")) : LoadScene(*scene);
+        // Over ROS 2 the scene only draws the map (and scores nothing): none unless named.
+        const WorldModel world = settings.learn                 ? LearningWorld(LoadRobot("S4Y"))
+                                 : ros2 && scene->scene.empty() ? WorldModel{}
+                                                                : LoadScene(*scene);
         if (!settings.learn) MakeDriver(*o);  // validates --driver / --qtable before serving
         RunLiveConsole(web, *scene, world, *o, settings, stop);
       }

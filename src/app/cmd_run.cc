@@ -74,7 +74,7 @@ uint32_t DomainFromEnvironment(const CLI::App& cmd, uint32_t domain) {
 }
 
 WorldModel RobotRunWorld(const CLI::App& cmd, const SceneArgs& scene, RunOptions& options, const std::string& speed) {
-  const bool ros2 = !options.robot.empty() && options.robot != "sim";
+  const bool ros2 = OnRos2(options);
   options.dds_domain = DomainFromEnvironment(cmd, options.dds_domain);
   if (ros2 && cmd.count("--speed") > 0) {
     throw InputError({"--speed", 0, 0}, "a ROS 2 robot runs in its own time (mbl serve --speed sets the simulator's)");

@@ -19,6 +19,7 @@
 #include "learn/qtable.h"
 #include "record/frame.h"
 #include "record/trace.h"
+#include "ros2/ros2_robot.h"
 #include "run/runner.h"
 #include "sim/builtin_files.h"
 
@@ -164,6 +165,11 @@ class LiveSession {
         world_json_(WorldJson(world)),
         actions_(ActionsToJson(*table_.vocabulary().actions)) {
     config_.time_limit = options.time_limit;
+    if (OnRos2(options)) {  // one robot for the whole session: a real one cannot be put back
+      ros2_ = MakeRos2Robot(options);
+      ros2_->WaitForTopics();
+      spec_ = ros2_->Spec();
+    }
     channels_ = console::AddConsoleChannels(server_, false);
     server_.OnClientMessage([this](const console::ClientMessage& m) { mailbox_.Post(m); });
     server_.OnSubscribe([this](uint64_t client, uint32_t channel) {
@@ -174,7 +180,7 @@ class LiveSession {
     if (settings_.learn) {
       learn::LearnParams params;
       params.replay = 8;
-      learner_ = std::make_unique<learn::QLearner>(learn::DefaultProblem(world_.robot), params, options_.seed);
+      learner_ = std::make_unique<learn::QLearner>(learn::DefaultProblem(spec_), params, options_.seed);
     } else if (options_.driver == "learned" && navigation_) {
       qtable_ = LoadDriverTable(options_.qtable);
     }
@@ -192,7 +198,12 @@ class LiveSession {
     while (!stop()) {
       // The next tick is due when the wall clock catches up with simulated time (--speed).
       Clock::time_point due = Clock::now();
-      const bool idle = !mode_.Ticks();
+      const bool idle = !mode_.Ticks() || (ros2_ && runner_->Finished());
+      // A paused (or finished) real robot is told to stand still rather than left driving.
+      if (ros2_ && idle != ros2_idle_) {
+        if (idle) ros2_->Stop();
+        ros2_idle_ = idle;
+      }
       if (!idle && std::isfinite(options_.speed)) {
         due = wall_ref_ + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>((runner_->Data().time - sim_ref_) / options_.speed));
@@ -231,7 +242,13 @@ class LiveSession {
   void Restart() {
     runner_.reset();  // it refers to the robot and module below
     rng_ = std::make_unique<Rng>(options_.seed);
-    robot_ = std::make_unique<SimRobot>(world_, SimOptions(options_, world_), *rng_);
+    if (ros2_) {
+      ros2_->Stop();
+      robot_ = ros2_.get();
+    } else {
+      sim_ = std::make_unique<SimRobot>(world_, SimOptions(options_, world_), *rng_);
+      robot_ = sim_.get();
+    }
     nav_ = nullptr;
     module_.reset();
     learning_driver_ = nullptr;
@@ -244,13 +261,13 @@ class LiveSession {
       } else {
         driver = MakeDriver(options_);
       }
-      auto nav = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", world_.robot, table_, config_,
-                                                    NavGoal{}, *rng_, std::move(driver));
+      auto nav = std::make_unique<NavigationModule>(learner_ ? "learn" : "find_goal", spec_, table_, config_, NavGoal{},
+                                                    *rng_, std::move(driver));
       nav_ = nav.get();
       module_ = std::move(nav);
     } else {  // another registered goal-module, made by its type as `mbl run --module` makes it
       const std::map<std::string, std::string> module_options = ModuleOptions(options_);
-      module_ = type_->make({options_.module, world_.robot, table_, *rng_, options_.time_limit, nullptr, nullptr,
+      module_ = type_->make({options_.module, spec_, table_, *rng_, options_.time_limit, nullptr, nullptr,
                              options_.config, module_options});
     }
     runner_ = std::make_unique<Runner>(*robot_, *module_);
@@ -388,7 +405,7 @@ class LiveSession {
     if (const auto& n = running ? goal_setter_ : last_executed_) {
       in_control = {{"rule", n->rule}, {"action", n->action}, {"since", n->time}, {"running", running}};
     }
-    const CollisionCounts& c = robot_->Sim().Collisions();
+    const CollisionCounts c = sim_ ? sim_->Sim().Collisions() : CollisionCounts{};
     const nlohmann::json extras = {{"in_control", in_control},
                                    {"decisions", decisions},
                                    {"decisions_dropped", decisions_dropped_},
@@ -455,7 +472,7 @@ class LiveSession {
         {"status", StatusName(module_->Status())},
         {"drive", {{"v", manual_v_}, {"omega", manual_omega_}}},
         {"qtable", QTableJson()},
-        {"robot", RobotJson(world_.robot)},
+        {"robot", RobotJson(spec_)},
         {"world", world_json_},
         {"wall_time_ms", console::WallTimeMs()}};
     Send(channels_.console, record::LogTime(runner_->Data().time),
@@ -515,7 +532,7 @@ class LiveSession {
   std::string CmdDrive(const console::CommandArgs& a) {
     if (!mode_.Manual()) throw std::invalid_argument("drive needs manual mode (manual on first)");
     const double v = a.Number("v"), omega = a.Number("omega");
-    const RobotSpec& spec = robot_->Spec();
+    const RobotSpec& spec = spec_;
     manual_v_ = std::clamp(v, -spec.max_speed, spec.max_speed);
     manual_omega_ = std::clamp(omega, -spec.max_turn, spec.max_turn);
     manual_drive_ = true;
@@ -580,7 +597,7 @@ class LiveSession {
     recorder_ = std::make_unique<RunRecorder>(file, scene_, world_, o);
     record_file_ = file;
     recorded_frames_ = 0;
-    demos_.emplace(qtable_ ? qtable_->Def() : learn::DefaultProblem(robot_->Spec()));
+    demos_.emplace(qtable_ ? qtable_->Def() : learn::DefaultProblem(spec_));
     return "recording every tick to " + file;
   }
 
@@ -701,7 +718,11 @@ class LiveSession {
   console::EchoBox echo_;
 
   std::unique_ptr<Rng> rng_;
-  std::unique_ptr<SimRobot> robot_;
+  RobotSpec spec_ = world_.robot;          // the robot the modules are for: the scene's or the ROS 2 profile's
+  std::unique_ptr<ros2::Ros2Robot> ros2_;  // --robot ros2: the session's robot
+  bool ros2_idle_ = false;
+  std::unique_ptr<SimRobot> sim_;  // otherwise: the simulated robot, new on each restart
+  Robot* robot_ = nullptr;
   std::unique_ptr<GoalModule> module_;
   NavigationModule* nav_ = nullptr;  // module_, when it is the navigation module
   std::unique_ptr<Runner> runner_;

@@ -137,8 +137,6 @@ SimRobotOptions SimOptions(const RunOptions& options, const WorldModel& world) {
   return sim;
 }
 
-namespace {
-
 std::unique_ptr<ros2::Ros2Robot> MakeRos2Robot(const RunOptions& options) {
   std::string profile = ros2::kDefaultProfile;
   if (options.robot.starts_with("ros2:")) {
@@ -158,8 +156,6 @@ std::unique_ptr<ros2::Ros2Robot> MakeRos2Robot(const RunOptions& options) {
   }
 }
 
-}  // namespace
-
 SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
     : world_(world),
       options_(options),
@@ -167,7 +163,7 @@ SceneRun::SceneRun(const WorldModel& world, const RunOptions& options)
       type_(&RunModuleType(options)),
       table_(LoadModuleTable(*type_, options.rules)),
       module_options_(ModuleOptions(options)) {
-  if (options.robot.empty() || options.robot == "sim") {
+  if (!OnRos2(options)) {
     auto sim = std::make_unique<SimRobot>(world, SimOptions(options, world), rng_);
     sim_ = sim.get();
     spec_ = &world.robot;

@@ -135,6 +135,12 @@ FrameObserver TraceTo(std::ostream& out);
 void WritePathSvg(const WorldModel& world, const std::string& points, const std::string& file,
                   const ExploreMap::Image* grid = nullptr);
 
+/// The ROS 2 robot `options.robot` names ("ros2" or "ros2:PROFILE"), joined to its DDS domain
+/// (InputError for a bad name, profile or network; it has not yet waited for the topics).
+std::unique_ptr<ros2::Ros2Robot> MakeRos2Robot(const RunOptions& options);
+/// True when `options.robot` names a ROS 2 robot.
+inline bool OnRos2(const RunOptions& options) { return !options.robot.empty() && options.robot != "sim"; }
+
 /// A run ready to tick. InputError on bad options or files.
 class SceneRun {
  public:

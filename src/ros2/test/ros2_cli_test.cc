@@ -142,6 +142,18 @@ TEST(Ros2Cli, CtrlCStopsTheRobotAndEndsTheRunAborted) {
   EXPECT_EQ(fake.Twists().back(), std::make_pair(0.0, 0.0));
 }
 
+TEST(Ros2Cli, TheLiveConsoleDrivesARos2RobotAndLeavesItStanding) {
+  mbl::ros2::test::FakeRobot fake(179);
+  Ticking ticking(fake);
+  const auto r = RunMbl("console --robot ros2 --domain 179 --port 0 --exit-after 4");
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto twists = fake.Twists();
+  ASSERT_GT(twists.size(), 50u) << r.out;  // the navigation module drove it, tick by tick
+  EXPECT_EQ(twists.back(), std::make_pair(0.0, 0.0));
+  EXPECT_EQ(RunMbl("console --robot ros2 --learn --exit-after 1").code, 2);
+}
+
 TEST(Ros2Cli, NoRobotMeansExitTwoNamingTheSilentTopics) {
   const std::string profile = mbl::test::TempPath("quick.yaml");
   std::ofstream(profile) << "robot: builtin:robots/s4y.robi\npsds: {PSD_FRONT: psd/front, PSD_LEFT: psd/left, "
