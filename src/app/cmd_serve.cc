@@ -37,7 +37,8 @@ void AddServeCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.09));
   AddNoiseOptions(*cmd, o->noise, o->noise_scale);
   AddDdsOptions(*cmd, o->dds_domain, o->dds_interface);
-  cmd->callback([cmd, scene, o, speed, profile, serve] {
+  // Every option's storage is captured, --ros2's too: CLI11 writes to it after this returns.
+  cmd->callback([cmd, scene, o, ros2, speed, profile, serve] {
     serve->speed = ParseSpeed(*speed);
     if (!(serve->speed < std::numeric_limits<double>::infinity()))
       throw InputError({"--speed", 0, 0}, "a served robot keeps to a clock: give a number, not max");
@@ -70,8 +71,9 @@ void AddServeCommand(CLI::App& app) {
               << "x real time; Ctrl-C ends\n";
     const ros2::ServeStats s = server->Run(*serve);
     std::cerr << "serve: " << s.ticks << " ticks, " << s.sim_time << " s simulated in " << s.wall_time << " s ("
-              << s.cpu_time << " s CPU, " << s.publish_cpu << " s of it publishing), " << s.commands << " commands, "
-              << s.late_ticks << " ticks late, " << s.command_timeouts << " cmd_vel timeouts\n";
+              << s.cpu_time << " s CPU, " << s.publish_cpu << " s of it publishing), " << s.commands << " commands ("
+              << s.rejected << " not numbers, dropped), " << s.late_ticks << " ticks late, " << s.command_timeouts
+              << " cmd_vel timeouts\n";
   });
 }
 

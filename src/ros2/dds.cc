@@ -159,6 +159,14 @@ int MatchedWriters(dds_entity_t reader) {
 
 }  // namespace detail
 
+const dds_topic_descriptor_t& HumbleRangeType() {
+  const dds_topic_descriptor_t& d = humble_sensor_msgs_msg_dds__Range__desc;
+  static const dds_topic_descriptor_t renamed{
+      d.m_size, d.m_align, d.m_flagset,        d.m_nkeys,      "sensor_msgs::msg::dds_::Range_", d.m_keys, d.m_nops,
+      d.m_ops,  d.m_meta,  d.type_information, d.type_mapping, d.restrict_data_representation};
+  return renamed;
+}
+
 builtin_interfaces_msg_dds__Time_ ToStamp(double seconds) {
   const double whole = std::floor(seconds);
   auto nanos = static_cast<int64_t>(std::llround((seconds - whole) * 1e9));

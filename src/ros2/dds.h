@@ -161,6 +161,10 @@ using LaserScan = sensor_msgs_msg_dds__LaserScan_;
 using JointState = sensor_msgs_msg_dds__JointState_;
 using Float64 = std_msgs_msg_dds__Float64_;
 using Clock = rosgraph_msgs_msg_dds__Clock_;
+using HumbleRange = humble_sensor_msgs_msg_dds__Range_;  ///< sensor_msgs/Range before Iron
 }  // namespace msg
+
+/// The descriptor of Humble's sensor_msgs/Range under the type name ROS 2 gives it on the wire.
+const dds_topic_descriptor_t& HumbleRangeType();
 
 }  // namespace mbl::ros2

@@ -95,7 +95,7 @@ Ros2Profile ParseRos2Profile(const std::string& text, const std::string& filenam
   YAML::Node robot_node, psds_node;
   bool has_robot = false, has_psds = false;
   p.Each(root, "profile",
-         {"name", "robot", "namespace", "topics", "pan_joint", "psds", "scan", "timeouts", "calibration"},
+         {"name", "robot", "distro", "namespace", "topics", "pan_joint", "psds", "scan", "timeouts", "calibration"},
          [&](const std::string& key, const YAML::Node& v, const YAML::Node&) {
            if (key == "name") {
              p.Text(v, key);
@@ -104,6 +104,13 @@ Ros2Profile ParseRos2Profile(const std::string& text, const std::string& filenam
              has_robot = true;
            } else if (key == "namespace") {
              profile.ns = v.IsNull() ? "" : p.Topic(v, key);
+           } else if (key == "distro") {
+             const std::string d = p.Text(v, key);
+             if (d == "foxy" || d == "galactic" || d == "humble") {
+               profile.range_without_variance = true;
+             } else if (!(d == "iron" || d == "jazzy" || d == "kilted" || d == "rolling")) {
+               p.Fail(v, "unknown ROS 2 distribution '" + d + "' (expected humble, iron, jazzy, kilted or rolling)");
+             }
            } else if (key == "pan_joint") {
              profile.pan_joint = p.Text(v, key);
            } else if (key == "topics") {

@@ -32,6 +32,8 @@ struct Ros2Profile {
   std::string ground_truth = "ground_truth/odom";  ///< optional: when published, scores the run
   std::string clock = "clock";
   std::string pan_joint = "camera_pan";
+  /// The robot's ROS 2 distribution's sensor_msgs/Range: true for Humble and before (no variance).
+  bool range_without_variance = false;
   /// Range topic of each PSD, in robot.psds order (empty when `scan` stands for them).
   std::vector<std::string> psd_topics;
   /// A LaserScan topic whose rays within scan_sector/2 of each PSD's direction make its reading.

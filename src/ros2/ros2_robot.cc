@@ -49,7 +49,9 @@ struct Ros2Robot::Streams {
   Writer<msg::Twist> cmd_vel;
   Reader<msg::Twist> cmd_vel_peers;  // counts the writers of cmd_vel: ours and any other's
   Reader<msg::Odometry> odom;
-  std::vector<Reader<msg::Range>> psds;
+  std::vector<Reader<msg::Range>> psds;               // Range with variance (Iron and after) ...
+  std::vector<Reader<msg::HumbleRange>> humble_psds;  // ... or without (Humble and before)
+  std::vector<std::string> psd_topics;                // either's, in the robot's PSD order
   std::optional<Reader<msg::LaserScan>> scan;
   std::optional<Reader<msg::Image>> camera;
   std::optional<Reader<msg::JointState>> joints;
@@ -63,8 +65,14 @@ struct Ros2Robot::Streams {
         cmd_vel(participant, TopicName(p.ns, p.cmd_vel), geometry_msgs_msg_dds__Twist__desc, Qos::kReliable),
         cmd_vel_peers(participant, TopicName(p.ns, p.cmd_vel), geometry_msgs_msg_dds__Twist__desc, Qos::kReliable),
         odom(participant, TopicName(p.ns, p.odom), nav_msgs_msg_dds__Odometry__desc, Qos::kSensorData) {
-    for (const std::string& topic : p.psd_topics)
-      psds.emplace_back(participant, TopicName(p.ns, topic), sensor_msgs_msg_dds__Range__desc, Qos::kSensorData);
+    for (const std::string& topic : p.psd_topics) {
+      psd_topics.push_back(TopicName(p.ns, topic));
+      if (p.range_without_variance) {
+        humble_psds.emplace_back(participant, psd_topics.back(), HumbleRangeType(), Qos::kSensorData);
+      } else {
+        psds.emplace_back(participant, psd_topics.back(), sensor_msgs_msg_dds__Range__desc, Qos::kSensorData);
+      }
+    }
     if (!p.scan.empty())
       scan.emplace(participant, TopicName(p.ns, p.scan), sensor_msgs_msg_dds__LaserScan__desc, Qos::kSensorData);
     if (!p.camera.empty())
@@ -140,16 +148,20 @@ void Ros2Robot::Drain() {
     if (r > spec.max_range) return std::numeric_limits<double>::infinity();
     return std::max(r, spec.min_range);
   };
-  for (size_t i = 0; i < s_->psds.size(); ++i) {
-    s_->psds[i].Take([&](const msg::Range& m, const dds_sample_info_t&) {
-      const auto stamp = StampOf(m.header);
-      if (!stamp) return Reject(s_->psds[i].Topic(), "a stamp that is not a time");
-      if (std::isnan(m.range)) return Reject(s_->psds[i].Topic(), "a range that is not a number (NaN)");
-      const double t = robot_time(*stamp);
-      data_.psd[i] = {t, psd_value(m.range, p.robot.psds[i])};
-      psd_stamp_[i] = t;
-    });
-  }
+  const auto take_ranges = [&](auto& readers) {
+    for (size_t i = 0; i < readers.size(); ++i) {
+      readers[i].Take([&](const auto& m, const dds_sample_info_t&) {
+        const auto stamp = StampOf(m.header);
+        if (!stamp) return Reject(readers[i].Topic(), "a stamp that is not a time");
+        if (std::isnan(m.range)) return Reject(readers[i].Topic(), "a range that is not a number (NaN)");
+        const double t = robot_time(*stamp);
+        data_.psd[i] = {t, psd_value(m.range, p.robot.psds[i])};
+        psd_stamp_[i] = t;
+      });
+    }
+  };
+  take_ranges(s_->psds);
+  take_ranges(s_->humble_psds);
   if (s_->scan) {
     s_->scan->Take([&](const msg::LaserScan& m, const dds_sample_info_t&) {
       const auto stamp = StampOf(m.header);
@@ -261,7 +273,7 @@ void Ros2Robot::CheckStreams() {
     return true;
   };
   for (size_t i = 0; i < psd_stamp_.size(); ++i) {
-    const std::string& topic = s_->scan ? s_->scan->Topic() : s_->psds[i].Topic();
+    const std::string& topic = s_->scan ? s_->scan->Topic() : s_->psd_topics[i];
     if (stale(topic, psd_stamp_[i], profile_.psd_timeout)) return;
   }
   if (s_->camera && stale(s_->camera->Topic(), camera_stamp_, profile_.camera_timeout)) return;
@@ -276,7 +288,7 @@ void Ros2Robot::WaitForTopics() {
     std::vector<std::string> silent;
     if (!have_odom_) silent.push_back(s_->odom.Topic());
     for (size_t i = 0; i < psd_stamp_.size(); ++i) {
-      const std::string& topic = s_->scan ? s_->scan->Topic() : s_->psds[i].Topic();
+      const std::string& topic = s_->scan ? s_->scan->Topic() : s_->psd_topics[i];
       if (psd_stamp_[i] < 0 && std::find(silent.begin(), silent.end(), topic) == silent.end()) silent.push_back(topic);
     }
     if (s_->camera && camera_stamp_ < 0) silent.push_back(s_->camera->Topic());
@@ -290,10 +302,26 @@ void Ros2Robot::WaitForTopics() {
     if (g_stop.load()) throw InputError({"ros2", 0, 0}, "interrupted while waiting for " + list);
     const double waited = Seconds(SteadyClock::now() - start);
     if (waited > profile_.start_timeout) {
+      // A range topic with a publisher but no message read: the robot's Range is another
+      // distribution's (DDS matched the type name, the bytes did not fit).
+      std::string unreadable;
+      for (size_t i = 0; i < s_->psds.size(); ++i) {
+        if (psd_stamp_[i] < 0 && s_->psds[i].Matched() > 0)
+          unreadable += (unreadable.empty() ? "" : ", ") + s_->psd_topics[i];
+      }
+      for (size_t i = 0; i < s_->humble_psds.size(); ++i) {
+        if (psd_stamp_[i] < 0 && s_->humble_psds[i].Matched() > 0)
+          unreadable += (unreadable.empty() ? "" : ", ") + s_->psd_topics[i];
+      }
+      const std::string hint =
+          unreadable.empty() ? ""
+                             : "; " + unreadable + " " + (unreadable.find(',') == std::string::npos ? "has" : "have") +
+                                   " a publisher whose messages do not read as this profile's sensor_msgs/Range: is "
+                                   "the robot's ROS 2 another distribution? (`distro: humble` in the profile, or not)";
       throw InputError({"ros2", 0, 0}, "no valid message on " + list + " within " +
                                            FormatNumber(profile_.start_timeout) + " s (DDS domain " +
                                            std::to_string(s_->participant.Domain()) +
-                                           "): is the robot publishing them? (`ros2 topic list` on its side)");
+                                           "): is the robot publishing them? (`ros2 topic list` on its side)" + hint);
     }
     if (!said && waited > 0.5) {
       log_ << "ros2: waiting for " << list << " (domain " << s_->participant.Domain() << ")\n" << std::flush;

@@ -36,7 +36,8 @@ struct SimServer::Streams {
   Writer<msg::Clock> clock;
   Writer<msg::Odometry> odom;
   Writer<msg::Odometry> truth;
-  std::vector<Writer<msg::Range>> psds;
+  std::vector<Writer<msg::Range>> psds;               // as Iron and after have it ...
+  std::vector<Writer<msg::HumbleRange>> humble_psds;  // ... or Humble (the profile's distro)
   std::optional<Writer<msg::Image>> camera;
   std::optional<Writer<msg::JointState>> joints;
   Reader<msg::Twist> cmd_vel;
@@ -52,7 +53,11 @@ struct SimServer::Streams {
         cmd_vel(participant, TopicName(p.ns, p.cmd_vel), geometry_msgs_msg_dds__Twist__desc, Qos::kReliable) {
     for (size_t i = 0; i < robot.psds.size(); ++i) {
       const std::string topic = i < p.psd_topics.size() ? p.psd_topics[i] : "psd/" + robot.psds[i].name;
-      psds.emplace_back(participant, TopicName(p.ns, topic), sensor_msgs_msg_dds__Range__desc, Qos::kSensorData);
+      if (p.range_without_variance) {
+        humble_psds.emplace_back(participant, TopicName(p.ns, topic), HumbleRangeType(), Qos::kSensorData);
+      } else {
+        psds.emplace_back(participant, TopicName(p.ns, topic), sensor_msgs_msg_dds__Range__desc, Qos::kSensorData);
+      }
       psd_frames.push_back(robot.psds[i].name);
     }
     if (robot.camera) {
@@ -82,7 +87,7 @@ void SimServer::Publish(const SensorData& data) {
   const double t = data.time;
   s_->clock.Write(msg::Clock{ToStamp(t)});
   const RobotSpec& robot = world_.robot;
-  for (size_t i = 0; i < data.psd.size() && i < s_->psds.size(); ++i) {
+  for (size_t i = 0; i < data.psd.size() && i < s_->psd_frames.size(); ++i) {
     if (data.psd[i].time == psd_sent_[i]) continue;  // no new measurement
     psd_sent_[i] = data.psd[i].time;
     msg::Range r{};
@@ -93,7 +98,11 @@ void SimServer::Publish(const SensorData& data) {
     r.max_range = static_cast<float>(robot.psds[i].max_range);
     r.range = static_cast<float>(data.psd[i].distance);  // +inf: nothing within range (REP 117)
     r.variance = 0;
-    s_->psds[i].Write(r);
+    if (i < s_->humble_psds.size()) {
+      s_->humble_psds[i].Write({r.header, r.radiation_type, r.field_of_view, r.min_range, r.max_range, r.range});
+    } else if (i < s_->psds.size()) {
+      s_->psds[i].Write(r);
+    }
   }
   if (s_->joints) {
     char* names[] = {Chars(profile_.pan_joint.c_str())};
@@ -182,9 +191,6 @@ ServeStats SimServer::Run(const ServeOptions& options) {
     Publish(data);
     stats_.publish_cpu += ThreadCpu() - c0;
     ++stats_.ticks;
-    if (options.status_every > 0 && stats_.ticks % static_cast<uint64_t>(options.status_every) == 0) {
-      log_ << "serve: t = " << data.time << " s\n" << std::flush;
-    }
     if (StopRequested() || data.time >= options.duration) break;
     // The controller answers this tick's data while the wall clock catches up with the next.
     const double lag = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() -

@@ -18,8 +18,6 @@ namespace mbl::ros2 {
 struct ServeOptions {
   double speed = 1;                                           ///< simulated seconds per wall second
   double duration = std::numeric_limits<double>::infinity();  ///< s, simulated; then it ends
-  /// Echo each Nth tick's state to the log (0: none).
-  int status_every = 0;
 };
 
 struct ServeStats {

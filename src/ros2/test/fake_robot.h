@@ -30,9 +30,19 @@ struct Endpoint {
   bool reliable = false;
 };
 
+/// Humble's sensor_msgs/Range (no variance) under the type name ROS 2 puts on the wire.
+inline const dds_topic_descriptor_t& HumbleRange() {
+  const dds_topic_descriptor_t& d = humble_sensor_msgs_msg_dds__Range__desc;
+  static const dds_topic_descriptor_t named{
+      d.m_size, d.m_align, d.m_flagset,        d.m_nkeys,      "sensor_msgs::msg::dds_::Range_", d.m_keys, d.m_nops,
+      d.m_ops,  d.m_meta,  d.type_information, d.type_mapping, d.restrict_data_representation};
+  return named;
+}
+
 class FakeRobot {
  public:
-  explicit FakeRobot(uint32_t domain) {
+  /// `humble`: its ranges are Humble's sensor_msgs/Range.
+  explicit FakeRobot(uint32_t domain, bool humble = false) : humble_(humble) {
     JoinLoopback(domain);
     pp_ = dds_create_participant(domain, nullptr, nullptr);
     if (pp_ < 0) throw std::runtime_error("dds_create_participant failed");
@@ -44,7 +54,7 @@ class FakeRobot {
     dds_qset_history(reliable, DDS_HISTORY_KEEP_LAST, 100);
     odom_ = Writer("rt/odom", &nav_msgs_msg_dds__Odometry__desc, sensor);
     for (const char* t : {"rt/psd/front", "rt/psd/left", "rt/psd/right"})
-      psd_.push_back(Writer(t, &sensor_msgs_msg_dds__Range__desc, sensor));
+      psd_.push_back(Writer(t, humble ? &HumbleRange() : &sensor_msgs_msg_dds__Range__desc, sensor));
     image_ = Writer("rt/camera/image_raw", &sensor_msgs_msg_dds__Image__desc, sensor);
     joints_ = Writer("rt/joint_states", &sensor_msgs_msg_dds__JointState__desc, sensor);
     cmd_vel_ = Reader("rt/cmd_vel", &geometry_msgs_msg_dds__Twist__desc, reliable);
@@ -79,7 +89,13 @@ class FakeRobot {
       r.min_range = 0.05f;
       r.max_range = 2.0f;
       r.range = ranges[i];
-      dds_write(psd_[i], &r);
+      if (humble_) {
+        const humble_sensor_msgs_msg_dds__Range_ h{r.header,    r.radiation_type, r.field_of_view,
+                                                   r.min_range, r.max_range,      r.range};
+        dds_write(psd_[i], &h);
+      } else {
+        dds_write(psd_[i], &r);
+      }
     }
     char joint[] = "camera_pan";
     char* names[] = {joint};
@@ -181,6 +197,7 @@ class FakeRobot {
     }
   }
 
+  bool humble_ = false;
   dds_entity_t pp_ = 0;
   dds_entity_t odom_ = 0, image_ = 0, joints_ = 0, cmd_vel_ = 0, pan_ = 0;
   std::vector<dds_entity_t> psd_;

@@ -53,8 +53,8 @@ TEST(Ros2Profile, BadProfilesSayWhereAndWhat) {
   const std::string robot = "robot: builtin:robots/s4y.robi\n";
   const std::string psds = "psds: {PSD_FRONT: f, PSD_LEFT: l, PSD_RIGHT: r}\n";
   EXPECT_EQ(Error(robot + psds + "topic: {}\n"),
-            "p.yaml:3:1: unknown key 'topic' in 'profile' (expected calibration, name, namespace, pan_joint, psds, "
-            "robot, scan, timeouts, topics)");
+            "p.yaml:3:1: unknown key 'topic' in 'profile' (expected calibration, distro, name, namespace, pan_joint, "
+            "psds, robot, scan, timeouts, topics)");
   EXPECT_EQ(Error(robot + "psds: {PSD_FRONT: f, PSD_LEFT: l}\n"),
             "p.yaml:2:7: no topic for the robot's PSD_RIGHT (under 'psds:', or give 'scan:')");
   EXPECT_EQ(Error(robot + psds + "topics: {odom: 'odom topic'}\n"),
@@ -68,6 +68,15 @@ TEST(Ros2Profile, BadProfilesSayWhereAndWhat) {
             "p.yaml:1:1: expected a robot profile: a map with robot, namespace, topics, psds, timeouts");
   EXPECT_NE(Error("robot: nowhere.robi\n").find("p.yaml:1:8: robot file: "), std::string::npos);
   EXPECT_EQ(Error(robot + psds + "topics: {odom: }\n"), "p.yaml:3:16: 'odom' needs a topic");
+}
+
+TEST(Ros2Profile, TheDistributionSaysWhichRangeTheRobotSpeaks) {
+  const std::string base = "robot: builtin:robots/s4y.robi\npsds: {PSD_FRONT: f, PSD_LEFT: l, PSD_RIGHT: r}\n";
+  EXPECT_FALSE(ParseRos2Profile(base, "p.yaml").range_without_variance);
+  EXPECT_TRUE(ParseRos2Profile(base + "distro: humble\n", "p.yaml").range_without_variance);
+  EXPECT_FALSE(ParseRos2Profile(base + "distro: jazzy\n", "p.yaml").range_without_variance);
+  EXPECT_EQ(Error(base + "distro: hardhat\n"),
+            "p.yaml:3:9: unknown ROS 2 distribution 'hardhat' (expected humble, iron, jazzy, kilted or rolling)");
 }
 
 TEST(Ros2Profile, ACalibrationSetsTheRobotsLimits) {

@@ -170,6 +170,39 @@ TEST(Ros2Robot, NanRangesAreDroppedAndAFrozenRangeStreamStopsTheRobot) {
   EXPECT_NEAR(ticks * 0.02, TestProfile().psd_timeout, 0.05);
 }
 
+TEST(Ros2Robot, ReadsAHumbleRobotsRangesWhenTheProfileSaysSo) {
+  test::FakeRobot fake(159, true);
+  std::ostringstream log;
+  Ros2Profile profile = TestProfile();
+  profile.range_without_variance = true;  // distro: humble
+  Ros2Robot robot(profile, Domain(159), log);
+  fake.ranges[0] = 0.42f;
+  Ticker ticker{fake};
+  ticker.Tick();
+  robot.WaitForTopics();
+  ticker.Tick();
+  EXPECT_NEAR(robot.Sense().psd[0].distance, 0.42, 1e-6);
+}
+
+TEST(Ros2Robot, AHumbleRobotUnderAJazzyProfileIsToldApart) {
+  test::FakeRobot fake(160, true);
+  std::ostringstream log;
+  Ros2Profile profile = TestProfile();
+  profile.start_timeout = 0.6;
+  Ros2Robot robot(profile, Domain(160), log);
+  for (int i = 0; i < 5; ++i) fake.Publish(1000 + 0.02 * i, true);
+  try {
+    robot.WaitForTopics();
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no valid message on rt/psd/front, rt/psd/left, rt/psd/right"), std::string::npos) << what;
+    EXPECT_NE(what.find("have a publisher whose messages do not read as this profile's sensor_msgs/Range"),
+              std::string::npos)
+        << what;
+  }
+}
+
 TEST(Ros2Robot, StopsWhenTheOdometryStops) {
   test::FakeRobot fake(154);
   std::ostringstream log;
