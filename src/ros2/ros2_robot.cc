@@ -106,8 +106,16 @@ Ros2Robot::~Ros2Robot() {
 
 void Ros2Robot::Reject(const std::string& topic, const std::string& why) {
   ++rejected_;
+  // Each kind once, and a bounded number of kinds: a robot sending ever other sizes fills neither
+  // the memory nor the log.
+  constexpr size_t kKinds = 32;
   const std::string kind = topic + ": " + why;
-  if (std::find(warned_.begin(), warned_.end(), kind) != warned_.end()) return;
+  if (warned_.size() > kKinds || std::find(warned_.begin(), warned_.end(), kind) != warned_.end()) return;
+  if (warned_.size() == kKinds) {
+    warned_.push_back("");
+    log_ << "ros2: more kinds of bad messages than " << kKinds << ": no more are reported (all are counted)\n";
+    return;
+  }
   warned_.push_back(kind);
   log_ << "ros2: dropped a message on " << kind << " (reported once)\n" << std::flush;
 }

@@ -144,6 +144,26 @@ TEST(Ros2Robot, DropsImagesOfAnotherEncodingOrSizeThenStopsForWantOfThem) {
   EXPECT_EQ(fake.Twists().back(), std::make_pair(0.0, 0.0));
 }
 
+TEST(Ros2Robot, ImagesOfEverOtherSizesAreCountedButReportedOnlySoOften) {
+  test::FakeRobot fake(161);
+  std::ostringstream log;
+  Ros2Robot robot(TestProfile(), Domain(161), log);
+  Ticker ticker{fake};
+  ticker.Tick();
+  robot.WaitForTopics();
+  for (uint32_t i = 0; i < 45; ++i) {  // (0.9 s: within the camera's timeout)
+    fake.width = 10 + i;
+    fake.height = 10;
+    fake.Publish(ticker.t, true);
+    ticker.t += 0.02;
+    robot.Sense();
+  }
+  EXPECT_EQ(robot.Rejected(), 45);
+  size_t lines = 0;
+  for (size_t at = 0; (at = log.str().find('\n', at)) != std::string::npos; ++at) ++lines;
+  EXPECT_EQ(lines, 33u) << log.str();  // 32 kinds, then one line saying no more are reported
+}
+
 TEST(Ros2Robot, NanRangesAreDroppedAndAFrozenRangeStreamStopsTheRobot) {
   test::FakeRobot fake(153);
   std::ostringstream log;
