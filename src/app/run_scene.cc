@@ -275,7 +275,7 @@ RunResult SceneRun::Result() const {
   result.belief_error = s.belief_error;
   result.seed = options_.seed;
   result.decisions = module_->Decisions();
-  const std::optional<GroundTruth> truth_now = robot_->Truth();
+  const std::optional<GroundTruth>& truth_now = runner_->Truth();  // as of the last sense
   for (const Vec2& goal : world_.goals) {
     if (!truth_now) break;
     const double d = Norm(goal - truth_now->pose.Position());

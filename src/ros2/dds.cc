@@ -101,6 +101,16 @@ Entity MakeTopic(const Participant& participant, const std::string& topic, const
       Check(dds_create_topic(participant.get(), &type, topic.c_str(), nullptr, nullptr), "dds_create_topic " + topic));
 }
 
+/// A reader or writer (`create` is dds_create_reader or dds_create_writer) on `topic` with `qos`.
+Entity MakeEndpoint(const Participant& participant, const Entity& topic, Qos qos,
+                    dds_entity_t (*create)(dds_entity_t, dds_entity_t, const dds_qos_t*, const dds_listener_t*),
+                    const std::string& what) {
+  dds_qos_t* q = MakeQos(qos);
+  const dds_entity_t e = create(participant.get(), topic.get(), q, nullptr);
+  dds_delete_qos(q);
+  return Entity(Check(e, what));
+}
+
 }  // namespace
 
 namespace detail {
@@ -108,19 +118,13 @@ namespace detail {
 void MakeWriter(const Participant& participant, const std::string& topic, const dds_topic_descriptor_t& type, Qos qos,
                 Entity& topic_entity, Entity& writer) {
   topic_entity = MakeTopic(participant, topic, type);
-  dds_qos_t* q = MakeQos(qos);
-  const dds_entity_t w = dds_create_writer(participant.get(), topic_entity.get(), q, nullptr);
-  dds_delete_qos(q);
-  writer = Entity(Check(w, "dds_create_writer " + topic));
+  writer = MakeEndpoint(participant, topic_entity, qos, dds_create_writer, "dds_create_writer " + topic);
 }
 
 void MakeReader(const Participant& participant, const std::string& topic, const dds_topic_descriptor_t& type, Qos qos,
                 Entity& topic_entity, Entity& reader) {
   topic_entity = MakeTopic(participant, topic, type);
-  dds_qos_t* q = MakeQos(qos);
-  const dds_entity_t r = dds_create_reader(participant.get(), topic_entity.get(), q, nullptr);
-  dds_delete_qos(q);
-  reader = Entity(Check(r, "dds_create_reader " + topic));
+  reader = MakeEndpoint(participant, topic_entity, qos, dds_create_reader, "dds_create_reader " + topic);
 }
 
 int Take(dds_entity_t reader, const std::function<void(const void*, const dds_sample_info_t&)>& f) {

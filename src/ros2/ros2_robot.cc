@@ -264,6 +264,8 @@ void Ros2Robot::Drain() {
   }
 }
 
+const std::string& Ros2Robot::PsdTopic(size_t i) const { return s_->scan ? s_->scan->Topic() : s_->psd_topics[i]; }
+
 void Ros2Robot::CheckStreams() {
   if (fault_ || !have_odom_) return;
   if (const int writers = s_->cmd_vel_peers.Matched(); writers > 1) {
@@ -281,8 +283,7 @@ void Ros2Robot::CheckStreams() {
     return true;
   };
   for (size_t i = 0; i < psd_stamp_.size(); ++i) {
-    const std::string& topic = s_->scan ? s_->scan->Topic() : s_->psd_topics[i];
-    if (stale(topic, psd_stamp_[i], profile_.psd_timeout)) return;
+    if (stale(PsdTopic(i), psd_stamp_[i], profile_.psd_timeout)) return;
   }
   if (s_->camera && stale(s_->camera->Topic(), camera_stamp_, profile_.camera_timeout)) return;
   if (s_->joints) stale(s_->joints->Topic(), joint_stamp_, profile_.joint_timeout);
@@ -296,7 +297,7 @@ void Ros2Robot::WaitForTopics() {
     std::vector<std::string> silent;
     if (!have_odom_) silent.push_back(s_->odom.Topic());
     for (size_t i = 0; i < psd_stamp_.size(); ++i) {
-      const std::string& topic = s_->scan ? s_->scan->Topic() : s_->psd_topics[i];
+      const std::string& topic = PsdTopic(i);
       if (psd_stamp_[i] < 0 && std::find(silent.begin(), silent.end(), topic) == silent.end()) silent.push_back(topic);
     }
     if (s_->camera && camera_stamp_ < 0) silent.push_back(s_->camera->Topic());

@@ -61,6 +61,8 @@ class Ros2Robot : public Robot {
   void Reject(const std::string& topic, const std::string& why);
   void SetFault(const std::string& reason, const std::string& message);
   void CheckStreams();
+  /// The topic PSD `i`'s reading comes from: its Range topic, or the scan.
+  const std::string& PsdTopic(size_t i) const;
 
   Ros2Profile profile_;
   std::ostream& log_;
