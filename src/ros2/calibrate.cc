@@ -162,19 +162,18 @@ Calibration Calibrate(Robot& robot, const RobotSpec& spec, const CalibrateOption
   seq.Hold({}, 0.5);
   // Straight steps: forward from rest and back again, each fitted from its start to rest.
   say("forward and back at " + FormatNumber(speed) + " m/s");
-  auto forward = seq.Hold({speed, 0, {}}, 1.0);
-  const auto rest1 = seq.Hold({}, 0.8);
-  forward.insert(forward.end(), rest1.begin() + 1, rest1.end());
-  auto back = seq.Hold({-speed, 0, {}}, 1.0);
-  const auto rest2 = seq.Hold({}, 0.8);
-  back.insert(back.end(), rest2.begin() + 1, rest2.end());
+  // A step: 1 s of `command` from rest, then 0.8 s of rest, as one response.
+  const auto step = [&seq](const Command& command) {
+    auto samples = seq.Hold(command, 1.0);
+    const auto rest = seq.Hold({}, 0.8);
+    samples.insert(samples.end(), rest.begin() + 1, rest.end());
+    return samples;
+  };
+  const auto forward = step({speed, 0, {}});
+  const auto back = step({-speed, 0, {}});
   say("turning left and right at " + FormatNumber(std::round(RadToDeg(turn))) + " deg/s");
-  auto left = seq.Hold({0, turn, {}}, 1.0);
-  const auto rest3 = seq.Hold({}, 0.8);
-  left.insert(left.end(), rest3.begin() + 1, rest3.end());
-  auto right = seq.Hold({0, -turn, {}}, 1.0);
-  const auto rest4 = seq.Hold({}, 0.8);
-  right.insert(right.end(), rest4.begin() + 1, rest4.end());
+  const auto left = step({0, turn, {}});
+  const auto right = step({0, -turn, {}});
   const StepFit f = FitStep(forward, false), b = FitStep(back, false);
   const StepFit l = FitStep(left, true), r = FitStep(right, true);
   c.max_accel = 0.5 * (f.accel + b.accel);
