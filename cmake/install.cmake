@@ -14,7 +14,7 @@ set_target_properties(mbl_sdk PROPERTIES EXPORT_NAME mbl)
 target_link_libraries(mbl_sdk INTERFACE mbl_app)
 
 set(MBL_LIBRARIES mbl_core mbl_robot mbl_sim mbl_perception mbl_record mbl_run mbl_plan mbl_nav mbl_push mbl_learn
-    mbl_console mbl_ros2_messages mbl_ros2 mbl_app mbl_sdk)
+    mbl_console mbl_batch mbl_ros2_messages mbl_ros2 mbl_app mbl_sdk)
 install(TARGETS ${MBL_LIBRARIES} EXPORT mblTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mbl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/mbl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

@@ -38,3 +38,6 @@ mbl_fuzz_target(fuzz_console_command fuzz_console_command.cc mbl_console mbl_cor
 # World memory files (`--map-in`: map_server YAML + PGM).
 mbl_fuzz_target(fuzz_map fuzz_map.cc mbl_plan)
 mbl_fuzz_target(fuzz_profile fuzz_profile.cc mbl_ros2)
+
+# Results logs of batches and the run records in them (src/batch/results_log.h, app/eval.h).
+mbl_fuzz_target(fuzz_results_log fuzz_results_log.cc mbl_app)

@@ -18,6 +18,7 @@ PACKAGES=(
   gnuplot-nox                         # mbl learn experiment plots
   libcivetweb-dev                     # mbl console: HTTP + WebSocket server (src/console)
   cyclonedds-dev cyclonedds-tools     # ROS 2 over DDS: mbl run --robot ros2, mbl serve --ros2 (src/ros2)
+  libopenmpi-dev openmpi-bin         # mpirun -n N mbl eval: evaluations on MPI ranks (src/batch)
   chromium                            # the console page's end-to-end test (web/test/e2e.mjs)
 )
 

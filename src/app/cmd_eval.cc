@@ -2,122 +2,38 @@
 // and scores it with ground truth: a success is the module's own success report AND what its
 // type's SuccessTruth checks (find_goal: the robot truly within kGoalRadius of a goal; push_box:
 // the box truly inside the target zone); a reported success the truth denies is a false success.
-// Exit 0 after a complete evaluation, 2 on bad input.
+// The runs are a batch (batch/batch.h): --jobs threads, and MPI ranks under mpirun or srun; a
+// results log keeps every finished run (--results, --resume). `mbl eval compare A B` tests two
+// logs against each other. Exit 0 after a complete evaluation, 2 on bad input.
 #include <algorithm>
-#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <mutex>
+#include <map>
 #include <nlohmann/json.hpp>
-#include <thread>
+#include <optional>
+#include <set>
 #include <vector>
 
 #include "app/builtins.h"
 #include "app/commands.h"
+#include "app/eval.h"
+#include "app/eval_report.h"
+#include "app/report.h"
 #include "app/run_scene.h"
 #include "app/scene_args.h"
+#include "batch/batch.h"
+#include "batch/results_log.h"
+#include "batch/stats.h"
 #include "core/error.h"
 #include "core/file.h"
 
 namespace mbl::app {
 namespace {
 
-struct SceneScore {
-  std::string name;
-  std::string file;
-  std::vector<RunResult> runs;  // by seed, 1..N
-};
-
-bool TrueSuccess(const RunResult& r) { return r.status == ModuleStatus::kSucceeded && r.truly_done.value_or(false); }
-bool FalseSuccess(const RunResult& r) { return r.status == ModuleStatus::kSucceeded && !TrueSuccess(r); }
-
-// Median of `v`; NaN (null in JSON) when empty.
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-struct Summary {
-  int runs = 0, successes = 0, false_successes = 0, stuck = 0, timed_out = 0;
-  double median_time = 0, median_path = 0, median_path_all = 0, collisions_per_run = 0;
-  double median_belief_error = 0, median_odometry_error = 0;  // m, at the end of every run
-  int64_t collisions = 0;
-  double SuccessRate() const { return runs ? static_cast<double>(successes) / runs : 0.0; }
-};
-
-Summary Summarise(const std::vector<RunResult>& runs) {
-  Summary s;
-  std::vector<double> times, paths, all_paths, belief_errors, odometry_errors;
-  for (const RunResult& r : runs) {
-    ++s.runs;
-    if (r.belief_error >= 0) belief_errors.push_back(r.belief_error);
-    if (r.odometry_error >= 0) odometry_errors.push_back(r.odometry_error);
-    s.collisions += r.collisions;
-    all_paths.push_back(r.path_length);
-    if (TrueSuccess(r)) {
-      ++s.successes;
-      times.push_back(r.sim_time);
-      paths.push_back(r.path_length);
-    }
-    if (FalseSuccess(r)) ++s.false_successes;
-    if (r.reason == FailReason::kStuck) ++s.stuck;
-    if (r.reason == FailReason::kTimedOut) ++s.timed_out;
-  }
-  s.median_time = Median(times);
-  s.median_path = Median(paths);
-  s.median_path_all = Median(all_paths);
-  s.median_belief_error = Median(belief_errors);
-  s.median_odometry_error = Median(odometry_errors);
-  s.collisions_per_run = s.runs ? static_cast<double>(s.collisions) / s.runs : 0.0;
-  return s;
-}
-
-nlohmann::json RunJson(const RunResult& r) {
-  nlohmann::json j = RunResultFields(r);
-  j["success"] = TrueSuccess(r);
-  j["false_success"] = FalseSuccess(r);
-  return j;
-}
-
-nlohmann::json SummaryJson(const Summary& s) {
-  return {{"runs", s.runs},
-          {"successes", s.successes},
-          {"success_rate", s.SuccessRate()},
-          {"false_successes", s.false_successes},
-          {"stuck", s.stuck},
-          {"timed_out", s.timed_out},
-          {"median_time_to_goal_s", Number(s.median_time)},
-          {"median_path_length_m", Number(s.median_path)},
-          {"median_path_length_all_runs_m", Number(s.median_path_all)},
-          {"median_belief_error_m", Number(s.median_belief_error)},
-          {"median_odometry_error_m", Number(s.median_odometry_error)},
-          {"collisions", s.collisions},
-          {"collisions_per_run", s.collisions_per_run}};
-}
-
-std::string Cell(double x, const char* format) {
-  if (!std::isfinite(x)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-
-// What a success is, for the table's heading and the JSON.
-std::string SuccessMeaning(const RunOptions& o) {
-  if (o.controller == "rules" && RunModuleType(o).truth == SuccessTruth::kBoxAtTarget) {
-    return "reported AND the box truly inside the target zone";
-  }
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "reported AND truly within %.1f m of the goal", kGoalRadius);
-  return buf;
-}
-
-void PrintTable(const std::vector<SceneScore>& scenes, const Summary& overall, const RunOptions& o, int seeds) {
+void PrintTable(const Point& p, int seeds) {
+  const RunOptions& o = p.options;
   std::printf("%s %s, %d seeds, time limit %.0f s; success = %s\n", o.controller == "rules" ? "module" : "controller",
               o.controller == "rules" ? o.module.c_str() : o.controller.c_str(), seeds, o.time_limit,
               SuccessMeaning(o).c_str());
@@ -130,47 +46,69 @@ void PrintTable(const std::vector<SceneScore>& scenes, const Summary& overall, c
                 Cell(s.median_path, "%.1f").c_str(), Cell(s.collisions_per_run, "%.2f").c_str(),
                 Cell(s.median_belief_error, "%.3f").c_str(), Cell(s.median_odometry_error, "%.3f").c_str());
   };
-  for (const SceneScore& scene : scenes) row(scene.name, Summarise(scene.runs));
+  for (const SceneScore& scene : p.scenes) row(scene.name, Summarise(scene.runs));
+  const Summary overall = p.Overall();
   row("overall", overall);
   std::printf("overall success rate %.1f%%, %d false successes\n", 100.0 * overall.SuccessRate(),
               overall.false_successes);
 }
 
-// Every scene x seed with `options`, `jobs` at a time; results by scene, then seed.
-std::vector<SceneScore> Evaluate(const std::vector<WorldModel>& worlds, const std::vector<std::string>& files,
-                                 const RunOptions& options, int seeds, int jobs) {
-  std::vector<SceneScore> scores(worlds.size());
-  for (size_t i = 0; i < worlds.size(); ++i) {
-    scores[i].name = worlds[i].name;
-    scores[i].file = files[i];
-    scores[i].runs.resize(static_cast<size_t>(seeds));
+void PrintDegradation(const std::vector<Point>& points, const RunOptions& o, int seeds, size_t scenes) {
+  std::printf("noise profile %s times each scale, %zu scenes x %d seeds, time limit %.0f s\n", o.noise.c_str(), scenes,
+              seeds, o.time_limit);
+  std::printf("%-14s %6s %9s %6s %6s %9s %9s\n", "line", "scale", "success", "rate", "false", "median_t", "pose_err");
+  for (const Point& p : points) {
+    const Summary s = p.Overall();
+    std::printf("%-14s %6.2f %4d/%-4d %5.1f%% %6d %9s %9s\n", p.line.c_str(), p.scale, s.successes, s.runs,
+                100.0 * s.SuccessRate(), s.false_successes, Cell(s.median_time, "%.1f").c_str(),
+                Cell(s.median_belief_error, "%.3f").c_str());
   }
-  // Work items (scene, seed) shared by `jobs` threads; results land in fixed slots.
-  const size_t total = worlds.size() * static_cast<size_t>(seeds);
-  std::atomic<size_t> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  const auto work = [&] {
-    for (size_t k; (k = next++) < total;) {
-      const size_t scene = k / static_cast<size_t>(seeds);
-      const size_t seed = k % static_cast<size_t>(seeds);
-      RunOptions run = options;
-      run.seed = seed + 1;
-      run.progress = false;
-      try {
-        scores[scene].runs[seed] = RunScene(worlds[scene], run);
-      } catch (...) {
-        const std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
+}
+
+// What --json prints: one table, or the degradation table of several lines and scales.
+nlohmann::json EvalJson(const std::vector<Point>& points, const std::vector<std::string>& files, int seeds,
+                        bool degradation) {
+  if (degradation) {
+    nlohmann::json table = nlohmann::json::array();
+    for (const Point& p : points) {
+      nlohmann::json j = SummaryJson(p.Overall());
+      j["line"] = p.line;
+      j["noise_scale"] = p.scale;
+      table.push_back(j);
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
-  return scores;
+    const RunOptions& o = points.front().options;
+    return {{"noise", o.noise},
+            {"seeds", seeds},
+            {"time_limit_s", o.time_limit},
+            {"scenes", files},
+            {"success_radius_m", kGoalRadius},
+            {"degradation", table}};
+  }
+  const Point& p = points.front();
+  const RunOptions& o = p.options;
+  const Summary overall = p.Overall();
+  nlohmann::json out = {{"controller", o.controller},
+                        {"module", o.controller == "rules" ? nlohmann::json(o.module) : nullptr},
+                        {"success", SuccessMeaning(o)},
+                        {"seeds", seeds},
+                        {"time_limit_s", o.time_limit},
+                        {"camera_latency_s", o.camera_latency},
+                        {"noise", o.noise},
+                        {"noise_scale", o.noise_scale},
+                        {"success_radius_m", kGoalRadius}};
+  out["scenes"] = nlohmann::json::array();
+  for (const SceneScore& s : p.scenes) {
+    nlohmann::json j = SummaryJson(Summarise(s.runs));
+    j["scene"] = s.name;
+    j["file"] = s.file;
+    j["runs_detail"] = nlohmann::json::array();
+    for (const RunResult& r : s.runs) j["runs_detail"].push_back(RunJson(r));
+    out["scenes"].push_back(j);
+  }
+  out["overall"] = SummaryJson(overall);
+  out["overall_success_rate"] = overall.SuccessRate();
+  out["false_successes"] = overall.false_successes;
+  return out;
 }
 
 // A line of the degradation table: a controller, or the rules controller with a driver.
@@ -195,101 +133,356 @@ Line MakeLine(const std::string& name, const RunOptions& base) {
 
 std::string LineName(const RunOptions& o) { return o.controller == "rules" ? o.driver : o.controller; }
 
-struct Point {
-  std::string line;
-  double scale = 0;
-  Summary summary;
-};
-
-void PrintDegradation(const std::vector<Point>& points, const RunOptions& o, int seeds, size_t scenes) {
-  std::printf("noise profile %s times each scale, %zu scenes x %d seeds, time limit %.0f s\n", o.noise.c_str(), scenes,
-              seeds, o.time_limit);
-  std::printf("%-14s %6s %9s %6s %6s %9s %9s\n", "line", "scale", "success", "rate", "false", "median_t", "pose_err");
-  for (const Point& p : points) {
-    const Summary& s = p.summary;
-    std::printf("%-14s %6.2f %4d/%-4d %5.1f%% %6d %9s %9s\n", p.line.c_str(), p.scale, s.successes, s.runs,
-                100.0 * s.SuccessRate(), s.false_successes, Cell(s.median_time, "%.1f").c_str(),
-                Cell(s.median_belief_error, "%.3f").c_str());
+// Every option given that changes a result (so a log resumes only the same evaluation).
+nlohmann::json ResultConfig(const CLI::App& cmd) {
+  static const std::set<std::string> presentation = {"--jobs",   "--json", "--results", "--resume",
+                                                     "--report", "--plot", "--help"};
+  nlohmann::json config = nlohmann::json::object();
+  for (const CLI::Option* option : cmd.get_options()) {
+    if (option->count() == 0 || presentation.contains(option->get_name())) continue;
+    config[option->get_name()] = option->results();
   }
+  return config;
 }
 
-// Two panels side by side, success rate and median time to the goal against the noise scale,
-// one polyline per line (SVG, plain elements: opens in any browser).
-std::string DegradationSvg(const std::vector<Point>& points, const std::vector<double>& scales,
-                           const std::vector<std::string>& lines, const RunOptions& o) {
-  constexpr double kW = 360, kH = 240, kLeft = 56, kTop = 52, kGap = 90;
-  const double max_scale = std::max(*std::max_element(scales.begin(), scales.end()), 1e-9);
-  double max_time = 1;
-  for (const Point& p : points)
-    if (std::isfinite(p.summary.median_time)) max_time = std::max(max_time, p.summary.median_time);
-  max_time = std::ceil(max_time / 100) * 100;
-  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
-  std::string svg;
-  char buf[512];
-  const double width = kLeft + 2 * kW + kGap + 150, height = kTop + kH + 60;
-  std::snprintf(buf, sizeof buf,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" "
-                "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                width, height);
-  svg += buf;
-  std::snprintf(buf, sizeof buf,
-                "<text x=\"%.0f\" y=\"20\" font-size=\"14\">mbl eval: %s noise times the scale</text>\n", kLeft,
-                o.noise.c_str());
-  svg += buf;
-  for (int panel = 0; panel < 2; ++panel) {
-    const double x0 = kLeft + panel * (kW + kGap), y0 = kTop;
-    const double top = panel == 0 ? 100 : max_time;
-    const auto px = [&](double scale) { return x0 + scale / max_scale * kW; };
-    const auto py = [&](double v) { return y0 + kH - v / top * kH; };
-    std::snprintf(buf, sizeof buf,
-                  "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" stroke=\"#888\"/>\n", x0,
-                  y0, kW, kH);
-    svg += buf;
-    for (int k = 0; k <= 4; ++k) {
-      const double v = top * k / 4;
-      std::snprintf(buf, sizeof buf,
-                    "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.0f</text>"
-                    "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#eee\"/>\n",
-                    x0 - 6, py(v) + 4, v, x0, x0 + kW, py(v), py(v));
-      svg += buf;
-    }
-    for (double scale : scales) {
-      std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n", px(scale),
-                    y0 + kH + 16, scale);
-      svg += buf;
-    }
-    std::snprintf(buf, sizeof buf,
-                  "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">noise scale</text>"
-                  "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
-                  x0 + kW / 2, y0 + kH + 34, x0, y0 - 6,
-                  panel == 0 ? "success rate (%)" : "median time to the goal (s, successful runs)");
-    svg += buf;
-    for (size_t l = 0; l < lines.size(); ++l) {
-      std::string path;
-      for (const Point& p : points) {
-        if (p.line != lines[l]) continue;
-        const double v = panel == 0 ? 100 * p.summary.SuccessRate() : p.summary.median_time;
-        if (!std::isfinite(v)) continue;  // (no successful run: no time)
-        std::snprintf(buf, sizeof buf, "%s%.1f,%.1f", path.empty() ? "" : " ", px(p.scale), py(v));
-        path += buf;
-        std::snprintf(buf, sizeof buf, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", px(p.scale), py(v),
-                      kColours[l % 6]);
-        svg += buf;
+// The jobs of an evaluation: point x scene x seed, numbered in that order.
+struct Jobs {
+  size_t points = 0, scenes = 0, seeds = 0;
+  size_t Count() const { return points * scenes * seeds; }
+  size_t Point(size_t job) const { return job / (scenes * seeds); }
+  size_t Scene(size_t job) const { return job / seeds % scenes; }
+  size_t Seed(size_t job) const { return job % seeds + 1; }
+};
+
+// How long a run of `world` is expected to take, relative to other scenes', when nothing was
+// measured: the length of its walls (the robot explores along them, and vision sees them; on
+// the shipped set this orders the scenes' median run times well: docs/cluster.md).
+double ExpectedCost(const WorldModel& world) {
+  double length = 0;
+  for (const Wall& wall : world.walls) length += Norm(wall.b - wall.a);
+  return length;
+}
+
+void RunEvaluation(const CLI::App& cmd, const std::vector<std::string>& files, const SceneArgs& args,
+                   const RunOptions& o, int seeds, int threads, bool json, std::vector<double> scales,
+                   const std::vector<std::string>& compare, const std::string& plot, const std::string& results,
+                   const std::string& resume, const std::string& report) {
+  if (o.controller != "rules" && o.controller != "wall-follower" && o.controller != "random-walk") {
+    throw InputError({"--controller", 0, 0},
+                     "expected rules, wall-follower or random-walk, got '" + o.controller + "'");
+  }
+  if (!plot.empty() && !plot.ends_with(".svg")) throw InputError({"--plot", 0, 0}, "expected an .svg file name");
+  if (!results.empty() && !resume.empty())
+    throw InputError({"--resume", 0, 0}, "--resume FILE continues FILE: give it or --results, not both");
+  if (scales.empty()) scales.push_back(1);
+  for (double k : scales) (void)RunNoise(o.noise, k, {}, "--noise-scale");
+  std::vector<Line> lines;
+  lines.reserve(compare.size());
+  for (const std::string& name : compare) lines.push_back(MakeLine(name, o));
+  if (lines.empty()) lines.push_back({LineName(o), o});
+  // Load everything before running anything, so bad input fails fast (exit 2).
+  const ModuleType& type = RunModuleType(o);
+  const SuccessTruth truth = o.controller == "rules" ? type.truth : SuccessTruth::kRobotAtGoal;
+  if (truth == SuccessTruth::kNone) {
+    throw InputError({"--module", 0, 0},
+                     "goal-module '" + type.name + "' has no ground-truth test: eval cannot score it");
+  }
+  std::vector<WorldModel> worlds;
+  for (const std::string& file : files) {
+    SceneArgs a = args;
+    a.scene = file;
+    const WorldModel& w = worlds.emplace_back(LoadScene(a));
+    if (truth == SuccessTruth::kRobotAtGoal && w.goals.empty())
+      throw InputError({file, 0, 0}, "scene has no goal to find");
+    if (truth == SuccessTruth::kBoxAtTarget) {
+      if (PushBoxIndex(w) < 0) {
+        std::string why = "scene has no box to push (a `box x y phi` line)";
+        for (const LoadWarning& warning : w.warnings)
+          if (warning.message.starts_with("the box")) why += "; " + warning.message;
+        throw InputError({file, 0, 0}, why);
       }
-      svg += "<polyline fill=\"none\" stroke-width=\"2\" stroke=\"" + std::string(kColours[l % 6]) + "\" points=\"" +
-             path + "\"/>\n";
+      if (!w.target) throw InputError({file, 0, 0}, "scene has no target zone (a `target x y` line)");
     }
   }
-  for (size_t l = 0; l < lines.size(); ++l) {
-    const double x = kLeft + 2 * kW + kGap + 16, y = kTop + 16 + 18 * static_cast<double>(l);
-    std::snprintf(buf, sizeof buf,
-                  "<line x1=\"%.0f\" x2=\"%.0f\" y1=\"%.0f\" y2=\"%.0f\" stroke=\"%s\" stroke-width=\"2\"/>"
-                  "<text x=\"%.0f\" y=\"%.0f\">%s</text>\n",
-                  x, x + 20, y, y, kColours[l % 6], x + 26, y + 4, lines[l].c_str());
-    svg += buf;
+  LoadModuleTable(type, o.rules);
+  LoadNavigationConfig(o.config);
+  for (const Line& line : lines)
+    if (line.options.controller == "rules") MakeDriver(line.options);  // validates --driver / --qtable
+
+  std::vector<Point> points;
+  for (const Line& line : lines) {
+    for (double k : scales) {
+      Point& p = points.emplace_back();
+      p.line = line.name;
+      p.scale = k;
+      p.options = line.options;
+      p.options.noise_scale = k;
+      p.options.progress = false;
+      for (size_t i = 0; i < worlds.size(); ++i) {
+        p.scenes.push_back({worlds[i].name, files[i], {}});
+        p.scenes.back().runs.resize(static_cast<size_t>(seeds));
+      }
+    }
   }
-  svg += "</svg>\n";
-  return svg;
+  const Jobs jobs{points.size(), worlds.size(), static_cast<size_t>(seeds)};
+  const auto key_of = [&](size_t job) {
+    const Point& p = points[jobs.Point(job)];
+    return nlohmann::json{{"line", p.line},
+                          {"noise_scale", p.scale},
+                          {"scene", files[jobs.Scene(job)]},
+                          {"scene_name", worlds[jobs.Scene(job)].name},
+                          {"seed", jobs.Seed(job)}};
+  };
+  const auto describe = [&](size_t job) {
+    const Point& p = points[jobs.Point(job)];
+    std::string text = "scene " + worlds[jobs.Scene(job)].name + ", seed " + std::to_string(jobs.Seed(job));
+    if (points.size() > 1) text += ", " + p.line + " noise x" + Cell(p.scale, "%g");
+    return text;
+  };
+  const auto slot = [&](size_t job) -> RunResult& {
+    return points[jobs.Point(job)].scenes[jobs.Scene(job)].runs[jobs.Seed(job) - 1];
+  };
+
+  batch::Hooks hooks;
+  hooks.run = [&](size_t job) {
+    RunOptions run = points[jobs.Point(job)].options;
+    run.seed = jobs.Seed(job);
+    return RunRecord(RunScene(worlds[jobs.Scene(job)], run));
+  };
+  hooks.describe = describe;
+  const batch::Place place = batch::ThisProcess();
+  if (place.rank != 0) {  // a worker: rank 0 has the log, the results and the output
+    (void)batch::Run({}, threads, hooks);
+    ExitCode() = 0;
+    return;
+  }
+
+  const nlohmann::json header = {{"batch", "eval"}, {"jobs", jobs.Count()}, {"config", ResultConfig(cmd)}};
+  std::optional<batch::ResultsLog> log;
+  if (!resume.empty()) log.emplace(batch::ResultsLog::Resume(resume, header, key_of));
+  if (!results.empty()) log.emplace(batch::ResultsLog::Create(results, header));
+  std::vector<bool> done(jobs.Count(), false);
+  std::vector<double> job_s(jobs.Count(), 0);
+  std::map<size_t, std::vector<double>> scene_s;  // measured run times per scene, for the order
+  size_t resumed = 0;
+  if (log) {
+    for (const auto& [job, record] : log->Prior().done) {
+      slot(job) = RunFromRecord(record.result, {log->Path(), 0, 0});
+      done[job] = true;
+      job_s[job] = record.wall_s;
+      scene_s[jobs.Scene(job)].push_back(record.wall_s);
+      ++resumed;
+    }
+    if (!resume.empty()) {
+      std::cerr << "resuming " << resume << ": " << resumed << " of " << jobs.Count() << " runs done";
+      if (!log->Prior().lost.empty()) {
+        std::cerr << "; lost when it stopped (run again now):";
+        for (const auto& [job, lost] : log->Prior().lost)
+          std::cerr << "\n  " << describe(job) << " (rank " << lost.rank << ", pid " << lost.pid << ")";
+      }
+      std::cerr << "\n";
+    }
+  }
+  // Longest expected first: a scene's measured median when the log has one, else its walls.
+  std::vector<double> cost(worlds.size());
+  for (size_t s = 0; s < worlds.size(); ++s)
+    cost[s] = scene_s.contains(s) ? 1e6 * Median(scene_s[s]) : ExpectedCost(worlds[s]);
+  std::vector<size_t> todo;
+  for (size_t job = 0; job < jobs.Count(); ++job)
+    if (!done[job]) todo.push_back(job);
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](size_t a, size_t b) { return cost[jobs.Scene(a)] > cost[jobs.Scene(b)]; });
+
+  hooks.started = [&](size_t job, int rank, int pid) {
+    if (log) log->Started(job, key_of(job), rank, pid);
+  };
+  hooks.finished = [&](const batch::Finished& f) {
+    slot(f.job) = RunFromRecord(f.result, {"rank " + std::to_string(f.rank), 0, 0});
+    done[f.job] = true;
+    job_s[f.job] = f.wall_s;
+    if (log) log->Finished(f.job, key_of(f.job), f.result, f.rank, f.wall_s);
+  };
+  if (log) {
+    hooks.on_interrupt = "every finished run is in " + log->Path() + ": the same command with --resume " + log->Path() +
+                         " runs only the rest";
+  } else {
+    hooks.on_interrupt = "(--results FILE keeps every finished run, so that --resume FILE runs only the rest)";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const batch::Stats stats = batch::Run(todo, threads, hooks);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (size_t job = 0; job < jobs.Count(); ++job)
+    if (!done[job]) throw std::runtime_error("internal: " + describe(job) + " has no result");
+  if (stats.ranks > 1 || log) {
+    double sum = 0;
+    for (size_t job : todo) sum += job_s[job];
+    std::fprintf(stderr, "eval: %zu runs on %d rank%s x %d thread%s in %.1f s (%.1f s of runs", todo.size(),
+                 stats.ranks, stats.ranks == 1 ? "" : "s", stats.threads, stats.threads == 1 ? "" : "s", wall, sum);
+    if (wall > 0 && !todo.empty())
+      std::fprintf(stderr, ", efficiency %.0f %%", 100 * sum / (wall * stats.ranks * stats.threads));
+    std::fprintf(stderr, "); scheduling wait per run (median / p95 / max) %s\n",
+                 batch::DescribeWaits(stats.wait_s).c_str());
+  }
+
+  const bool degradation = points.size() > 1;
+  const nlohmann::json out = EvalJson(points, files, seeds, degradation);
+  if (json) {
+    std::cout << out.dump(2) << "\n";
+  } else if (degradation) {
+    PrintDegradation(points, o, seeds, worlds.size());
+  } else {
+    PrintTable(points.front(), seeds);
+  }
+  if (!plot.empty()) PlotDegradation(plot, points);
+  if (!report.empty()) {
+    ScheduleFacts facts{stats.ranks, stats.threads, wall, job_s, batch::DescribeWaits(stats.wait_s), resumed};
+    WriteEvalReport(report, points, seeds, facts, out.dump(2) + "\n");
+    if (!json) std::printf("wrote %s/summary.md\n", report.c_str());
+  }
+  ExitCode() = 0;
+}
+
+// The runs of one eval results log, by scene, for `eval compare`.
+struct LoggedTable {
+  std::string path, line;
+  double scale = 1;
+  std::vector<std::string> scenes;                     // files, in the log's order
+  std::map<std::string, std::string> names;            // by file
+  std::map<std::string, std::vector<RunResult>> runs;  // by file
+};
+
+LoggedTable ReadTable(const std::string& path) {
+  const batch::LogContents log = batch::ReadResultsLog(path);
+  if (log.header.value("batch", "") != "eval")
+    throw InputError({path, 1, 0}, "expected the results log of an `mbl eval` (--results FILE)");
+  const size_t total = log.header["jobs"].get<size_t>();
+  if (log.done.size() != total) {
+    throw InputError({path, 0, 0}, std::to_string(log.done.size()) + " of " + std::to_string(total) +
+                                       " runs finished: complete it first (the same command with --resume " + path +
+                                       ")");
+  }
+  LoggedTable t;
+  t.path = path;
+  std::set<std::pair<std::string, double>> groups;
+  for (const auto& [job, done] : log.done) {
+    const nlohmann::json& key = done.key;
+    if (!key.is_object() || !key.value("scene", nlohmann::json()).is_string() ||
+        !key.value("line", nlohmann::json()).is_string() || !key.value("noise_scale", nlohmann::json()).is_number())
+      throw InputError({path, 0, 0}, "job " + std::to_string(job) + " has no scene, line and noise_scale key");
+    const std::string scene = key["scene"].get<std::string>();
+    t.line = key["line"].get<std::string>();
+    t.scale = key["noise_scale"].get<double>();
+    groups.insert({t.line, t.scale});
+    if (!t.runs.contains(scene)) t.scenes.push_back(scene);
+    t.names[scene] = key.value("scene_name", scene);
+    t.runs[scene].push_back(RunFromRecord(done.result, {path, 0, 0}));
+  }
+  if (groups.size() > 1) {
+    throw InputError({path, 0, 0}, "holds " + std::to_string(groups.size()) +
+                                       " tables (lines x noise scales): compare takes logs of one line at one scale");
+  }
+  return t;
+}
+
+void RunCompare(const std::string& a_path, const std::string& b_path, double alpha, bool json) {
+  const LoggedTable a = ReadTable(a_path), b = ReadTable(b_path);
+  std::vector<std::string> scenes;
+  for (const std::string& s : a.scenes)
+    if (b.runs.contains(s)) scenes.push_back(s);
+  if (scenes.empty()) throw InputError({b_path, 0, 0}, "has none of " + a_path + "'s scenes");
+  struct Row {
+    std::string scene;
+    Summary sa, sb;
+    double fisher = 1, mw = 1, fisher_holm = 1, mw_holm = 1, u = 0;
+    bool exact = false;
+  };
+  const auto times = [](const std::vector<RunResult>& runs) {
+    std::vector<double> t;
+    for (const RunResult& r : runs)
+      if (TrueSuccess(r)) t.push_back(r.sim_time);
+    return t;
+  };
+  std::vector<Row> rows;
+  std::vector<RunResult> all_a, all_b;
+  for (const std::string& s : scenes) {
+    const std::vector<RunResult>& ra = a.runs.at(s);
+    const std::vector<RunResult>& rb = b.runs.at(s);
+    all_a.insert(all_a.end(), ra.begin(), ra.end());
+    all_b.insert(all_b.end(), rb.begin(), rb.end());
+    Row row{a.names.at(s), Summarise(ra), Summarise(rb)};
+    row.fisher = batch::FisherExact(row.sa.successes, row.sa.runs, row.sb.successes, row.sb.runs);
+    const batch::MannWhitney mw = batch::MannWhitneyU(times(ra), times(rb));
+    row.mw = mw.p, row.u = mw.u, row.exact = mw.exact;
+    rows.push_back(row);
+  }
+  std::vector<double> pf, pm;
+  for (const Row& r : rows) pf.push_back(r.fisher), pm.push_back(r.mw);
+  const std::vector<double> hf = batch::Holm(pf), hm = batch::Holm(pm);
+  for (size_t i = 0; i < rows.size(); ++i) rows[i].fisher_holm = hf[i], rows[i].mw_holm = hm[i];
+  Row overall{"overall", Summarise(all_a), Summarise(all_b)};
+  overall.fisher = overall.fisher_holm =
+      batch::FisherExact(overall.sa.successes, overall.sa.runs, overall.sb.successes, overall.sb.runs);
+  const batch::MannWhitney mw = batch::MannWhitneyU(times(all_a), times(all_b));
+  overall.mw = overall.mw_holm = mw.p, overall.u = mw.u, overall.exact = mw.exact;
+  // A verdict needs the (adjusted) p below alpha.
+  const auto success_verdict = [&](const Row& r) -> std::string {
+    if (r.fisher_holm >= alpha || r.sa.SuccessRate() == r.sb.SuccessRate()) return "";
+    return r.sa.SuccessRate() > r.sb.SuccessRate() ? "A" : "B";
+  };
+  const auto time_verdict = [&](const Row& r) -> std::string {
+    if (r.mw_holm >= alpha || !std::isfinite(r.sa.median_time) || !std::isfinite(r.sb.median_time)) return "";
+    return r.sa.median_time < r.sb.median_time ? "A" : "B";
+  };
+  if (json) {
+    const auto side = [](const Summary& s) {
+      return nlohmann::json{
+          {"runs", s.runs}, {"successes", s.successes}, {"median_time_to_goal_s", JsonNumber(s.median_time)}};
+    };
+    const auto row_json = [&](const Row& r) {
+      const std::string sv = success_verdict(r), tv = time_verdict(r);
+      return nlohmann::json{{"scene", r.scene},
+                            {"a", side(r.sa)},
+                            {"b", side(r.sb)},
+                            {"fisher_p", r.fisher},
+                            {"fisher_p_holm", r.fisher_holm},
+                            {"mann_whitney_u", r.u},
+                            {"mann_whitney_exact", r.exact},
+                            {"mann_whitney_p", r.mw},
+                            {"mann_whitney_p_holm", r.mw_holm},
+                            {"more_successes", sv.empty() ? nlohmann::json(nullptr) : nlohmann::json(sv)},
+                            {"faster", tv.empty() ? nlohmann::json(nullptr) : nlohmann::json(tv)}};
+    };
+    nlohmann::json out = {{"a", {{"file", a.path}, {"line", a.line}, {"noise_scale", a.scale}}},
+                          {"b", {{"file", b.path}, {"line", b.line}, {"noise_scale", b.scale}}},
+                          {"alpha", alpha},
+                          {"scenes", nlohmann::json::array()}};
+    for (const Row& r : rows) out["scenes"].push_back(row_json(r));
+    out["overall"] = row_json(overall);
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("A: %s (%s, noise x%g)\nB: %s (%s, noise x%g)\n", a.path.c_str(), a.line.c_str(), a.scale, b.path.c_str(),
+              b.line.c_str(), b.scale);
+  std::printf(
+      "successes: Fisher's exact test; time to the goal (successful runs): Mann-Whitney U; per-scene p "
+      "adjusted by Holm over %zu scenes; verdict at p < %g\n",
+      rows.size(), alpha);
+  std::printf("%-24s %9s %9s %8s %9s %9s %8s  %s\n", "scene", "success A", "success B", "p", "median_t A", "median_t B",
+              "p", "verdict");
+  const auto print = [&](const Row& r) {
+    const std::string sv = success_verdict(r), tv = time_verdict(r);
+    std::string verdict;
+    if (!sv.empty()) verdict = sv + " succeeds more";
+    if (!tv.empty()) verdict += (verdict.empty() ? "" : ", ") + tv + " is faster";
+    if (verdict.empty()) verdict = "no significant difference";
+    std::printf("%-24s %4d/%-4d %4d/%-4d %8.3g %9s %9s %8.3g  %s\n", r.scene.c_str(), r.sa.successes, r.sa.runs,
+                r.sb.successes, r.sb.runs, r.fisher_holm, Cell(r.sa.median_time, "%.1f").c_str(),
+                Cell(r.sb.median_time, "%.1f").c_str(), r.mw_holm, verdict.c_str());
+  };
+  for (const Row& r : rows) print(r);
+  print(overall);
+  if (scenes.size() < a.scenes.size() || scenes.size() < b.scenes.size())
+    std::printf("(only the %zu scenes both logs have)\n", scenes.size());
 }
 
 }  // namespace
@@ -305,7 +498,10 @@ void AddEvalCommand(CLI::App& app) {
   auto scales = std::make_shared<std::vector<double>>();
   auto compare = std::make_shared<std::vector<std::string>>();
   auto plot = std::make_shared<std::string>();
-  cmd->add_option("SCENE", *scenes, "Scene files: .sim, .wld, .maz or micromouse .txt")->required();
+  auto results = std::make_shared<std::string>();
+  auto resume = std::make_shared<std::string>();
+  auto report = std::make_shared<std::string>();
+  cmd->add_option("SCENE", *scenes, "Scene files: .sim, .wld, .maz or micromouse .txt");
   cmd->add_option("--seeds", *seeds, "Seeds 1..N for every scene")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--time-limit", o->time_limit, "Simulated seconds before a run times out")
       ->check(CLI::PositiveNumber)
@@ -327,123 +523,43 @@ void AddEvalCommand(CLI::App& app) {
                   "Lines of the degradation table, each evaluated at every scale: learned, cautious (the rules "
                   "controller's drivers), wall-follower, random-walk; default: --controller / --driver")
       ->delimiter(',');
-  cmd->add_option("--plot", *plot, "Write the degradation table as an SVG plot (success rate, median time)");
+  cmd->add_option("--plot", *plot, "Write the degradation table as an SVG plot (success rate, median time; gnuplot)");
   cmd->add_option("--rules", o->rules, "Behaviour table (.mbt); default: the module's own (tables/navigation.mbt)");
   cmd->add_option("--config", o->config, "Navigation settings (.yaml); default: the shipped tables/navigation.yaml");
   cmd->add_option("--cell-size", args->cell_size, "Micromouse cell size in metres")->capture_default_str();
   cmd->add_option("--sim-root", args->sim_root, "Directory that %sim% in .sim files stands for");
-  cmd->add_option("--jobs", *jobs, "Runs in parallel (each run is deterministic on its own)")
+  cmd->add_option("--jobs", *jobs, "Runs in parallel on this machine (under mpirun or srun: on each rank)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  cmd->add_option("--results", *results,
+                  "Append every finished run to this results log (JSON lines; a new file), so that --resume can "
+                  "continue an interrupted evaluation");
+  cmd->add_option("--resume", *resume,
+                  "Continue the results log of an interrupted evaluation (the same command): run only what it lacks");
+  cmd->add_option("--report", *report,
+                  "Write a report to this directory: summary.md (tables, commit, command, date) and gnuplot plots");
   cmd->add_flag("--json", *json, "Print the result as JSON");
-  cmd->callback([scenes, args, o, seeds, jobs, json, scales, compare, plot] {
-    if (o->controller != "rules" && o->controller != "wall-follower" && o->controller != "random-walk") {
-      throw InputError({"--controller", 0, 0},
-                       "expected rules, wall-follower or random-walk, got '" + o->controller + "'");
-    }
-    if (!plot->empty() && !plot->ends_with(".svg")) throw InputError({"--plot", 0, 0}, "expected an .svg file name");
-    if (scales->empty()) scales->push_back(1);
-    for (double k : *scales) (void)RunNoise(o->noise, k, {}, "--noise-scale");
-    std::vector<Line> lines;
-    for (const std::string& name : *compare) lines.push_back(MakeLine(name, *o));
-    if (lines.empty()) lines.push_back({LineName(*o), *o});
-    // Load everything before running anything, so bad input fails fast (exit 2).
-    const ModuleType& type = RunModuleType(*o);
-    const SuccessTruth truth = o->controller == "rules" ? type.truth : SuccessTruth::kRobotAtGoal;
-    if (truth == SuccessTruth::kNone) {
-      throw InputError({"--module", 0, 0},
-                       "goal-module '" + type.name + "' has no ground-truth test: eval cannot score it");
-    }
-    std::vector<WorldModel> worlds;
-    for (const std::string& file : *scenes) {
-      SceneArgs a = *args;
-      a.scene = file;
-      const WorldModel& w = worlds.emplace_back(LoadScene(a));
-      if (truth == SuccessTruth::kRobotAtGoal && w.goals.empty())
-        throw InputError({file, 0, 0}, "scene has no goal to find");
-      if (truth == SuccessTruth::kBoxAtTarget) {
-        if (PushBoxIndex(w) < 0) {
-          std::string why = "scene has no box to push (a `box x y phi` line)";
-          for (const LoadWarning& warning : w.warnings)
-            if (warning.message.starts_with("the box")) why += "; " + warning.message;
-          throw InputError({file, 0, 0}, why);
-        }
-        if (!w.target) throw InputError({file, 0, 0}, "scene has no target zone (a `target x y` line)");
-      }
-    }
-    LoadModuleTable(type, o->rules);
-    LoadNavigationConfig(o->config);
-    for (const Line& line : lines)
-      if (line.options.controller == "rules") MakeDriver(line.options);  // validates --driver / --qtable
 
-    const bool table = scales->size() > 1 || lines.size() > 1;
-    std::vector<Point> points;
-    nlohmann::json degradation = nlohmann::json::array();
-    for (const Line& line : lines) {
-      for (double k : *scales) {
-        RunOptions options = line.options;
-        options.noise_scale = k;
-        const std::vector<SceneScore> scores = Evaluate(worlds, *scenes, options, *seeds, *jobs);
-        std::vector<RunResult> all;
-        for (const SceneScore& s : scores) all.insert(all.end(), s.runs.begin(), s.runs.end());
-        const Summary overall = Summarise(all);
-        points.push_back({line.name, k, overall});
-        if (table) {
-          nlohmann::json j = SummaryJson(overall);
-          j["line"] = line.name;
-          j["noise_scale"] = k;
-          degradation.push_back(j);
-          continue;
-        }
-        if (*json) {
-          nlohmann::json out = {{"controller", options.controller},
-                                {"module", options.controller == "rules" ? nlohmann::json(options.module) : nullptr},
-                                {"success", SuccessMeaning(options)},
-                                {"seeds", *seeds},
-                                {"time_limit_s", options.time_limit},
-                                {"camera_latency_s", options.camera_latency},
-                                {"noise", options.noise},
-                                {"noise_scale", options.noise_scale},
-                                {"success_radius_m", kGoalRadius}};
-          out["scenes"] = nlohmann::json::array();
-          for (const SceneScore& s : scores) {
-            nlohmann::json j = SummaryJson(Summarise(s.runs));
-            j["scene"] = s.name;
-            j["file"] = s.file;
-            j["runs_detail"] = nlohmann::json::array();
-            for (const RunResult& r : s.runs) j["runs_detail"].push_back(RunJson(r));
-            out["scenes"].push_back(j);
-          }
-          out["overall"] = SummaryJson(overall);
-          out["overall_success_rate"] = overall.SuccessRate();
-          out["false_successes"] = overall.false_successes;
-          std::cout << out.dump(2) << "\n";
-        } else {
-          PrintTable(scores, overall, options, *seeds);
-        }
-      }
-    }
-    if (table) {
-      if (*json) {
-        std::cout << nlohmann::json{{"noise", o->noise},
-                                    {"seeds", *seeds},
-                                    {"time_limit_s", o->time_limit},
-                                    {"scenes", *scenes},
-                                    {"success_radius_m", kGoalRadius},
-                                    {"degradation", degradation}}
-                         .dump(2)
-                  << "\n";
-      } else {
-        PrintDegradation(points, *o, *seeds, worlds.size());
-      }
-    }
-    if (!plot->empty()) {
-      std::vector<std::string> names;
-      names.reserve(lines.size());
-      for (const Line& line : lines) names.push_back(line.name);
-      WriteFileAtomically(*plot, DegradationSvg(points, *scales, names, *o), "plot");
-    }
+  auto* cmp = cmd->add_subcommand("compare", "Which of two evaluations is better, per scene, with significance tests");
+  auto a = std::make_shared<std::string>(), b = std::make_shared<std::string>();
+  auto alpha = std::make_shared<double>(0.05);
+  auto cmp_json = std::make_shared<bool>(false);
+  cmp->add_option("A", *a, "Results log of one evaluation (eval --results)")->required();
+  cmp->add_option("B", *b, "Results log of the other")->required();
+  cmp->add_option("--alpha", *alpha, "Significance level of a verdict")
+      ->check(CLI::Range(1e-9, 0.5))
+      ->capture_default_str();
+  cmp->add_flag("--json", *cmp_json, "Print the comparison as JSON");
+  cmp->callback([a, b, alpha, cmp_json] {
+    RunCompare(*a, *b, *alpha, *cmp_json);
     ExitCode() = 0;
+  });
+  cmd->require_subcommand(0, 1);
+
+  cmd->callback([cmd, cmp, scenes, args, o, seeds, jobs, json, scales, compare, plot, results, resume, report] {
+    if (cmp->parsed()) return;
+    if (scenes->empty()) throw InputError({"SCENE", 0, 0}, "expected at least one scene file");
+    RunEvaluation(*cmd, *scenes, *args, *o, *seeds, *jobs, *json, *scales, *compare, *plot, *results, *resume, *report);
   });
 }
 

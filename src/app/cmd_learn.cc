@@ -18,8 +18,11 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/report.h"
 #include "app/run_scene.h"
 #include "app/sim_training.h"
+#include "batch/batch.h"
+#include "batch/results_log.h"
 #include "core/error.h"
 #include "learn/demo.h"
 #include "learn/experiment.h"
@@ -53,21 +56,12 @@ class Progress {
   bool on_;
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string Fixed(double x, int digits) {
   if (!std::isfinite(x)) return "-";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, x);
   return buf;
 }
-
-nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 void WriteCurveCsv(const std::string& path, const std::vector<CurvePoint>& curve) {
   std::ofstream out(path);
@@ -252,15 +246,28 @@ std::string Plot(const std::vector<Arm>& arms, int first_column) {
   return out;
 }
 
-void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds, int relabel, const std::string& dir,
-                   bool json) {
-  if (dir.empty()) throw InputError({"-o", 0, 0}, "expected -o DIR");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError({dir, 0, 0}, "cannot create the output directory" +
-                                      (ec ? ": " + ec.message() : std::string(": a file is in the way")));
+nlohmann::json CurveJson(const std::vector<CurvePoint>& curve) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const CurvePoint& p : curve) j.push_back({p.steps, p.sim_hours, p.time_ratio, p.failure_rate});
+  return j;
+}
+
+std::vector<CurvePoint> CurveFromJson(const nlohmann::json& j, const SourceLocation& where) {
+  std::vector<CurvePoint> curve;
+  if (!j.is_array() || j.empty())
+    throw InputError(where, "expected a learning curve: [[steps, h, ratio, failures], ...]");
+  for (const nlohmann::json& p : j) {
+    if (!p.is_array() || p.size() != 4 || !p[0].is_number_integer() || !p[1].is_number() || !p[2].is_number() ||
+        !p[3].is_number())
+      throw InputError(where, "expected a learning curve point [steps, h, ratio, failures]");
+    curve.push_back({p[0].get<int64_t>(), p[1].get<double>(), p[2].get<double>(), p[3].get<double>()});
   }
+  return curve;
+}
+
+void RunExperiment(const CLI::App& cmd, int seeds, int64_t steps, int64_t every, double demo_seconds, int relabel,
+                   const std::string& dir, bool json, int threads, bool resume) {
+  if (dir.empty()) throw InputError({"-o", 0, 0}, "expected -o DIR");
   const learn::ProblemDef def = learn::DefaultProblem(*BuiltinRobot("S4Y"));
   const learn::Reference ref = learn::ComputeReference(def);
   const std::vector<Arm> arms = {{"plain", 0, false},
@@ -268,45 +275,93 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
                                  {"replay+demos", 8, true},
                                  {"hindsight", 8, false, relabel},
                                  {"hindsight+demos", 8, true, relabel}};
-  std::ofstream curves(dir + "/curves.csv");
-  curves << "arm,seed,steps,sim_hours,time_ratio,failure_rate\n";
+  // The runs, arm x seed, are a batch (batch/batch.h): --jobs threads, MPI ranks under mpirun.
+  const size_t seeds_n = static_cast<size_t>(seeds);
+  const auto arm_of = [&](size_t job) -> const Arm& { return arms[job / seeds_n]; };
+  const auto seed_of = [&](size_t job) { return static_cast<int>(job % seeds_n) + 1; };
+  const auto demos_of = [&](int seed) {
+    Rng demo_rng(1000 + static_cast<uint64_t>(seed));
+    return learn::RecordDemonstrations(def, demo_seconds, demo_rng);
+  };
+  batch::Hooks hooks;
+  hooks.run = [&](size_t job) {
+    const Arm& arm = arm_of(job);
+    learn::LearnParams params;
+    params.replay = arm.replay;
+    params.relabel = arm.relabel;
+    learn::QLearner learner(def, params, static_cast<uint64_t>(seed_of(job)));
+    if (arm.demos) learner.AddDemonstrations(demos_of(seed_of(job)));
+    return nlohmann::json{{"curve", CurveJson(learn::TrainWithCurve(learner, ref, steps, every))}};
+  };
+  hooks.describe = [&](size_t job) { return arm_of(job).name + " seed " + std::to_string(seed_of(job)); };
+  if (batch::ThisProcess().rank != 0) {
+    (void)batch::Run({}, threads, hooks);
+    return;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError({dir, 0, 0}, "cannot create the output directory" +
+                                      (ec ? ": " + ec.message() : std::string(": a file is in the way")));
+  }
+  const std::string log_path = dir + "/runs.jsonl";
+  nlohmann::json config = nlohmann::json::object();
+  for (const CLI::Option* option : cmd.get_options())
+    if (option->count() && option->get_name() != "--jobs" && option->get_name() != "--json" &&
+        option->get_name() != "--resume" && option->get_name() != "--output")
+      config[option->get_name()] = option->results();
+  const nlohmann::json header = {{"batch", "learn experiment"}, {"jobs", arms.size() * seeds_n}, {"config", config}};
+  const auto key_of = [&](size_t job) { return nlohmann::json{{"arm", arm_of(job).name}, {"seed", seed_of(job)}}; };
+  batch::ResultsLog log =
+      resume ? batch::ResultsLog::Resume(log_path, header, key_of) : batch::ResultsLog::Create(log_path, header);
+  std::vector<std::vector<CurvePoint>> curves(arms.size() * seeds_n);
+  for (const auto& [job, done] : log.Prior().done) curves[job] = CurveFromJson(done.result["curve"], {log_path, 0, 0});
+  // The demonstrations each seed learns from, as files beside the results.
+  for (int seed = 1; seed <= seeds; ++seed)
+    learn::SaveDemos(demos_of(seed), dir + "/demos-seed" + std::to_string(seed) + ".demo");
+  // Longest first: the hindsight arms learn 1 + replay + relabel transitions per step.
+  std::vector<size_t> todo;
+  for (size_t job = 0; job < curves.size(); ++job)
+    if (curves[job].empty()) todo.push_back(job);
+  std::stable_sort(todo.begin(), todo.end(), [&](size_t a, size_t b) {
+    return arm_of(a).replay + arm_of(a).relabel > arm_of(b).replay + arm_of(b).relabel;
+  });
+  Progress progress(!json);
+  size_t done = curves.size() - todo.size();
+  hooks.started = [&](size_t job, int rank, int pid) { log.Started(job, key_of(job), rank, pid); };
+  hooks.finished = [&](const batch::Finished& f) {
+    curves[f.job] = CurveFromJson(f.result["curve"], {"rank " + std::to_string(f.rank), 0, 0});
+    log.Finished(f.job, key_of(f.job), f.result, f.rank, f.wall_s);
+    progress.Show(static_cast<double>(++done) / static_cast<double>(curves.size()), hooks.describe(f.job));
+  };
+  hooks.on_interrupt = "every finished run is in " + log_path + ": the same command with --resume runs only the rest";
+  const auto wall_start = std::chrono::steady_clock::now();
+  (void)batch::Run(todo, threads, hooks);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  std::ofstream curves_csv(dir + "/curves.csv");
+  curves_csv << "arm,seed,steps,sim_hours,time_ratio,failure_rate\n";
   std::map<std::string, std::vector<double>> reach;  // steps to 1.1 per seed (NaN: never)
   std::map<std::string, std::vector<double>> final_ratio, final_fail;
   std::map<std::string, std::vector<double>> reach125;  // steps to 1.25 with <= 5 % failures per seed (inf: never)
   std::map<std::string, std::vector<std::vector<CurvePoint>>> all;
-  Progress progress(!json);
-  const auto wall_start = std::chrono::steady_clock::now();
-  int done = 0;
-  for (const Arm& arm : arms) {
-    for (int seed = 1; seed <= seeds; ++seed) {
-      learn::LearnParams params;
-      params.replay = arm.replay;
-      params.relabel = arm.relabel;
-      learn::QLearner learner(def, params, static_cast<uint64_t>(seed));
-      if (arm.demos) {
-        Rng demo_rng(1000 + static_cast<uint64_t>(seed));
-        const auto demos = learn::RecordDemonstrations(def, demo_seconds, demo_rng);
-        learn::SaveDemos(demos, dir + "/demos-seed" + std::to_string(seed) + ".demo");
-        learner.AddDemonstrations(demos);
-      }
-      const auto curve = learn::TrainWithCurve(learner, ref, steps, every);
-      for (const CurvePoint& p : curve) {
-        curves << arm.name << "," << seed << "," << p.steps << "," << p.sim_hours << "," << p.time_ratio << ","
-               << p.failure_rate << "\n";
-      }
-      const int64_t s = learn::StepsToReach(curve, 1.1);
-      reach[arm.name].push_back(s < 0 ? std::nan("") : static_cast<double>(s));
-      const int64_t s125 = learn::StepsToReach(curve, 1.25, 0.05);
-      reach125[arm.name].push_back(s125 < 0 ? std::numeric_limits<double>::infinity() : static_cast<double>(s125));
-      final_ratio[arm.name].push_back(curve.back().time_ratio);
-      final_fail[arm.name].push_back(curve.back().failure_rate);
-      all[arm.name].push_back(curve);
-      progress.Show(static_cast<double>(++done) / static_cast<double>(arms.size() * seeds),
-                    arm.name + " seed " + std::to_string(seed));
+  for (size_t job = 0; job < curves.size(); ++job) {
+    const Arm& arm = arm_of(job);
+    const std::vector<CurvePoint>& curve = curves[job];
+    for (const CurvePoint& p : curve) {
+      curves_csv << arm.name << "," << seed_of(job) << "," << p.steps << "," << p.sim_hours << "," << p.time_ratio
+                 << "," << p.failure_rate << "\n";
     }
+    const int64_t s = learn::StepsToReach(curve, 1.1);
+    reach[arm.name].push_back(s < 0 ? std::nan("") : static_cast<double>(s));
+    const int64_t s125 = learn::StepsToReach(curve, 1.25, 0.05);
+    reach125[arm.name].push_back(s125 < 0 ? std::numeric_limits<double>::infinity() : static_cast<double>(s125));
+    final_ratio[arm.name].push_back(curve.back().time_ratio);
+    final_fail[arm.name].push_back(curve.back().failure_rate);
+    all[arm.name].push_back(curve);
   }
-  curves.close();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  curves_csv.close();
 
   // Median curve per arm (every run has the same evaluation steps).
   std::ofstream median(dir + "/median.csv");
@@ -352,8 +407,8 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
           << (std::isfinite(hi) ? Fixed(hi, 0) : "never") << " | " << Fixed(Median(reach125[arm.name]), 0) << " | "
           << Fixed(Median(final_ratio[arm.name]), 3) << " | " << Fixed(Median(final_fail[arm.name]), 3) << " |\n";
     summary[arm.name] = {{"steps_to_1_1", reach[arm.name]},
-                         {"median_steps_to_1_1", Number(med)},
-                         {"median_steps_to_1_25", Number(Median(reach125[arm.name]))},
+                         {"median_steps_to_1_1", JsonNumber(med)},
+                         {"median_steps_to_1_25", JsonNumber(Median(reach125[arm.name]))},
                          {"final_time_ratio", final_ratio[arm.name]},
                          {"final_failure_rate", final_fail[arm.name]}};
   }
@@ -394,16 +449,11 @@ void RunExperiment(int seeds, int64_t steps, int64_t every, double demo_seconds,
      << Plot(arms, 3) << "\n"
      << "unset multiplot\n";
   gp.close();
-  const std::string cmd = "cd '" + dir + "' && gnuplot learning.gp 2>gnuplot.log";
-  const bool plotted = std::system(cmd.c_str()) == 0;
-  if (!plotted)
-    std::cerr << "warning: gnuplot failed or is missing (scripts/install-deps.sh installs gnuplot-nox); the data and "
-                 "learning.gp are in "
-              << dir << "\n";
+  const bool plotted = Gnuplot(dir, "learning.gp");
   if (json) {
     std::cout << summary.dump(2) << "\n";
   } else {
-    std::cout << md.str() << "wrote " << dir << "/{summary.md,summary.json,curves.csv,median.csv,learning.gp"
+    std::cout << md.str() << "wrote " << dir << "/{summary.md,summary.json,runs.jsonl,curves.csv,median.csv,learning.gp"
               << (plotted ? ",learning.png" : "") << "}\n";
   }
 }
@@ -583,7 +633,15 @@ void AddLearnCommand(CLI::App& app) {
   exp->add_option("--relabel", *relabel, "Hindsight goals per step in the hindsight arms")->check(CLI::Range(1, 10000));
   exp->add_option("-o,--output", *dir, "Output directory")->required();
   exp->add_flag("--json", *exp_json, "Print the summary as JSON");
-  exp->callback([=] { RunExperiment(*seeds, *exp_steps, *every, *demo_seconds, *relabel, *dir, *exp_json); });
+  auto exp_jobs = std::make_shared<int>(1);
+  auto exp_resume = std::make_shared<bool>(false);
+  exp->add_option("--jobs", *exp_jobs, "Runs in parallel on this machine (under mpirun or srun: on each rank)")
+      ->check(CLI::Range(1, 64));
+  exp->add_flag("--resume", *exp_resume,
+                "Continue an interrupted experiment: run only what DIR/runs.jsonl (its results log) lacks");
+  exp->callback([=] {
+    RunExperiment(*exp, *seeds, *exp_steps, *every, *demo_seconds, *relabel, *dir, *exp_json, *exp_jobs, *exp_resume);
+  });
 
   auto* eval = cmd->add_subcommand(
       "eval",

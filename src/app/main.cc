@@ -9,6 +9,8 @@
 
 #include "app/builtins.h"
 #include "app/commands.h"
+#include "app/report.h"
+#include "batch/batch.h"
 #include "core/error.h"
 
 namespace mbl::app {
@@ -59,8 +61,10 @@ void RequireMeaningfulValues(CLI::App& app) {
 }  // namespace
 }  // namespace mbl::app
 
-int mbl::Main(int argc, char** argv, const Registry& registry) {
+namespace {
+int Run(int argc, char** argv, const mbl::Registry& registry) {
   mbl::app::current_registry = &registry;
+  mbl::app::SetCommandLine(argc, argv);
   mbl::app::ExitCode() = 0;
   CLI::App app{"MBL: multimodal behaviour learning for mobile robots"};
   app.require_subcommand(1);
@@ -103,4 +107,11 @@ int mbl::Main(int argc, char** argv, const Registry& registry) {
     return 2;
   }
   return mbl::app::ExitCode();
+}
+}  // namespace
+
+int mbl::Main(int argc, char** argv, const Registry& registry) {
+  const int code = Run(argc, argv, registry);
+  mbl::batch::Shutdown(code);  // (MPI, when a batch started it)
+  return code;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include "run_mbl.h"  // (same folder: these tests link no mbl library)
@@ -389,9 +390,9 @@ TEST(CliEval, ADegradationTableHasARowPerLineAndScale) {
   std::ifstream in(svg);
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_EQ(text.str().rfind("<svg", 0), 0u);
-  EXPECT_NE(text.str().find(">cautious</text>"), std::string::npos);
-  EXPECT_NE(text.str().find("<polyline"), std::string::npos);
+  EXPECT_NE(text.str().find("<svg"), std::string::npos);  // (gnuplot's)
+  EXPECT_NE(text.str().find(">cautious<"), std::string::npos);
+  EXPECT_NE(text.str().find("<path"), std::string::npos);
 }
 
 TEST(CliEval, BadDegradationOptionsAreErrors) {
@@ -404,6 +405,102 @@ TEST(CliEval, BadDegradationOptionsAreErrors) {
             std::string::npos)
       << compare.out;
   EXPECT_EQ(Mbl("eval " + scene + " --seeds 1 --plot table.png").code, 2);
+}
+
+// An evaluation interrupted by Ctrl-C keeps every finished run in its results log, says what
+// was lost, and --resume runs only the rest: the table is the uninterrupted one.
+TEST(CliEval, InterruptedEvaluationsResume) {
+  const std::string src = MBL_SOURCE_DIR;
+  const std::string args = "eval " + src + "/worlds/eval/square1.sim " + src + "/worlds/default.sim --seeds 6";
+  const Result reference = mbl::test::RunMbl(args + " --json", false);
+  ASSERT_EQ(reference.code, 0) << reference.out;
+  const std::string log = mbl::test::TempPath("interrupted.jsonl");
+  const std::string err = mbl::test::TempPath("interrupted.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string command =
+        mbl::test::MblPath() + " " + args + " --jobs 2 --results " + log + " >/dev/null 2>" + err;
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Ctrl-C once a run has finished.
+  for (int i = 0; i < 4000; ++i) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str().find("\"result\"") != std::string::npos) break;
+    usleep(5000);
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::ifstream said_in(err);
+  std::stringstream said;
+  said << said_in.rdbuf();
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "the evaluation finished before the interrupt";
+  EXPECT_EQ(WEXITSTATUS(status), 130) << said.str();
+  EXPECT_NE(said.str().find("error: interrupted (signal 2):"), std::string::npos) << said.str();
+  EXPECT_NE(said.str().find("--resume " + log + " runs only the rest"), std::string::npos) << said.str();
+  // A new log is never written over an old one.
+  const Result again = Mbl(args + " --results " + log);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.out.find(log + ": exists: a results log is never overwritten"), std::string::npos) << again.out;
+  // Another evaluation cannot resume it.
+  const Result other = Mbl(args + " --time-limit 50 --resume " + log);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.out.find("the log is of another batch (config.--time-limit is missing from the log)"),
+            std::string::npos)
+      << other.out;
+  const Result resumed = mbl::test::RunMbl(args + " --json --resume " + log, false);
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(resumed.out, reference.out);
+}
+
+// `eval compare`: Fisher's exact test on successes, Mann-Whitney on times, a verdict per scene;
+// and --report's summary.md and plots.
+TEST(CliEval, CompareTwoLogsAndReport) {
+  const std::string src = MBL_SOURCE_DIR;
+  const std::string scenes = src + "/worlds/eval/square1.sim " + src + "/worlds/eval/rect4.sim --seeds 8";
+  const std::string a = mbl::test::TempPath("learned.jsonl"), b = mbl::test::TempPath("short.jsonl");
+  const std::string c = mbl::test::TempPath("cautious.jsonl"), report = mbl::test::TempPath("report");
+  ASSERT_EQ(Mbl("eval " + scenes + " --results " + a + " --report " + report).code, 0);
+  ASSERT_EQ(Mbl("eval " + scenes + " --time-limit 4 --results " + b).code, 0);  // too short to get there
+  ASSERT_EQ(Mbl("eval " + scenes + " --driver cautious --results " + c).code, 0);
+  const Result same = Mbl("eval compare " + a + " " + a + " --json");
+  ASSERT_EQ(same.code, 0) << same.out;
+  const auto js = nlohmann::json::parse(same.out);
+  for (const auto& row : js["scenes"]) {
+    EXPECT_DOUBLE_EQ(row["fisher_p"].get<double>(), 1.0);
+    EXPECT_TRUE(row["more_successes"].is_null());
+    EXPECT_TRUE(row["faster"].is_null());
+  }
+  const Result r = Mbl("eval compare " + a + " " + b + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["overall"]["a"]["successes"], 16);
+  EXPECT_LT(j["overall"]["b"]["successes"].get<int>(), 8) << r.out;
+  EXPECT_EQ(j["overall"]["more_successes"], "A") << r.out;
+  EXPECT_LT(j["overall"]["fisher_p"].get<double>(), 0.01);
+  const Result text = Mbl("eval compare " + a + " " + b);
+  EXPECT_NE(text.out.find("A succeeds more"), std::string::npos) << text.out;
+  // Both always succeed; the learned driver is faster (the cautious one slows before turning).
+  const auto faster = nlohmann::json::parse(Mbl("eval compare " + a + " " + c + " --json").out);
+  EXPECT_TRUE(faster["overall"]["more_successes"].is_null());
+  EXPECT_EQ(faster["overall"]["faster"], "A");
+  EXPECT_EQ(faster["scenes"][0]["scene"], "square1");
+  EXPECT_LT(faster["scenes"][0]["mann_whitney_p_holm"].get<double>(), 0.05);
+  EXPECT_EQ(Mbl("eval compare " + a).code, 2);
+  EXPECT_EQ(Mbl("eval compare " + a + " /nonexistent.jsonl").code, 2);
+  // The report: the table with where it came from, and gnuplot's plots.
+  std::ifstream in(report + "/summary.md");
+  std::stringstream md;
+  md << in.rdbuf();
+  EXPECT_NE(md.str().find("| commit | `"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("| command | `mbl eval "), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("| square1 | 8/8 |"), std::string::npos) << md.str();
+  for (const char* plot : {"success.svg", "times.svg", "collisions.svg", "results.json"})
+    EXPECT_TRUE(std::filesystem::exists(report + "/" + plot)) << plot;
+  std::filesystem::remove_all(report);
 }
 
 }  // namespace
