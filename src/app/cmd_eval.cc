@@ -319,8 +319,8 @@ void RunEvaluation(const CLI::App& cmd, const std::vector<std::string>& files, c
     std::fprintf(stderr, "eval: %zu runs on %d rank%s x %d thread%s in %.1f s (%.1f s of runs", todo.size(),
                  stats.ranks, stats.ranks == 1 ? "" : "s", stats.threads, stats.threads == 1 ? "" : "s", wall, sum);
     if (wall > 0 && !todo.empty())
-      std::fprintf(stderr, ", efficiency %.0f %%", 100 * sum / (wall * stats.ranks * stats.threads));
-    std::fprintf(stderr, "); scheduling wait per run (median / p95 / max) %s\n",
+      std::fprintf(stderr, ", workers busy %.0f %%", 100 * sum / (wall * stats.ranks * stats.threads));
+    std::fprintf(stderr, "); scheduling wait per run (mean / median / p95 / max) %s\n",
                  batch::DescribeWaits(stats.wait_s).c_str());
   }
 

@@ -164,8 +164,8 @@ void WriteEvalReport(const std::string& dir, const std::vector<Point>& points, i
      << (facts.threads == 1 ? " thread" : " threads") << ": " << facts.job_s.size() << " jobs";
   if (facts.resumed) md << " (" << facts.resumed << " from the results log)";
   md << ", " << Cell(facts.wall_s, "%.1f") << " s wall, " << Cell(job_sum, "%.1f") << " s of runs";
-  if (!facts.resumed && facts.wall_s > 0) md << " (efficiency " << Percent(job_sum / (workers * facts.wall_s)) << ")";
-  md << "; scheduling wait per job (median / p95 / max) " << facts.waits << " |\n"
+  if (!facts.resumed && facts.wall_s > 0) md << " (workers busy " << Percent(job_sum / (workers * facts.wall_s)) << ")";
+  md << "; scheduling wait per job (mean / median / p95 / max) " << facts.waits << " |\n"
      << "| projected | these jobs handed out longest first (longest " << Cell(longest, "%.2f")
      << " s): efficiency at 64 workers " << Percent(batch::ScheduleEfficiency(facts.job_s, 64)) << ", at 1,024 "
      << Percent(batch::ScheduleEfficiency(facts.job_s, 1024)) << " |\n\n";

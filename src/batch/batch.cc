@@ -394,8 +394,11 @@ std::string DescribeWaits(std::vector<double> v) {
   const auto at = [&](double q) {
     return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
   };
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%.3f / %.3f / %.3f ms", 1e3 * at(0.5), 1e3 * at(0.95), 1e3 * v.back());
+  double sum = 0;
+  for (double x : v) sum += x;
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.3f / %.3f / %.3f / %.3f ms", 1e3 * sum / static_cast<double>(v.size()),
+                1e3 * at(0.5), 1e3 * at(0.95), 1e3 * v.back());
   return buf;
 }
 

@@ -70,7 +70,7 @@ void Shutdown(int exit_code);
 /// exits with 128 + the signal.
 Stats Run(const std::vector<size_t>& jobs, int threads, const Hooks& hooks);
 
-/// Median, 95th percentile and maximum of `v` in ms, as "0.05 / 0.09 / 0.30 ms".
+/// Mean, median, 95th percentile and maximum of `v` in ms, as "0.06 / 0.05 / 0.09 / 0.30 ms".
 std::string DescribeWaits(std::vector<double> v);
 
 }  // namespace mbl::batch

@@ -71,7 +71,7 @@ TEST(Batch, NothingToDo) {
 
 TEST(Batch, DescribeWaits) {
   EXPECT_EQ(DescribeWaits({}), "-");
-  EXPECT_EQ(DescribeWaits({0.001, 0.0001, 0.0002}), "0.200 / 1.000 / 1.000 ms");
+  EXPECT_EQ(DescribeWaits({0.001, 0.0001, 0.0003}), "0.467 / 0.300 / 1.000 / 1.000 ms");
 }
 
 }  // namespace
