@@ -320,8 +320,11 @@ void RunEvaluation(const CLI::App& cmd, const std::vector<std::string>& files, c
                  stats.ranks, stats.ranks == 1 ? "" : "s", stats.threads, stats.threads == 1 ? "" : "s", wall, sum);
     if (wall > 0 && !todo.empty())
       std::fprintf(stderr, ", workers busy %.0f %%", 100 * sum / (wall * stats.ranks * stats.threads));
-    std::fprintf(stderr, "); scheduling wait per run (mean / median / p95 / max) %s\n",
+    std::fprintf(stderr, "); scheduling wait per run (mean / median / p95 / max) %s",
                  batch::DescribeWaits(stats.wait_s).c_str());
+    if (!stats.handle_s.empty())
+      std::fprintf(stderr, "; rank 0 per result of another rank %s", batch::DescribeWaits(stats.handle_s).c_str());
+    std::fprintf(stderr, "\n");
   }
 
   const bool degradation = points.size() > 1;
@@ -335,7 +338,8 @@ void RunEvaluation(const CLI::App& cmd, const std::vector<std::string>& files, c
   }
   if (!plot.empty()) PlotDegradation(plot, points);
   if (!report.empty()) {
-    ScheduleFacts facts{stats.ranks, stats.threads, wall, job_s, batch::DescribeWaits(stats.wait_s), resumed};
+    ScheduleFacts facts{stats.ranks, stats.threads, wall, job_s, batch::DescribeWaits(stats.wait_s),
+                        resumed,     stats.handle_s};
     WriteEvalReport(report, points, seeds, facts, out.dump(2) + "\n");
     if (!json) std::printf("wrote %s/summary.md\n", report.c_str());
   }

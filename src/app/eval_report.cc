@@ -168,7 +168,18 @@ void WriteEvalReport(const std::string& dir, const std::vector<Point>& points, i
   md << "; scheduling wait per job (mean / median / p95 / max) " << facts.waits << " |\n"
      << "| projected | these jobs handed out longest first (longest " << Cell(longest, "%.2f")
      << " s): efficiency at 64 workers " << Percent(batch::ScheduleEfficiency(facts.job_s, 64)) << ", at 1,024 "
-     << Percent(batch::ScheduleEfficiency(facts.job_s, 1024)) << " |\n\n";
+     << Percent(batch::ScheduleEfficiency(facts.job_s, 1024));
+  if (!facts.handle_s.empty() && !facts.job_s.empty()) {
+    double handle = 0;
+    for (double h : facts.handle_s) handle += h;
+    handle /= static_cast<double>(facts.handle_s.size());
+    // One rank 0 answers every result: at P ranks it has P results per mean run length to answer.
+    const double mean_job = job_sum / static_cast<double>(facts.job_s.size());
+    md << "; rank 0 took " << Cell(1e3 * handle, "%.3f") << " ms per result of another rank (mean): runs of this "
+       << "mean length (" << Cell(mean_job, "%.2f") << " s) would keep it busy at " << Cell(mean_job / handle, "%.0f")
+       << " ranks";
+  }
+  md << " |\n\n";
   for (const Point& p : points) {
     md << "## " << p.line << (scales || n > 1 ? ", noise x" + Cell(p.scale, "%g") : "") << "\n\n";
     Table(md, p);

@@ -12,10 +12,11 @@ namespace mbl::app {
 /// How the evaluation was run (for the report's schedule line).
 struct ScheduleFacts {
   int ranks = 1, threads = 1;
-  double wall_s = 0;          ///< the whole evaluation, this time
-  std::vector<double> job_s;  ///< every job's run time, resumed ones included
-  std::string waits;          ///< batch::DescribeWaits of the jobs run this time
-  size_t resumed = 0;         ///< jobs taken from the results log
+  double wall_s = 0;             ///< the whole evaluation, this time
+  std::vector<double> job_s;     ///< every job's run time, resumed ones included
+  std::string waits;             ///< batch::DescribeWaits of the jobs run this time
+  size_t resumed = 0;            ///< jobs taken from the results log
+  std::vector<double> handle_s;  ///< rank 0's time per result from another rank (batch::Stats)
 };
 
 /// Writes DIR/summary.md, results.json (`json`: what --json prints), the plots' data, report.gp

@@ -52,6 +52,19 @@ class SignalScope {
   }, old_term_{};
 };
 
+// Adds the time of its scope to `to`, s.
+class TimeScope {
+ public:
+  explicit TimeScope(std::vector<double>& to) : to_(to), start_(Clock::now()) {}
+  ~TimeScope() { to_.push_back(Seconds(Clock::now() - start_)); }
+  TimeScope(const TimeScope&) = delete;
+  TimeScope& operator=(const TimeScope&) = delete;
+
+ private:
+  std::vector<double>& to_;
+  Clock::time_point start_;
+};
+
 struct Outcome {
   nlohmann::json result;
   std::string error;  // "" when it ran
@@ -76,6 +89,7 @@ Outcome RunOne(const Hooks& hooks, size_t job) {
 constexpr int kTagReport = 1;     // worker -> rank 0: CBOR {thread, pid, [job, result | error, wall_s, wait_s]}
 constexpr int kTagAssign = 1000;  // rank 0 -> worker thread t (tag + t): int64 job, -1: no more
 constexpr int kMaxReportBytes = 64 << 20;
+constexpr int kQueued = 1;  // jobs a remote worker has waiting beside the one it runs
 bool g_mpi_initialised = false;
 #endif
 
@@ -203,6 +217,7 @@ class Dispatcher {
       }
       const int thread = report["thread"].get<int>(), pid = report["pid"].get<int>();
       const std::lock_guard lock(mutex_);
+      const TimeScope handling(stats_.handle_s);
       if (report.contains("wait_s")) stats_.wait_s.push_back(report["wait_s"].get<double>());
       if (report.contains("job")) {
         Outcome o;
@@ -215,7 +230,7 @@ class Dispatcher {
         Finish(report["job"].get<size_t>(), std::move(o), source, pid);
       }
       // One reply per job wanted: a job, or -1 (no more) once to each worker thread.
-      const int wanted = std::clamp(report.value("want", 0), 0, 2);
+      const int wanted = std::clamp(report.value("want", 0), 0, kQueued + 1);
       const std::pair<int, int> worker{source, thread};
       for (int k = 0; k < wanted && !told_.contains(worker); ++k) {
         int64_t next = -1;
@@ -267,17 +282,22 @@ class Dispatcher {
 
 #ifdef MBL_HAVE_MPI
 // A rank other than 0: `threads` workers, asking rank 0 in turn (MPI_THREAD_SERIALIZED). Each
-// keeps one job queued beside the one it runs (it asks for two at first, then one with each
-// result), so that it never waits for rank 0 between jobs.
+// keeps its next job queued beside the one it runs (it asks for two at first, then for one with
+// each result), so that it does not wait for rank 0's poll between jobs.
 void Work(const Hooks& hooks, int threads) {
   std::mutex mpi;
   const int pid = static_cast<int>(getpid());
   const auto worker = [&](int thread) {
     std::deque<int64_t> mine;
     bool no_more = false;
+    // Sent without waiting for it to be delivered (a blocking send of a few hundred bytes took
+    // up to a millisecond over shared memory): the buffer lives until the next send's wait.
+    std::vector<uint8_t> sending;
+    MPI_Request request = MPI_REQUEST_NULL;
     const auto send = [&](const nlohmann::json& report) {
-      const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(report);
-      MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagReport, MPI_COMM_WORLD);
+      MPI_Wait(&request, MPI_STATUS_IGNORE);
+      sending = nlohmann::json::to_cbor(report);
+      MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_BYTE, 0, kTagReport, MPI_COMM_WORLD, &request);
     };
     // Takes the assignments that have arrived; waits for one when there is nothing to run.
     const auto receive = [&] {
@@ -297,14 +317,18 @@ void Work(const Hooks& hooks, int threads) {
     auto asked = Clock::now();
     {
       const std::lock_guard lock(mpi);
-      send({{"thread", thread}, {"pid", pid}, {"want", 2}});
+      send({{"thread", thread}, {"pid", pid}, {"want", kQueued + 1}});
     }
     for (;;) {
       {
         const std::lock_guard lock(mpi);
         receive();
       }
-      if (mine.empty()) return;  // (no_more: receive waits otherwise)
+      if (mine.empty()) {  // (no_more: receive waits otherwise)
+        const std::lock_guard lock(mpi);
+        MPI_Wait(&request, MPI_STATUS_IGNORE);
+        return;
+      }
       const int64_t job = mine.front();
       mine.pop_front();
       const double wait = Seconds(Clock::now() - asked);

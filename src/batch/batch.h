@@ -56,6 +56,9 @@ struct Stats {
   /// Per job: the time from a worker's asking for its next job (with the last one's result) to
   /// having it, s: the scheduling overhead.
   std::vector<double> wait_s;
+  /// Per report from another rank: rank 0's time to take its result and answer it, s (what
+  /// bounds how many ranks one rank 0 can serve).
+  std::vector<double> handle_s;
 };
 
 /// Ends MPI, if this process started it: MPI_Finalize after `exit_code` 0, else MPI_Abort (a

@@ -31,7 +31,9 @@ std::string FirstDifference(const nlohmann::json& want, const nlohmann::json& ha
 
 }  // namespace
 
-LogContents ReadResultsLog(const std::string& path) { return ParseResultsLog(ReadInputFile(path, "results log"), path); }
+LogContents ReadResultsLog(const std::string& path) {
+  return ParseResultsLog(ReadInputFile(path, "results log"), path);
+}
 
 LogContents ParseResultsLog(const std::string& text, const std::string& path) {
   LogContents log;
