@@ -133,18 +133,6 @@ Line MakeLine(const std::string& name, const RunOptions& base) {
 
 std::string LineName(const RunOptions& o) { return o.controller == "rules" ? o.driver : o.controller; }
 
-// Every option given that changes a result (so a log resumes only the same evaluation).
-nlohmann::json ResultConfig(const CLI::App& cmd) {
-  static const std::set<std::string> presentation = {"--jobs",   "--json", "--results", "--resume",
-                                                     "--report", "--plot", "--help"};
-  nlohmann::json config = nlohmann::json::object();
-  for (const CLI::Option* option : cmd.get_options()) {
-    if (option->count() == 0 || presentation.contains(option->get_name())) continue;
-    config[option->get_name()] = option->results();
-  }
-  return config;
-}
-
 // The jobs of an evaluation: point x scene x seed, numbered in that order.
 struct Jobs {
   size_t points = 0, scenes = 0, seeds = 0;
@@ -257,7 +245,10 @@ void RunEvaluation(const CLI::App& cmd, const std::vector<std::string>& files, c
     return;
   }
 
-  const nlohmann::json header = {{"batch", "eval"}, {"jobs", jobs.Count()}, {"config", ResultConfig(cmd)}};
+  const nlohmann::json header = {
+      {"batch", "eval"},
+      {"jobs", jobs.Count()},
+      {"config", GivenOptions(cmd, {"--jobs", "--json", "--results", "--resume", "--report", "--plot", "--help"})}};
   std::optional<batch::ResultsLog> log;
   if (!resume.empty()) log.emplace(batch::ResultsLog::Resume(resume, header, key_of));
   if (!results.empty()) log.emplace(batch::ResultsLog::Create(results, header));

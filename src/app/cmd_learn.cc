@@ -306,12 +306,9 @@ void RunExperiment(const CLI::App& cmd, int seeds, int64_t steps, int64_t every,
                                       (ec ? ": " + ec.message() : std::string(": a file is in the way")));
   }
   const std::string log_path = dir + "/runs.jsonl";
-  nlohmann::json config = nlohmann::json::object();
-  for (const CLI::Option* option : cmd.get_options())
-    if (option->count() && option->get_name() != "--jobs" && option->get_name() != "--json" &&
-        option->get_name() != "--resume" && option->get_name() != "--output")
-      config[option->get_name()] = option->results();
-  const nlohmann::json header = {{"batch", "learn experiment"}, {"jobs", arms.size() * seeds_n}, {"config", config}};
+  const nlohmann::json header = {{"batch", "learn experiment"},
+                                 {"jobs", arms.size() * seeds_n},
+                                 {"config", GivenOptions(cmd, {"--jobs", "--json", "--resume", "--output", "--help"})}};
   const auto key_of = [&](size_t job) { return nlohmann::json{{"arm", arm_of(job).name}, {"seed", seed_of(job)}}; };
   batch::ResultsLog log =
       resume ? batch::ResultsLog::Resume(log_path, header, key_of) : batch::ResultsLog::Create(log_path, header);

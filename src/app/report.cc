@@ -43,6 +43,15 @@ double Median(std::vector<double> v) {
 
 nlohmann::json JsonNumber(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
+nlohmann::json GivenOptions(const CLI::App& cmd, const std::set<std::string>& except) {
+  nlohmann::json given = nlohmann::json::object();
+  for (const CLI::Option* option : cmd.get_options()) {
+    if (option->count() == 0 || except.contains(option->get_name())) continue;
+    given[option->get_name()] = option->results();
+  }
+  return given;
+}
+
 const std::string& CommandLine() { return StoredCommandLine(); }
 
 void SetCommandLine(int argc, char** argv) {

@@ -1,7 +1,9 @@
 #pragma once
 // What the reports of `mbl eval --report` and `mbl learn experiment` have in common: medians,
 // numbers as JSON, where a result came from (commit, command line, date), and gnuplot.
+#include <CLI/CLI.hpp>
 #include <nlohmann/json_fwd.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,10 @@ namespace mbl::app {
 double Median(std::vector<double> v);
 /// `x` as JSON; null when not finite.
 nlohmann::json JsonNumber(double x);
+
+/// Every option of `cmd` that was given, but those named in `except` (output and parallelism):
+/// {"--seeds": ["10"], "SCENE": [...]}, what a results log's header keeps of a batch.
+nlohmann::json GivenOptions(const CLI::App& cmd, const std::set<std::string>& except);
 
 /// The command line this process was started with, as a shell would take it ("mbl eval ...").
 const std::string& CommandLine();
