@@ -348,7 +348,7 @@ struct LoggedTable {
 
 LoggedTable ReadTable(const std::string& path) {
   const batch::LogContents log = batch::ReadResultsLog(path);
-  if (log.header.value("batch", "") != "eval")
+  if (!log.header.contains("batch") || log.header["batch"] != "eval")
     throw InputError({path, 1, 0}, "expected the results log of an `mbl eval` (--results FILE)");
   const size_t total = log.header["jobs"].get<size_t>();
   if (log.done.size() != total) {
@@ -369,7 +369,8 @@ LoggedTable ReadTable(const std::string& path) {
     t.scale = key["noise_scale"].get<double>();
     groups.insert({t.line, t.scale});
     if (!t.runs.contains(scene)) t.scenes.push_back(scene);
-    t.names[scene] = key.value("scene_name", scene);
+    t.names[scene] =
+        key.contains("scene_name") && key["scene_name"].is_string() ? key["scene_name"].get<std::string>() : scene;
     t.runs[scene].push_back(RunFromRecord(done.result, {path, 0, 0}));
   }
   if (groups.size() > 1) {

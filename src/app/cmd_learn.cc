@@ -252,8 +252,11 @@ nlohmann::json CurveJson(const std::vector<CurvePoint>& curve) {
   return j;
 }
 
-std::vector<CurvePoint> CurveFromJson(const nlohmann::json& j, const SourceLocation& where) {
+// A run's result {"curve": CurveJson} back (InputError at `where` when it is not one).
+std::vector<CurvePoint> CurveFromJson(const nlohmann::json& result, const SourceLocation& where) {
   std::vector<CurvePoint> curve;
+  const nlohmann::json none;
+  const nlohmann::json& j = result.is_object() && result.contains("curve") ? result["curve"] : none;
   if (!j.is_array() || j.empty())
     throw InputError(where, "expected a learning curve: [[steps, h, ratio, failures], ...]");
   for (const nlohmann::json& p : j) {
@@ -313,7 +316,7 @@ void RunExperiment(const CLI::App& cmd, int seeds, int64_t steps, int64_t every,
   batch::ResultsLog log =
       resume ? batch::ResultsLog::Resume(log_path, header, key_of) : batch::ResultsLog::Create(log_path, header);
   std::vector<std::vector<CurvePoint>> curves(arms.size() * seeds_n);
-  for (const auto& [job, done] : log.Prior().done) curves[job] = CurveFromJson(done.result["curve"], {log_path, 0, 0});
+  for (const auto& [job, done] : log.Prior().done) curves[job] = CurveFromJson(done.result, {log_path, 0, 0});
   // The demonstrations each seed learns from, as files beside the results.
   for (int seed = 1; seed <= seeds; ++seed)
     learn::SaveDemos(demos_of(seed), dir + "/demos-seed" + std::to_string(seed) + ".demo");
@@ -328,7 +331,7 @@ void RunExperiment(const CLI::App& cmd, int seeds, int64_t steps, int64_t every,
   size_t done = curves.size() - todo.size();
   hooks.started = [&](size_t job, int rank, int pid) { log.Started(job, key_of(job), rank, pid); };
   hooks.finished = [&](const batch::Finished& f) {
-    curves[f.job] = CurveFromJson(f.result["curve"], {"rank " + std::to_string(f.rank), 0, 0});
+    curves[f.job] = CurveFromJson(f.result, {"rank " + std::to_string(f.rank), 0, 0});
     log.Finished(f.job, key_of(f.job), f.result, f.rank, f.wall_s);
     progress.Show(static_cast<double>(++done) / static_cast<double>(curves.size()), hooks.describe(f.job));
   };

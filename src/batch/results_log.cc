@@ -49,7 +49,8 @@ LogContents ParseResultsLog(const std::string& text, const std::string& path) {
     nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object()) throw InputError(where, "expected a JSON object (a results log record)");
     if (line_no == 1) {
-      if (j.value("mbl_results", 0) != kFormat || !j.contains("jobs") || !j["jobs"].is_number_unsigned())
+      if (!j.contains("mbl_results") || j["mbl_results"] != kFormat || !j.contains("jobs") ||
+          !j["jobs"].is_number_unsigned())
         throw InputError(where, "expected a results log header {\"mbl_results\":1,\"jobs\":N,...}");
       jobs = j["jobs"].get<size_t>();
       log.header = std::move(j);

@@ -456,6 +456,25 @@ TEST(CliEval, InterruptedEvaluationsResume) {
   EXPECT_EQ(resumed.out, reference.out);
 }
 
+// A results log that is not one: the file and line, exit 2.
+TEST(CliEval, ABadResultsLogNamesItsLine) {
+  const std::string scene = std::string(MBL_SOURCE_DIR) + "/worlds/eval/square1.sim";
+  const std::string header =
+      R"({"batch":"eval","config":{"--seeds":["1"],"SCENE":[")" + scene + R"("]},"jobs":1,"mbl_results":1})";
+  const std::string log =
+      TempFile("bad.jsonl", header + "\n{\"job\":0,\"key\":{},\"result\":7,\"rank\":0,\"wall_s\":1}\n");
+  const Result r = Mbl("eval " + scene + " --seeds 1 --resume " + log);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("job 0 is {} in the log but"), std::string::npos) << r.out;
+  const std::string torn = TempFile("torn.jsonl", header + "\nnot json\n");
+  const Result t = Mbl("eval " + scene + " --seeds 1 --resume " + torn);
+  EXPECT_EQ(t.code, 2);
+  EXPECT_NE(t.out.find(torn + ":2: expected a JSON object (a results log record)"), std::string::npos) << t.out;
+  const Result c = Mbl("eval compare " + torn + " " + torn);
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.out.find(torn + ":2:"), std::string::npos) << c.out;
+}
+
 // `eval compare`: Fisher's exact test on successes, Mann-Whitney on times, a verdict per scene;
 // and --report's summary.md and plots.
 TEST(CliEval, CompareTwoLogsAndReport) {
