@@ -170,8 +170,20 @@ class Dispatcher {
     queue_.pop_front();
     running_[job] = {rank, pid};
     if (rank != 0) ++remote_running_;
-    if (hooks_.started) hooks_.started(job, rank, pid);
+    Hook([&] { hooks_.started(job, rank, pid); }, hooks_.started != nullptr);
     return job;
+  }
+
+  // Under mutex_: a hook's error (the results log could not be written, a result could not be
+  // read) stops the batch as a job's does, rather than end a worker thread.
+  template <typename F>
+  void Hook(F&& call, bool present) {
+    if (!present) return;
+    try {
+      call();
+    } catch (const std::exception& e) {
+      if (error_.empty()) error_ = e.what();
+    }
   }
 
   // Under mutex_.
@@ -182,7 +194,7 @@ class Dispatcher {
       return;
     }
     ++finished_;
-    if (hooks_.finished) hooks_.finished({job, std::move(o.result), rank, pid, o.wall_s});
+    Hook([&] { hooks_.finished({job, std::move(o.result), rank, pid, o.wall_s}); }, hooks_.finished != nullptr);
   }
 
   std::string Describe(size_t job) const {

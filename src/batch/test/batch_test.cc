@@ -63,6 +63,20 @@ TEST(Batch, AFailingJobStopsTheBatchAndIsNamed) {
   EXPECT_EQ(runs, 4);  // none handed out after it
 }
 
+TEST(Batch, AFailingHookStopsTheBatch) {
+  Hooks hooks;
+  hooks.run = [](size_t job) { return nlohmann::json(job); };
+  hooks.finished = [](const Finished& f) {
+    if (f.job == 2) throw std::runtime_error("log.jsonl: cannot write the results log: No space left on device");
+  };
+  try {
+    (void)batch::Run({0, 1, 2, 3, 4}, 2, hooks);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "log.jsonl: cannot write the results log: No space left on device");
+  }
+}
+
 TEST(Batch, NothingToDo) {
   Hooks hooks;
   hooks.run = [](size_t) -> nlohmann::json { throw std::logic_error("no job"); };
