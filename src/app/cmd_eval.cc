@@ -28,6 +28,7 @@
 #include "batch/stats.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "sim/world_info.h"
 
 namespace mbl::app {
 namespace {
@@ -145,11 +146,7 @@ struct Jobs {
 // How long a run of `world` is expected to take, relative to other scenes', when nothing was
 // measured: the length of its walls (the robot explores along them, and vision sees them; on
 // the shipped set this orders the scenes' median run times well: docs/cluster.md).
-double ExpectedCost(const WorldModel& world) {
-  double length = 0;
-  for (const Wall& wall : world.walls) length += Norm(wall.b - wall.a);
-  return length;
-}
+double ExpectedCost(const WorldModel& world) { return TotalWallLength(world); }
 
 void RunEvaluation(const CLI::App& cmd, const std::vector<std::string>& files, const SceneArgs& args,
                    const RunOptions& o, int seeds, int threads, bool json, std::vector<double> scales,

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "app/report.h"
@@ -48,10 +46,6 @@ std::vector<double> FiveNumbers(std::vector<double> v) {
     return v[lo] + (i - static_cast<double>(lo)) * (v[hi] - v[lo]);
   };
   return {v.front(), at(0.25), at(0.5), at(0.75), v.back()};
-}
-
-void WriteText(const std::string& path, const std::string& text, const std::string& what) {
-  WriteFileAtomically(path, text, what);
 }
 
 }  // namespace
@@ -103,9 +97,9 @@ void WriteEvalReport(const std::string& dir, const std::vector<Point>& points, i
     }
     times << "\n\n";
   }
-  WriteText(dir + "/success.dat", success.str(), "plot data");
-  WriteText(dir + "/collisions.dat", collisions.str(), "plot data");
-  WriteText(dir + "/times.dat", times.str(), "plot data");
+  WriteFileAtomically(dir + "/success.dat", success.str(), "plot data");
+  WriteFileAtomically(dir + "/collisions.dat", collisions.str(), "plot data");
+  WriteFileAtomically(dir + "/times.dat", times.str(), "plot data");
 
   const size_t n = points.size();
   const double plot_width = std::max(640.0, 90.0 * static_cast<double>(scenes.size()) + 260);
@@ -134,7 +128,7 @@ void WriteEvalReport(const std::string& dir, const std::vector<Point>& points, i
        << " using 1:4:4:4:4 with candlesticks lc 'black' lw 2 notitle";
   }
   gp << "\n";
-  WriteText(dir + "/report.gp", gp.str(), "gnuplot script");
+  WriteFileAtomically(dir + "/report.gp", gp.str(), "gnuplot script");
   const bool plotted = Gnuplot(dir, "report.gp");
   bool degraded = false;
   if (n > 1 && scales) {
@@ -192,8 +186,8 @@ void WriteEvalReport(const std::string& dir, const std::vector<Point>& points, i
   if (degraded) md << "![Success and time against the noise scale](degradation.svg)\n\n";
   md << "Data: `results.json` (what `--json` prints), `success.dat`, `times.dat`, `collisions.dat`; plots: `gnuplot "
         "report.gp`.\n";
-  WriteText(dir + "/summary.md", md.str(), "report");
-  WriteText(dir + "/results.json", json, "report");
+  WriteFileAtomically(dir + "/summary.md", md.str(), "report");
+  WriteFileAtomically(dir + "/results.json", json, "report");
 }
 
 void PlotDegradation(const std::string& path, const std::vector<Point>& points) {
@@ -215,7 +209,7 @@ void PlotDegradation(const std::string& path, const std::vector<Point>& points) 
     }
     data << "\n\n";
   }
-  WriteText(dir + "/" + stem + ".dat", data.str(), "plot data");
+  WriteFileAtomically(dir + "/" + stem + ".dat", data.str(), "plot data");
   std::ostringstream gp;
   gp << "# gnuplot " << stem << ".gp (mbl eval --plot)\n"
      << "set terminal svg size 980,400 dynamic font 'sans,11' noenhanced\n"
@@ -232,7 +226,7 @@ void PlotDegradation(const std::string& path, const std::vector<Point>& points) 
     gp << (l ? ", " : "") << GnuplotString(stem + ".dat") << " index " << l << " using 1:3 with linespoints lw 2 title "
        << GnuplotString(lines[l]);
   gp << "\nunset multiplot\n";
-  WriteText(dir + "/" + stem + ".gp", gp.str(), "gnuplot script");
+  WriteFileAtomically(dir + "/" + stem + ".gp", gp.str(), "gnuplot script");
   if (!Gnuplot(dir, stem + ".gp")) throw InputError({path, 0, 0}, "gnuplot could not draw the plot");
 }
 

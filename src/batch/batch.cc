@@ -52,19 +52,6 @@ class SignalScope {
   }, old_term_{};
 };
 
-// Adds the time of its scope to `to`, s.
-class TimeScope {
- public:
-  explicit TimeScope(std::vector<double>& to) : to_(to), start_(Clock::now()) {}
-  ~TimeScope() { to_.push_back(Seconds(Clock::now() - start_)); }
-  TimeScope(const TimeScope&) = delete;
-  TimeScope& operator=(const TimeScope&) = delete;
-
- private:
-  std::vector<double>& to_;
-  Clock::time_point start_;
-};
-
 struct Outcome {
   nlohmann::json result;
   std::string error;  // "" when it ran
@@ -229,7 +216,7 @@ class Dispatcher {
       }
       const int thread = report["thread"].get<int>(), pid = report["pid"].get<int>();
       const std::lock_guard lock(mutex_);
-      const TimeScope handling(stats_.handle_s);
+      const auto handling = Clock::now();
       if (report.contains("wait_s")) stats_.wait_s.push_back(report["wait_s"].get<double>());
       if (report.contains("job")) {
         Outcome o;
@@ -254,6 +241,7 @@ class Dispatcher {
         }
         MPI_Send(&next, 1, MPI_INT64_T, source, kTagAssign + thread, MPI_COMM_WORLD);
       }
+      stats_.handle_s.push_back(Seconds(Clock::now() - handling));
     }
   }
 #endif
