@@ -38,6 +38,7 @@ const std::vector<Tick>& Ticks() {
     app::RunScene(world, options, {[&](const record::Frame& f) {
                     out.push_back({f, copy(f.camera_pixels, CV_8UC3), copy(f.edge_pixels, CV_8UC1)});
                     out.back().frame.camera_pixels = out.back().frame.edge_pixels = {};
+                    // (the render is shared, and the robot makes a new one while this one is held)
                   }});
     return out;
   }();
@@ -61,7 +62,7 @@ void BM_RecorderWriter15Min(benchmark::State& state, record::RecorderOptions opt
 }
 
 record::RecorderOptions Options(bool images, bool map, const std::string& compression = "zstd",
-                                record::CameraFormat camera = record::CameraFormat::kJpeg) {
+                                record::CameraFormat camera = record::CameraFormat::kRender) {
   record::RecorderOptions o;
   o.camera = camera;
   o.compression = compression;
@@ -71,6 +72,8 @@ record::RecorderOptions Options(bool images, bool map, const std::string& compre
 }
 
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, everything, Options(true, true))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RecorderWriter15Min, jpeg_camera, Options(true, true, "zstd", record::CameraFormat::kJpeg))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, raw_camera, Options(true, true, "zstd", record::CameraFormat::kRaw))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, no_images, Options(false, true))->Unit(benchmark::kMillisecond);

@@ -32,6 +32,9 @@ endif()
 # The live console's run mode.
 mbl_test(mbl_console_mode_test SOURCES test/console_mode_test.cc LIBS mbl_core)
 
+# A recorded render and its noise draws give the pixels the robot saw.
+mbl_test(mbl_record_camera_test SOURCES test/record_camera_test.cc LIBS mbl_app)
+
 # Learning in the simulator (a whole goal-module driving the learning driver).
 mbl_test(mbl_sim_training_test SOURCES test/sim_training_test.cc LIBS mbl_app)
 

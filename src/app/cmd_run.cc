@@ -106,12 +106,15 @@ void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions&
   cmd.add_option_function<std::string>(
          "--record-camera",
          [&options](const std::string& v) {
-           options.camera = v == "raw" ? record::CameraFormat::kRaw : record::CameraFormat::kJpeg;
+           options.camera = v == "raw"    ? record::CameraFormat::kRaw
+                            : v == "jpeg" ? record::CameraFormat::kJpeg
+                                          : record::CameraFormat::kRender;
          },
-         "How the recording keeps the camera: jpeg (CompressedImage, quality 90) | raw (Image; 10x the bytes under "
-         "noise)")
-      ->check(CLI::IsMember({"jpeg", "raw"}))
-      ->default_str("jpeg");
+         "How the recording keeps the camera: render (a simulated camera's noise-free render and its noise draws, "
+         "exact; a real robot's images as jpeg) | jpeg (the pixels as sensed, CompressedImage, quality 90) | raw "
+         "(the pixels as sensed, Image; 10x the bytes of jpeg under noise)")
+      ->check(CLI::IsMember({"render", "jpeg", "raw"}))
+      ->default_str("render");
 }
 
 nlohmann::json RunResultFields(const RunResult& r) {

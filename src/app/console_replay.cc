@@ -31,11 +31,13 @@ struct MessageRefs {
     uint64_t offset = 0;
   };
   std::vector<Ref> refs;
+  std::string topic;
   std::string schema;  ///< the channel's schema name
 
-  void Load(const mcap::McapReader& r, std::string_view topic) {
-    const mcap::Channel* channel = r.FindChannel(topic);
+  void Load(const mcap::McapReader& r, std::string_view name) {
+    const mcap::Channel* channel = r.FindChannel(name);
     if (!channel) return;
+    topic = name;
     if (const auto it = r.Schemas().find(channel->schema_id); it != r.Schemas().end()) schema = it->second.name;
     for (size_t c = 0; c < r.Chunks().size(); ++c) {
       for (const mcap::IndexEntry& e : r.MessageIndex(c, channel->id)) refs.push_back({e.log_time, c, e.offset});
@@ -57,6 +59,14 @@ class ReplaySession {
     frames_.Load(reader_, record::kFrameTopic);
     maps_.Load(reader_, record::kMapTopic);
     cameras_.Load(reader_, record::kCameraTopic);
+    if (cameras_.refs.empty()) {
+      cameras_.Load(reader_, record::kCameraRenderTopic);
+      try {
+        camera_noise_ = RecordedCameraNoise(reader_);
+      } catch (const InputError& e) {
+        render_note_ = std::string("the camera shows the noise-free render: ") + e.what();
+      }
+    }
     edges_.Load(reader_, record::kEdgesTopic);
     if (!reader_.FindChannel(record::kFrameTopic))
       throw InputError({path, 0, 0}, "not an MBL recording (no /frame channel)");
@@ -112,6 +122,7 @@ class ReplaySession {
     server_.Start();
     if (settings_.started) settings_.started();
     echo_.Add("replay of " + path_ + ": " + std::to_string(frames_.refs.size()) + " frames");
+    if (!render_note_.empty()) echo_.Add(render_note_);
     Seek(0);
     PublishState();
     while (!stop()) {
@@ -133,6 +144,9 @@ class ReplaySession {
   /// Images or CompressedImages (JPEG) in CDR, older ones as that JSON already. Nothing for a
   /// message that is none of these (the page keeps its last image).
   std::optional<std::string> ReadImage(const MessageRefs& channel, const MessageRefs::Ref& ref) const {
+    // The draws first: reading the frame's chunk may replace the one the image's bytes are in.
+    const std::optional<CameraNoiseDraws> draws =
+        channel.topic == record::kCameraRenderTopic ? DrawsAt(ref.log_time) : std::nullopt;
     const std::string_view data = reader_.MessageAt(ref.chunk, ref.offset).data;
     std::string out;
     if (channel.schema == record::kRos2CompressedImageSchemaName) {
@@ -149,9 +163,34 @@ class ReplaySession {
     }
     const auto image = record::Ros2ImageFromCdr(data);
     if (!image) return data.starts_with("{") ? std::optional<std::string>(data) : std::nullopt;
+    if (draws && image->encoding == "rgb8" && image->step == 3 * static_cast<uint32_t>(image->width)) {
+      // The render with its tick's camera noise applied: the pixels the robot saw.
+      const Image render{image->width, image->height, {image->pixels.begin(), image->pixels.end()}};
+      Image noisy;
+      try {
+        camera_noise_->Apply(*draws, render, noisy);
+        record::RawImageToJson(image->time, image->frame_id, noisy.width, noisy.height, "rgb8",
+                               {reinterpret_cast<const char*>(noisy.rgb.data()), noisy.rgb.size()}, out);
+        return out;
+      } catch (const std::invalid_argument&) {  // (the render is shown as it is)
+      }
+    }
     record::RawImageToJson(image->time, image->frame_id, image->width, image->height, image->encoding, image->pixels,
                            out);
     return out;
+  }
+
+  /// The camera noise's draws of the frame at `log_time`, when there is a noise model to apply them.
+  std::optional<CameraNoiseDraws> DrawsAt(uint64_t log_time) const {
+    const MessageRefs::Ref* ref = frames_.AtOrBefore(log_time);
+    if (!camera_noise_ || !ref || ref->log_time != log_time) return std::nullopt;
+    record::Frame frame;
+    try {
+      record::FrameFromJson(Read(*ref), "", frame);
+    } catch (const record::FrameReadError&) {
+      return std::nullopt;
+    }
+    return frame.camera ? frame.camera->noise : std::nullopt;
   }
 
   void Send(uint32_t channel, uint64_t t, std::string payload) {
@@ -269,6 +308,8 @@ class ReplaySession {
   std::string path_;
   mcap::McapReader reader_;
   MessageRefs frames_, maps_, cameras_, edges_;
+  std::optional<CameraNoiseModel> camera_noise_;  // for /camera/render
+  std::string render_note_;
   nlohmann::json rules_, monitors_, actions_;
   nlohmann::json metadata_ = nlohmann::json::object();
   console::Channels channels_;

@@ -11,6 +11,7 @@
 #include "learn/qtable.h"
 #include "nav/nav_config.h"
 #include "nav/nav_monitors.h"
+#include "robot/camera_model.h"
 #include "robot/robot_file.h"
 #include "sim/builtin_files.h"
 #include "sim/scene_build.h"
@@ -70,7 +71,13 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
               throw InputError({"--record", 0, 0}, "a run that starts from --map-in is not recorded yet");
             return path;
           }(),
-          recorder) {
+          [&] {
+            // A real robot's images are no renders: kept as sensed, JPEG.
+            record::RecorderOptions o = recorder;
+            if (!options.robot.empty() && o.camera == record::CameraFormat::kRender)
+              o.camera = record::CameraFormat::kJpeg;
+            return o;
+          }()) {
   // Everything needed to run again: the scene's files under their own names, the robot file,
   // the rule table and config, and the run's settings.
   std::vector<std::string> attached;
@@ -230,6 +237,23 @@ WorldModel LoadRecordedWorld(const mcap::McapReader& reader) {
 std::string RecordedModule(const mcap::KeyValues& run_metadata) {
   const auto it = run_metadata.find("module");
   return it == run_metadata.end() ? "find_goal" : it->second;
+}
+
+std::optional<CameraNoiseModel> RecordedCameraNoise(const mcap::McapReader& reader) {
+  if (!reader.FindChannel(record::kCameraRenderTopic)) return std::nullopt;
+  std::optional<mcap::Metadata> storage;
+  const mcap::KeyValues& m = RunMetadata(reader, storage);
+  RunOptions o;
+  o.noise = m.count("noise") ? m.at("noise") : "ideal";
+  if (m.count("noise_scale")) o.noise_scale = ParseExact(m, "noise_scale", reader.Name());
+  const WorldModel world = LoadRecordedWorld(reader);
+  if (!world.robot.camera) return std::nullopt;
+  const CameraSpec& camera = *world.robot.camera;
+  CameraNoiseModel model(
+      RunNoise(o.noise, o.noise_scale, world.noise, reader.Name() + " (metadata mbl.run noise)").camera, camera.width,
+      camera.height, CameraModel::FocalLength(camera));
+  if (!model.Active()) return std::nullopt;
+  return model;
 }
 
 RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& work_dir) {

@@ -4,6 +4,7 @@
 // src/record. A recording alone reproduces its run: the scene files, robot, rule table, config
 // and plan recipe are attachments; seed, time limit and scene options are metadata.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/run_scene.h"
@@ -49,6 +50,11 @@ std::unique_ptr<RunRecorder> RecordRun(SceneRun& run, const std::string& path, c
 WorldModel LoadRecordedWorld(const mcap::McapReader& reader);
 /// The goal-module a recording's run metadata names (find_goal before modules were named).
 std::string RecordedModule(const mcap::KeyValues& run_metadata);
+
+/// The camera noise of a recording's simulated run, which makes a /camera/render image's noisy
+/// pixels again from its frame's draws (FrameCamera::noise); nullopt when the recording keeps the
+/// images as sensed or its camera had no noise. InputError for a recording it cannot read.
+std::optional<CameraNoiseModel> RecordedCameraNoise(const mcap::McapReader& reader);
 
 /// A run re-created from a recording: its world and options (rules and config written to files
 /// in `work_dir`, which must exist).

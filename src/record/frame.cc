@@ -168,6 +168,16 @@ void FrameToJson(const Frame& f, std::string& out) {
     AppendInt(out, f.camera->width);
     out += ",\"height\":";
     AppendInt(out, f.camera->height);
+    if (f.camera->noise) {
+      const CameraNoiseDraws& n = *f.camera->noise;
+      out += ",\"noise\":{\"gain\":";
+      AppendFloat(out, n.gain);
+      out += ",\"offset\":";
+      AppendInt(out, n.offset);
+      out += ",\"smear\":";
+      AppendFloat(out, n.smear);
+      out += '}';
+    }
     out += '}';
   } else {
     out += "null";

@@ -6,6 +6,7 @@
 // compares bytes. Doubles are written in the shortest form that reads back to the same bits.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -50,6 +51,8 @@ struct FrameCamera {
   double tilt = 0;     ///< rad
   int width = 0;       ///< px
   int height = 0;      ///< px
+  /// The camera noise's draws when the recording keeps the noise-free render (CameraFrame::noise)
+  std::optional<CameraNoiseDraws> noise;
 };
 
 /// An image's pixels, seen (not owned) by observers during a tick.
@@ -93,6 +96,9 @@ struct Frame {
   // are called, and not serialised (the recorder writes them to /camera and /edges).
   PixelView camera_pixels;  ///< the new camera frame (rgb8), on ticks with `camera`
   PixelView edge_pixels;    ///< its edge image (mono8), when the goal-module made one
+  /// A simulated frame's noise-free render (CameraFrame::render): shared, so the recorder keeps
+  /// it without copying.
+  std::shared_ptr<const Image> camera_render;
 };
 
 /// The /frame message text (without the map).

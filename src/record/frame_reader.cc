@@ -369,23 +369,46 @@ void ReadPose(Cursor& c, Pose2& p) {
   c.Array(3, [&](size_t i) { (i == 0 ? p.x : i == 1 ? p.y : p.theta) = c.Double(); });
 }
 
+// Bounded as the noise model draws them: they index its table and size its blur.
+void ReadNoiseDraws(Cursor& c, CameraNoiseDraws& n) {
+  static constexpr std::array<std::string_view, 3> kNames = {"gain", "offset", "smear"};
+  c.Object(kNames, [&](size_t i) {
+    switch (i) {
+      case 0:
+        n.gain = c.Float();
+        if (!(n.gain >= 0 && std::isfinite(n.gain))) c.Fail("expected a gain >= 0");
+        break;
+      case 1: n.offset = static_cast<uint32_t>(c.Int(0, 0xffff)); break;
+      case 2:
+        n.smear = c.Float();
+        if (!(n.smear >= 0 && n.smear <= 32)) c.Fail("expected a smear of 0..32 px");
+        break;
+    }
+  });
+}
+
 void ReadCamera(Cursor& c, std::optional<FrameCamera>& camera) {
   if (c.Null()) {
     camera.reset();
     return;
   }
   FrameCamera& k = camera.emplace();
-  static constexpr std::array<std::string_view, 6> kNames = {"time", "index", "pan", "tilt", "width", "height"};
-  c.Object(kNames, [&](size_t i) {
-    switch (i) {
-      case 0: k.time = c.Double(); break;
-      case 1: k.index = c.UInt(); break;
-      case 2: k.pan = c.Double(); break;
-      case 3: k.tilt = c.Double(); break;
-      case 4: k.width = c.Int32(); break;
-      case 5: k.height = c.Int32(); break;
-    }
-  });
+  static constexpr std::array<std::string_view, 7> kNames = {"time",  "index",  "pan",  "tilt",
+                                                             "width", "height", "noise"};
+  c.Object(
+      kNames,
+      [&](size_t i) {
+        switch (i) {
+          case 0: k.time = c.Double(); break;
+          case 1: k.index = c.UInt(); break;
+          case 2: k.pan = c.Double(); break;
+          case 3: k.tilt = c.Double(); break;
+          case 4: k.width = c.Int32(); break;
+          case 5: k.height = c.Int32(); break;
+          case 6: ReadNoiseDraws(c, k.noise.emplace()); break;
+        }
+      },
+      1u << 6);  // only on frames whose render was recorded
 }
 
 void ReadGoal(Cursor& c, GoalObservation& g) {

@@ -44,7 +44,9 @@ Recorder::Recorder(const std::string& path, RecorderOptions options)
                                                            std::string(Ros2CompressedImageSchema()))
                                        : raw_schema;
     // Images in chunks of their own: zstd is faster on pixels and on text apart than mixed.
-    camera_channel_ = writer_.AddChannel(std::string(kCameraTopic), "cdr", camera_schema, {}, 1);
+    camera_channel_ =
+        writer_.AddChannel(std::string(options_.camera == CameraFormat::kRender ? kCameraRenderTopic : kCameraTopic),
+                           "cdr", camera_schema, {}, 1);
     edges_channel_ = writer_.AddChannel(std::string(kEdgesTopic), "cdr", raw_schema, {}, 1);
   }
   if (options_.thread) {
@@ -67,10 +69,16 @@ void Recorder::Attach(const std::string& name, const std::string& media_type, st
 void Recorder::Meta(const std::string& name, const mcap::KeyValues& values) { writer_.AddMetadata(name, values); }
 
 void Recorder::WriteRaw(uint16_t channel, double time, const cv::Mat& image) {
-  // Raw pixels as a ROS 2 Image in CDR, copied once (into the chunk); zstd squeezes flat regions.
   const cv::Mat m = image.isContinuous() ? image : image.clone();
-  const std::string_view pixels(reinterpret_cast<const char*>(m.data), m.total() * m.elemSize());
-  Ros2ImageHeadToCdr(time, "camera", m.cols, m.rows, m.channels() == 3 ? "rgb8" : "mono8", pixels.size(), text_);
+  WriteRaw(channel, time, m.cols, m.rows, m.channels(), m.data);
+}
+
+void Recorder::WriteRaw(uint16_t channel, double time, int width, int height, int channels, const uint8_t* data) {
+  // Raw pixels as a ROS 2 Image in CDR, copied once (into the chunk); zstd squeezes flat regions.
+  const std::string_view pixels(
+      reinterpret_cast<const char*>(data),
+      static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(channels));
+  Ros2ImageHeadToCdr(time, "camera", width, height, channels == 3 ? "rgb8" : "mono8", pixels.size(), text_);
   const std::string_view parts[] = {text_, pixels};
   writer_.Write(channel, LogTime(time), parts, LogTime(time));
 }
@@ -91,7 +99,10 @@ void Recorder::Serialise(const Job& job) {
     MapToJson(frame, text_);
     writer_.Write(map_channel_, t, text_);
   }
-  if (options_.images && !job.camera.empty()) {
+  if (options_.images && job.render) {
+    const Image& r = *job.render;
+    WriteRaw(camera_channel_, frame.time, r.width, r.height, 3, r.rgb.data());
+  } else if (options_.images && !job.camera.empty()) {
     if (options_.camera == CameraFormat::kJpeg) {
       WriteJpeg(camera_channel_, frame.time, job.camera);
     } else {
@@ -128,7 +139,13 @@ void Recorder::Write(const Frame& frame, const cv::Mat* camera, const cv::Mat* e
     job.frame = frame;             // copy assignment reuses the slot's storage
     job.frame.index = written_++;  // a recording's frames count from 0, wherever in a run it began
     job.frame.camera_pixels = job.frame.edge_pixels = {};  // valid only now: the copies below last
-    CopyImage(camera, job.camera);
+    job.render = std::move(job.frame.camera_render);
+    const bool render = options_.camera == CameraFormat::kRender && job.render && job.frame.camera &&
+                        job.render->width == job.frame.camera->width &&
+                        job.render->height == job.frame.camera->height &&
+                        job.render->rgb.size() == 3 * static_cast<size_t>(job.render->width) * job.render->height;
+    if (!render) job.render.reset();
+    CopyImage(render ? nullptr : camera, job.camera);
     CopyImage(edges, job.edges);
   };
   if (!options_.thread) {
@@ -168,6 +185,7 @@ void Recorder::Run() {
     lock.unlock();
     try {
       Serialise(job);
+      ring_[tail_ % ring_.size()].render.reset();  // the robot may reuse its buffer
     } catch (...) {
       lock.lock();
       error_ = std::current_exception();

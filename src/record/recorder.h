@@ -1,8 +1,10 @@
 #pragma once
 // Recorder: writes Frames to an MCAP file (DESIGN.md section 2: an observer outside the core).
 // Channels: /frame (mbl.Frame JSON, every tick), /map (foxglove.LaserScan JSON with MBL's bins,
-// on ticks with a new camera frame unless map_every_tick), /camera (ROS 2 CompressedImage JPEG,
-// or Image with raw pixels) and /edges (ROS 2 Image, mono8), on ticks with a new camera frame.
+// on ticks with a new camera frame unless map_every_tick), /camera/render (ROS 2 Image: a
+// simulated camera's noise-free render, its noise draws in the frame) or /camera (ROS 2
+// CompressedImage JPEG, or Image with raw pixels), and /edges (ROS 2 Image, mono8), on ticks with
+// a new camera frame.
 // Attachments and metadata make the recording self-contained (scene, robot, rules, config,
 // seed, version).
 //
@@ -30,14 +32,19 @@ namespace mbl::record {
 inline constexpr std::string_view kFrameTopic = "/frame";
 inline constexpr std::string_view kMapTopic = "/map";
 inline constexpr std::string_view kCameraTopic = "/camera";
+inline constexpr std::string_view kCameraRenderTopic = "/camera/render";
 inline constexpr std::string_view kEdgesTopic = "/edges";
 /// Metadata record with the run's settings (seed, version, scene options, ...).
 inline constexpr std::string_view kRunMetadata = "mbl.run";
 
-/// How /camera keeps its pixels. JPEG by default: a noisy camera's raw pixels hardly compress
-/// (a 15-minute recording is 400 MB raw, 60 MB as JPEG) and cost the writer more than all else.
-/// The edge image stays raw (binary edges: zstd squeezes them, JPEG would blur them).
-enum class CameraFormat { kJpeg, kRaw };
+/// How the camera's images are kept. kRender (the default): a simulated frame's noise-free render
+/// on /camera/render, raw, and the draws of its noise in the frame (FrameCamera::noise), from which
+/// a reader makes the noisy pixels again, exactly: renders compress 20:1 losslessly, while noisy
+/// pixels hardly compress and their JPEGs were most of the writer's time. A frame without a
+/// render (a real robot's) is written as it is. kJpeg: the pixels as sensed, JPEG, on /camera
+/// (what Foxglove shows as the robot saw it); kRaw: the same, raw (a 15-minute recording is
+/// 400 MB). The edge image stays raw (binary edges: zstd squeezes them, JPEG would blur them).
+enum class CameraFormat { kRender, kJpeg, kRaw };
 
 struct RecorderOptions {
   bool images = true;  ///< write /camera and /edges
@@ -45,7 +52,7 @@ struct RecorderOptions {
   /// false: /map on ticks with a new camera frame (10 Hz) and the first; true: every tick. The
   /// map is six arrays of 360 bins, most of a recording's bytes and its writer's time.
   bool map_every_tick = false;
-  CameraFormat camera = CameraFormat::kJpeg;
+  CameraFormat camera = CameraFormat::kRender;
   int jpeg_quality = 90;             ///< 1..100
   double flush_sim_seconds = 10;     ///< s of simulated time after which the open chunk is written
   double flush_wall_seconds = 2;     ///< s of wall time after which the open chunk is written
@@ -77,9 +84,11 @@ class Recorder {
   struct Job {
     Frame frame;
     cv::Mat camera, edges;
+    std::shared_ptr<const Image> render;  // kRender: held, not copied
   };
   void Serialise(const Job& job);
   void WriteRaw(uint16_t channel, double time, const cv::Mat& image);
+  void WriteRaw(uint16_t channel, double time, int width, int height, int channels, const uint8_t* data);
   void WriteJpeg(uint16_t channel, double time, const cv::Mat& image);
   void Run();  // the writer thread
 

@@ -2,6 +2,7 @@
 // SensorData and Command: the packets that cross the robot interface (what would cross a wire
 // to a real robot). Plain data, each reading with its own timestamp.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,13 +25,30 @@ struct PsdReading {
   friend bool operator==(const PsdReading&, const PsdReading&) = default;
 };
 
+/// One frame's draws of the simulated camera noise (sim/noise.h applies them): exposure gain,
+/// where its window into the table of Gaussian levels starts, px of motion blur.
+struct CameraNoiseDraws {
+  float gain = 1;
+  uint32_t offset = 0;
+  float smear = 0;
+  friend bool operator==(const CameraNoiseDraws&, const CameraNoiseDraws&) = default;
+};
+
 struct CameraFrame {
   double time = 0;     ///< s, simulated time the frame was taken
   uint64_t index = 0;  ///< frame counter since start
   double pan = 0;      ///< rad, actual servo pan angle when taken
   double tilt = 0;     ///< rad
   Image image;
-  friend bool operator==(const CameraFrame&, const CameraFrame&) = default;
+  /// A simulated frame under camera noise: the renderer's noise-free image and the draws that
+  /// made `image` of it. A recording keeps these instead of the noisy pixels (exact, and a
+  /// fraction of the cost to compress). Unset from real robots and without noise; how the frame
+  /// was made, not what was sensed, so not part of equality.
+  std::shared_ptr<const Image> render;
+  std::optional<CameraNoiseDraws> noise;
+  friend bool operator==(const CameraFrame& a, const CameraFrame& b) {
+    return a.time == b.time && a.index == b.index && a.pan == b.pan && a.tilt == b.tilt && a.image == b.image;
+  }
 };
 
 struct SensorData {

@@ -56,10 +56,12 @@ void Runner::Capture(const Command& command) {
   f.camera_pixels = {};
   if (data.camera) {
     const CameraFrame& c = *data.camera;
-    f.camera = record::FrameCamera{c.time, c.index, c.pan, c.tilt, c.image.width, c.image.height};
+    f.camera = record::FrameCamera{c.time, c.index, c.pan, c.tilt, c.image.width, c.image.height, c.noise};
     f.camera_pixels = {c.image.width, c.image.height, 3, c.image.rgb.data()};
+    f.camera_render = c.render;
   } else {
     f.camera.reset();
+    f.camera_render.reset();
   }
   f.edge_pixels = {};
   f.module = module_.Name();

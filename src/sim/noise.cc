@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "robot/geometry.h"
@@ -304,26 +305,50 @@ void CameraNoiseModel::Blur(float smear, Image& image) const {
   }
 }
 
-void CameraNoiseModel::Apply(const Draws& draws, Image& image) const {
-  if (!active_) return;
-  const size_t n = image.rgb.size();
-  if (static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * 3 != n) return;
-  if (draws.smear > 1.0f / 16) Blur(draws.smear, image);
-  if (vignette_.size() != n) return;
-  uint8_t* rgb = image.rgb.data();
+void CameraNoiseModel::Apply(const Draws& draws, Image& image) const { Apply(draws, image, image); }
+
+void CameraNoiseModel::Apply(const Draws& draws, const Image& render, Image& out) const {
+  // Draws read from a recording index the table and size the blur: bound them as Draw does.
+  if (!(draws.smear >= 0 && draws.smear <= 32) || !(draws.gain >= 0 && std::isfinite(draws.gain)) ||
+      draws.offset > 0xffff)
+    throw std::invalid_argument("camera noise draws out of range (gain >= 0, offset 0..65535, smear 0..32 px)");
+  const size_t n = render.rgb.size();
+  const bool shaped = static_cast<size_t>(render.width) * static_cast<size_t>(render.height) * 3 == n;
+  if (&out != &render) {
+    out.width = render.width;
+    out.height = render.height;
+    out.rgb.resize(n);
+    // The blur works in place, and so does the rest after it; without one, the pass below reads
+    // the render and writes `out` (no copy first).
+    if (active_ && shaped && draws.smear > 1.0f / 16) {
+      std::copy(render.rgb.begin(), render.rgb.end(), out.rgb.begin());
+      Apply(draws, out);
+      return;
+    }
+    if (!active_ || !shaped || vignette_.size() != n) {
+      std::copy(render.rgb.begin(), render.rgb.end(), out.rgb.begin());
+      return;
+    }
+  } else {
+    if (!active_ || !shaped) return;
+    if (draws.smear > 1.0f / 16) Blur(draws.smear, out);
+    if (vignette_.size() != n) return;
+  }
+  const uint8_t* in = render.rgb.data();
+  uint8_t* rgb = out.rgb.data();
   const uint16_t* vig = vignette_.data();
   const auto exposure = static_cast<uint32_t>(std::lround(256 * std::clamp(static_cast<double>(draws.gain), 0.0, 4.0)));
   if (table_.empty()) {
     for (size_t i = 0; i < n; ++i) {
       const uint32_t g = (vig[i] * exposure) >> 8;  // gain, 256 = 1
-      rgb[i] = static_cast<uint8_t>(std::min<uint32_t>(255, (rgb[i] * g + 128) >> 8));
+      rgb[i] = static_cast<uint8_t>(std::min<uint32_t>(255, (in[i] * g + 128) >> 8));
     }
     return;
   }
   const int8_t* noise = table_.data() + draws.offset;
   for (size_t i = 0; i < n; ++i) {
     const uint32_t g = (vig[i] * exposure) >> 8;
-    const int v = static_cast<int>((rgb[i] * g + 128) >> 8) + noise[i];
+    const int v = static_cast<int>((in[i] * g + 128) >> 8) + noise[i];
     rgb[i] = static_cast<uint8_t>(std::clamp(v, 0, 255));
   }
 }

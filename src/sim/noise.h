@@ -97,14 +97,12 @@ class CameraNoiseModel {
   /// `focal_px`: the lens's focal length in pixels (how far a turn smears the image).
   CameraNoiseModel(const CameraNoise& noise, int width, int height, double focal_px = 0);
   bool Active() const { return active_; }
-  struct Draws {
-    float gain = 1;       // exposure
-    uint32_t offset = 0;  // into the noise table
-    float smear = 0;      // px of horizontal motion blur
-  };
+  using Draws = CameraNoiseDraws;
   /// `turn_rate`: rad/s the camera turns (robot and servo) while the frame is exposed.
   Draws Draw(Rng& rng, double turn_rate = 0) const;
   void Apply(const Draws& draws, Image& image) const;
+  /// `out` = `render` with the noise applied (the same pixels as Apply in place).
+  void Apply(const Draws& draws, const Image& render, Image& out) const;
 
  private:
   bool active_ = false;

@@ -148,8 +148,7 @@ void SimRobot::TakeFrame() {
   const CameraNoiseModel::Draws noise =
       camera_noise_ ? camera_noise_->Draw(sim_.Random(), camera_turn_rate_) : CameraNoiseModel::Draws{};
   if (latency_steps_ == 0) {
-    renderer_->Render(sim_.Caster(), sim_.Objects(), view, sim_.Model().floor_colour, frame.image);
-    if (camera_noise_) camera_noise_->Apply(noise, frame.image);
+    Render(sim_.Objects(), view, noise, frame);
     frame_ = std::move(frame);
     return;
   }
@@ -158,10 +157,33 @@ void SimRobot::TakeFrame() {
   if (options_.render_in_background) render_job_.Start([this] { RenderInFlight(); });
 }
 
+void SimRobot::Render(std::span<const WorldObject> objects, const CameraView& view,
+                      const CameraNoiseModel::Draws& noise, CameraFrame& frame) {
+  if (!camera_noise_) {
+    renderer_->Render(sim_.Caster(), objects, view, sim_.Model().floor_colour, frame.image);
+    return;
+  }
+  // The render kept beside the noisy image (for recordings), in a buffer nobody else holds any
+  // more: a recorder's queue holds a few, and a fresh buffer costs zeroing and page faults.
+  std::shared_ptr<Image>* free = nullptr;
+  for (std::shared_ptr<Image>& r : renders_) {
+    if (r.use_count() == 1) free = &r;
+  }
+  if (!free) {
+    if (renders_.size() < kRenderBuffers) renders_.push_back(nullptr);
+    free = &renders_.back();  // (when all are held: the last is let go to its holder)
+    *free = std::make_shared<Image>();
+  }
+  Image& render = **free;
+  renderer_->Render(sim_.Caster(), objects, view, sim_.Model().floor_colour, render);
+  camera_noise_->Apply(noise, render, frame.image);
+  frame.render = *free;
+  frame.noise = noise;
+}
+
 void SimRobot::RenderInFlight() {
   InFlight& f = *in_flight_;
-  renderer_->Render(sim_.Caster(), f.objects, f.view, sim_.Model().floor_colour, f.frame.image);
-  if (camera_noise_) camera_noise_->Apply(f.noise, f.frame.image);
+  Render(f.objects, f.view, f.noise, f.frame);
 }
 
 void SimRobot::DeliverFrame() {

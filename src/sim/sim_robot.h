@@ -26,7 +26,9 @@
 // - Odometry: integrated from the encoder ticks alone (midpoint rule, every physics step),
 //   starting from the start pose. The true pose is TruePose(), for evaluation only.
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <span>
 
 #include "core/background_job.h"
 #include "robot/sensor_data.h"
@@ -83,6 +85,8 @@ class SimRobot final : public Robot {
   void TakeFrame();
   void RenderInFlight();
   void DeliverFrame();
+  void Render(std::span<const WorldObject> objects, const CameraView& view, const CameraNoiseModel::Draws& noise,
+              CameraFrame& frame);
 
   SimRobotOptions options_;
   Simulation sim_;
@@ -93,6 +97,9 @@ class SimRobot final : public Robot {
   std::vector<Vec2> psd_dirs_;        // unit beam directions in the robot frame
   std::optional<CameraFrame> frame_;  // arrived since the last Sense()
   std::vector<uint8_t> spare_rgb_;    // a recycled image buffer for the next frame
+  // Noise-free renders (CameraFrame::render), each reused once nobody else holds it.
+  static constexpr size_t kRenderBuffers = 16;
+  std::vector<std::shared_ptr<Image>> renders_;
   uint64_t frame_index_ = 0;
   int64_t latency_steps_ = 0;
   struct InFlight {  // a frame taken, not yet arrived: what it sees, as of when it was taken

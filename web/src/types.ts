@@ -43,7 +43,16 @@ export interface Frame {
   psd: [number, number | null][];
   camera_pan: number | null;
   ticks: [number, number];
-  camera: { time: number; index: number; pan: number; tilt: number; width: number; height: number } | null;
+  camera: {
+    time: number;
+    index: number;
+    pan: number;
+    tilt: number;
+    width: number;
+    height: number;
+    // The camera noise's draws when /camera/render holds the noise-free render.
+    noise?: { gain: number; offset: number; smear: number };
+  } | null;
   interest: boolean;
   goal: FrameGoalObs;
   bools: string;

@@ -248,33 +248,33 @@ TEST(RecordCli, BadNoiseOptionsAreErrors) {
   }
 }
 
-// The camera as JPEG by default (a noisy camera's raw pixels are most of a recording's bytes),
-// raw on request; the edge image raw either way.
-TEST(RecordCli, TheCameraIsRecordedAsJpegOrRaw) {
+// The camera as its noise-free render by default (exact, and the cheapest to write), JPEG or raw
+// pixels as sensed on request; the edge image raw either way.
+TEST(RecordCli, TheCameraIsRecordedAsRenderJpegOrRaw) {
   std::map<std::string, uint64_t> sizes;
-  for (const std::string format : {"", "jpeg", "raw"}) {
+  for (const std::string format : {"", "render", "jpeg", "raw"}) {
     const std::string p = Temp("camera-" + format + ".mcap");
     const Result run =
         Mbl("run --time-limit 10 --seed 3 --record " + p + (format.empty() ? "" : " --record-camera " + format));
     ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
     const auto reader = mbl::mcap::McapReader::Open(p);
-    const auto* camera = reader.FindChannel(mbl::record::kCameraTopic);
+    const bool render = format.empty() || format == "render";
+    const auto* camera = reader.FindChannel(render ? mbl::record::kCameraRenderTopic : mbl::record::kCameraTopic);
     const auto* edges = reader.FindChannel(mbl::record::kEdgesTopic);
-    ASSERT_TRUE(camera && edges);
+    ASSERT_TRUE(camera && edges) << format;
+    EXPECT_EQ(reader.FindChannel(render ? mbl::record::kCameraTopic : mbl::record::kCameraRenderTopic), nullptr);
     EXPECT_EQ(reader.Schemas().at(camera->schema_id).name,
-              format == "raw" ? "sensor_msgs/msg/Image" : "sensor_msgs/msg/CompressedImage")
+              format == "jpeg" ? "sensor_msgs/msg/CompressedImage" : "sensor_msgs/msg/Image")
         << format;
     EXPECT_EQ(reader.Schemas().at(edges->schema_id).name, "sensor_msgs/msg/Image");
     uint64_t bytes = 0;
-    reader.AllMessages(
-        [&](const mbl::mcap::Message& m) {
-          bytes += m.data.size();
-          return true;
-        },
-        camera->id);
+    for (size_t c = 0; c < reader.Chunks().size(); ++c) {  // (the images' chunks: camera and edges)
+      if (!reader.MessageIndex(c, camera->id).empty()) bytes += reader.Chunks()[c].compressed_size;
+    }
     sizes[format] = bytes;
   }
-  EXPECT_EQ(sizes[""], sizes["jpeg"]);
+  EXPECT_EQ(sizes[""], sizes["render"]);
+  EXPECT_LT(sizes["render"], sizes["jpeg"]);  // in the file: renders compress, noise does not
   EXPECT_LT(sizes["jpeg"] * 5, sizes["raw"]);
   const Result bad = Mbl("run --time-limit 1 --record " + Temp("bad.mcap") + " --record-camera png");
   EXPECT_EQ(bad.code, 2) << bad.out;

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -25,6 +27,7 @@
 #include "console/test/ws_client.h"
 #include "record/mcap.h"
 #include "record/recorder.h"
+#include "record/ros2_image.h"
 
 namespace {
 
@@ -608,12 +611,31 @@ TEST(Console, ReplaySeeksToARecordedFrame) {
   EXPECT_EQ((*f)["decision"]["status"], expected["decision"]["status"]);
   EXPECT_TRUE(f->contains("wall_time_ms"));
   ASSERT_TRUE(c.WaitForMessage(3, [&](const json& m) { return m.contains("ranges"); }));
-  // The recording keeps the camera as JPEG; the page gets it decoded, as a RawImage.
-  const auto camera = c.WaitForMessage(5);
+  // The recording keeps the noise-free render and the frame its noise draws; the page gets the
+  // pixels the robot saw, as a RawImage: those a recording of the same run keeps raw.
+  const auto camera = c.WaitForMessage(5, [&](const json& m) { return m["timestamp"]["sec"].is_number(); });
   ASSERT_TRUE(camera.has_value());
   EXPECT_EQ((*camera)["encoding"], "rgb8");
   EXPECT_EQ((*camera)["width"], 160);
-  EXPECT_EQ((*camera)["data"].get<std::string>().size(), 160u * 120u * 3u / 3u * 4u);  // base64 of the pixels
+  const std::string raw_recording = Temp("console-replay-raw.mcap");
+  ASSERT_EQ(mbl::test::RunMbl(
+                "run " + kScene + " --time-limit 15 --seed 4 --record-camera raw --record " + raw_recording, false)
+                .code,
+            run.code);
+  const auto raw = mbl::mcap::McapReader::Open(raw_recording);
+  const uint64_t shown =
+      (*camera)["timestamp"]["sec"].get<uint64_t>() * 1000000000ull + (*camera)["timestamp"]["nsec"].get<uint64_t>();
+  std::optional<std::string> seen;
+  raw.AllMessages(
+      [&](const mbl::mcap::Message& m) {
+        const auto image = mbl::record::Ros2ImageFromCdr(m.data);
+        if (image && std::llabs(static_cast<int64_t>(m.log_time - shown)) < 1000) seen = std::string(image->pixels);
+        return true;
+      },
+      raw.FindChannel(mbl::record::kCameraTopic)->id);
+  ASSERT_TRUE(seen.has_value()) << "no raw image at " << shown;
+  EXPECT_TRUE(mbl::record::Base64Decode((*camera)["data"].get<std::string>()) == *seen)
+      << "the replayed camera is not what the robot saw";
 
   c.Subscribe(4, ids["/timeline"]);
   const auto timeline = c.WaitForMessage(4);

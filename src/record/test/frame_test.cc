@@ -21,7 +21,7 @@ Frame Sample() {
   f.odometry = {0.3, -2.4, 0.12};
   f.belief = {0.31, -2.45, 0.11};
   f.psd = {{0.24, 0.5}, {0.24, std::numeric_limits<double>::infinity()}};
-  f.camera = FrameCamera{0.2, 2, 0.0, -0.087, 160, 120};
+  f.camera = FrameCamera{0.2, 2, 0.0, -0.087, 160, 120, {}};
   f.map.range_mm.fill(kNothingMm);
   f.map.range_mm[3] = 1234;
   f.map.source[3] = 2;
@@ -107,7 +107,13 @@ Frame Varied() {
   f.camera_pan = -1.0471975511965976;
   f.ticks_left = -9007199254740993;  // past a double's integers
   f.ticks_right = 42;
-  f.camera = FrameCamera{2469.1, 24691, 0.5235987755982988, -0.08726646259971647, 160, 120};
+  f.camera = FrameCamera{2469.1,
+                         24691,
+                         0.5235987755982988,
+                         -0.08726646259971647,
+                         160,
+                         120,
+                         CameraNoiseDraws{1.0312345f, 65535, 4.1999998f}};
   for (int b = 0; b < kBins; ++b) {
     f.map.range_mm[b] = b % 7 == 0 ? kNothingMm : b * 13 + b % 3;
     f.map.source[b] = static_cast<uint8_t>(b % 7 == 0 ? 0 : 1 + b % 4);

@@ -97,34 +97,50 @@ TEST(Ros2Image, TheCompressedImageCdrLayoutIsRos2s) {
   EXPECT_FALSE(Ros2CompressedImageFromCdr(cdr + "x"));  // bytes past the message
 }
 
-// The recorder's /camera channel: JPEG CompressedImages by default, raw Images on request; the
-// edges stay raw (binary edges survive zstd, not JPEG).
-void CheckRecordedImages(CameraFormat format) {
+// The recorder's camera channel: by default a simulated frame's noise-free render on
+// /camera/render, raw (the frame carries the draws that make it noisy), and a frame without a
+// render as it is; JPEG CompressedImages or raw Images of the pixels as sensed on /camera on
+// request. The edges stay raw (binary edges survive zstd, not JPEG).
+void CheckRecordedImages(CameraFormat format, bool with_render) {
   const std::string path = ::testing::TempDir() + "/" + std::to_string(getpid()) + "-ros2-image.mcap";
   {
     RecorderOptions options;
     options.camera = format;
     Recorder recorder(path, options);
     Frame frame;
-    frame.camera = FrameCamera{0, 0, 0, 0, 160, 120};
+    frame.camera = FrameCamera{0, 0, 0, 0, 160, 120, CameraNoiseDraws{1.1f, 9, 0}};
+    if (with_render) {
+      auto render = std::make_shared<Image>();
+      render->width = 160;
+      render->height = 120;
+      render->rgb.assign(160 * 120 * 3, 7);
+      frame.camera_render = render;
+    }
     cv::Mat camera(120, 160, CV_8UC3, cv::Scalar(10, 20, 30)), edges(120, 160, CV_8UC1, cv::Scalar(255));
     recorder.Write(frame, &camera, &edges);
     recorder.Close();
   }
   const mcap::McapReader reader = mcap::McapReader::Open(path);
-  const auto schema_of = [&](std::string_view topic) {
-    const mcap::Channel* channel = reader.FindChannel(topic);
-    EXPECT_NE(channel, nullptr);
-    EXPECT_EQ(channel->message_encoding, "cdr");
+  const std::string_view topic = format == CameraFormat::kRender ? kCameraRenderTopic : kCameraTopic;
+  EXPECT_EQ(reader.FindChannel(format == CameraFormat::kRender ? kCameraTopic : kCameraRenderTopic), nullptr);
+  const auto schema_of = [&](std::string_view name) {
+    const mcap::Channel* channel = reader.FindChannel(name);
+    EXPECT_NE(channel, nullptr) << name;
+    if (channel) {
+      EXPECT_EQ(channel->message_encoding, "cdr");
+    }
     return channel ? reader.Schemas().at(channel->schema_id) : mcap::Schema{};
   };
-  const mcap::Schema camera_schema = schema_of(kCameraTopic), edges_schema = schema_of(kEdgesTopic);
+  const mcap::Schema camera_schema = schema_of(topic), edges_schema = schema_of(kEdgesTopic);
   EXPECT_EQ(camera_schema.encoding, "ros2msg");
   EXPECT_EQ(camera_schema.name, format == CameraFormat::kJpeg ? kRos2CompressedImageSchemaName : kRos2ImageSchemaName);
   EXPECT_EQ(edges_schema.name, kRos2ImageSchemaName);
   int images = 0;
+  const mcap::Channel* camera_channel = reader.FindChannel(topic);
+  const mcap::Channel* edges_channel = reader.FindChannel(kEdgesTopic);
+  if (!camera_channel || !edges_channel) return;
   reader.AllMessages([&](const mcap::Message& m) {
-    if (m.channel_id == reader.FindChannel(kCameraTopic)->id) {
+    if (m.channel_id == camera_channel->id) {
       ++images;
       if (format == CameraFormat::kJpeg) {
         const auto image = Ros2CompressedImageFromCdr(m.data);
@@ -136,11 +152,18 @@ void CheckRecordedImages(CameraFormat format) {
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(static_cast<uint8_t>(pixels.pixels[c]), 10 * (c + 1), 2) << c;
       } else {
         const auto image = Ros2ImageFromCdr(m.data);
-        EXPECT_TRUE(image && image->encoding == "rgb8" && image->pixels.substr(0, 3) == "\x0a\x14\x1e");
+        const bool render = format == CameraFormat::kRender && with_render;
+        EXPECT_TRUE(image && image->encoding == "rgb8" && image->pixels.size() == 160u * 120u * 3u);
+        if (image) {
+          EXPECT_EQ(image->pixels.substr(0, 3), render ? "\x07\x07\x07" : "\x0a\x14\x1e");
+        }
       }
-    } else if (m.channel_id == reader.FindChannel(kEdgesTopic)->id) {
+    } else if (m.channel_id == edges_channel->id) {
       const auto image = Ros2ImageFromCdr(m.data);
       EXPECT_TRUE(image && image->encoding == "mono8" && image->pixels.size() == 160u * 120u);
+    } else if (m.channel_id == reader.FindChannel(kFrameTopic)->id) {
+      // The draws are in the frame whatever keeps the pixels (a replay compares frames).
+      EXPECT_NE(m.data.find("\"noise\":{\"gain\":1.1,\"offset\":9,\"smear\":0}"), std::string_view::npos) << m.data;
     }
     return true;
   });
@@ -148,8 +171,13 @@ void CheckRecordedImages(CameraFormat format) {
   unlink(path.c_str());
 }
 
-TEST(Ros2Image, RecordingsCarryTheCameraAsJpegByDefault) { CheckRecordedImages(RecorderOptions{}.camera); }
-TEST(Ros2Image, RecordingsCarryTheCameraRawOnRequest) { CheckRecordedImages(CameraFormat::kRaw); }
+TEST(Ros2Image, RecordingsCarryTheRenderByDefault) {
+  ASSERT_EQ(RecorderOptions{}.camera, CameraFormat::kRender);
+  CheckRecordedImages(CameraFormat::kRender, true);
+}
+TEST(Ros2Image, RecordingsCarryAFrameWithoutARenderAsItIs) { CheckRecordedImages(CameraFormat::kRender, false); }
+TEST(Ros2Image, RecordingsCarryTheCameraAsJpegOnRequest) { CheckRecordedImages(CameraFormat::kJpeg, true); }
+TEST(Ros2Image, RecordingsCarryTheCameraRawOnRequest) { CheckRecordedImages(CameraFormat::kRaw, true); }
 
 }  // namespace
 }  // namespace mbl::record

@@ -272,6 +272,30 @@ TEST(Noise, NoisyRunsAreReproducible) {
   EXPECT_NE(run(4), run(5));
 }
 
+// Applying the noise to a render into another image gives the pixels Apply gives in place (a
+// recording keeps the render and makes the noisy pixels again), blur or none; the render stays.
+TEST(Noise, TheNoiseAppliedToAKeptRenderIsTheNoiseAppliedInPlace) {
+  const int w = 160, h = 120;
+  const CameraNoiseModel model(Realistic().camera, w, h, 140);
+  const auto make_render = [&] {
+    Image r{w, h, std::vector<uint8_t>(3 * w * h)};
+    for (size_t i = 0; i < r.rgb.size(); ++i) r.rgb[i] = static_cast<uint8_t>((i * 7919) >> 5);
+    return r;
+  };
+  const Image render = make_render();
+  Rng rng(3);
+  for (const double turn_rate : {0.0, 0.0, 2.0, -5.0}) {
+    const CameraNoiseModel::Draws d = model.Draw(rng, turn_rate);
+    EXPECT_EQ(d.smear > 0, turn_rate != 0);
+    Image in_place = make_render(), out;
+    model.Apply(d, in_place);
+    model.Apply(d, render, out);
+    EXPECT_EQ(out, in_place) << turn_rate;
+    EXPECT_EQ(render, make_render());
+    EXPECT_NE(out, render);
+  }
+}
+
 // The camera: vignetting darkens the corners, each pixel gets noise of the stated size.
 TEST(Noise, CameraNoiseHasItsSizeAndVignettingDarkensTheCorners) {
   CameraNoise c = Realistic().camera;

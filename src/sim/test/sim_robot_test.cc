@@ -8,6 +8,7 @@
 #include <tuple>
 #include <vector>
 
+#include "robot/camera_model.h"
 #include "run/pacer.h"
 #include "sim/test/sim_test_util.h"
 
@@ -79,6 +80,38 @@ TEST(SimRobot, SensorsFireOnSimulatedTime) {
 
 TEST(SimRobot, ALateFrameArrivesItsLatencyAfterItWasTaken) {
   ExpectSensorsOnSimulatedTime(0.04, 10);  // taken at t = 0, 0.1, ..., 0.9 (1.0's arrives at 1.04)
+}
+
+// Under camera noise each frame carries its noise-free render and draws (what a recording
+// keeps): the noise applied to the render is the image, for frames held while later ones come
+// (a held render is never drawn over) and for late frames; without noise there is no render.
+TEST(SimRobot, ANoisyFrameCarriesItsRenderAndDraws) {
+  for (const double latency : {0.0, 0.04}) {
+    SimRobotOptions options;
+    options.camera_latency = latency;
+    options.SetNoise(RealisticNoise());
+    SimRobot robot(test::Room(2), options);
+    const CameraNoiseModel model(options.camera_noise, 160, 120, CameraModel::FocalLength(*robot.Spec().camera));
+    std::vector<CameraFrame> held;
+    for (int k = 0; k < 100; ++k) {
+      SensorData s = robot.Sense();
+      if (s.camera) held.push_back(*s.camera);
+      robot.Recycle(std::move(s));
+      robot.Act({0.1, k < 50 ? 2.0 : 0.0, std::nullopt});
+    }
+    ASSERT_GE(held.size(), 19u);
+    for (const CameraFrame& f : held) {
+      ASSERT_TRUE(f.render && f.noise);
+      Image noisy;
+      model.Apply(*f.noise, *f.render, noisy);
+      EXPECT_EQ(noisy, f.image) << "frame " << f.index << ", latency " << latency;
+    }
+    EXPECT_GT(held[3].noise->smear, 0) << "turning: blurred";
+  }
+  SimRobot ideal(test::Room(2));
+  const SensorData s = ideal.Sense();
+  ASSERT_TRUE(s.camera);
+  EXPECT_FALSE(s.camera->render || s.camera->noise);
 }
 
 // A late frame shows the world as it was when taken: the same frame a camera without latency
