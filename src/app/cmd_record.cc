@@ -21,6 +21,7 @@
 #include "app/record_run.h"
 #include "core/file.h"
 #include "record/query.h"
+#include "record/ros2_image.h"
 #include "sim/world_svg.h"
 
 namespace mbl::app {
@@ -210,23 +211,27 @@ void Path(const std::string& file, const std::string& svg_path) {
 
 // --- mbl replay ----------------------------------------------------------------------------------
 
-/// The recorded /frame and /map messages in order, a chunk at a time. A tick's /map message
-/// may open the next chunk, so the two topics queue separately.
+/// The recorded /frame, /map and /camera/render messages in order, a chunk at a time. A tick's
+/// /map message may open the next chunk, and images are in chunks of their own, so each topic
+/// queues separately.
 class RecordedFrames {
  public:
   explicit RecordedFrames(const mcap::McapReader& r)
       : r_(r),
         frame_(r.FindChannel(kFrameTopic)->id),
-        map_(r.FindChannel(record::kMapTopic) ? r.FindChannel(record::kMapTopic)->id : -1) {}
-  /// The next recorded frame and its map message ("" when none was recorded at that tick: the
-  /// map is written at the camera rate); false at the end.
-  bool Next(std::string& frame, std::string& map) {
-    // A frame's map has its log time and is in the same chunk or the next.
-    while ((frames_.empty() || (map_ >= 0 && (maps_.empty() || maps_.back().first < frames_.front().first))) &&
-           chunk_ < r_.Chunks().size()) {
+        map_(Id(r, record::kMapTopic)),
+        render_(Id(r, record::kCameraRenderTopic)) {}
+  /// The next recorded frame, its map message and its camera render's message ("" when none was
+  /// recorded at that tick: both come at the camera rate); false at the end.
+  bool Next(std::string& frame, std::string& map, std::string& render) {
+    const auto behind = [&](int channel, const Queue& q) {
+      return channel >= 0 && (q.empty() || q.back().first < frames_.front().first);
+    };
+    while ((frames_.empty() || behind(map_, maps_) || behind(render_, renders_)) && chunk_ < r_.Chunks().size()) {
       r_.ChunkMessages(chunk_++, [&](const mcap::Message& m) {
         if (m.channel_id == frame_) frames_.emplace_back(m.log_time, m.data);
         if (m.channel_id == map_) maps_.emplace_back(m.log_time, m.data);
+        if (m.channel_id == render_) renders_.emplace_back(m.log_time, m.data);
         return true;
       });
     }
@@ -234,20 +239,30 @@ class RecordedFrames {
     const uint64_t t = frames_.front().first;
     frame = std::move(frames_.front().second);
     frames_.pop_front();
-    while (!maps_.empty() && maps_.front().first < t) maps_.pop_front();
-    map.clear();
-    if (!maps_.empty() && maps_.front().first == t) {
-      map = std::move(maps_.front().second);
-      maps_.pop_front();
-    }
+    Take(maps_, t, map);
+    Take(renders_, t, render);
     return true;
   }
+  bool HasRenders() const { return render_ >= 0; }
 
  private:
+  using Queue = std::deque<std::pair<uint64_t, std::string>>;  // log time, message
+  static int Id(const mcap::McapReader& r, std::string_view topic) {
+    const mcap::Channel* c = r.FindChannel(topic);
+    return c ? c->id : -1;
+  }
+  static void Take(Queue& q, uint64_t t, std::string& out) {
+    while (!q.empty() && q.front().first < t) q.pop_front();
+    out.clear();
+    if (!q.empty() && q.front().first == t) {
+      out = std::move(q.front().second);
+      q.pop_front();
+    }
+  }
   const mcap::McapReader& r_;
-  int frame_, map_;
+  int frame_, map_, render_;
   size_t chunk_ = 0;
-  std::deque<std::pair<uint64_t, std::string>> frames_, maps_;  // log time, message
+  Queue frames_, maps_, renders_;
 };
 
 struct StopReplay {};
@@ -287,25 +302,47 @@ void Replay(const std::string& file, bool verify, bool as_json) {
   RecordedRun run = LoadRecordedRun(r, dir);
   run.options.progress = false;
   RecordedFrames recorded(r);
-  std::string mine, mine_map, theirs, theirs_map;
+  std::string mine, mine_map, theirs, theirs_map, theirs_render;
   uint64_t index = 0, matched = 0;
   bool ended = false;  // the recording ran out of frames (a truncated file)
   std::string divergence;
   json divergence_json = nullptr;
   const auto observe = [&](const record::Frame& frame) {
-    if (!recorded.Next(theirs, theirs_map)) {
+    if (!recorded.Next(theirs, theirs_map, theirs_render)) {
       ended = true;
       throw StopReplay{};
     }
     record::FrameToJson(frame, mine);
     record::MapToJson(frame, mine_map);
+    const std::string where = "frame " + std::to_string(index) + " at t = " + Fixed(frame.time, 2) + " s differs (";
     if (mine != theirs || (!theirs_map.empty() && mine_map != theirs_map)) {
       const bool in_frame = mine != theirs;
-      divergence = "frame " + std::to_string(index) + " at t = " + Fixed(frame.time, 2) + " s differs (" +
-                   (in_frame ? "/frame" : "/map") + "):\n" +
+      divergence = where + (in_frame ? "/frame" : "/map") + "):\n" +
                    (in_frame ? Differences(theirs, mine) : Differences(theirs_map, mine_map));
       divergence_json = {{"frame", index}, {"t", frame.time}, {"topic", in_frame ? "/frame" : "/map"}};
       throw StopReplay{};
+    }
+    // The camera render, pixel for pixel, where the recording keeps renders.
+    if (recorded.HasRenders() && frame.camera && frame.camera_render) {
+      const Image& mine_render = *frame.camera_render;
+      const auto image = record::Ros2ImageFromCdr(theirs_render);
+      const std::string_view pixels(reinterpret_cast<const char*>(mine_render.rgb.data()), mine_render.rgb.size());
+      if (!image || image->width != mine_render.width || image->height != mine_render.height ||
+          image->pixels != pixels) {
+        size_t differ = 0;
+        if (image && image->pixels.size() == pixels.size()) {
+          for (size_t i = 0; i < pixels.size(); ++i) differ += image->pixels[i] != pixels[i];
+        }
+        divergence =
+            where + std::string(record::kCameraRenderTopic) + "):\n    " +
+            (theirs_render.empty() ? std::string("no render recorded at this tick")
+             : !image              ? std::string("the recorded render is no Image")
+             : differ ? std::to_string(differ) + " of " + std::to_string(pixels.size()) + " bytes of the pixels differ"
+                      : std::string("the image sizes differ")) +
+            "\n";
+        divergence_json = {{"frame", index}, {"t", frame.time}, {"topic", record::kCameraRenderTopic}};
+        throw StopReplay{};
+      }
     }
     ++matched;
     ++index;
@@ -317,8 +354,8 @@ void Replay(const std::string& file, bool verify, bool as_json) {
     result = RunScene(run.world, run.options, observers);
   } catch (const StopReplay&) {}
   if (verify && divergence.empty() && !ended) {
-    std::string extra, extra_map;
-    if (recorded.Next(extra, extra_map)) {
+    std::string extra, extra_map, extra_render;
+    if (recorded.Next(extra, extra_map, extra_render)) {
       divergence = "the replay ended after " + std::to_string(matched) + " frames, the recording goes on";
       divergence_json = {{"frame", matched}, {"topic", "/frame"}};
     }
@@ -334,6 +371,7 @@ void Replay(const std::string& file, bool verify, bool as_json) {
               << " decisions\n";
   } else if (divergence.empty()) {
     std::cout << "replay: all " << matched << " frames match the recording bit for bit"
+              << (recorded.HasRenders() ? ", and their camera renders pixel for pixel" : "")
               << (r.Truncated() ? " (the recording was cut off; its complete frames were compared)" : "") << "\n";
   } else {
     std::cout << "replay: " << matched << " frames match; first divergence: " << divergence;

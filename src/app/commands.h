@@ -67,7 +67,7 @@ uint32_t DomainFromEnvironment(const CLI::App& cmd, uint32_t domain);
 WorldModel RobotRunWorld(const CLI::App& cmd, const SceneArgs& scene, RunOptions& options, const std::string& speed);
 /// After a run over ROS 2: stops the robot, prints the command latency, and adds it to `json`.
 void ReportRos2(SceneRun& run, nlohmann::json* json);
-/// --record FILE and --record-camera jpeg|raw (run, plan).
+/// --record FILE and --record-camera render|jpeg|raw (run, plan).
 void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions& options);
 
 }  // namespace mbl::app

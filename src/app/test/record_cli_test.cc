@@ -318,11 +318,11 @@ TEST(RecordCli, APlanIsRecordedExplainedAndReplayed) {
 }
 
 TEST(RecordCli, ReplayFindsTheFirstDivergence) {
-  // Copy the recording, changing one command in frame 100: replay --verify names that frame.
+  // Copies of the recording with one message of frame 100 changed: replay --verify names that frame.
   using namespace mbl::mcap;
   const McapReader in = McapReader::Open(Recording());
-  const std::string changed = Temp("changed.mcap");
-  {
+  const auto copy = [&](const std::string& name, const std::string& topic, const auto& change) {
+    std::string changed = Temp(name);
     McapWriter out(changed);
     std::map<uint16_t, uint16_t> schema_ids, channel_ids;
     for (const auto& [id, s] : in.Schemas()) schema_ids[id] = out.AddSchema(s.name, s.encoding, s.data);
@@ -332,22 +332,34 @@ TEST(RecordCli, ReplayFindsTheFirstDivergence) {
     }
     for (const Attachment& a : in.Attachments()) out.AddAttachment(a.name, a.media_type, a.data);
     for (const Metadata& m : in.AllMetadata()) out.AddMetadata(m.name, m.metadata);
-    const uint16_t frame = in.FindChannel("/frame")->id;
+    const uint16_t channel = in.FindChannel(topic)->id;
     in.AllMessages([&](const Message& m) {
       std::string data(m.data);
-      if (m.channel_id == frame && data.rfind("{\"frame\":100,", 0) == 0) {
-        const size_t at = data.find("\"command\":{\"v\":") + 15;
-        data.replace(at, data.find(',', at) - at, "9.5");  // a different speed
-      }
+      if (m.channel_id == channel && m.log_time == 2000000000ull) change(data);  // frame 100, t = 2 s
       out.Write(channel_ids[m.channel_id], m.log_time, data);
       return true;
     });
     out.Close();
-  }
-  const Result r = Mbl("replay " + changed + " --verify");
+    return changed;
+  };
+  const std::string command = copy("changed.mcap", "/frame", [](std::string& data) {
+    const size_t at = data.find("\"command\":{\"v\":") + 15;
+    data.replace(at, data.find(',', at) - at, "9.5");  // a different speed
+  });
+  Result r = Mbl("replay " + command + " --verify");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("100 frames match; first divergence: frame 100 at t = 2.00 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("/command/v"), std::string::npos) << r.out;
+  // The camera render is compared pixel for pixel.
+  const std::string render = copy("changed-render.mcap", "/camera/render", [](std::string& data) {
+    data[data.size() - 1000] = static_cast<char>(data[data.size() - 1000] ^ 1);
+  });
+  r = Mbl("replay " + render + " --verify");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("100 frames match; first divergence: frame 100 at t = 2.00 s differs (/camera/render)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("1 of 57600 bytes of the pixels differ"), std::string::npos) << r.out;
 }
 
 TEST(RecordCli, BadRecordingsAreErrors) {
