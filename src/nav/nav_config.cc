@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/yaml_input.h"
 
 namespace mbl {
 namespace {
@@ -61,15 +62,9 @@ const std::map<std::string, Key>& Keys() {
 
 NavConfig ParseNavConfig(const std::string& text, const std::string& filename) {
   NavConfig config;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({filename, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
-  }
+  const YAML::Node root = LoadYaml(text, filename);
   if (root.IsNull()) return config;
-  if (!root.IsMap())
-    throw InputError({filename, root.Mark().line + 1, root.Mark().column + 1}, "expected a map of key: number");
+  if (!root.IsMap()) throw YamlError(filename, root.Mark(), "expected a map of key: number");
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
     const YAML::Mark mark = item.first.Mark();

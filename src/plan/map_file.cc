@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "core/rule.h"
+#include "core/yaml_input.h"
 
 namespace mbl {
 namespace {
@@ -63,15 +64,8 @@ WorldMemory LoadWorldMemory(const std::string& path) {
 
 WorldMemory ParseWorldMemory(const std::string& text, const std::string& path,
                              const std::function<std::string(const std::string&)>& read_image) {
-  const auto error = [&](const YAML::Mark& m, const std::string& message) {
-    return InputError({path, m.line + 1, m.column + 1}, message);
-  };
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw error(e.mark, "invalid YAML: " + e.msg);
-  }
+  const auto error = [&](const YAML::Mark& m, const std::string& message) { return YamlError(path, m, message); };
+  const YAML::Node root = LoadYaml(text, path);
   if (!root.IsMap()) throw error(root.Mark(), "expected a map_server YAML map (image, resolution, origin, ...)");
   const auto get = [&](const char* key) {
     const YAML::Node node = root[key];

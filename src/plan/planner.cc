@@ -7,19 +7,13 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/yaml_input.h"
 
 namespace mbl {
 
 Recipe ParseRecipe(const std::string& text, const std::string& filename) {
-  const auto error = [&](const YAML::Mark& m, const std::string& message) {
-    return InputError({filename, m.line + 1, m.column + 1}, message);
-  };
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw error(e.mark, "invalid YAML: " + e.msg);
-  }
+  const auto error = [&](const YAML::Mark& m, const std::string& message) { return YamlError(filename, m, message); };
+  const YAML::Node root = LoadYaml(text, filename);
   if (!root.IsMap() || !root["steps"] || !root["steps"].IsSequence()) {
     throw error(root.Mark(), "expected a map with a list 'steps:'");
   }

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "core/rule.h"
+#include "core/yaml_input.h"
 #include "robot/robot_file.h"
 #include "sim/builtin_files.h"
 
@@ -21,8 +22,7 @@ struct Parser {
   const std::string& file;
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
-    const YAML::Mark mark = node.Mark();
-    throw InputError({file, mark.line + 1, mark.column + 1}, message);
+    throw YamlError(file, node.Mark(), message);
   }
   std::string Text(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) Fail(node, "expected text for '" + key + "'");
@@ -82,12 +82,7 @@ RobotSpec LoadProfileRobot(const std::string& name, const std::string& profile_f
 
 Ros2Profile ParseRos2Profile(const std::string& text, const std::string& filename) {
   const Parser p{filename};
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({filename, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
-  }
+  const YAML::Node root = LoadYaml(text, filename);
   if (!root.IsMap()) p.Fail(root, "expected a robot profile: a map with robot, namespace, topics, psds, timeouts");
   Ros2Profile profile;
   profile.source = filename;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/yaml_input.h"
 #include "robot/geometry.h"
 
 namespace mbl {
@@ -138,7 +139,7 @@ const std::vector<NoiseKey>& NoiseKeys() {
 }
 
 [[noreturn]] void Fail(const std::string& file, const YAML::Mark& mark, const std::string& message) {
-  throw InputError({file, mark.line + 1, mark.column + 1}, message);
+  throw YamlError(file, mark, message);
 }
 
 std::string KeysOf(std::string_view section) {
@@ -152,12 +153,7 @@ std::string KeysOf(std::string_view section) {
 }  // namespace
 
 NoiseModel ParseNoiseFile(const std::string& text, const std::string& filename) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    Fail(filename, e.mark, "invalid YAML: " + e.msg);
-  }
+  const YAML::Node root = LoadYaml(text, filename);
   NoiseModel model = RealisticNoise();
   if (root.IsNull()) return model;
   if (!root.IsMap()) Fail(filename, root.Mark(), "expected a map with base, psd, wheels and camera");
