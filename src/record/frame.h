@@ -2,7 +2,7 @@
 // Frame: everything that happened in one control tick, as recorded (DESIGN.md section 2). The
 // navigation run fills it (src/app/record_run.cc); here it only knows core, robot and
 // perception types. Serialised as compact JSON on the /frame channel (the map on /map, images on
-// /camera and /edges); the text is deterministic, so equal frames give equal bytes and a replay
+// /camera/render or /camera, and /edges); the text is deterministic, so equal frames give equal bytes and a replay
 // compares bytes. Doubles are written in the shortest form that reads back to the same bits.
 #include <array>
 #include <cstdint>
@@ -51,7 +51,8 @@ struct FrameCamera {
   double tilt = 0;     ///< rad
   int width = 0;       ///< px
   int height = 0;      ///< px
-  /// The camera noise's draws when the recording keeps the noise-free render (CameraFrame::noise)
+  /// A simulated camera's noise draws for this frame (CameraFrame::noise): applied to the render
+  /// on /camera/render, they give the pixels the robot saw
   std::optional<CameraNoiseDraws> noise;
 };
 
@@ -93,7 +94,8 @@ struct Frame {
   std::string module;              ///< the goal-module in control (in a plan: the current step's)
 
   // The tick's images, for observers that write or show them; valid only while the observers
-  // are called, and not serialised (the recorder writes them to /camera and /edges).
+  // are called, and not serialised (the recorder writes them to /camera or /camera/render, and
+  // /edges).
   PixelView camera_pixels;  ///< the new camera frame (rgb8), on ticks with `camera`
   PixelView edge_pixels;    ///< its edge image (mono8), when the goal-module made one
   /// A simulated frame's noise-free render (CameraFrame::render): shared, so the recorder keeps

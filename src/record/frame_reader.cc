@@ -408,7 +408,7 @@ void ReadCamera(Cursor& c, std::optional<FrameCamera>& camera) {
           case 6: ReadNoiseDraws(c, k.noise.emplace()); break;
         }
       },
-      1u << 6);  // only on frames whose render was recorded
+      1u << 6);  // only from a simulated camera with noise (and not in older recordings)
 }
 
 void ReadGoal(Cursor& c, GoalObservation& g) {

@@ -39,7 +39,7 @@ inline constexpr std::string_view kRunMetadata = "mbl.run";
 
 /// How the camera's images are kept. kRender (the default): a simulated frame's noise-free render
 /// on /camera/render, raw, and the draws of its noise in the frame (FrameCamera::noise), from which
-/// a reader makes the noisy pixels again, exactly: renders compress 20:1 losslessly, while noisy
+/// a reader makes the noisy pixels again, exactly: renders compress about 45:1 losslessly, while noisy
 /// pixels hardly compress and their JPEGs were most of the writer's time. A frame without a
 /// render (a real robot's) is written as it is. kJpeg: the pixels as sensed, JPEG, on /camera
 /// (what Foxglove shows as the robot saw it); kRaw: the same, raw (a 15-minute recording is
@@ -47,7 +47,7 @@ inline constexpr std::string_view kRunMetadata = "mbl.run";
 enum class CameraFormat { kRender, kJpeg, kRaw };
 
 struct RecorderOptions {
-  bool images = true;  ///< write /camera and /edges
+  bool images = true;  ///< write the camera (/camera/render or /camera) and /edges
   bool map = true;     ///< write /map
   /// false: /map on ticks with a new camera frame (10 Hz) and the first; true: every tick. The
   /// map is six arrays of 360 bins, most of a recording's bytes and its writer's time.
