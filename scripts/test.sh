@@ -23,6 +23,6 @@ ctest --preset asan --output-on-failure --parallel 2 --timeout 1800
 # recorder's writer (Ros2Image records through it), the console server's connections, and the
 # threads of a batch (mbl eval --jobs).
 scripts/build.sh tsan mbl_core_test physics_test perception_sim_test record_test mbl_foxglove_server_test mbl_batch_test
-ctest --preset tsan --output-on-failure --parallel 2 --timeout 900 -R '^(BackgroundJob|SimRobot|PerceptionSim|Ros2Image|FoxgloveServer|Batch)\.'
+ctest --preset tsan --output-on-failure --parallel 2 --timeout 900 -R '^(BackgroundJob|SharedPool|SimRobot|PerceptionSim|Ros2Image|FoxgloveServer|Batch)\.'
 
 scripts/fuzz.sh "${MBL_FUZZ_SECONDS:-20}"

@@ -24,5 +24,5 @@ target_include_directories(mbl_core PRIVATE ${MBL_TURBOJPEG_INCLUDE})
 target_link_libraries(mbl_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PNG::PNG ${MBL_TURBOJPEG})
 
 mbl_test(mbl_core_test
-  SOURCES test/background_job_test.cc test/file_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/table_monitor_test.cc test/png_test.cc test/jpeg_test.cc
+  SOURCES test/background_job_test.cc test/shared_pool_test.cc test/file_test.cc test/monitor_test.cc test/rule_table_test.cc test/selector_test.cc test/table_monitor_test.cc test/png_test.cc test/jpeg_test.cc
   LIBS mbl_core PNG::PNG)

@@ -163,21 +163,12 @@ void SimRobot::Render(std::span<const WorldObject> objects, const CameraView& vi
     renderer_->Render(sim_.Caster(), objects, view, sim_.Model().floor_colour, frame.image);
     return;
   }
-  // The render kept beside the noisy image (for recordings), in a buffer nobody else holds any
-  // more: a recorder's queue holds a few, and a fresh buffer costs zeroing and page faults.
-  std::shared_ptr<Image>* free = nullptr;
-  for (std::shared_ptr<Image>& r : renders_) {
-    if (r.use_count() == 1) free = &r;
-  }
-  if (!free) {
-    if (renders_.size() < kRenderBuffers) renders_.push_back(nullptr);
-    free = &renders_.back();  // (when all are held: the last is let go to its holder)
-    *free = std::make_shared<Image>();
-  }
-  Image& render = **free;
-  renderer_->Render(sim_.Caster(), objects, view, sim_.Model().floor_colour, render);
-  camera_noise_->Apply(noise, render, frame.image);
-  frame.render = *free;
+  // The render kept beside the noisy image (for recordings), in a buffer handed back by its
+  // last holder: a recorder's queue holds a few, and a fresh buffer costs zeroing and page faults.
+  std::shared_ptr<Image> render = renders_.Take();
+  renderer_->Render(sim_.Caster(), objects, view, sim_.Model().floor_colour, *render);
+  camera_noise_->Apply(noise, *render, frame.image);
+  frame.render = std::move(render);
   frame.noise = noise;
 }
 

@@ -31,6 +31,7 @@
 #include <span>
 
 #include "core/background_job.h"
+#include "core/shared_pool.h"
 #include "robot/sensor_data.h"
 #include "sim/camera.h"
 #include "sim/noise.h"
@@ -97,9 +98,7 @@ class SimRobot final : public Robot {
   std::vector<Vec2> psd_dirs_;        // unit beam directions in the robot frame
   std::optional<CameraFrame> frame_;  // arrived since the last Sense()
   std::vector<uint8_t> spare_rgb_;    // a recycled image buffer for the next frame
-  // Noise-free renders (CameraFrame::render), each reused once nobody else holds it.
-  static constexpr size_t kRenderBuffers = 16;
-  std::vector<std::shared_ptr<Image>> renders_;
+  SharedPool<Image> renders_{16};     // noise-free renders (CameraFrame::render), reused when handed back
   uint64_t frame_index_ = 0;
   int64_t latency_steps_ = 0;
   struct InFlight {  // a frame taken, not yet arrived: what it sees, as of when it was taken

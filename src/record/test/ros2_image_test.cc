@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/jpeg.h"
+#include "core/shared_pool.h"
 #include "record/mcap.h"
 #include "record/recorder.h"
 
@@ -179,37 +180,32 @@ TEST(Ros2Image, RecordingsCarryAFrameWithoutARenderAsItIs) { CheckRecordedImages
 TEST(Ros2Image, RecordingsCarryTheCameraAsJpegOnRequest) { CheckRecordedImages(CameraFormat::kJpeg, true); }
 TEST(Ros2Image, RecordingsCarryTheCameraRawOnRequest) { CheckRecordedImages(CameraFormat::kRaw, true); }
 
-// The recorder holds a frame's render, not a copy, until its writer thread has written it; the
-// robot reuses a render buffer once nobody else holds it (as SimRobot does). Each render written
-// is the one its frame had, while the producer keeps refilling freed buffers (run under TSan).
+// The recorder holds a frame's render, not a copy, until its writer thread has written it, then
+// lets it go; the producer takes its buffers from a pool they come back to (as SimRobot does).
+// Each render written is the one its frame had, while the producer keeps refilling the buffers
+// handed back (run under TSan).
 TEST(Ros2Image, TheRecorderHoldsARenderUntilWrittenAndLetsItGo) {
   const std::string path = ::testing::TempDir() + "/" + std::to_string(getpid()) + "-renders.mcap";
-  std::vector<std::shared_ptr<Image>> pool;
+  SharedPool<Image> pool(16);
   const int frames = 600;
   {
     RecorderOptions options;
     options.queue = 8;  // the producer waits for the writer now and then
     Recorder recorder(path, options);
     for (int i = 0; i < frames; ++i) {
-      std::shared_ptr<Image>* free = nullptr;
-      for (auto& r : pool) {
-        if (r.use_count() == 1) free = &r;
-      }
-      if (!free) free = &pool.emplace_back(std::make_shared<Image>());
-      Image& render = **free;
-      render.width = 16;
-      render.height = 8;
-      render.rgb.assign(16 * 8 * 3, static_cast<uint8_t>(i));
+      std::shared_ptr<Image> render = pool.Take();
+      render->width = 16;
+      render->height = 8;
+      render->rgb.assign(16 * 8 * 3, static_cast<uint8_t>(i));
       Frame frame;
       frame.time = 0.1 * i;
       frame.camera = FrameCamera{frame.time, static_cast<uint64_t>(i), 0, 0, 16, 8, CameraNoiseDraws{}};
-      frame.camera_render = *free;
+      frame.camera_render = std::move(render);
       recorder.Write(frame);
     }
     recorder.Close();
   }
-  EXPECT_LT(pool.size(), 20u) << "buffers are let go once written";
-  for (const auto& r : pool) EXPECT_EQ(r.use_count(), 1);
+  EXPECT_LE(pool.Made(), 12u) << "the queue holds 8 frames; written renders come back";
   const mcap::McapReader reader = mcap::McapReader::Open(path);
   int seen = 0;
   reader.AllMessages(
