@@ -1,5 +1,6 @@
 #include "record/frame.h"
 
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -178,6 +179,26 @@ void FrameToJson(const Frame& f, std::string& out) {
       AppendFloat(out, n.smear);
       out += '}';
     }
+    if (f.camera->view) {
+      const CameraView& v = *f.camera->view;
+      out += ",\"view\":{\"x\":";
+      AppendDouble(out, v.position.x);
+      out += ",\"y\":";
+      AppendDouble(out, v.position.y);
+      out += ",\"height\":";
+      AppendDouble(out, v.height);
+      out += ",\"yaw\":";
+      AppendDouble(out, v.yaw);
+      out += ",\"tilt\":";
+      AppendDouble(out, v.tilt);
+      out += ",\"objects\":[";
+      for (size_t i = 0; i < f.camera->objects.size(); ++i) {
+        if (i) out += ',';
+        AppendPose(out, f.camera->objects[i]);
+      }
+      out += "]}";
+    }
+    if (f.camera->edges) out += ",\"edges\":true";
     out += '}';
   } else {
     out += "null";
@@ -324,6 +345,84 @@ void MapToJson(const Frame& f, std::string& out) {
   out += '}';
 }
 
+// The CDR layout of SpatialMapSchema(), fixed (arrays of fixed length, each element aligned to its
+// size from the end of the encapsulation header): the bins are copied as they are in memory.
+namespace {
+static_assert(std::endian::native == std::endian::little, "CDR_LE: the bins are copied as they are");
+constexpr size_t kCdrHeader = 4, kStamp = 0, kFrameAt = 8, kRangeAt = 16, kSourceAt = kRangeAt + 4 * kBins,
+                 kAgeAt = kSourceAt + kBins, kAccessibleAt = kAgeAt + 4 * kBins,
+                 kInterestAt = kAccessibleAt + 4 * kBins, kUnknownAt = kInterestAt + 4 * kBins,
+                 kMapCdrSize = kCdrHeader + kUnknownAt + kBins;
+static_assert(kAgeAt % 4 == 0, "int32 arrays are 4-aligned");
+}  // namespace
+
+std::string_view SpatialMapSchema() {
+  return "# MBL's radial spatial map (perception/spatial_map.h): one bin per degree, counter-clockwise\n"
+         "# from the robot's heading, at a tick with a new camera frame\n"
+         "builtin_interfaces/Time timestamp\n"
+         "uint64 frame              # the /frame message's frame\n"
+         "int32[360] range_mm       # -1: nothing sensed\n"
+         "uint8[360] source         # what sensed it: 0 none, 1 PSD, 2 camera, ...\n"
+         "int32[360] age_mm         # mm of motion since sensed\n"
+         "int32[360] accessible_mm\n"
+         "int32[360] interest_mm    # 0: none\n"
+         "uint8[360] unknown        # 1: unknown\n"
+         "================================================================================\n"
+         "MSG: builtin_interfaces/Time\n"
+         "int32 sec\n"
+         "uint32 nanosec\n";
+}
+
+void MapToCdr(const Frame& f, std::string& out) {
+  static_assert(kBins == 360, "SpatialMapSchema's arrays");
+  out.assign(kMapCdrSize, '\0');
+  char* p = out.data();
+  p[1] = 1;  // CDR_LE
+  p += kCdrHeader;
+  const auto ns = f.time <= 0 ? uint64_t{0} : static_cast<uint64_t>(std::llround(f.time * 1e9));
+  const auto sec = static_cast<int32_t>(ns / 1000000000u);
+  const auto nsec = static_cast<uint32_t>(ns % 1000000000u);
+  std::memcpy(p + kStamp, &sec, 4);
+  std::memcpy(p + kStamp + 4, &nsec, 4);
+  const uint64_t frame = f.index;
+  std::memcpy(p + kFrameAt, &frame, 8);
+  std::memcpy(p + kRangeAt, f.map.range_mm.data(), 4 * kBins);
+  std::memcpy(p + kSourceAt, f.map.source.data(), kBins);
+  std::memcpy(p + kAgeAt, f.map.age_mm.data(), 4 * kBins);
+  std::memcpy(p + kAccessibleAt, f.map.accessible_mm.data(), 4 * kBins);
+  std::memcpy(p + kInterestAt, f.map.interest_mm.data(), 4 * kBins);
+  std::memcpy(p + kUnknownAt, f.map.unknown.data(), kBins);
+}
+
+uint64_t MapFromCdr(std::string_view cdr, FrameMap& m, double& time) {
+  if (cdr.size() != kMapCdrSize) {
+    throw FrameReadError("", "/map: expected " + std::to_string(kMapCdrSize) + " bytes of " +
+                                 std::string(kSpatialMapSchemaName) + " CDR, got " + std::to_string(cdr.size()));
+  }
+  if (cdr[0] != 0 || cdr[1] != 1) throw FrameReadError("", "/map: not little-endian CDR");
+  const char* p = cdr.data() + kCdrHeader;
+  int32_t sec = 0;
+  uint32_t nsec = 0;
+  uint64_t frame = 0;
+  std::memcpy(&sec, p + kStamp, 4);
+  std::memcpy(&nsec, p + kStamp + 4, 4);
+  std::memcpy(&frame, p + kFrameAt, 8);
+  if (sec < 0 || nsec >= 1000000000u) throw FrameReadError("timestamp", "/map: timestamp: not a time >= 0");
+  time = static_cast<double>(sec) + static_cast<double>(nsec) * 1e-9;
+  std::memcpy(m.range_mm.data(), p + kRangeAt, 4 * kBins);
+  std::memcpy(m.source.data(), p + kSourceAt, kBins);
+  std::memcpy(m.age_mm.data(), p + kAgeAt, 4 * kBins);
+  std::memcpy(m.accessible_mm.data(), p + kAccessibleAt, 4 * kBins);
+  std::memcpy(m.interest_mm.data(), p + kInterestAt, 4 * kBins);
+  std::memcpy(m.unknown.data(), p + kUnknownAt, kBins);
+  // Bounded as the JSON map's one digit per bin is.
+  for (int b = 0; b < kBins; ++b) {
+    if (m.source[b] > 9) throw FrameReadError("source[" + std::to_string(b) + "]", "/map: source > 9");
+    if (m.unknown[b] > 9) throw FrameReadError("unknown[" + std::to_string(b) + "]", "/map: unknown > 9");
+  }
+  return frame;
+}
+
 void RawImageToJson(double time, std::string_view frame_id, int width, int height, std::string_view encoding,
                     std::string_view pixels, std::string& out) {
   out.clear();
@@ -438,7 +537,13 @@ std::string FrameJsonSchema() {
         {"psd", {{"type", "array"}, {"description", "[time s, distance m or null]"}}},
         {"camera_pan", number},
         {"ticks", {{"type", "array"}, {"description", "encoder ticks left, right"}}},
-        {"camera", {{"type", {"object", "null"}}, {"description", "a new camera frame this tick"}}},
+        {"camera",
+         {{"type", {"object", "null"}},
+          {"description",
+           "a new camera frame this tick: time s, index, pan rad, tilt rad, width px, height px; from a simulated "
+           "camera also noise {gain, offset, smear} (its draws) and view {x, y, height m, yaw, tilt rad, objects "
+           "[x, y, theta]} (the true view and objects it was rendered from); edges: true when the goal-module found "
+           "edges in it"}}},
         {"interest",
          {{"type", "boolean"}, {"description", "an area of interest is visible (the path's thread colour)"}}},
         {"goal", {{"type", "object"}, {"description", "the red goal as last seen"}}},

@@ -54,6 +54,13 @@ struct FrameCamera {
   /// A simulated camera's noise draws for this frame (CameraFrame::noise): applied to the render
   /// on /camera/render, they give the pixels the robot saw
   std::optional<CameraNoiseDraws> noise;
+  /// A simulated frame's true view, and the true poses of the scene's objects (in its order)
+  /// when it was taken (CameraFrame::view, objects): with the scene they make the render again.
+  std::optional<CameraView> view;
+  std::vector<Pose2> objects;
+  /// The goal-module found edges in this frame (Frame::edge_pixels; /edges, or found again in
+  /// the pixels made from the view)
+  bool edges = false;
 };
 
 /// An image's pixels, seen (not owned) by observers during a tick.
@@ -109,6 +116,13 @@ void FrameToJson(const Frame& frame, std::string& out);
 /// other bins as extra fields.
 void MapToJson(const Frame& frame, std::string& out);
 
+/// The /map message in recordings: MBL's bins as they are, in CDR (ros2msg schema
+/// SpatialMapSchema()), a fifth of the writer's cost of MapToJson's text. `mbl export` and the
+/// console turn it into MapToJson's foxglove.LaserScan for viewers.
+inline constexpr std::string_view kSpatialMapSchemaName = "mbl_msgs/msg/SpatialMap";
+std::string_view SpatialMapSchema();
+void MapToCdr(const Frame& frame, std::string& out);
+
 /// A /frame or /map message that does not read back as a Frame.
 class FrameReadError : public std::runtime_error {
  public:
@@ -122,13 +136,19 @@ class FrameReadError : public std::runtime_error {
 };
 
 /// Reads a /frame message and the same tick's /map message ("" when the tick has none; `out.map`
-/// is then a default FrameMap) back into `out`, reusing its storage: the inverse of FrameToJson
-/// and MapToJson, so writing `out` again gives the same bytes. JSON null reads back as +infinity
+/// is then a default FrameMap; CDR or, in older recordings, JSON) back into `out`, reusing its
+/// storage: the inverse of FrameToJson and MapToCdr or MapToJson, so writing `out` again gives
+/// the same bytes. JSON null reads back as +infinity
 /// for a PSD distance, as nullopt for the optional fields and as NaN elsewhere (the writer's
 /// null stands for any non-finite double); probabilities are recomputed from the weights. Other
 /// fields (the live display's extras, foxglove.LaserScan's constants) are skipped. A message that
 /// is not JSON, lacks a field or has one of the wrong type throws FrameReadError naming it.
 void FrameFromJson(std::string_view frame_json, std::string_view map_json, Frame& out);
+
+/// A CDR /map message's bins into `map`; returns its frame number and sets `time` (s). Throws
+/// FrameReadError for bytes that are not one (size, encapsulation, a source or unknown flag out of
+/// range).
+uint64_t MapFromCdr(std::string_view cdr, FrameMap& map, double& time);
 
 /// The letter of a rule status in a frame's decision.status (n, z, a, c, C).
 char StatusLetter(RuleStatus status);

@@ -387,14 +387,30 @@ void ReadNoiseDraws(Cursor& c, CameraNoiseDraws& n) {
   });
 }
 
+void ReadView(Cursor& c, FrameCamera& k) {
+  static constexpr std::array<std::string_view, 6> kNames = {"x", "y", "height", "yaw", "tilt", "objects"};
+  CameraView& v = k.view.emplace();
+  k.objects.clear();
+  c.Object(kNames, [&](size_t i) {
+    switch (i) {
+      case 0: v.position.x = c.Double(); break;
+      case 1: v.position.y = c.Double(); break;
+      case 2: v.height = c.Double(); break;
+      case 3: v.yaw = c.Double(); break;
+      case 4: v.tilt = c.Double(); break;
+      case 5: c.Array([&](size_t) { ReadPose(c, k.objects.emplace_back()); }); break;
+    }
+  });
+}
+
 void ReadCamera(Cursor& c, std::optional<FrameCamera>& camera) {
   if (c.Null()) {
     camera.reset();
     return;
   }
   FrameCamera& k = camera.emplace();
-  static constexpr std::array<std::string_view, 7> kNames = {"time",  "index",  "pan",  "tilt",
-                                                             "width", "height", "noise"};
+  static constexpr std::array<std::string_view, 9> kNames = {"time",   "index", "pan",  "tilt", "width",
+                                                             "height", "noise", "view", "edges"};
   c.Object(
       kNames,
       [&](size_t i) {
@@ -406,9 +422,13 @@ void ReadCamera(Cursor& c, std::optional<FrameCamera>& camera) {
           case 4: k.width = c.Int32(); break;
           case 5: k.height = c.Int32(); break;
           case 6: ReadNoiseDraws(c, k.noise.emplace()); break;
+          case 7: ReadView(c, k); break;
+          case 8: k.edges = c.Bool(); break;
         }
       },
-      1u << 6);  // only from a simulated camera with noise (and not in older recordings)
+      // Only from a simulated camera (with noise, for the draws), with edges, and not in older
+      // recordings.
+      1u << 6 | 1u << 7 | 1u << 8);
 }
 
 void ReadGoal(Cursor& c, GoalObservation& g) {
@@ -673,8 +693,15 @@ void FrameFromJson(std::string_view frame_json, std::string_view map_json, Frame
   ReadFrame(frame_json, out);
   if (map_json.empty()) {
     out.map = FrameMap{};
-  } else {
+  } else if (map_json.front() == '{') {  // JSON (older recordings); CDR starts with a zero byte
     ReadMap(map_json, out);
+  } else {
+    double time = 0;
+    const uint64_t frame = MapFromCdr(map_json, out.map, time);
+    if (frame != out.index) {
+      throw FrameReadError("frame", "/map: frame " + std::to_string(frame) + " is not the /frame message's frame " +
+                                        std::to_string(out.index));
+    }
   }
 }
 

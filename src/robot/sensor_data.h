@@ -34,6 +34,15 @@ struct CameraNoiseDraws {
   friend bool operator==(const CameraNoiseDraws&, const CameraNoiseDraws&) = default;
 };
 
+/// Where a camera was in the world and where it looked (ground truth, known only in simulation).
+struct CameraView {
+  Vec2 position;      ///< m, world frame
+  double height = 0;  ///< m above the floor
+  double yaw = 0;     ///< rad, world heading of the optical axis (robot heading + pan)
+  double tilt = 0;    ///< rad, negative looks down
+  friend bool operator==(const CameraView&, const CameraView&) = default;
+};
+
 struct CameraFrame {
   double time = 0;     ///< s, simulated time the frame was taken
   uint64_t index = 0;  ///< frame counter since start
@@ -46,6 +55,10 @@ struct CameraFrame {
   /// was made, not what was sensed, so not part of equality.
   std::shared_ptr<const Image> render;
   std::optional<CameraNoiseDraws> noise;
+  /// A simulated frame's true view and the scene's objects' true poses when it was taken: with
+  /// the scene they make `render` again, so a recording keeps these few numbers instead of pixels.
+  std::optional<CameraView> view;
+  std::vector<Pose2> objects;
   friend bool operator==(const CameraFrame& a, const CameraFrame& b) {
     return a.time == b.time && a.index == b.index && a.pan == b.pan && a.tilt == b.tilt && a.image == b.image;
   }

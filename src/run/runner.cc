@@ -56,7 +56,8 @@ void Runner::Capture(const Command& command) {
   f.camera_pixels = {};
   if (data.camera) {
     const CameraFrame& c = *data.camera;
-    f.camera = record::FrameCamera{c.time, c.index, c.pan, c.tilt, c.image.width, c.image.height, c.noise};
+    f.camera =
+        record::FrameCamera{c.time, c.index, c.pan, c.tilt, c.image.width, c.image.height, c.noise, c.view, c.objects};
     f.camera_pixels = {c.image.width, c.image.height, 3, c.image.rgb.data()};
     f.camera_render = c.render;
   } else {
@@ -66,6 +67,7 @@ void Runner::Capture(const Command& command) {
   f.edge_pixels = {};
   f.module = module_.Name();
   module_.Describe(f);
+  if (f.camera) f.camera->edges = !f.edge_pixels.empty();
   f.command = command;
   f.status = StatusName(module_.Status());
   f.reason = module_.ReasonText();

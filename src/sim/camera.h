@@ -30,14 +30,6 @@
 
 namespace mbl {
 
-/// Where the camera is in the world and where it looks.
-struct CameraView {
-  Vec2 position;      ///< m, world frame
-  double height = 0;  ///< m above the floor
-  double yaw = 0;     ///< rad, world heading of the optical axis (robot heading + pan)
-  double tilt = 0;    ///< rad, negative looks down
-};
-
 /// The view of `camera` on a robot at `robot` (world pose) with the servos at `pan`, `tilt`.
 CameraView ViewFromRobot(const CameraSpec& camera, Pose2 robot, double pan, double tilt);
 

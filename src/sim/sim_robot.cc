@@ -145,6 +145,9 @@ void SimRobot::TakeFrame() {
   frame.pan = pan_;
   frame.tilt = tilt_;
   const CameraView view = ViewFromRobot(cam, sim_.RobotPose(), pan_ + pan_error_, tilt_);
+  frame.view = view;
+  frame.objects.reserve(sim_.Objects().size());
+  for (const WorldObject& o : sim_.Objects()) frame.objects.push_back(o.pose);
   const CameraNoiseModel::Draws noise =
       camera_noise_ ? camera_noise_->Draw(sim_.Random(), camera_turn_rate_) : CameraNoiseModel::Draws{};
   if (latency_steps_ == 0) {

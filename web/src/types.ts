@@ -50,8 +50,10 @@ export interface Frame {
     tilt: number;
     width: number;
     height: number;
-    // The camera noise's draws when /camera/render holds the noise-free render.
+    // A simulated camera's noise draws, and the true view and objects it was rendered from.
     noise?: { gain: number; offset: number; smear: number };
+    view?: { x: number; y: number; height: number; yaw: number; tilt: number; objects: [number, number, number][] };
+    edges?: boolean; // the goal-module found edges in it
   } | null;
   interest: boolean;
   goal: FrameGoalObs;

@@ -21,7 +21,7 @@ Frame Sample() {
   f.odometry = {0.3, -2.4, 0.12};
   f.belief = {0.31, -2.45, 0.11};
   f.psd = {{0.24, 0.5}, {0.24, std::numeric_limits<double>::infinity()}};
-  f.camera = FrameCamera{0.2, 2, 0.0, -0.087, 160, 120, {}};
+  f.camera = FrameCamera{0.2, 2, 0.0, -0.087, 160, 120, {}, {}, {}, false};
   f.map.range_mm.fill(kNothingMm);
   f.map.range_mm[3] = 1234;
   f.map.source[3] = 2;
@@ -113,7 +113,10 @@ Frame Varied() {
                          -0.08726646259971647,
                          160,
                          120,
-                         CameraNoiseDraws{1.0312345f, 65535, 4.1999998f}};
+                         CameraNoiseDraws{1.0312345f, 65535, 4.1999998f},
+                         CameraView{{1.25, -0.5}, 0.1, 2.5000000000000004, -0.087},
+                         {{0.3, 0.4, 1.0}, {-1.5, 2.25, -3.0}},
+                         true};
   for (int b = 0; b < kBins; ++b) {
     f.map.range_mm[b] = b % 7 == 0 ? kNothingMm : b * 13 + b % 3;
     f.map.source[b] = static_cast<uint8_t>(b % 7 == 0 ? 0 : 1 + b % 4);

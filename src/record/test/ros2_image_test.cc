@@ -98,7 +98,7 @@ TEST(Ros2Image, TheCompressedImageCdrLayoutIsRos2s) {
   EXPECT_FALSE(Ros2CompressedImageFromCdr(cdr + "x"));  // bytes past the message
 }
 
-// The recorder's camera channel: by default a simulated frame's noise-free render on
+// The recorder's camera channel: on request a simulated frame's noise-free render on
 // /camera/render, raw (the frame carries the draws that make it noisy), and a frame without a
 // render as it is; JPEG CompressedImages or raw Images of the pixels as sensed on /camera on
 // request. The edges stay raw (binary edges survive zstd, not JPEG).
@@ -109,7 +109,7 @@ void CheckRecordedImages(CameraFormat format, bool with_render) {
     options.camera = format;
     Recorder recorder(path, options);
     Frame frame;
-    frame.camera = FrameCamera{0, 0, 0, 0, 160, 120, CameraNoiseDraws{1.1f, 9, 0}};
+    frame.camera = FrameCamera{0, 0, 0, 0, 160, 120, CameraNoiseDraws{1.1f, 9, 0}, {}, {}, false};
     if (with_render) {
       auto render = std::make_shared<Image>();
       render->width = 160;
@@ -172,9 +172,35 @@ void CheckRecordedImages(CameraFormat format, bool with_render) {
   unlink(path.c_str());
 }
 
-TEST(Ros2Image, RecordingsCarryTheRenderByDefault) {
-  ASSERT_EQ(RecorderOptions{}.camera, CameraFormat::kRender);
-  CheckRecordedImages(CameraFormat::kRender, true);
+TEST(Ros2Image, RecordingsCarryTheRenderOnRequest) { CheckRecordedImages(CameraFormat::kRender, true); }
+
+// By default a frame with its camera's true view is written without pixels (a reader renders it
+// again), a frame without one (a real robot's) with its pixels and edges, as sensed.
+TEST(Ros2Image, RecordingsCarryTheViewNotPixelsByDefault) {
+  ASSERT_EQ(RecorderOptions{}.camera, CameraFormat::kView);
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(getpid()) + "-view.mcap";
+  {
+    Recorder recorder(path);
+    cv::Mat camera(120, 160, CV_8UC3, cv::Scalar(10, 20, 30)), edges(120, 160, CV_8UC1, cv::Scalar(255));
+    for (int i = 0; i < 2; ++i) {
+      Frame frame;
+      frame.time = i;
+      frame.camera = FrameCamera{0, 0, 0, 0, 160, 120, {}, {}, {}, true};
+      if (i == 0) frame.camera->view = CameraView{{1, 2}, 0.1, 0.5, -0.1};
+      recorder.Write(frame, &camera, &edges);
+    }
+    recorder.Close();
+  }
+  const mcap::McapReader reader = mcap::McapReader::Open(path);
+  std::vector<uint64_t> camera_times, edge_times;
+  reader.AllMessages([&](const mcap::Message& m) {
+    if (m.channel_id == reader.FindChannel(kCameraTopic)->id) camera_times.push_back(m.log_time);
+    if (m.channel_id == reader.FindChannel(kEdgesTopic)->id) edge_times.push_back(m.log_time);
+    return true;
+  });
+  EXPECT_EQ(camera_times, std::vector<uint64_t>{1000000000u}) << "only the frame without a view";
+  EXPECT_EQ(edge_times, std::vector<uint64_t>{1000000000u});
+  unlink(path.c_str());
 }
 TEST(Ros2Image, RecordingsCarryAFrameWithoutARenderAsItIs) { CheckRecordedImages(CameraFormat::kRender, false); }
 TEST(Ros2Image, RecordingsCarryTheCameraAsJpegOnRequest) { CheckRecordedImages(CameraFormat::kJpeg, true); }
@@ -190,6 +216,7 @@ TEST(Ros2Image, TheRecorderHoldsARenderUntilWrittenAndLetsItGo) {
   const int frames = 600;
   {
     RecorderOptions options;
+    options.camera = CameraFormat::kRender;
     options.queue = 8;  // the producer waits for the writer now and then
     Recorder recorder(path, options);
     for (int i = 0; i < frames; ++i) {
@@ -199,7 +226,7 @@ TEST(Ros2Image, TheRecorderHoldsARenderUntilWrittenAndLetsItGo) {
       render->rgb.assign(16 * 8 * 3, static_cast<uint8_t>(i));
       Frame frame;
       frame.time = 0.1 * i;
-      frame.camera = FrameCamera{frame.time, static_cast<uint64_t>(i), 0, 0, 16, 8, CameraNoiseDraws{}};
+      frame.camera = FrameCamera{frame.time, static_cast<uint64_t>(i), 0, 0, 16, 8, CameraNoiseDraws{}, {}, {}, false};
       frame.camera_render = std::move(render);
       recorder.Write(frame);
     }

@@ -166,7 +166,8 @@ Frame Full() {
   Frame f;
   f.objects = {{1, 2, 0.5}};
   f.psd = {{0.1, 0.5}};
-  f.camera = FrameCamera{0.1, 1, 0, 0, 160, 120, CameraNoiseDraws{1.01f, 7, 0.5f}};
+  f.camera = FrameCamera{
+      0.1, 1, 0, 0, 160, 120, CameraNoiseDraws{1.01f, 7, 0.5f}, CameraView{{1, 2}, 0.1, 0.5, -0.1}, {{1, 1, 0}}, true};
   f.goal.distance = 1;
   f.command.camera_pan = 0.2;
   f.decision.status = {RuleStatus::kChosen};
