@@ -106,15 +106,17 @@ void AddRecordOptions(CLI::App& cmd, std::string& path, record::RecorderOptions&
   cmd.add_option_function<std::string>(
          "--record-camera",
          [&options](const std::string& v) {
-           options.camera = v == "raw"    ? record::CameraFormat::kRaw
-                            : v == "jpeg" ? record::CameraFormat::kJpeg
-                                          : record::CameraFormat::kRender;
+           options.camera = v == "raw"      ? record::CameraFormat::kRaw
+                            : v == "jpeg"   ? record::CameraFormat::kJpeg
+                            : v == "render" ? record::CameraFormat::kRender
+                                            : record::CameraFormat::kView;
          },
-         "How the recording keeps the camera: render (a simulated camera's noise-free render and its noise draws, "
-         "exact; a real robot's images as jpeg) | jpeg (the pixels as sensed, CompressedImage, quality 90) | raw "
-         "(the pixels as sensed, Image; 10x the bytes of jpeg under noise)")
-      ->check(CLI::IsMember({"render", "jpeg", "raw"}))
-      ->default_str("render");
+         "How the recording keeps the camera: view (a simulated camera's true view and noise draws, from which "
+         "readers render it again, exactly, nearly free; mbl export adds the images; a real robot's images as "
+         "jpeg) | render (its noise-free render and noise draws, exact) | jpeg (the pixels as sensed, "
+         "CompressedImage, quality 90) | raw (the pixels as sensed, Image; 10x the bytes of jpeg under noise)")
+      ->check(CLI::IsMember({"view", "render", "jpeg", "raw"}))
+      ->default_str("view");
 }
 
 nlohmann::json RunResultFields(const RunResult& r) {

@@ -68,6 +68,13 @@ class ReplaySession {
       }
     }
     edges_.Load(reader_, record::kEdgesTopic);
+    if (cameras_.refs.empty()) {  // the frames keep the camera's views (or there is no camera)
+      try {
+        remade_ = RecordedCamera::Open(reader_);
+      } catch (const InputError& e) {
+        render_note_ = std::string("no camera images: ") + e.what();
+      }
+    }
     if (!reader_.FindChannel(record::kFrameTopic))
       throw InputError({path, 0, 0}, "not an MBL recording (no /frame channel)");
     if (frames_.refs.empty()) {
@@ -180,6 +187,21 @@ class ReplaySession {
     return out;
   }
 
+  /// A /map message as the page's foxglove.LaserScan JSON (recordings keep MBL's bins in CDR,
+  /// older ones that JSON already); nothing for a message that is neither.
+  std::optional<std::string> ReadMap(const MessageRefs::Ref& ref) const {
+    std::string data = Read(ref);
+    if (data.starts_with("{")) return data;
+    record::Frame map;
+    try {
+      map.index = record::MapFromCdr(data, map.map, map.time);
+    } catch (const record::FrameReadError&) {
+      return std::nullopt;
+    }
+    record::MapToJson(map, data);
+    return data;
+  }
+
   /// The camera noise's draws of the frame at `log_time`, when there is a noise model to apply them.
   std::optional<CameraNoiseDraws> DrawsAt(uint64_t log_time) const {
     const MessageRefs::Ref* ref = frames_.AtOrBefore(log_time);
@@ -191,6 +213,43 @@ class ReplaySession {
       return std::nullopt;
     }
     return frame.camera ? frame.camera->noise : std::nullopt;
+  }
+
+  /// The camera and edges of the last frame with a camera at or before `frame`, made again from
+  /// its view (a new frame comes every few ticks; none further back than kLookBack is shown).
+  void SendRemadeCamera(int64_t frame) {
+    static constexpr int64_t kLookBack = 500;
+    for (int64_t k = frame; k >= 0 && k > frame - kLookBack; --k) {
+      const MessageRefs::Ref& ref = frames_.refs[static_cast<size_t>(k)];
+      try {
+        record::FrameFromJson(Read(ref), "", camera_frame_);
+      } catch (const record::FrameReadError&) {
+        return;
+      }
+      if (!camera_frame_.camera) continue;
+      if (k == remade_frame_) return;  // shown already
+      try {
+        if (!remade_->Remake(camera_frame_)) return;
+      } catch (const InputError& e) {
+        echo_.Add(std::string("no camera images: ") + e.what());
+        remade_.reset();
+        return;
+      }
+      remade_frame_ = k;
+      const double t = camera_frame_.camera->time;
+      const Image& pixels = remade_->Pixels();
+      std::string out;
+      record::RawImageToJson(t, "camera", pixels.width, pixels.height, "rgb8",
+                             {reinterpret_cast<const char*>(pixels.rgb.data()), pixels.rgb.size()}, out);
+      Send(channels_.camera, ref.log_time, std::move(out));
+      if (const cv::Mat* edges = remade_->Edges()) {
+        out.clear();
+        record::RawImageToJson(t, "camera", edges->cols, edges->rows, "mono8",
+                               {reinterpret_cast<const char*>(edges->data), edges->total()}, out);
+        Send(channels_.edges, ref.log_time, std::move(out));
+      }
+      return;
+    }
   }
 
   void Send(uint32_t channel, uint64_t t, std::string payload) {
@@ -208,13 +267,16 @@ class ReplaySession {
     const MessageRefs::Ref& ref = frames_.refs[static_cast<size_t>(frame)];
     const std::string text = Read(ref);
     Send(channels_.frame, ref.log_time, console::WithWallTime(text, console::WallTimeMs()));
-    if (const auto* m = maps_.AtOrBefore(ref.log_time)) Send(channels_.map, m->log_time, Read(*m));
+    if (const auto* m = maps_.AtOrBefore(ref.log_time)) {
+      if (auto map = ReadMap(*m)) Send(channels_.map, m->log_time, std::move(*map));
+    }
     if (const auto* c = cameras_.AtOrBefore(ref.log_time)) {
       if (auto image = ReadImage(cameras_, *c)) Send(channels_.camera, c->log_time, std::move(*image));
     }
     if (const auto* e = edges_.AtOrBefore(ref.log_time)) {
       if (auto image = ReadImage(edges_, *e)) Send(channels_.edges, e->log_time, std::move(*image));
     }
+    if (remade_) SendRemadeCamera(frame);
     server_.BroadcastTime(ref.log_time);
     std::ostringstream line;
     line << "frame " << frame << " at t=" << static_cast<double>(ref.log_time) / 1e9 << " s";
@@ -309,6 +371,9 @@ class ReplaySession {
   mcap::McapReader reader_;
   MessageRefs frames_, maps_, cameras_, edges_;
   std::optional<CameraNoiseModel> camera_noise_;  // for /camera/render
+  std::unique_ptr<RecordedCamera> remade_;        // for frames that keep the camera's views
+  record::Frame camera_frame_;
+  int64_t remade_frame_ = -1;
   std::string render_note_;
   nlohmann::json rules_, monitors_, actions_;
   nlohmann::json metadata_ = nlohmann::json::object();

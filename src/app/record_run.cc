@@ -3,6 +3,7 @@
 #include "app/builtins.h"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -72,9 +73,10 @@ RunRecorder::RunRecorder(const std::string& path, const SceneArgs& scene, const 
             return path;
           }(),
           [&] {
-            // A real robot's images are no renders: kept as sensed, JPEG.
+            // A real robot's images have no view or render: kept as sensed, JPEG.
             record::RecorderOptions o = recorder;
-            if (!options.robot.empty() && o.camera == record::CameraFormat::kRender)
+            if (!options.robot.empty() &&
+                (o.camera == record::CameraFormat::kView || o.camera == record::CameraFormat::kRender))
               o.camera = record::CameraFormat::kJpeg;
             return o;
           }()) {
@@ -239,21 +241,103 @@ std::string RecordedModule(const mcap::KeyValues& run_metadata) {
   return it == run_metadata.end() ? "find_goal" : it->second;
 }
 
-std::optional<CameraNoiseModel> RecordedCameraNoise(const mcap::McapReader& reader) {
-  if (!reader.FindChannel(record::kCameraRenderTopic)) return std::nullopt;
+namespace {
+
+/// The camera noise profile of a recording's simulated run (lighting included).
+CameraNoise RecordedNoiseProfile(const mcap::McapReader& reader, const WorldModel& world) {
   std::optional<mcap::Metadata> storage;
   const mcap::KeyValues& m = RunMetadata(reader, storage);
   RunOptions o;
   o.noise = m.count("noise") ? m.at("noise") : "ideal";
   if (m.count("noise_scale")) o.noise_scale = ParseExact(m, "noise_scale", reader.Name());
-  const WorldModel world = LoadRecordedWorld(reader);
-  if (!world.robot.camera) return std::nullopt;
-  const CameraSpec& camera = *world.robot.camera;
-  CameraNoiseModel model(
-      RunNoise(o.noise, o.noise_scale, world.noise, reader.Name() + " (metadata mbl.run noise)").camera, camera.width,
-      camera.height, CameraModel::FocalLength(camera));
+  return RunNoise(o.noise, o.noise_scale, world.noise, reader.Name() + " (metadata mbl.run noise)").camera;
+}
+
+std::optional<CameraNoiseModel> ActiveNoise(const CameraNoise& profile, const CameraSpec& camera) {
+  CameraNoiseModel model(profile, camera.width, camera.height, CameraModel::FocalLength(camera));
   if (!model.Active()) return std::nullopt;
   return model;
+}
+
+}  // namespace
+
+std::optional<CameraNoiseModel> RecordedCameraNoise(const mcap::McapReader& reader) {
+  if (!reader.FindChannel(record::kCameraRenderTopic)) return std::nullopt;
+  const WorldModel world = LoadRecordedWorld(reader);
+  if (!world.robot.camera) return std::nullopt;
+  return ActiveNoise(RecordedNoiseProfile(reader, world), *world.robot.camera);
+}
+
+std::unique_ptr<RecordedCamera> RecordedCamera::Open(const mcap::McapReader& reader) {
+  WorldModel world = LoadRecordedWorld(reader);
+  if (!world.robot.camera) return nullptr;
+  return std::unique_ptr<RecordedCamera>(new RecordedCamera(reader, std::move(world)));
+}
+
+// As SimRobot renders a frame (keep in step with sim/sim_robot.cc): the scene's walls and floor,
+// the lighting of the run's noise profile, its noise on the render.
+RecordedCamera::RecordedCamera(const mcap::McapReader& reader, WorldModel world)
+    : name_(reader.Name()),
+      world_(std::move(world)),
+      caster_(world_.walls),
+      renderer_(*world_.robot.camera),
+      vision_(*world_.robot.camera),
+      objects_(world_.objects) {
+  const CameraNoise profile = RecordedNoiseProfile(reader, world_);
+  renderer_.SetLighting(profile.lighting, profile.light_spacing);
+  noise_ = ActiveNoise(profile, *world_.robot.camera);
+}
+
+bool RecordedCamera::Remake(const record::Frame& frame) {
+  edges_ = false;
+  if (!frame.camera || !frame.camera->view) return false;
+  const record::FrameCamera& c = *frame.camera;
+  const std::string where = name_ + " (frame " + std::to_string(frame.index) + ")";
+  const CameraSpec& spec = *world_.robot.camera;
+  if (c.width != spec.width || c.height != spec.height) {
+    throw InputError({where, 0, 0}, "the camera image is " + std::to_string(c.width) + " x " +
+                                        std::to_string(c.height) + " px, the recorded robot's " +
+                                        std::to_string(spec.width) + " x " + std::to_string(spec.height));
+  }
+  if (c.objects.size() != objects_.size()) {
+    throw InputError({where, 0, 0}, "the camera saw " + std::to_string(c.objects.size()) +
+                                        " objects, the recorded scene has " + std::to_string(objects_.size()));
+  }
+  // Bounded before they reach the renderer: finite, within a km of the origin, and a tilt it can
+  // render (|tilt| + vfov / 2 < 90 degrees).
+  const auto near = [](double v) { return std::isfinite(v) && std::abs(v) <= 1e3; };
+  const CameraView& v = *c.view;
+  const double half_vfov = std::atan(0.5 * spec.height / CameraModel::FocalLength(spec));
+  if (!near(v.position.x) || !near(v.position.y) || !(v.height >= 0 && v.height <= 10) || !near(v.yaw) ||
+      !(std::abs(v.tilt) + half_vfov < 1.55)) {
+    throw InputError({where, 0, 0},
+                     "expected a camera view within 1 km, at most 10 m up, its tilt within the "
+                     "renderer's reach");
+  }
+  for (size_t i = 0; i < objects_.size(); ++i) {
+    const Pose2& p = c.objects[i];
+    if (!near(p.x) || !near(p.y) || !near(p.theta)) {
+      throw InputError({where, 0, 0}, "expected object " + std::to_string(i) + "'s pose within 1 km");
+    }
+    objects_[i].pose = p;
+  }
+  const Rgb floor = world_.floor_colour;
+  if (noise_ && c.noise) {
+    renderer_.Render(caster_, objects_, *c.view, floor, render_);
+    try {
+      noise_->Apply(*c.noise, render_, pixels_);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({where, 0, 0}, std::string("bad camera noise draws: ") + e.what());
+    }
+  } else {
+    renderer_.Render(caster_, objects_, *c.view, floor, pixels_);
+  }
+  // The edges as a navigation goal-module's vision finds them (default settings, as it has).
+  if (c.edges) {
+    vision_.Process(CameraFrame{c.time, c.index, c.pan, c.tilt, pixels_, {}, {}, {}, {}});
+    edges_ = !vision_.Edges().empty();
+  }
+  return true;
 }
 
 RecordedRun LoadRecordedRun(const mcap::McapReader& reader, const std::string& work_dir) {

@@ -9,9 +9,13 @@
 
 #include "app/run_scene.h"
 #include "app/scene_args.h"
+#include "perception/vision.h"
 #include "record/frame.h"
 #include "record/mcap.h"
 #include "record/recorder.h"
+#include "sim/camera.h"
+#include "sim/noise.h"
+#include "sim/raycast.h"
 
 namespace mbl::app {
 
@@ -55,6 +59,38 @@ std::string RecordedModule(const mcap::KeyValues& run_metadata);
 /// pixels again from its frame's draws (FrameCamera::noise); nullopt when the recording keeps the
 /// images as sensed or its camera had no noise. InputError for a recording it cannot read.
 std::optional<CameraNoiseModel> RecordedCameraNoise(const mcap::McapReader& reader);
+
+/// The camera images of a recording whose frames keep the camera's true views
+/// (record::CameraFormat::kView): a frame's render made again from its view and objects in the
+/// attached scene, its noise applied from its draws, and the edges a navigation goal-module's
+/// vision finds in them, the same pixels as in the recorded run.
+class RecordedCamera {
+ public:
+  /// nullptr when the recording's robot has no camera. InputError for a recording it cannot read.
+  static std::unique_ptr<RecordedCamera> Open(const mcap::McapReader& reader);
+  RecordedCamera(const RecordedCamera&) = delete;
+  RecordedCamera& operator=(const RecordedCamera&) = delete;
+
+  /// Makes the pixels of `frame`'s camera, which must have a view (false when it has none).
+  /// InputError naming the frame when its view does not fit the scene (another object count,
+  /// another image size) or its draws are out of bounds.
+  bool Remake(const record::Frame& frame);
+  const Image& Pixels() const { return pixels_; }
+  /// The edges in Pixels() (CV_8UC1) where the frame's goal-module finds edges, else nullptr.
+  const cv::Mat* Edges() const { return edges_ ? &vision_.Edges() : nullptr; }
+
+ private:
+  RecordedCamera(const mcap::McapReader& reader, WorldModel world);
+  std::string name_;
+  WorldModel world_;
+  RayCaster caster_;
+  CameraRenderer renderer_;
+  std::optional<CameraNoiseModel> noise_;
+  Vision vision_;
+  std::vector<WorldObject> objects_;
+  Image render_, pixels_;
+  bool edges_ = false;
+};
 
 /// A run re-created from a recording: its world and options (rules and config written to files
 /// in `work_dir`, which must exist).

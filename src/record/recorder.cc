@@ -30,9 +30,10 @@ mcap::WriterOptions WriterOptionsOf(const RecorderOptions& o) {
 Recorder::Recorder(const std::string& path, RecorderOptions options)
     : options_(std::move(options)), writer_(path, WriterOptionsOf(options_)) {
   const uint16_t frame_schema = writer_.AddSchema("mbl.Frame", "jsonschema", FrameJsonSchema());
-  const uint16_t map_schema = writer_.AddSchema("foxglove.LaserScan", "jsonschema", LaserScanJsonSchema());
+  const uint16_t map_schema =
+      writer_.AddSchema(std::string(kSpatialMapSchemaName), "ros2msg", std::string(SpatialMapSchema()));
   frame_channel_ = writer_.AddChannel(std::string(kFrameTopic), "json", frame_schema);
-  map_channel_ = writer_.AddChannel(std::string(kMapTopic), "json", map_schema);
+  map_channel_ = writer_.AddChannel(std::string(kMapTopic), "cdr", map_schema);
   if (options_.images) {
     if (options_.jpeg_quality < 1 || options_.jpeg_quality > 100) {
       throw std::invalid_argument("recorder: JPEG quality must be 1..100");
@@ -68,26 +69,28 @@ void Recorder::Attach(const std::string& name, const std::string& media_type, st
 
 void Recorder::Meta(const std::string& name, const mcap::KeyValues& values) { writer_.AddMetadata(name, values); }
 
-void Recorder::WriteRaw(uint16_t channel, double time, const cv::Mat& image) {
-  const cv::Mat m = image.isContinuous() ? image : image.clone();
-  WriteRaw(channel, time, m.cols, m.rows, m.channels(), m.data);
-}
-
-void Recorder::WriteRaw(uint16_t channel, double time, int width, int height, int channels, const uint8_t* data) {
-  // Raw pixels as a ROS 2 Image in CDR, copied once (into the chunk); zstd squeezes flat regions.
+void WriteImageMessage(mcap::McapWriter& writer, uint16_t channel, double time, int width, int height, int channels,
+                       const uint8_t* data, std::string& head) {
+  // Raw pixels as a ROS 2 Image in CDR; zstd squeezes flat regions.
   const std::string_view pixels(
       reinterpret_cast<const char*>(data),
       static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(channels));
-  Ros2ImageHeadToCdr(time, "camera", width, height, channels == 3 ? "rgb8" : "mono8", pixels.size(), text_);
-  const std::string_view parts[] = {text_, pixels};
-  writer_.Write(channel, LogTime(time), parts, LogTime(time));
+  Ros2ImageHeadToCdr(time, "camera", width, height, channels == 3 ? "rgb8" : "mono8", pixels.size(), head);
+  const std::string_view parts[] = {head, pixels};
+  writer.Write(channel, LogTime(time), parts, LogTime(time));
 }
 
-void Recorder::WriteJpeg(uint16_t channel, double time, const cv::Mat& image) {
-  EncodeJpeg({image.data, image.cols, image.rows, image.channels(), image.step}, options_.jpeg_quality, jpeg_);
-  Ros2CompressedImageHeadToCdr(time, "camera", "jpeg", jpeg_.size(), text_);
-  const std::string_view parts[] = {text_, jpeg_};
-  writer_.Write(channel, LogTime(time), parts, LogTime(time));
+void WriteJpegMessage(mcap::McapWriter& writer, uint16_t channel, double time, int width, int height, int channels,
+                      size_t step, const uint8_t* data, int quality, std::string& head, std::string& jpeg) {
+  EncodeJpeg({data, width, height, channels, step}, quality, jpeg);
+  Ros2CompressedImageHeadToCdr(time, "camera", "jpeg", jpeg.size(), head);
+  const std::string_view parts[] = {head, jpeg};
+  writer.Write(channel, LogTime(time), parts, LogTime(time));
+}
+
+void Recorder::WriteRaw(uint16_t channel, double time, const cv::Mat& image) {
+  const cv::Mat m = image.isContinuous() ? image : image.clone();
+  WriteImageMessage(writer_, channel, time, m.cols, m.rows, m.channels(), m.data, text_);
 }
 
 void Recorder::Serialise(const Job& job) {
@@ -96,15 +99,18 @@ void Recorder::Serialise(const Job& job) {
   FrameToJson(frame, text_);
   writer_.Write(frame_channel_, t, text_);
   if (options_.map && (options_.map_every_tick || frame.camera || frame.index == 0)) {
-    MapToJson(frame, text_);
+    MapToCdr(frame, text_);
     writer_.Write(map_channel_, t, text_);
   }
+  // (Under kView a frame with a view has no images here: Write() kept none.)
   if (options_.images && job.render) {
     const Image& r = *job.render;
-    WriteRaw(camera_channel_, frame.time, r.width, r.height, 3, r.rgb.data());
+    WriteImageMessage(writer_, camera_channel_, frame.time, r.width, r.height, 3, r.rgb.data(), text_);
   } else if (options_.images && !job.camera.empty()) {
     if (options_.camera == CameraFormat::kJpeg) {
-      WriteJpeg(camera_channel_, frame.time, job.camera);
+      const cv::Mat& c = job.camera;
+      WriteJpegMessage(writer_, camera_channel_, frame.time, c.cols, c.rows, c.channels(), c.step, c.data,
+                       options_.jpeg_quality, text_, jpeg_);
     } else {
       WriteRaw(camera_channel_, frame.time, job.camera);
     }
@@ -140,13 +146,15 @@ void Recorder::Write(const Frame& frame, const cv::Mat* camera, const cv::Mat* e
     job.frame.index = written_++;  // a recording's frames count from 0, wherever in a run it began
     job.frame.camera_pixels = job.frame.edge_pixels = {};  // valid only now: the copies below last
     job.render = std::move(job.frame.camera_render);
+    // kView: a frame with a view needs no pixels, and its edges are found again in them.
+    const bool view_only = options_.camera == CameraFormat::kView && job.frame.camera && job.frame.camera->view;
     const bool render = options_.camera == CameraFormat::kRender && job.render && job.frame.camera &&
                         job.render->width == job.frame.camera->width &&
                         job.render->height == job.frame.camera->height &&
                         job.render->rgb.size() == 3 * static_cast<size_t>(job.render->width) * job.render->height;
     if (!render) job.render.reset();
-    CopyImage(render ? nullptr : camera, job.camera);
-    CopyImage(edges, job.edges);
+    CopyImage(render || view_only ? nullptr : camera, job.camera);
+    CopyImage(view_only ? nullptr : edges, job.edges);
   };
   if (!options_.thread) {
     Job job;

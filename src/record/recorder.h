@@ -1,10 +1,10 @@
 #pragma once
 // Recorder: writes Frames to an MCAP file (DESIGN.md section 2: an observer outside the core).
-// Channels: /frame (mbl.Frame JSON, every tick), /map (foxglove.LaserScan JSON with MBL's bins,
-// on ticks with a new camera frame unless map_every_tick), /camera/render (ROS 2 Image: a
+// Channels: /frame (mbl.Frame JSON, every tick), /map (mbl_msgs/msg/SpatialMap CDR, MBL's bins,
+// on ticks with a new camera frame unless map_every_tick), and on ticks with a new camera frame
+// under CameraFormat kRender, kJpeg or kRaw (or from a real robot) /camera/render (ROS 2 Image: a
 // simulated camera's noise-free render, its noise draws in the frame) or /camera (ROS 2
-// CompressedImage JPEG, or Image with raw pixels), and /edges (ROS 2 Image, mono8), on ticks with
-// a new camera frame.
+// CompressedImage JPEG, or Image with raw pixels), and /edges (ROS 2 Image, mono8).
 // Attachments and metadata make the recording self-contained (scene, robot, rules, config,
 // seed, version).
 //
@@ -37,22 +37,25 @@ inline constexpr std::string_view kEdgesTopic = "/edges";
 /// Metadata record with the run's settings (seed, version, scene options, ...).
 inline constexpr std::string_view kRunMetadata = "mbl.run";
 
-/// How the camera's images are kept. kRender (the default): a simulated frame's noise-free render
-/// on /camera/render, raw, and the draws of its noise in the frame (FrameCamera::noise), from which
-/// a reader makes the noisy pixels again, exactly: renders compress about 45:1 losslessly, while noisy
-/// pixels hardly compress and their JPEGs were most of the writer's time. A frame without a
-/// render (a real robot's) is written as it is. kJpeg: the pixels as sensed, JPEG, on /camera
-/// (what Foxglove shows as the robot saw it); kRaw: the same, raw (a 15-minute recording is
-/// 400 MB). The edge image stays raw (binary edges: zstd squeezes them, JPEG would blur them).
-enum class CameraFormat { kRender, kJpeg, kRaw };
+/// How the camera's images are kept. kView (the default): no pixels for a simulated frame, only
+/// its true view and the objects' poses (FrameCamera::view, objects) and its noise draws in the
+/// frame, from which a reader renders it again with the attached scene, applies the noise and
+/// finds the edges: exact, and nearly free to write (renders cost the writer more than all the
+/// rest; `mbl export` writes a copy with the images, for viewers such as Foxglove). kRender: the
+/// noise-free render on /camera/render, raw (about 45:1 under zstd), and the draws. A frame without
+/// a view or render (a real robot's) is written as it is. kJpeg: the pixels as sensed, JPEG, on
+/// /camera (what Foxglove shows as the robot saw it); kRaw: the same, raw (a 15-minute recording
+/// is 400 MB). The edge image (not under kView) stays raw: binary edges squeeze under zstd, JPEG
+/// would blur them.
+enum class CameraFormat { kView, kRender, kJpeg, kRaw };
 
 struct RecorderOptions {
   bool images = true;  ///< write the camera (/camera/render or /camera) and /edges
   bool map = true;     ///< write /map
   /// false: /map on ticks with a new camera frame (10 Hz) and the first; true: every tick. The
-  /// map is six arrays of 360 bins, most of a recording's bytes and its writer's time.
+  /// map is six arrays of 360 bins (6.5 KB), half of a recording's bytes.
   bool map_every_tick = false;
-  CameraFormat camera = CameraFormat::kRender;
+  CameraFormat camera = CameraFormat::kView;
   int jpeg_quality = 90;             ///< 1..100
   double flush_sim_seconds = 10;     ///< s of simulated time after which the open chunk is written
   double flush_wall_seconds = 2;     ///< s of wall time after which the open chunk is written
@@ -88,8 +91,6 @@ class Recorder {
   };
   void Serialise(const Job& job);
   void WriteRaw(uint16_t channel, double time, const cv::Mat& image);
-  void WriteRaw(uint16_t channel, double time, int width, int height, int channels, const uint8_t* data);
-  void WriteJpeg(uint16_t channel, double time, const cv::Mat& image);
   void Run();  // the writer thread
 
   RecorderOptions options_;
@@ -114,5 +115,14 @@ class Recorder {
 
 /// ns of log time for a simulated time in s.
 uint64_t LogTime(double time);
+
+/// Writes an image (height rows of width * channels bytes: rgb8 or mono8) on `channel` as a ROS 2
+/// Image, its pixels copied once (into the chunk); `head` is scratch for the message's head.
+void WriteImageMessage(mcap::McapWriter& writer, uint16_t channel, double time, int width, int height, int channels,
+                       const uint8_t* data, std::string& head);
+/// The same as a ROS 2 CompressedImage, JPEG of `quality` (rows `step` bytes apart); `jpeg` is
+/// scratch for the encoded image.
+void WriteJpegMessage(mcap::McapWriter& writer, uint16_t channel, double time, int width, int height, int channels,
+                      size_t step, const uint8_t* data, int quality, std::string& head, std::string& jpeg);
 
 }  // namespace mbl::record
