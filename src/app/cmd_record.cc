@@ -3,6 +3,7 @@
 //   mbl why FILE --rule INDEX|ACTION [--json]       every span in which a rule was in control
 //   mbl path FILE -o FILE.svg                       the path diagram (dissertation Fig. 3.1)
 //   mbl replay FILE [--verify]                      re-simulate; --verify compares every frame
+//   mbl export FILE -o OUT.mcap [--camera jpeg|raw] a copy with the camera images made again
 // Exit 2 on a missing or malformed recording; replay --verify exits 1 on a divergence.
 // The answers come from record/query.h; here are the options and the printing.
 #include <stdlib.h>
@@ -14,6 +15,7 @@
 #include <deque>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -209,6 +211,110 @@ void Path(const std::string& file, const std::string& svg_path) {
   WriteFileAtomically(svg_path, WorldToSvg(world, options), "SVG");
 }
 
+// --- mbl export ----------------------------------------------------------------------------------
+
+/// A copy of a recording whose frames keep the camera's views, with the camera images and edges
+/// made again (RecordedCamera) on /camera and /edges at their frames' times, for viewers that
+/// show images (Foxglove). Everything else is copied as it is, so the copy replays and verifies
+/// as the original does. Written to a temporary file renamed at the end: an error loses nothing.
+void Export(const std::string& file, const std::string& out_path, const std::string& camera, int quality) {
+  const mcap::McapReader r = OpenRecording(file);
+  for (const std::string_view topic : {record::kCameraTopic, record::kCameraRenderTopic}) {
+    const mcap::Channel* c = r.FindChannel(topic);
+    uint64_t messages = 0;
+    for (size_t k = 0; c && k < r.Chunks().size(); ++k) messages += r.MessageCountIn(k, c->id);
+    if (messages > 0) {
+      throw InputError({file, 0, 0}, "the recording keeps its camera images already (on " + std::string(topic) +
+                                         "): there is nothing to export");
+    }
+  }
+  const std::unique_ptr<RecordedCamera> remade = RecordedCamera::Open(r);
+  if (!remade) throw InputError({file, 0, 0}, "the recorded robot has no camera: there is nothing to export");
+  const std::string part = out_path + ".part";
+  {
+    mcap::WriterOptions options;
+    options.library = "mbl";
+    mcap::McapWriter w(part, options);
+    for (const mcap::Attachment& a : r.Attachments())
+      w.AddAttachment(a.name, a.media_type, a.data, a.log_time, a.create_time);
+    for (const mcap::Metadata& m : r.AllMetadata()) w.AddMetadata(m.name, m.metadata);
+    std::map<uint16_t, uint16_t> schemas, channels;  // the recording's id -> the copy's
+    for (const auto& [id, schema] : r.Schemas()) schemas[id] = w.AddSchema(schema.name, schema.encoding, schema.data);
+    uint16_t map_from = 0, map_to = 0;  // a CDR /map becomes foxglove.LaserScan JSON, which viewers draw
+    for (const auto& [id, channel] : r.Channels()) {
+      if (channel.topic == record::kCameraTopic || channel.topic == record::kCameraRenderTopic ||
+          channel.topic == record::kEdgesTopic)
+        continue;  // (empty: replaced below)
+      if (channel.topic == record::kMapTopic && channel.message_encoding == "cdr") {
+        map_from = id;
+        map_to = w.AddChannel(channel.topic, "json",
+                              w.AddSchema("foxglove.LaserScan", "jsonschema", record::LaserScanJsonSchema()));
+        continue;
+      }
+      const uint16_t schema = channel.schema_id ? schemas.at(channel.schema_id) : 0;
+      channels[id] = w.AddChannel(channel.topic, channel.message_encoding, schema, channel.metadata);
+    }
+    const bool jpeg = camera == "jpeg";
+    const uint16_t image_schema =
+        w.AddSchema(std::string(record::kRos2ImageSchemaName), "ros2msg", std::string(record::Ros2ImageSchema()));
+    const uint16_t camera_schema = jpeg ? w.AddSchema(std::string(record::kRos2CompressedImageSchemaName), "ros2msg",
+                                                      std::string(record::Ros2CompressedImageSchema()))
+                                        : image_schema;
+    // Images in chunks of their own, as the recorder writes them.
+    const uint16_t camera_channel = w.AddChannel(std::string(record::kCameraTopic), "cdr", camera_schema, {}, 1);
+    const uint16_t edges_channel = w.AddChannel(std::string(record::kEdgesTopic), "cdr", image_schema, {}, 1);
+    const uint16_t frame_id = r.FindChannel(kFrameTopic)->id;
+    record::Frame frame;
+    std::string head, encoded;
+    uint64_t index = 0;
+    std::string map_json;
+    r.AllMessages([&](const mcap::Message& m) {
+      if (map_to && m.channel_id == map_from) {
+        record::Frame map_frame;
+        try {
+          map_frame.index = record::MapFromCdr(m.data, map_frame.map, map_frame.time);
+        } catch (const record::FrameReadError& e) {
+          throw InputError({file + " (/map at frame " + std::to_string(index) + ")", 0, 0}, e.what());
+        }
+        record::MapToJson(map_frame, map_json);
+        w.Write(map_to, m.log_time, map_json, m.publish_time);
+        return true;
+      }
+      const auto to = channels.find(m.channel_id);
+      if (to == channels.end()) return true;
+      w.Write(to->second, m.log_time, m.data, m.publish_time);
+      if (m.channel_id != frame_id) return true;
+      try {
+        record::FrameFromJson(m.data, "", frame);
+      } catch (const record::FrameReadError& e) {
+        throw InputError({file + " (frame " + std::to_string(index) + ", " + e.field() + ")", 0, 0}, e.what());
+      }
+      ++index;
+      if (!remade->Remake(frame)) return true;
+      const Image& p = remade->Pixels();
+      // At the frame's log time, as the recorder writes a tick's images.
+      const double t = static_cast<double>(m.log_time) / 1e9;
+      if (jpeg) {
+        record::WriteJpegMessage(w, camera_channel, t, p.width, p.height, 3, 3 * static_cast<size_t>(p.width),
+                                 p.rgb.data(), quality, head, encoded);
+      } else {
+        record::WriteImageMessage(w, camera_channel, t, p.width, p.height, 3, p.rgb.data(), head);
+      }
+      if (const cv::Mat* e = remade->Edges())
+        record::WriteImageMessage(w, edges_channel, t, e->cols, e->rows, 1, e->data, head);
+      return true;
+    });
+    w.Close();
+  }
+  std::error_code ec;
+  std::filesystem::rename(part, out_path, ec);
+  if (ec) {
+    std::filesystem::remove(part, ec);
+    throw InputError({out_path, 0, 0}, "cannot write: " + ec.message());
+  }
+  std::cout << "exported " << file << " to " << out_path << " with the camera images (" << camera << ") and edges\n";
+}
+
 // --- mbl replay ----------------------------------------------------------------------------------
 
 /// The recorded /frame, /map and /camera/render messages in order, a chunk at a time. A tick's
@@ -267,6 +373,18 @@ class RecordedFrames {
 
 struct StopReplay {};
 
+/// A CDR /map message as MapToJson's text (for the differences), "" when it is none.
+std::string MapAsJson(std::string_view cdr, record::Frame frame) {
+  try {
+    record::MapFromCdr(cdr, frame.map, frame.time);
+  } catch (const record::FrameReadError&) {
+    return "";
+  }
+  std::string out;
+  record::MapToJson(frame, out);
+  return out;
+}
+
 /// The first differences between two JSON texts, as "path: recorded -> replayed".
 std::string Differences(const std::string& recorded, const std::string& replayed) {
   try {
@@ -302,6 +420,8 @@ void Replay(const std::string& file, bool verify, bool as_json) {
   RecordedRun run = LoadRecordedRun(r, dir);
   run.options.progress = false;
   RecordedFrames recorded(r);
+  const mcap::Channel* map_channel = r.FindChannel(record::kMapTopic);
+  const bool map_cdr = map_channel && map_channel->message_encoding == "cdr";  // (JSON in older recordings)
   std::string mine, mine_map, theirs, theirs_map, theirs_render;
   uint64_t index = 0, matched = 0;
   bool ended = false;  // the recording ran out of frames (a truncated file)
@@ -313,12 +433,18 @@ void Replay(const std::string& file, bool verify, bool as_json) {
       throw StopReplay{};
     }
     record::FrameToJson(frame, mine);
-    record::MapToJson(frame, mine_map);
+    if (map_cdr) {
+      record::MapToCdr(frame, mine_map);
+    } else {
+      record::MapToJson(frame, mine_map);
+    }
     const std::string where = "frame " + std::to_string(index) + " at t = " + Fixed(frame.time, 2) + " s differs (";
     if (mine != theirs || (!theirs_map.empty() && mine_map != theirs_map)) {
       const bool in_frame = mine != theirs;
       divergence = where + (in_frame ? "/frame" : "/map") + "):\n" +
-                   (in_frame ? Differences(theirs, mine) : Differences(theirs_map, mine_map));
+                   (in_frame  ? Differences(theirs, mine)
+                    : map_cdr ? Differences(MapAsJson(theirs_map, frame), MapAsJson(mine_map, frame))
+                              : Differences(theirs_map, mine_map));
       divergence_json = {{"frame", index}, {"t", frame.time}, {"topic", in_frame ? "/frame" : "/map"}};
       throw StopReplay{};
     }
@@ -413,6 +539,23 @@ void AddPathCommand(CLI::App& app) {
   cmd->add_option("FILE", *file, "Recording (.mcap)")->required();
   cmd->add_option("-o,--output", *svg, "SVG file to write")->required();
   cmd->callback([=] { Path(*file, *svg); });
+}
+
+void AddExportCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("export",
+                                 "Copy a recording with the camera images and edges made again from its frames' "
+                                 "views, for viewers that show images (Foxglove)");
+  auto file = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto camera = std::make_shared<std::string>("jpeg");
+  auto quality = std::make_shared<int>(90);
+  cmd->add_option("FILE", *file, "Recording (.mcap) that keeps the camera's views (mbl run --record)")->required();
+  cmd->add_option("-o,--output", *out, "MCAP file to write")->required();
+  cmd->add_option("--camera", *camera, "jpeg (CompressedImage) | raw (Image, exact)")
+      ->check(CLI::IsMember({"jpeg", "raw"}))
+      ->default_str("jpeg");
+  cmd->add_option("--quality", *quality, "JPEG quality")->check(CLI::Range(1, 100))->default_str("90");
+  cmd->callback([=] { Export(*file, *out, *camera, *quality); });
 }
 
 void AddReplayCommand(CLI::App& app) {

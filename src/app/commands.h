@@ -33,6 +33,7 @@ void AddEvalCommand(CLI::App& app);
 void AddWhyCommand(CLI::App& app);
 void AddPathCommand(CLI::App& app);
 void AddReplayCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
 void AddPlanCommand(CLI::App& app);
 void AddSceneCommand(CLI::App& app);
 void AddDrawCommand(CLI::App& app);

@@ -79,6 +79,7 @@ int Run(int argc, char** argv, const mbl::Registry& registry) {
   mbl::app::AddWhyCommand(app);
   mbl::app::AddPathCommand(app);
   mbl::app::AddReplayCommand(app);
+  mbl::app::AddExportCommand(app);
   mbl::app::AddPlanCommand(app);
   mbl::app::AddSceneCommand(app);
   mbl::app::AddDrawCommand(app);

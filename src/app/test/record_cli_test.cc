@@ -139,7 +139,7 @@ TEST(RecordCli, EveryRecordedFrameReadsBackBitForBit) {
     record::FrameToJson(f, text);
     ASSERT_EQ(text, recorded);
     if (!recorded_map.empty()) {
-      record::MapToJson(f, map);
+      record::MapToCdr(f, map);
       ASSERT_EQ(map, recorded_map);
       ++with_map;
     }
@@ -248,37 +248,86 @@ TEST(RecordCli, BadNoiseOptionsAreErrors) {
   }
 }
 
-// The camera as its noise-free render by default (exact, and the cheapest to write), JPEG or raw
-// pixels as sensed on request; the edge image raw either way.
-TEST(RecordCli, TheCameraIsRecordedAsRenderJpegOrRaw) {
+// The camera as its true view by default (no pixels: exact, and nearly free to write), its
+// noise-free render, or JPEG or raw pixels as sensed on request; the edge image raw with pixels.
+TEST(RecordCli, TheCameraIsRecordedAsViewRenderJpegOrRaw) {
   std::map<std::string, uint64_t> sizes;
-  for (const std::string format : {"", "render", "jpeg", "raw"}) {
+  for (const std::string format : {"", "view", "render", "jpeg", "raw"}) {
     const std::string p = Temp("camera-" + format + ".mcap");
     const Result run =
         Mbl("run --time-limit 10 --seed 3 --record " + p + (format.empty() ? "" : " --record-camera " + format));
     ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
     const auto reader = mbl::mcap::McapReader::Open(p);
-    const bool render = format.empty() || format == "render";
+    uint64_t bytes = 0, images = 0;
+    for (size_t c = 0; c < reader.Chunks().size(); ++c) bytes += reader.Chunks()[c].compressed_size;
+    sizes[format] = bytes;
+    const bool view = format.empty() || format == "view";
+    const bool render = format == "render";
     const auto* camera = reader.FindChannel(render ? mbl::record::kCameraRenderTopic : mbl::record::kCameraTopic);
     const auto* edges = reader.FindChannel(mbl::record::kEdgesTopic);
     ASSERT_TRUE(camera && edges) << format;
+    for (size_t c = 0; c < reader.Chunks().size(); ++c)
+      images += reader.MessageCountIn(c, camera->id) + reader.MessageCountIn(c, edges->id);
+    if (view) {
+      EXPECT_EQ(images, 0u) << format << ": no pixels";
+      continue;
+    }
+    EXPECT_EQ(images, 2u * 101) << format << ": a camera image and its edges at 10 Hz";
     EXPECT_EQ(reader.FindChannel(render ? mbl::record::kCameraTopic : mbl::record::kCameraRenderTopic), nullptr);
     EXPECT_EQ(reader.Schemas().at(camera->schema_id).name,
               format == "jpeg" ? "sensor_msgs/msg/CompressedImage" : "sensor_msgs/msg/Image")
         << format;
     EXPECT_EQ(reader.Schemas().at(edges->schema_id).name, "sensor_msgs/msg/Image");
-    uint64_t bytes = 0;
-    for (size_t c = 0; c < reader.Chunks().size(); ++c) {  // (the images' chunks: camera and edges)
-      if (!reader.MessageIndex(c, camera->id).empty()) bytes += reader.Chunks()[c].compressed_size;
-    }
-    sizes[format] = bytes;
   }
-  EXPECT_EQ(sizes[""], sizes["render"]);
+  EXPECT_EQ(sizes[""], sizes["view"]);
+  EXPECT_LT(sizes["view"], sizes["render"]);
   EXPECT_LT(sizes["render"], sizes["jpeg"]);  // in the file: renders compress, noise does not
   EXPECT_LT(sizes["jpeg"] * 5, sizes["raw"]);
   const Result bad = Mbl("run --time-limit 1 --record " + Temp("bad.mcap") + " --record-camera png");
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("--record-camera"), std::string::npos) << bad.out;
+}
+
+// mbl export makes the camera images and edges of a recording that keeps views, the same
+// pixels a raw recording of the run keeps, and a copy that replays as the original does, its
+// map as foxglove.LaserScan.
+TEST(RecordCli, ExportMakesTheCameraImagesAgain) {
+  const std::string view = Temp("export-view.mcap"), raw = Temp("export-raw.mcap"), out = Temp("export-out.mcap");
+  for (const auto& [path, format] : {std::pair{view, "view"}, std::pair{raw, "raw"}}) {
+    const Result run =
+        Mbl("run --time-limit 10 --seed 5 --camera-latency 0.04 --record " + path + " --record-camera " + format);
+    ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out;
+  }
+  const Result exported = Mbl("export " + view + " -o " + out + " --camera raw");
+  ASSERT_EQ(exported.code, 0) << exported.out;
+  const auto images = [](const std::string& path, std::string_view topic) {
+    const auto reader = mbl::mcap::McapReader::Open(path);
+    std::map<uint64_t, std::string> messages;
+    const auto* c = reader.FindChannel(topic);
+    if (c) {
+      reader.AllMessages(
+          [&](const mbl::mcap::Message& m) {
+            messages[m.log_time] = m.data;
+            return true;
+          },
+          c->id);
+    }
+    return messages;
+  };
+  for (const std::string_view topic : {mbl::record::kCameraTopic, mbl::record::kEdgesTopic, mbl::record::kFrameTopic}) {
+    const auto mine = images(out, topic), theirs = images(raw, topic);
+    EXPECT_GT(mine.size(), 90u) << topic;
+    EXPECT_TRUE(mine == theirs) << topic << ": " << mine.size() << " messages, the raw recording " << theirs.size();
+  }
+  const auto reader = mbl::mcap::McapReader::Open(out);
+  const auto* map = reader.FindChannel(mbl::record::kMapTopic);
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->message_encoding, "json");
+  EXPECT_EQ(reader.Schemas().at(map->schema_id).name, "foxglove.LaserScan");
+  EXPECT_EQ(Mbl("replay " + out + " --verify").code, 0);
+  const Result again = Mbl("export " + raw + " -o " + Temp("export-again.mcap"));
+  EXPECT_EQ(again.code, 2) << again.out;
+  EXPECT_NE(again.out.find("keeps its camera images already"), std::string::npos) << again.out;
 }
 
 // A plan runs through the same loop as a run: recorded, explained and replayed alike, its
@@ -320,8 +369,8 @@ TEST(RecordCli, APlanIsRecordedExplainedAndReplayed) {
 TEST(RecordCli, ReplayFindsTheFirstDivergence) {
   // Copies of the recording with one message of frame 100 changed: replay --verify names that frame.
   using namespace mbl::mcap;
-  const McapReader in = McapReader::Open(Recording());
-  const auto copy = [&](const std::string& name, const std::string& topic, const auto& change) {
+  const McapReader recording = McapReader::Open(Recording());
+  const auto copy = [&](const std::string& name, const std::string& topic, const auto& change, const McapReader& in) {
     std::string changed = Temp(name);
     McapWriter out(changed);
     std::map<uint16_t, uint16_t> schema_ids, channel_ids;
@@ -342,18 +391,38 @@ TEST(RecordCli, ReplayFindsTheFirstDivergence) {
     out.Close();
     return changed;
   };
-  const std::string command = copy("changed.mcap", "/frame", [](std::string& data) {
-    const size_t at = data.find("\"command\":{\"v\":") + 15;
-    data.replace(at, data.find(',', at) - at, "9.5");  // a different speed
-  });
+  const auto replace_number = [](std::string& data, const std::string& key, const std::string& value) {
+    const size_t at = data.find(key) + key.size();
+    data.replace(at, data.find(',', at) - at, value);
+  };
+  const std::string command = copy(
+      "changed.mcap", "/frame",
+      [&](std::string& data) { replace_number(data, "\"command\":{\"v\":", "9.5"); },  // a different speed
+      recording);
   Result r = Mbl("replay " + command + " --verify");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("100 frames match; first divergence: frame 100 at t = 2.00 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("/command/v"), std::string::npos) << r.out;
-  // The camera render is compared pixel for pixel.
-  const std::string render = copy("changed-render.mcap", "/camera/render", [](std::string& data) {
-    data[data.size() - 1000] = static_cast<char>(data[data.size() - 1000] ^ 1);
-  });
+  // The camera's view (what its images are made from), and the map's bins.
+  const std::string view = copy(
+      "changed-view.mcap", "/frame", [&](std::string& data) { replace_number(data, "\"view\":{\"x\":", "0.5"); },
+      recording);
+  r = Mbl("replay " + view + " --verify");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("/camera/view/x"), std::string::npos) << r.out;
+  const std::string map = copy(
+      "changed-map.mcap", "/map", [](std::string& data) { data[4 + 16 + 4 * 10] ^= 1; }, recording);
+  r = Mbl("replay " + map + " --verify");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("frame 100 at t = 2.00 s differs (/map)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/ranges/10"), std::string::npos) << r.out;
+  // A recorded camera render is compared pixel for pixel.
+  const std::string renders = Temp("renders.mcap");
+  ASSERT_EQ(Mbl("run --time-limit 3 --seed 1 --record " + renders + " --record-camera render").code, 1);
+  const std::string render = copy(
+      "changed-render.mcap", "/camera/render",
+      [](std::string& data) { data[data.size() - 1000] = static_cast<char>(data[data.size() - 1000] ^ 1); },
+      McapReader::Open(renders));
   r = Mbl("replay " + render + " --verify");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("100 frames match; first divergence: frame 100 at t = 2.00 s differs (/camera/render)"),
