@@ -88,7 +88,7 @@ BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_80ms, "learned", 0.08)
 // the machine: then the writer thread's work adds to the wall time). Process CPU time is
 // reported as well (the writer thread's included).
 void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy,
-                        record::CameraFormat camera = record::CameraFormat::kRender) {
+                        record::CameraFormat camera = record::CameraFormat::kView) {
   const WorldModel world = NoGoal50();
   app::RunOptions options;
   options.seed = 1;
@@ -139,6 +139,16 @@ BENCHMARK_CAPTURE(BM_RecordCost15Min, plain_busy, false, true)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_busy, true, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_render_camera, true, false, record::CameraFormat::kRender)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_RecordCost15Min, recorded_render_camera_busy, true, true, record::CameraFormat::kRender)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime()

@@ -62,7 +62,7 @@ void BM_RecorderWriter15Min(benchmark::State& state, record::RecorderOptions opt
 }
 
 record::RecorderOptions Options(bool images, bool map, const std::string& compression = "zstd",
-                                record::CameraFormat camera = record::CameraFormat::kRender) {
+                                record::CameraFormat camera = record::CameraFormat::kView) {
   record::RecorderOptions o;
   o.camera = camera;
   o.compression = compression;
@@ -72,6 +72,8 @@ record::RecorderOptions Options(bool images, bool map, const std::string& compre
 }
 
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, everything, Options(true, true))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RecorderWriter15Min, render_camera, Options(true, true, "zstd", record::CameraFormat::kRender))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, jpeg_camera, Options(true, true, "zstd", record::CameraFormat::kJpeg))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecorderWriter15Min, raw_camera, Options(true, true, "zstd", record::CameraFormat::kRaw))

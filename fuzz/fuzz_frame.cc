@@ -1,6 +1,7 @@
-// libFuzzer target for the frame reader (record::FrameFromJson): any /frame and /map text reads
-// or throws FrameReadError, nothing else; and what reads writes text that reads back to itself.
-// The input is the /frame text, then optionally a newline and the /map text.
+// libFuzzer target for the frame reader (record::FrameFromJson): any /frame text and /map message
+// (JSON or CDR) reads or throws FrameReadError, nothing else; and what reads writes messages that
+// read back to themselves. The input is the /frame text, then optionally a newline and the /map
+// message.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -18,14 +19,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const mbl::record::FrameReadError&) {
     return 0;
   }
-  std::string text, map;
+  std::string text;
   mbl::record::FrameToJson(frame, text);
-  if (!map_json.empty()) mbl::record::MapToJson(frame, map);
-  mbl::record::Frame again;
-  mbl::record::FrameFromJson(text, map, again);  // throws (a crash for the fuzzer) when it does not read
-  std::string text2, map2;
-  mbl::record::FrameToJson(again, text2);
-  if (!map.empty()) mbl::record::MapToJson(again, map2);
-  if (text2 != text || map2 != map) __builtin_trap();
+  for (const bool cdr : {false, true}) {
+    const auto write_map = [cdr](const mbl::record::Frame& f, std::string& out) {
+      if (cdr) {
+        mbl::record::MapToCdr(f, out);
+      } else {
+        mbl::record::MapToJson(f, out);
+      }
+    };
+    std::string map;
+    if (!map_json.empty()) write_map(frame, map);
+    mbl::record::Frame again;
+    mbl::record::FrameFromJson(text, map, again);  // throws (a crash for the fuzzer) when it does not read
+    std::string text2, map2;
+    mbl::record::FrameToJson(again, text2);
+    if (!map.empty()) write_map(again, map2);
+    if (text2 != text || map2 != map) __builtin_trap();
+  }
   return 0;
 }
