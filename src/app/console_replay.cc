@@ -236,7 +236,7 @@ class ReplaySession {
         return;
       }
       remade_frame_ = k;
-      const double t = camera_frame_.camera->time;
+      const double t = camera_frame_.time;  // (as the recorder stamps a tick's images)
       const Image& pixels = remade_->Pixels();
       std::string out;
       record::RawImageToJson(t, "camera", pixels.width, pixels.height, "rgb8",

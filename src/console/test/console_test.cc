@@ -611,7 +611,7 @@ TEST(Console, ReplaySeeksToARecordedFrame) {
   EXPECT_EQ((*f)["decision"]["status"], expected["decision"]["status"]);
   EXPECT_TRUE(f->contains("wall_time_ms"));
   ASSERT_TRUE(c.WaitForMessage(3, [&](const json& m) { return m.contains("ranges"); }));
-  // The recording keeps the noise-free render and the frame its noise draws; the page gets the
+  // The recording keeps the camera's view and its noise draws in the frame; the page gets the
   // pixels the robot saw, as a RawImage: those a recording of the same run keeps raw.
   const auto camera = c.WaitForMessage(5, [&](const json& m) { return m["timestamp"]["sec"].is_number(); });
   ASSERT_TRUE(camera.has_value());
@@ -636,6 +636,20 @@ TEST(Console, ReplaySeeksToARecordedFrame) {
   ASSERT_TRUE(seen.has_value()) << "no raw image at " << shown;
   EXPECT_TRUE(mbl::record::Base64Decode((*camera)["data"].get<std::string>()) == *seen)
       << "the replayed camera is not what the robot saw";
+  // And its edges, found again in those pixels: those the raw recording keeps.
+  c.Subscribe(6, ids["/edges"]);
+  const auto edges = c.WaitForMessage(6, [&](const json& m) { return m["encoding"] == "mono8"; });
+  ASSERT_TRUE(edges.has_value());
+  std::optional<std::string> raw_edges;
+  raw.AllMessages(
+      [&](const mbl::mcap::Message& m) {
+        const auto image = mbl::record::Ros2ImageFromCdr(m.data);
+        if (image && m.log_time == shown) raw_edges = std::string(image->pixels);
+        return true;
+      },
+      raw.FindChannel(mbl::record::kEdgesTopic)->id);
+  ASSERT_TRUE(raw_edges.has_value());
+  EXPECT_TRUE(mbl::record::Base64Decode((*edges)["data"].get<std::string>()) == *raw_edges);
 
   c.Subscribe(4, ids["/timeline"]);
   const auto timeline = c.WaitForMessage(4);
