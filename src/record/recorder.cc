@@ -184,9 +184,15 @@ void Recorder::Run() {
   std::unique_lock lock(mutex_);
   while (true) {
     if (tail_ == head_ && !stop_) {
+      // Woken by a timer, and by the producer only when the queue is half full: woken by the
+      // simulation thread, the scheduler puts the writer on the simulation's core (wake-affine),
+      // so with the other core busy its whole work adds to the run's wall time; woken by a timer
+      // it shares that work with whatever else runs (the busy-core cost halved, measured). Time
+      // orders nothing here: the file's bytes do not depend on when the writer runs.
       writer_waiting_ = true;
-      ready_.wait(lock, [&] { return head_ - tail_ >= WakeBatch() || stop_; });
+      ready_.wait_for(lock, kWriterPeriod, [&] { return head_ - tail_ >= WakeBatch() || stop_; });
       writer_waiting_ = false;
+      if (tail_ == head_ && !stop_) continue;
     }
     if (tail_ == head_) return;  // stopped and drained
     const Job& job = ring_[tail_ % ring_.size()];

@@ -8,10 +8,12 @@
 // Attachments and metadata make the recording self-contained (scene, robot, rules, config,
 // seed, version).
 //
-// Write() only copies the tick into a bounded queue; a writer thread serialises, compresses and
-// writes it, so a run pays little for being recorded. The file's bytes do not depend on the
-// threading (one writer, frames in order) except where the wall-clock flush cuts chunks.
+// Write() only copies the tick into a bounded queue; a writer thread, woken every few ms,
+// serialises, compresses and writes it, so a run pays little for being recorded. The file's
+// bytes do not depend on the threading (one writer, frames in order) except where the
+// wall-clock flush cuts chunks.
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <memory>
@@ -63,7 +65,9 @@ struct RecorderOptions {
   std::string compression = "zstd";  ///< of the chunks: "zstd" or "" (none)
   int zstd_level = 1;
   bool thread = true;  ///< serialise and write on a writer thread
-  size_t queue = 256;  ///< ticks the queue holds before Write() waits for the writer
+  /// Ticks the queue holds before Write() waits for the writer: 1024, 60 ms of a full-speed
+  /// run, against the writer's 5 ms period.
+  size_t queue = 1024;
 };
 
 class Recorder {
@@ -106,7 +110,8 @@ class Recorder {
   size_t head_ = 0, tail_ = 0;
   bool stop_ = false, closed_ = false;
   bool writer_waiting_ = false, producer_waiting_ = false;
-  size_t WakeBatch() const { return std::min<size_t>(32, ring_.size() / 2); }
+  size_t WakeBatch() const { return ring_.size() / 2; }
+  static constexpr std::chrono::milliseconds kWriterPeriod{5};
   std::exception_ptr error_;
   std::mutex mutex_;
   std::condition_variable ready_, space_;
