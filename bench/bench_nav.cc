@@ -88,7 +88,7 @@ BENCHMARK_CAPTURE(BM_NavigationRun15Min, learned_latency_80ms, "learned", 0.08)
 // the machine: then the writer thread's work adds to the wall time). Process CPU time is
 // reported as well (the writer thread's included).
 void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy,
-                        record::CameraFormat camera = record::CameraFormat::kView) {
+                        record::CameraFormat camera = record::CameraFormat::kView, bool observed = false) {
   const WorldModel world = NoGoal50();
   app::RunOptions options;
   options.seed = 1;
@@ -113,6 +113,7 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy,
       recorder = std::make_unique<app::RunRecorder>(path, app::SceneArgs{}, world, options, recorder_options);
       observers.push_back(recorder->Observer());
     }
+    if (observed) observers.push_back([](const record::Frame& f) { benchmark::DoNotOptimize(&f); });
     const app::RunResult result = app::RunScene(world, options, observers);
     if (recorder) recorder->Close();
     if (result.sim_time < 900) state.SkipWithError("the run ended before 900 s");
@@ -124,6 +125,13 @@ void BM_RecordCost15Min(benchmark::State& state, bool record, bool busy,
   state.counters["MB"] = static_cast<double>(bytes) / 1e6;
 }
 BENCHMARK_CAPTURE(BM_RecordCost15Min, plain, false, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+// The tick's capture alone (Runner::Capture, the goal-module's Describe), which any observer
+// costs: a run with an observer that does nothing.
+BENCHMARK_CAPTURE(BM_RecordCost15Min, observed, false, false, record::CameraFormat::kView, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime()
