@@ -231,6 +231,15 @@ void Export(const std::string& file, const std::string& out_path, const std::str
   const std::unique_ptr<RecordedCamera> remade = RecordedCamera::Open(r);
   if (!remade) throw InputError({file, 0, 0}, "the recorded robot has no camera: there is nothing to export");
   const std::string part = out_path + ".part";
+  // Whatever stops the copy (a bad frame, a full disk), the .part file goes with it.
+  struct RemovePart {
+    const std::string& path;
+    bool keep = false;
+    ~RemovePart() {
+      std::error_code ec;
+      if (!keep) std::filesystem::remove(path, ec);
+    }
+  } remove_part{part};
   {
     mcap::WriterOptions options;
     options.library = "mbl";
@@ -274,7 +283,8 @@ void Export(const std::string& file, const std::string& out_path, const std::str
         try {
           map_frame.index = record::MapFromCdr(m.data, map_frame.map, map_frame.time);
         } catch (const record::FrameReadError& e) {
-          throw InputError({file + " (/map at frame " + std::to_string(index) + ")", 0, 0}, e.what());
+          throw InputError({file + " (/map at t = " + Fixed(static_cast<double>(m.log_time) / 1e9, 3) + " s)", 0, 0},
+                           e.what());
         }
         record::MapToJson(map_frame, map_json);
         w.Write(map_to, m.log_time, map_json, m.publish_time);
@@ -287,7 +297,9 @@ void Export(const std::string& file, const std::string& out_path, const std::str
       try {
         record::FrameFromJson(m.data, "", frame);
       } catch (const record::FrameReadError& e) {
-        throw InputError({file + " (frame " + std::to_string(index) + ", " + e.field() + ")", 0, 0}, e.what());
+        throw InputError(
+            {file + " (frame " + std::to_string(index) + (e.field().empty() ? "" : ", " + e.field()) + ")", 0, 0},
+            e.what());
       }
       ++index;
       if (!remade->Remake(frame)) return true;
@@ -308,10 +320,8 @@ void Export(const std::string& file, const std::string& out_path, const std::str
   }
   std::error_code ec;
   std::filesystem::rename(part, out_path, ec);
-  if (ec) {
-    std::filesystem::remove(part, ec);
-    throw InputError({out_path, 0, 0}, "cannot write: " + ec.message());
-  }
+  if (ec) throw InputError({out_path, 0, 0}, "cannot write: " + ec.message());
+  remove_part.keep = true;
   std::cout << "exported " << file << " to " << out_path << " with the camera images (" << camera << ") and edges\n";
 }
 

@@ -328,6 +328,9 @@ TEST(RecordCli, ExportMakesTheCameraImagesAgain) {
   const Result again = Mbl("export " + raw + " -o " + Temp("export-again.mcap"));
   EXPECT_EQ(again.code, 2) << again.out;
   EXPECT_NE(again.out.find("keeps its camera images already"), std::string::npos) << again.out;
+  const Result nowhere = Mbl("export " + view + " -o /nonexistent/copy.mcap");
+  EXPECT_EQ(nowhere.code, 2) << nowhere.out;
+  EXPECT_NE(nowhere.out.find("/nonexistent/copy.mcap.part"), std::string::npos) << nowhere.out;
 }
 
 // A plan runs through the same loop as a run: recorded, explained and replayed alike, its
