@@ -362,7 +362,7 @@ std::string_view SpatialMapSchema() {
          "builtin_interfaces/Time timestamp\n"
          "uint64 frame              # the /frame message's frame\n"
          "int32[360] range_mm       # -1: nothing sensed\n"
-         "uint8[360] source         # what sensed it: 0 none, 1 PSD, 2 camera, ...\n"
+         "uint8[360] source         # 0 none, 1 camera, 2 PSD, 3 camera: free, 4 PSD: free\n"
          "int32[360] age_mm         # mm of motion since sensed\n"
          "int32[360] accessible_mm\n"
          "int32[360] interest_mm    # 0: none\n"
