@@ -117,8 +117,8 @@ void FrameToJson(const Frame& frame, std::string& out);
 void MapToJson(const Frame& frame, std::string& out);
 
 /// The /map message in recordings: MBL's bins as they are, in CDR (ros2msg schema
-/// SpatialMapSchema()), a fifth of the writer's cost of MapToJson's text. `mbl export` and the
-/// console turn it into MapToJson's foxglove.LaserScan for viewers.
+/// SpatialMapSchema()): half the writer's cost of MapToJson's text, which formats 2,160 numbers.
+/// `mbl export` and the console turn it into MapToJson's foxglove.LaserScan for viewers.
 inline constexpr std::string_view kSpatialMapSchemaName = "mbl_msgs/msg/SpatialMap";
 std::string_view SpatialMapSchema();
 void MapToCdr(const Frame& frame, std::string& out);
