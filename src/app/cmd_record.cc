@@ -279,14 +279,12 @@ void Export(const std::string& file, const std::string& out_path, const std::str
     std::string map_json;
     r.AllMessages([&](const mcap::Message& m) {
       if (map_to && m.channel_id == map_from) {
-        record::Frame map_frame;
         try {
-          map_frame.index = record::MapFromCdr(m.data, map_frame.map, map_frame.time);
+          record::MapCdrToJson(m.data, map_json);
         } catch (const record::FrameReadError& e) {
           throw InputError({file + " (/map at t = " + Fixed(static_cast<double>(m.log_time) / 1e9, 3) + " s)", 0, 0},
                            e.what());
         }
-        record::MapToJson(map_frame, map_json);
         w.Write(map_to, m.log_time, map_json, m.publish_time);
         return true;
       }
@@ -384,14 +382,13 @@ class RecordedFrames {
 struct StopReplay {};
 
 /// A CDR /map message as MapToJson's text (for the differences), "" when it is none.
-std::string MapAsJson(std::string_view cdr, record::Frame frame) {
+std::string MapAsJson(std::string_view cdr) {
+  std::string out;
   try {
-    record::MapFromCdr(cdr, frame.map, frame.time);
+    record::MapCdrToJson(cdr, out);
   } catch (const record::FrameReadError&) {
     return "";
   }
-  std::string out;
-  record::MapToJson(frame, out);
   return out;
 }
 
@@ -453,7 +450,7 @@ void Replay(const std::string& file, bool verify, bool as_json) {
       const bool in_frame = mine != theirs;
       divergence = where + (in_frame ? "/frame" : "/map") + "):\n" +
                    (in_frame  ? Differences(theirs, mine)
-                    : map_cdr ? Differences(MapAsJson(theirs_map, frame), MapAsJson(mine_map, frame))
+                    : map_cdr ? Differences(MapAsJson(theirs_map), MapAsJson(mine_map))
                               : Differences(theirs_map, mine_map));
       divergence_json = {{"frame", index}, {"t", frame.time}, {"topic", in_frame ? "/frame" : "/map"}};
       throw StopReplay{};

@@ -190,16 +190,15 @@ class ReplaySession {
   /// A /map message as the page's foxglove.LaserScan JSON (recordings keep MBL's bins in CDR,
   /// older ones that JSON already); nothing for a message that is neither.
   std::optional<std::string> ReadMap(const MessageRefs::Ref& ref) const {
-    std::string data = Read(ref);
+    const std::string data = Read(ref);
     if (data.starts_with("{")) return data;
-    record::Frame map;
+    std::string json;
     try {
-      map.index = record::MapFromCdr(data, map.map, map.time);
+      record::MapCdrToJson(data, json);
     } catch (const record::FrameReadError&) {
       return std::nullopt;
     }
-    record::MapToJson(map, data);
-    return data;
+    return json;
   }
 
   /// The camera noise's draws of the frame at `log_time`, when there is a noise model to apply them.

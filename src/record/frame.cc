@@ -423,6 +423,12 @@ uint64_t MapFromCdr(std::string_view cdr, FrameMap& m, double& time) {
   return frame;
 }
 
+void MapCdrToJson(std::string_view cdr, std::string& out) {
+  Frame map;
+  map.index = MapFromCdr(cdr, map.map, map.time);
+  MapToJson(map, out);
+}
+
 void RawImageToJson(double time, std::string_view frame_id, int width, int height, std::string_view encoding,
                     std::string_view pixels, std::string& out) {
   out.clear();

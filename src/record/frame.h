@@ -149,6 +149,9 @@ void FrameFromJson(std::string_view frame_json, std::string_view map_json, Frame
 /// FrameReadError for bytes that are not one (size, encapsulation, a source or unknown flag out of
 /// range).
 uint64_t MapFromCdr(std::string_view cdr, FrameMap& map, double& time);
+/// A CDR /map message as MapToJson's foxglove.LaserScan text, for viewers; FrameReadError as
+/// MapFromCdr.
+void MapCdrToJson(std::string_view cdr, std::string& out);
 
 /// The letter of a rule status in a frame's decision.status (n, z, a, c, C).
 char StatusLetter(RuleStatus status);
